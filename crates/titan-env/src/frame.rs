@@ -34,6 +34,16 @@ pub fn climb_rate_m_s(position_ned_m: &Vector3<f64>, velocity_ned_m_s: &Vector3<
     -local_down_ned(position_ned_m).dot(velocity_ned_m_s)
 }
 
+/// Altitude above the reference sphere (m) and the local down unit vector (NED) of a point
+/// given in the target NED frame (m), sharing one square root: the same values as
+/// [`altitude_m`] and [`local_down_ned`], for callers that need both on a hot path.
+#[inline]
+pub fn altitude_and_down_ned(position_ned_m: &Vector3<f64>) -> (f64, Vector3<f64>) {
+    let to_centre = centre_ned_m() - position_ned_m;
+    let r = to_centre.norm();
+    (r - MEAN_RADIUS_M, to_centre / r)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -51,7 +61,24 @@ mod tests {
         let d = 30_000.0_f64 * 2.0_f64.sqrt();
         let p = Vector3::new(-30_000.0, -30_000.0, 0.0);
         let expected = d * d / (2.0 * MEAN_RADIUS_M);
-        assert!((altitude_m(&p) - expected).abs() < 0.1, "{}", altitude_m(&p));
+        assert!(
+            (altitude_m(&p) - expected).abs() < 0.1,
+            "{}",
+            altitude_m(&p)
+        );
+    }
+
+    #[test]
+    fn combined_helper_matches_separate_ones() {
+        for p in [
+            Vector3::new(0.0, 0.0, -40_000.0),
+            Vector3::new(-30_000.0, 12_345.0, 150.0),
+            Vector3::new(250_000.0, -80_000.0, -120_000.0),
+        ] {
+            let (alt, down) = altitude_and_down_ned(&p);
+            assert!((alt - altitude_m(&p)).abs() <= 1e-9);
+            assert!((down - local_down_ned(&p)).norm() <= 1e-15);
+        }
     }
 
     #[test]

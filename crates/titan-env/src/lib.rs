@@ -8,10 +8,34 @@
 //! [`WindField`]); the enums ([`AtmosphereModel`], [`GravityModel`], [`WindModel`]) dispatch
 //! statically so the integration loop never goes through a `dyn` call. Random perturbations draw
 //! only from a random stream handed to them.
+//!
+//! - [`atmosphere`]: corrected exponential fit and tabulated profiles (built-in Huygens/HASI).
+//! - [`gravity`]: inverse-square Titan gravity.
+//! - [`wind`]: corrected logistic zonal wind and tabulated profiles (built-in Huygens DWE).
+//! - [`perturbation`]: large-scale offsets, Dryden-like turbulence, 1-cosine gusts.
+//! - [`environment`]: the bundle a run uses and its [`EnvSampler`] view, [`EnvView`].
+//!
+//! This crate reads no files: tables arrive as `Vec`s of rows built by the scenario layer.
 #![warn(missing_docs)]
 
+pub mod atmosphere;
 pub mod constants;
+pub mod environment;
+pub mod error;
 pub mod frame;
+pub mod gravity;
+pub mod perturbation;
 pub mod sample;
+pub mod wind;
 
+pub use atmosphere::{
+    Atmosphere, AtmosphereModel, AtmosphereRow, Exponential, TabulatedAtmosphere,
+};
+pub use environment::{EnvView, Environment};
+pub use error::EnvError;
+pub use gravity::{Gravity, GravityModel, InverseSquare};
+pub use perturbation::{
+    DiscreteGust, LargeScaleConfig, PerturbationConfig, TurbulenceConfig, WindPerturbation,
+};
 pub use sample::{EnvSample, EnvSampler, UniformEnv};
+pub use wind::{LogisticZonal, TabulatedWind, WindField, WindModel, WindProfile, WindRow};

@@ -1,0 +1,101 @@
+//! Errors raised when an environment model is built from invalid user-supplied values.
+
+use thiserror::Error;
+
+/// Why an environment model could not be built. Every variant names the offending field
+/// (and, for tables, the 0-based row), so a scenario layer can point the user at it.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum EnvError {
+    /// A scalar parameter is out of its valid range (non-finite, negative, zero, ...).
+    #[error("invalid {field} = {value}: {reason}")]
+    InvalidParameter {
+        /// Name of the field, e.g. `"scale_height_m"` or `"gusts[2].duration_s"`.
+        field: String,
+        /// The rejected value, in the field's own unit.
+        value: f64,
+        /// What the value must satisfy.
+        reason: &'static str,
+    },
+    /// A table has too few rows to interpolate.
+    #[error("{table}: needs at least {min} rows, got {rows}")]
+    TooFewRows {
+        /// Which table, e.g. `"atmosphere table"`.
+        table: &'static str,
+        /// Number of rows supplied.
+        rows: usize,
+        /// Minimum number of rows.
+        min: usize,
+    },
+    /// One cell of a table is invalid.
+    #[error("{table} row {row}: {field} {reason}")]
+    InvalidRow {
+        /// Which table, e.g. `"atmosphere table"`.
+        table: &'static str,
+        /// 0-based index of the row in the supplied `Vec`.
+        row: usize,
+        /// Name of the column, e.g. `"altitude_m"` or `"density_kg_m3"`.
+        field: &'static str,
+        /// What is wrong with it, including the value.
+        reason: String,
+    },
+}
+
+impl EnvError {
+    /// Shorthand for [`EnvError::InvalidParameter`].
+    pub(crate) fn param(field: impl Into<String>, value: f64, reason: &'static str) -> Self {
+        Self::InvalidParameter {
+            field: field.into(),
+            value,
+            reason,
+        }
+    }
+}
+
+/// `Ok` if `value` is finite and strictly positive, else an error naming `field`.
+pub(crate) fn check_positive(field: impl Into<String>, value: f64) -> Result<(), EnvError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(EnvError::param(field, value, "must be finite and > 0"))
+    }
+}
+
+/// `Ok` if `value` is finite and non-negative, else an error naming `field`.
+pub(crate) fn check_non_negative(field: impl Into<String>, value: f64) -> Result<(), EnvError> {
+    if value.is_finite() && value >= 0.0 {
+        Ok(())
+    } else {
+        Err(EnvError::param(field, value, "must be finite and >= 0"))
+    }
+}
+
+/// `Ok` if `value` is finite, else an error naming `field`.
+pub(crate) fn check_finite(field: impl Into<String>, value: f64) -> Result<(), EnvError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(EnvError::param(field, value, "must be finite"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn messages_name_the_field_and_row() {
+        let e = check_positive("scale_height_m", -1.0).unwrap_err();
+        assert!(e.to_string().contains("scale_height_m"), "{e}");
+        let e = EnvError::InvalidRow {
+            table: "atmosphere table",
+            row: 3,
+            field: "density_kg_m3",
+            reason: "must be > 0, got -1".into(),
+        };
+        let s = e.to_string();
+        assert!(s.contains("row 3") && s.contains("density_kg_m3"), "{s}");
+        assert!(check_non_negative("x", 0.0).is_ok());
+        assert!(check_non_negative("x", f64::NAN).is_err());
+        assert!(check_finite("x", f64::INFINITY).is_err());
+    }
+}
