@@ -26,6 +26,10 @@ const MAX_LARGE_SCALE_NODES: usize = 1_000_000;
 /// an RK4 step shorter than that sees a continuous, interpolated wind at all its stages.
 pub const TURBULENCE_HISTORY: usize = 64;
 
+/// Fraction of a turbulence sample interval by which a time may fall outside the retained
+/// samples and still be interpolated in the end interval (absorbs rounding of sample times).
+const SAMPLE_EDGE_TOLERANCE: f64 = 1e-6;
+
 /// Altitude-correlated random offsets of the mean horizontal wind.
 ///
 /// Each horizontal component (north, east) is `sigma(alt) * x(alt)`, where `x` is a
@@ -488,16 +492,20 @@ impl TurbulenceState {
         if s.is_nan() {
             return ([f64::NAN; 3], [f64::NAN; 3]);
         }
-        if self.newest == 0 || s >= self.newest as f64 {
+        // A time that lands on the newest (oldest) sample up to rounding, e.g. the last RK4
+        // stage at exactly the time just advanced to, still belongs to the last (first)
+        // interval, so it gets that interval's slope rather than a held value and zero rate.
+        if self.newest == 0 || s > self.newest as f64 + SAMPLE_EDGE_TOLERANCE {
             // Not advanced this far: hold the newest sample.
             return (self.ring[Self::slot(self.newest)], [0.0; 3]);
         }
-        if s <= oldest as f64 {
+        if s < oldest as f64 - SAMPLE_EDGE_TOLERANCE {
             // Older than the retained history: hold the oldest sample.
             return (self.ring[Self::slot(oldest)], [0.0; 3]);
         }
-        // oldest <= k < newest because oldest < s < newest.
-        let k = (s.floor() as u64).clamp(oldest, self.newest - 1);
+        // oldest <= k < newest; f may exceed [0, 1] by the tolerance (negligible
+        // extrapolation, keeps the value continuous).
+        let k = (s.floor().max(0.0) as u64).clamp(oldest, self.newest - 1);
         let f = s - k as f64;
         let (x0, x1) = (self.ring[Self::slot(k)], self.ring[Self::slot(k + 1)]);
         let mut x = [0.0; 3];
@@ -820,8 +828,19 @@ mod tests {
         let fd = (p.offset_ned_m_s(t + h, alt) - p.offset_ned_m_s(t - h, alt)) / (2.0 * h);
         let rate = p.offset_rate_ned_m_s2(t, alt, 0.0);
         assert!((fd - rate).norm() < 1e-8, "{fd} vs {rate}");
+        // At exactly the newest sample time the rate is the last interval's slope (an RK4
+        // stage at the end of the step), not zero.
+        let h = 1e-4;
+        let fd_left = (p.offset_ned_m_s(2.0, alt) - p.offset_ned_m_s(2.0 - h, alt)) / h;
+        let rate_end = p.offset_rate_ned_m_s2(2.0, alt, 0.0);
+        assert!(rate_end.norm() > 0.0);
+        assert!(
+            (fd_left - rate_end).norm() < 1e-8,
+            "{fd_left} vs {rate_end}"
+        );
         // Beyond the newest sample the newest value is held.
-        assert_eq!(p.offset_ned_m_s(50.0, alt), p.offset_ned_m_s(2.0, alt));
+        // (At 2.0 s exactly the value is x19 + 1 * (x20 - x19): equal up to one rounding.)
+        assert!((p.offset_ned_m_s(50.0, alt) - p.offset_ned_m_s(2.0, alt)).norm() < 1e-15);
         assert_eq!(p.offset_rate_ned_m_s2(50.0, alt, 0.0), Vector3::zeros());
     }
 
