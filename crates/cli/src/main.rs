@@ -1,1 +1,28 @@
-fn main() {}
+//! `titan-sim`: the command-line front end of the titan-sim engine.
+//!
+//! Modules follow the pipeline: arguments ([`cli`]) -> scenario loading ([`input`]) -> one
+//! module per command ([`commands`]). Errors are printed once, here; bad input exits with
+//! code 2, internal failures with 1.
+
+mod cli;
+mod commands;
+mod input;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+fn main() -> ExitCode {
+    let args = cli::Cli::parse();
+    match commands::run(args) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(err) => {
+            eprintln!("error: {err:#}");
+            if input::is_bad_input(&err) {
+                ExitCode::from(2)
+            } else {
+                ExitCode::from(1)
+            }
+        }
+    }
+}

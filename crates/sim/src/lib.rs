@@ -1,1 +1,15 @@
-//! placeholder
+//! The titan-sim engine: scenario files, environment profiles, and (as they land) the mission
+//! runner, Monte Carlo, statistics and recorders. The one place the CLI and the Python
+//! bindings share: front ends hold no logic of their own.
+//!
+//! Units are SI and angles radians in every runtime type; scenario files use degrees only
+//! where a field name says `_deg`. Positions are in the North-East-Down frame at the target.
+#![warn(missing_docs)]
+
+pub mod error;
+pub mod profile;
+pub mod scenario;
+
+pub use error::ScenarioError;
+pub use profile::{EnvRow, env_profile};
+pub use scenario::{Scenario, ScenarioFile};

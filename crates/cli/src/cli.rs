@@ -1,0 +1,55 @@
+//! Command-line arguments (clap derive).
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+/// Simulator of guided parafoil descent and precision landing on Titan.
+///
+/// With no scenario FILE, commands use the embedded default scenario
+/// (`scenarios/titan-default.yaml`: the paper's parafoil deployed at 40 km).
+#[derive(Debug, Parser)]
+#[command(name = "titan-sim", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Inspect scenario files.
+    #[command(subcommand)]
+    Scenario(ScenarioCommand),
+    /// Print the environment (density, temperature, pressure, gravity, mean wind) at altitudes.
+    Env(EnvArgs),
+}
+
+/// `titan-sim scenario ...`
+#[derive(Debug, Subcommand)]
+pub enum ScenarioCommand {
+    /// Print the fully resolved scenario (every default filled in) as YAML.
+    Show {
+        /// Scenario file (YAML); the embedded default when omitted.
+        file: Option<PathBuf>,
+    },
+}
+
+/// `titan-sim env`
+#[derive(Debug, Args)]
+pub struct EnvArgs {
+    /// Scenario file (YAML); the embedded default when omitted.
+    pub file: Option<PathBuf>,
+    /// Altitudes above the reference sphere, m, comma-separated.
+    #[arg(
+        long = "alt",
+        value_delimiter = ',',
+        allow_negative_numbers = true,
+        default_value = "0,5000,10000,20000,30000,40000,60000,80000,100000,120000,140000"
+    )]
+    pub altitudes_m: Vec<f64>,
+    /// Print a JSON array of objects instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}

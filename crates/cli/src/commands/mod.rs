@@ -1,0 +1,16 @@
+//! One module per subcommand.
+
+mod env;
+mod scenario;
+
+use anyhow::Result;
+
+use crate::cli::{Cli, Command, ScenarioCommand};
+
+/// Runs the parsed command line.
+pub fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Scenario(ScenarioCommand::Show { file }) => scenario::show(file.as_deref()),
+        Command::Env(args) => env::run(&args),
+    }
+}

@@ -1,0 +1,580 @@
+//! The scenario file as written by users: serde types with defaults and unit-carrying names.
+//!
+//! Every section and every field has a default, so an empty file is the default scenario
+//! (the paper's vehicle deployed at 40 km). Angles are in degrees where the field name says
+//! `_deg`; everything else is SI with the unit in the name. Unknown fields are errors.
+//! These types are converted into the validated runtime [`crate::Scenario`] by
+//! [`crate::scenario::resolve`].
+
+use std::path::PathBuf;
+
+use serde::{Deserialize, Serialize};
+
+use super::raw;
+use super::units::{Finite, Fraction, NonNegative, Positive, fin, frac, nonneg, pos};
+
+/// A whole scenario file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ScenarioFile {
+    /// Free-form name, reported in outputs.
+    pub name: String,
+    /// Atmosphere, gravity and wind.
+    pub environment: EnvironmentFile,
+    /// Parafoil-payload geometry, mass, aerodynamics and actuators.
+    pub vehicle: VehicleFile,
+    /// Target, initial state at parafoil deployment and run limits.
+    pub mission: MissionFile,
+    /// Numerical integration settings.
+    pub integration: IntegrationFile,
+}
+
+impl Default for ScenarioFile {
+    fn default() -> Self {
+        Self {
+            name: "titan-default".to_owned(),
+            environment: EnvironmentFile::default(),
+            vehicle: VehicleFile::default(),
+            mission: MissionFile::default(),
+            integration: IntegrationFile::default(),
+        }
+    }
+}
+
+// ---------------------------------------------------------------- environment
+
+/// `environment:` section.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EnvironmentFile {
+    /// Density (and temperature/pressure) versus altitude.
+    pub atmosphere: AtmosphereFile,
+    /// Multiplier on the model density (1 = nominal), dimensionless. For dispersion studies.
+    pub density_scale: Positive,
+    /// Gravity model.
+    pub gravity: GravityFile,
+    /// Mean wind profile and its perturbations.
+    pub wind: WindFile,
+}
+
+impl Default for EnvironmentFile {
+    fn default() -> Self {
+        Self {
+            atmosphere: AtmosphereFile::default(),
+            density_scale: pos(1.0),
+            gravity: GravityFile::default(),
+            wind: WindFile::default(),
+        }
+    }
+}
+
+/// `environment.atmosphere:`, chosen by `model:`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(
+    tag = "model",
+    rename_all = "snake_case",
+    try_from = "raw::AtmosphereRaw"
+)]
+pub enum AtmosphereFile {
+    /// `rho0 * exp(-h / H)`; defaults are the corrected Yelle fit (PHYSICS.md correction 1).
+    Exponential {
+        /// Density at zero altitude, kg/m^3 (default 5.43).
+        rho0_kg_m3: Positive,
+        /// Scale height, m (default 19 500).
+        scale_height_m: Positive,
+    },
+    /// Built-in table of Huygens/HASI densities, temperatures and pressures (0-140 km).
+    Huygens,
+    /// Table read from a CSV file with columns `altitude_m,density_kg_m3` and optionally
+    /// `temperature_k`, `pressure_pa`; altitudes strictly increasing. Log-linear in density.
+    Table {
+        /// Path of the CSV file, relative to the scenario file.
+        file: PathBuf,
+    },
+}
+
+pub(super) fn default_rho0() -> Positive {
+    pos(5.43)
+}
+pub(super) fn default_scale_height() -> Positive {
+    pos(19_500.0)
+}
+
+impl Default for AtmosphereFile {
+    fn default() -> Self {
+        Self::Exponential {
+            rho0_kg_m3: default_rho0(),
+            scale_height_m: default_scale_height(),
+        }
+    }
+}
+
+/// `environment.gravity:`, chosen by `model:`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "model", rename_all = "snake_case", try_from = "raw::GravityRaw")]
+pub enum GravityFile {
+    /// `GM / (R + h)^2` toward Titan's centre (defaults: JPL SSD GM and mean radius).
+    InverseSquare {
+        /// Gravitational parameter, m^3/s^2 (default 8.978137e12).
+        gm_m3_s2: Positive,
+        /// Reference radius, m (default 2 574 760).
+        radius_m: Positive,
+    },
+    /// Constant magnitude, for tests and comparisons.
+    Constant {
+        /// Gravitational acceleration, m/s^2.
+        g_m_s2: Positive,
+    },
+}
+
+pub(super) fn default_gm() -> Positive {
+    pos(titan_env::constants::GM_M3_S2)
+}
+pub(super) fn default_radius() -> Positive {
+    pos(titan_env::constants::MEAN_RADIUS_M)
+}
+
+impl Default for GravityFile {
+    fn default() -> Self {
+        Self::InverseSquare {
+            gm_m3_s2: default_gm(),
+            radius_m: default_radius(),
+        }
+    }
+}
+
+/// `environment.wind:` section.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct WindFile {
+    /// Mean wind versus altitude.
+    pub profile: WindProfileFile,
+    /// Constant northward (meridional) component added at every altitude, m/s.
+    pub meridional_m_s: Finite,
+    /// Seeded perturbations of the mean wind (PHYSICS.md section 6). `titan-sim env` shows the
+    /// mean wind only; runs draw these from their own random streams.
+    pub perturbations: PerturbationsFile,
+}
+
+impl Default for WindFile {
+    fn default() -> Self {
+        Self {
+            profile: WindProfileFile::default(),
+            meridional_m_s: fin(0.0),
+            perturbations: PerturbationsFile::default(),
+        }
+    }
+}
+
+/// `environment.wind.perturbations:` the three-layer model of PHYSICS.md section 6.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PerturbationsFile {
+    /// Altitude-correlated random offsets of the mean zonal and meridional wind.
+    pub large_scale: LargeScaleFile,
+    /// Dryden turbulence, an AR(1) process on its own clock.
+    pub turbulence: TurbulenceFile,
+    /// Discrete 1-cosine gusts (none by default).
+    pub gusts: Vec<GustFile>,
+}
+
+/// `perturbations.large_scale:` (defaults: titan-env `LargeScaleConfig`, from PHYSICS.md section 6).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LargeScaleFile {
+    /// Draw large-scale offsets at all.
+    pub enabled: bool,
+    /// Standard deviation per horizontal axis aloft, m/s (2.0).
+    pub sigma_aloft_m_s: NonNegative,
+    /// Standard deviation per horizontal axis in the lowest layer, m/s (0.75).
+    pub sigma_low_m_s: NonNegative,
+    /// Top of the low layer, m (5000).
+    pub low_layer_top_m: NonNegative,
+    /// Depth over which sigma ramps from the low to the aloft value, m (5000).
+    pub transition_depth_m: NonNegative,
+    /// Correlation length in altitude, m (3000).
+    pub correlation_length_m: Positive,
+    /// Spacing of the drawn altitude grid, m (500).
+    pub grid_spacing_m: Positive,
+    /// Highest altitude of the drawn grid, m (200 000).
+    pub top_altitude_m: Positive,
+}
+
+impl Default for LargeScaleFile {
+    fn default() -> Self {
+        let d = titan_env::LargeScaleConfig::default();
+        Self {
+            enabled: true,
+            sigma_aloft_m_s: nonneg(d.sigma_aloft_m_s),
+            sigma_low_m_s: nonneg(d.sigma_low_m_s),
+            low_layer_top_m: nonneg(d.low_layer_top_m),
+            transition_depth_m: nonneg(d.transition_depth_m),
+            correlation_length_m: pos(d.correlation_length_m),
+            grid_spacing_m: pos(d.grid_spacing_m),
+            top_altitude_m: pos(d.top_altitude_m),
+        }
+    }
+}
+
+/// `perturbations.turbulence:` (defaults: titan-env `TurbulenceConfig`, MIL-F-8785C forms).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TurbulenceFile {
+    /// Draw turbulence at all.
+    pub enabled: bool,
+    /// The process's own clock, s (0.1), independent of the integration step.
+    pub sample_interval_s: Positive,
+    /// Depth of the surface boundary layer, m (300).
+    pub boundary_layer_depth_m: Positive,
+    /// Standard deviation per axis in the boundary layer, m/s (0.1, Lorenz 2017 / Huygens).
+    pub sigma_boundary_m_s: NonNegative,
+    /// Standard deviation per axis aloft, m/s (0.3; an assumption, no Titan measurement).
+    pub sigma_aloft_m_s: NonNegative,
+    /// Dryden length scale aloft, m (533.4 = 1750 ft).
+    pub length_scale_aloft_m: Positive,
+    /// Smallest length scale near the ground, m (10).
+    pub min_length_scale_m: Positive,
+}
+
+impl Default for TurbulenceFile {
+    fn default() -> Self {
+        let d = titan_env::TurbulenceConfig::default();
+        Self {
+            enabled: true,
+            sample_interval_s: pos(d.sample_interval_s),
+            boundary_layer_depth_m: pos(d.boundary_layer_depth_m),
+            sigma_boundary_m_s: nonneg(d.sigma_boundary_m_s),
+            sigma_aloft_m_s: nonneg(d.sigma_aloft_m_s),
+            length_scale_aloft_m: pos(d.length_scale_aloft_m),
+            min_length_scale_m: pos(d.min_length_scale_m),
+        }
+    }
+}
+
+/// One entry of `perturbations.gusts:`, a discrete 1-cosine gust in time.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GustFile {
+    /// Start, s of simulation time.
+    pub start_time_s: NonNegative,
+    /// Duration, s.
+    pub duration_s: Positive,
+    /// Peak gust velocity, m/s, NED `[north, east, down]`.
+    pub amplitude_ned_m_s: [Finite; 3],
+}
+
+/// `environment.wind.profile:`, chosen by `model:`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(
+    tag = "model",
+    rename_all = "snake_case",
+    try_from = "raw::WindProfileRaw"
+)]
+pub enum WindProfileFile {
+    /// No mean wind.
+    Calm,
+    /// Corrected Lorenz logistic zonal wind (eastward), `W300 / (1 + exp((z0 - z) / L))`
+    /// (PHYSICS.md correction 2; defaults from the fit to the Huygens Doppler winds).
+    Logistic {
+        /// Asymptotic wind speed aloft, m/s (default 46.5).
+        w300_m_s: Finite,
+        /// Reference altitude z0, m (default 45 200).
+        z0_m: Finite,
+        /// Length scale L, m (default 10 700).
+        scale_length_m: Positive,
+    },
+    /// Built-in Huygens Doppler zonal winds (PHYSICS.md section 4), linear between rows.
+    Huygens,
+    /// Table read from a CSV file with columns `altitude_m,north_m_s,east_m_s`.
+    Table {
+        /// Path of the CSV file, relative to the scenario file.
+        file: PathBuf,
+    },
+}
+
+pub(super) fn default_w300() -> Finite {
+    fin(46.5)
+}
+pub(super) fn default_z0() -> Finite {
+    fin(45_200.0)
+}
+pub(super) fn default_wind_scale() -> Positive {
+    pos(10_700.0)
+}
+
+impl Default for WindProfileFile {
+    fn default() -> Self {
+        Self::Logistic {
+            w300_m_s: default_w300(),
+            z0_m: default_z0(),
+            scale_length_m: default_wind_scale(),
+        }
+    }
+}
+
+// ---------------------------------------------------------------- vehicle
+
+/// `vehicle:` section: the paper's Tables 1-4 by default.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct VehicleFile {
+    /// Canopy geometry and mass.
+    pub canopy: CanopyFile,
+    /// Payload box.
+    pub payload: PayloadFile,
+    /// Aerodynamic coefficients (paper eq. 6, Tables 2-3).
+    pub aero: AeroFile,
+    /// Control-line actuators.
+    pub actuator: ActuatorFile,
+    /// Include the steady Munk moment of the apparent mass (PHYSICS.md section 2; default off).
+    pub munk_moment: bool,
+    /// Include the air enclosed in the inflated canopy in the mass and inertia (default on).
+    pub enclosed_air: bool,
+}
+
+impl Default for VehicleFile {
+    fn default() -> Self {
+        Self {
+            canopy: CanopyFile::default(),
+            payload: PayloadFile::default(),
+            aero: AeroFile::default(),
+            actuator: ActuatorFile::default(),
+            munk_moment: false,
+            enclosed_air: true,
+        }
+    }
+}
+
+/// `vehicle.canopy:` (paper Table 4).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CanopyFile {
+    /// Span b, m (3.07).
+    pub span_m: Positive,
+    /// Chord c, m (1.02).
+    pub chord_m: Positive,
+    /// Absolute thickness t, m (0.075; PHYSICS.md correction 5).
+    pub thickness_m: Positive,
+    /// Arc height a used by the apparent-mass formulas, m (0.164; PHYSICS.md correction 6).
+    pub arc_height_m: Positive,
+    /// Line length R from canopy to confluence point, m (1.84).
+    pub line_length_m: Positive,
+    /// Rigging angle mu, degrees (-12).
+    pub rigging_deg: Finite,
+    /// Anhedral angle epsilon used by the aerodynamics, degrees (47.74).
+    pub anhedral_deg: Finite,
+    /// Canopy fabric mass, kg (1.4).
+    pub mass_kg: Positive,
+}
+
+impl Default for CanopyFile {
+    fn default() -> Self {
+        Self {
+            span_m: pos(3.07),
+            chord_m: pos(1.02),
+            thickness_m: pos(0.075),
+            arc_height_m: pos(0.164),
+            line_length_m: pos(1.84),
+            rigging_deg: fin(-12.0),
+            anhedral_deg: fin(47.74),
+            mass_kg: pos(1.4),
+        }
+    }
+}
+
+/// `vehicle.payload:` (paper Table 4).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PayloadFile {
+    /// Box length along body x, m (0.5).
+    pub length_m: Positive,
+    /// Box width along body y, m (0.5).
+    pub width_m: Positive,
+    /// Box height along body z, m (0.5).
+    pub height_m: Positive,
+    /// Payload mass, kg (200).
+    pub mass_kg: Positive,
+    /// Payload drag coefficient on its frontal area, dimensionless (0.4, Table 3).
+    pub drag_coefficient: NonNegative,
+}
+
+impl Default for PayloadFile {
+    fn default() -> Self {
+        Self {
+            length_m: pos(0.5),
+            width_m: pos(0.5),
+            height_m: pos(0.5),
+            mass_kg: pos(200.0),
+            drag_coefficient: nonneg(0.4),
+        }
+    }
+}
+
+/// `vehicle.aero:`: the coefficients of paper eq. 6 (Table 3, the NPS "Snowflake" set, and the
+/// additional drag of Table 2). Derivatives are per radian; control derivatives are per unit
+/// deflection fraction (PHYSICS.md correction 9).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+#[allow(missing_docs)]
+pub struct AeroFile {
+    pub c_drag_0: Finite,
+    pub c_drag_alpha2: Finite,
+    pub c_drag_delta_s: Finite,
+    /// Inlet drag, 0.5 h/c with h = 0.14 c (Table 2).
+    pub c_drag_inlet: Finite,
+    /// Suspension-line drag (Table 2).
+    pub c_drag_lines: Finite,
+    /// Surface-roughness drag (Table 2).
+    pub c_drag_roughness: Finite,
+    pub c_side_beta: Finite,
+    pub c_lift_0: Finite,
+    pub c_lift_alpha: Finite,
+    pub c_lift_delta_s: Finite,
+    pub c_pitch_0: Finite,
+    pub c_pitch_alpha: Finite,
+    pub c_pitch_q: Finite,
+    pub c_roll_beta: Finite,
+    pub c_roll_p: Finite,
+    pub c_roll_r: Finite,
+    pub c_roll_delta_a: Finite,
+    pub c_yaw_beta: Finite,
+    pub c_yaw_p: Finite,
+    pub c_yaw_r: Finite,
+    pub c_yaw_delta_a: Finite,
+}
+
+impl Default for AeroFile {
+    fn default() -> Self {
+        Self {
+            c_drag_0: fin(0.25),
+            c_drag_alpha2: fin(0.12),
+            c_drag_delta_s: fin(0.1),
+            c_drag_inlet: fin(0.07),
+            c_drag_lines: fin(0.019),
+            c_drag_roughness: fin(0.004),
+            c_side_beta: fin(-0.23),
+            c_lift_0: fin(0.091),
+            c_lift_alpha: fin(0.90),
+            c_lift_delta_s: fin(0.15),
+            c_pitch_0: fin(0.35),
+            c_pitch_alpha: fin(-0.72),
+            c_pitch_q: fin(-1.49),
+            c_roll_beta: fin(-0.036),
+            c_roll_p: fin(-0.84),
+            c_roll_r: fin(-0.082),
+            c_roll_delta_a: fin(-0.0035),
+            c_yaw_beta: fin(-0.0015),
+            c_yaw_p: fin(-0.082),
+            c_yaw_r: fin(-0.27),
+            c_yaw_delta_a: fin(0.0115),
+        }
+    }
+}
+
+/// `vehicle.actuator:`: trailing-edge deflection actuators (both `delta_a` and `delta_s`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ActuatorFile {
+    /// Saturation, as a fraction of full trailing-edge deflection (1 = 0.16 m pull).
+    pub max_deflection: Fraction,
+    /// Rate limit, deflection fraction per second.
+    pub rate_limit_per_s: Positive,
+    /// First-order lag time constant, s.
+    pub time_constant_s: Positive,
+}
+
+impl Default for ActuatorFile {
+    fn default() -> Self {
+        Self {
+            max_deflection: frac(1.0),
+            rate_limit_per_s: pos(1.0),
+            time_constant_s: pos(0.3),
+        }
+    }
+}
+
+// ---------------------------------------------------------------- mission
+
+/// `mission:` section.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct MissionFile {
+    /// The landing target: origin of the NED frame.
+    pub target: TargetFile,
+    /// State at parafoil deployment.
+    pub initial: InitialFile,
+    /// A run that has not touched down after this long stops with status `timeout`, s.
+    pub max_flight_time_s: Positive,
+}
+
+impl Default for MissionFile {
+    fn default() -> Self {
+        Self {
+            target: TargetFile::default(),
+            initial: InitialFile::default(),
+            max_flight_time_s: pos(20_000.0),
+        }
+    }
+}
+
+/// `mission.target:`: where the NED origin sits on Titan (used only to report latitude and
+/// longitude of landing points; the dynamics work in the target NED frame).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TargetFile {
+    /// Planetocentric latitude, degrees (default -10.25, Huygens' landing site).
+    pub latitude_deg: Finite,
+    /// East longitude, degrees (default 192.3, Huygens' landing site).
+    pub longitude_deg: Finite,
+}
+
+impl Default for TargetFile {
+    fn default() -> Self {
+        Self {
+            latitude_deg: fin(-10.25),
+            longitude_deg: fin(192.3),
+        }
+    }
+}
+
+/// `mission.initial:`: position and velocity at parafoil deployment, NED at the target.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct InitialFile {
+    /// North of the target, m (default -30 000: 30 km south).
+    pub north_m: Finite,
+    /// East of the target, m (default -30 000: 30 km west, i.e. upwind of the eastward wind).
+    pub east_m: Finite,
+    /// Altitude above the reference sphere, m (default 40 000).
+    pub altitude_m: Positive,
+    /// Air-relative speed at deployment, m/s (default 22, the paper's value).
+    pub airspeed_m_s: Positive,
+    /// Heading of the canopy, degrees clockwise from north (default 45: toward the target).
+    pub heading_deg: Finite,
+}
+
+impl Default for InitialFile {
+    fn default() -> Self {
+        Self {
+            north_m: fin(-30_000.0),
+            east_m: fin(-30_000.0),
+            altitude_m: pos(40_000.0),
+            airspeed_m_s: pos(22.0),
+            heading_deg: fin(45.0),
+        }
+    }
+}
+
+/// `integration:` section.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct IntegrationFile {
+    /// Fixed RK4 step of the 6-DOF dynamics, s.
+    pub step_s: Positive,
+}
+
+impl Default for IntegrationFile {
+    fn default() -> Self {
+        Self { step_s: pos(0.05) }
+    }
+}

@@ -1,0 +1,335 @@
+//! Scenario files: loading, defaults, validation, and the runtime [`Scenario`].
+//!
+//! Data flows one way: YAML text -> [`ScenarioFile`] (serde, defaults, range-checked numbers
+//! with line/column errors) -> [`resolve`] -> [`Scenario`] (SI units, radians, model objects
+//! ready for the physics crates).
+
+pub mod file;
+mod raw;
+pub mod tables;
+pub mod units;
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::Vector3;
+use titan_env::{
+    AtmosphereModel, DiscreteGust, Environment, Exponential, GravityModel, InverseSquare,
+    LargeScaleConfig, LogisticZonal, PerturbationConfig, TabulatedAtmosphere, TabulatedWind,
+    TurbulenceConfig, WindModel, WindProfile,
+};
+
+pub use file::ScenarioFile;
+
+use crate::error::ScenarioError;
+use units::Finite;
+
+/// The default scenario, `scenarios/titan-default.yaml`, embedded in the binary.
+pub const DEFAULT_SCENARIO_YAML: &str = include_str!("../../../../scenarios/titan-default.yaml");
+
+/// Name used in error messages for the embedded default scenario.
+pub const DEFAULT_SCENARIO_NAME: &str = "<embedded titan-default.yaml>";
+
+/// A validated scenario, ready to run. SI units and radians throughout; positions in the NED
+/// frame at the target.
+#[derive(Debug, Clone)]
+pub struct Scenario {
+    /// The fully resolved file form (every default filled in, table paths absolute):
+    /// what `titan-sim scenario show` prints and what results record.
+    pub file: ScenarioFile,
+    /// Atmosphere, gravity and mean wind.
+    pub environment: Environment,
+    /// Seeded wind perturbations drawn by each run.
+    pub perturbations: PerturbationConfig,
+    /// Target and initial state.
+    pub mission: Mission,
+    /// Integration settings.
+    pub integration: Integration,
+}
+
+/// Target and initial conditions, in SI units and radians.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mission {
+    /// Target latitude, rad (planetocentric).
+    pub target_latitude_rad: f64,
+    /// Target east longitude, rad.
+    pub target_longitude_rad: f64,
+    /// Deployment position, m, NED at the target; its depth is chosen so the spherical
+    /// altitude equals the file's `altitude_m`.
+    pub initial_position_ned_m: Vector3<f64>,
+    /// Deployment altitude above the reference sphere, m.
+    pub initial_altitude_m: f64,
+    /// Air-relative speed at deployment, m/s.
+    pub initial_airspeed_m_s: f64,
+    /// Heading at deployment, rad clockwise from north.
+    pub initial_heading_rad: f64,
+    /// Maximum flight time before a `timeout` status, s.
+    pub max_flight_time_s: f64,
+}
+
+/// Numerical integration settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Integration {
+    /// Fixed RK4 step of the 6-DOF dynamics, s.
+    pub step_s: f64,
+}
+
+impl Scenario {
+    /// The embedded default scenario.
+    pub fn default_scenario() -> Result<Self, ScenarioError> {
+        Self::from_yaml_str(DEFAULT_SCENARIO_YAML, DEFAULT_SCENARIO_NAME, None)
+    }
+
+    /// Reads and validates a scenario file. Relative table paths are resolved against the
+    /// file's directory.
+    pub fn from_path(path: &Path) -> Result<Self, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Io {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+        let base = path.parent().map(Path::to_path_buf);
+        Self::from_yaml_str(&text, &path.display().to_string(), base.as_deref())
+    }
+
+    /// Parses and validates scenario YAML. `source_name` appears in error messages;
+    /// `base_dir` resolves relative table paths (the current directory when `None`).
+    pub fn from_yaml_str(
+        yaml: &str,
+        source_name: &str,
+        base_dir: Option<&Path>,
+    ) -> Result<Self, ScenarioError> {
+        let file = parse_yaml(yaml, source_name)?;
+        resolve(file, base_dir)
+    }
+
+    /// The resolved scenario as YAML; parsing it back gives the same scenario.
+    pub fn to_yaml(&self) -> String {
+        to_yaml(&self.file)
+    }
+}
+
+/// Serialises a scenario file to YAML.
+pub fn to_yaml(file: &ScenarioFile) -> String {
+    // Serialising plain structs of numbers, strings and paths cannot fail.
+    serde_saphyr::to_string(file).unwrap_or_else(|e| format!("# cannot serialise: {e}\n"))
+}
+
+/// Parses scenario YAML into the file form, reporting the field path, line and column of the
+/// first problem. An empty document is the default scenario.
+pub fn parse_yaml(yaml: &str, source_name: &str) -> Result<ScenarioFile, ScenarioError> {
+    if yaml.trim().is_empty()
+        || yaml
+            .lines()
+            .all(|l| l.trim().is_empty() || l.trim_start().starts_with('#'))
+    {
+        return Ok(ScenarioFile::default());
+    }
+    let mut field = String::new();
+    let parsed: Result<ScenarioFile, serde_saphyr::Error> =
+        serde_saphyr::with_deserializer_from_str(yaml, |de| {
+            serde_path_to_error::deserialize::<_, ScenarioFile>(de).map_err(|e| {
+                field = e.path().to_string();
+                e.into_inner()
+            })
+        });
+    parsed.map_err(|e| {
+        let (line, column) = e
+            .location()
+            .map_or((0, 0), |l| (l.line() as usize, l.column() as usize));
+        ScenarioError::Parse {
+            source_name: source_name.to_owned(),
+            field: if field.is_empty() || field == "." {
+                "<document>".to_owned()
+            } else {
+                field
+            },
+            line,
+            column,
+            message: first_line_of_message(&e),
+        }
+    })
+}
+
+/// serde-saphyr renders a multi-line snippet; keep the message itself (the location is
+/// reported separately).
+fn first_line_of_message(e: &serde_saphyr::Error) -> String {
+    let text = e.to_string();
+    let first = text.lines().next().unwrap_or_default();
+    // "error: line 2 column 12: must be positive" -> "must be positive"
+    let stripped = first.strip_prefix("error: ").unwrap_or(first);
+    match stripped.split_once(": ") {
+        Some((loc, rest)) if loc.starts_with("line ") => rest.to_owned(),
+        _ => stripped.to_owned(),
+    }
+}
+
+fn resolve_path(base: Option<&Path>, p: &Path) -> PathBuf {
+    let joined = match base {
+        Some(b) if p.is_relative() => b.join(p),
+        _ => p.to_path_buf(),
+    };
+    std::path::absolute(&joined).unwrap_or(joined)
+}
+
+fn invalid(field: &str, e: impl std::fmt::Display) -> ScenarioError {
+    ScenarioError::Invalid {
+        field: field.to_owned(),
+        message: e.to_string(),
+    }
+}
+
+/// Validates a parsed scenario and builds the runtime models.
+pub fn resolve(mut file: ScenarioFile, base_dir: Option<&Path>) -> Result<Scenario, ScenarioError> {
+    use file::{AtmosphereFile, GravityFile, WindProfileFile};
+
+    let env_file = &mut file.environment;
+    let atmosphere = match &mut env_file.atmosphere {
+        AtmosphereFile::Exponential {
+            rho0_kg_m3,
+            scale_height_m,
+        } => AtmosphereModel::Exponential(
+            Exponential::new(rho0_kg_m3.get(), scale_height_m.get())
+                .map_err(|e| invalid("environment.atmosphere", e))?,
+        ),
+        AtmosphereFile::Huygens => AtmosphereModel::Table(TabulatedAtmosphere::huygens()),
+        AtmosphereFile::Table { file: path } => {
+            const FIELD: &str = "environment.atmosphere.file";
+            *path = resolve_path(base_dir, path);
+            let rows = tables::read_atmosphere_csv(path, FIELD)?;
+            AtmosphereModel::Table(TabulatedAtmosphere::new(rows).map_err(|e| {
+                ScenarioError::Table {
+                    path: path.clone(),
+                    field: FIELD.to_owned(),
+                    line: 0,
+                    message: e.to_string(),
+                }
+            })?)
+        }
+    };
+    let gravity = match &env_file.gravity {
+        GravityFile::InverseSquare { gm_m3_s2, radius_m } => {
+            GravityModel::InverseSquare(InverseSquare {
+                gm_m3_s2: gm_m3_s2.get(),
+                radius_m: radius_m.get(),
+            })
+        }
+        GravityFile::Constant { g_m_s2 } => GravityModel::Constant {
+            g_m_s2: g_m_s2.get(),
+        },
+    };
+    let profile = match &mut env_file.wind.profile {
+        WindProfileFile::Calm => WindProfile::Calm,
+        WindProfileFile::Logistic {
+            w300_m_s,
+            z0_m,
+            scale_length_m,
+        } => WindProfile::Logistic(LogisticZonal {
+            w300_m_s: w300_m_s.get(),
+            z0_m: z0_m.get(),
+            scale_length_m: scale_length_m.get(),
+        }),
+        WindProfileFile::Huygens => WindProfile::Table(TabulatedWind::huygens_zonal()),
+        WindProfileFile::Table { file: path } => {
+            const FIELD: &str = "environment.wind.profile.file";
+            *path = resolve_path(base_dir, path);
+            let rows = tables::read_wind_csv(path, FIELD)?;
+            WindProfile::Table(TabulatedWind::new(rows).map_err(|e| ScenarioError::Table {
+                path: path.clone(),
+                field: FIELD.to_owned(),
+                line: 0,
+                message: e.to_string(),
+            })?)
+        }
+    };
+    let environment = Environment {
+        atmosphere,
+        gravity,
+        wind: WindModel {
+            profile,
+            meridional_m_s: env_file.wind.meridional_m_s.get(),
+        },
+        density_scale: env_file.density_scale.get(),
+    };
+
+    let perturbations = perturbation_config(&file.environment.wind.perturbations)?;
+
+    let m = &file.mission;
+    let initial_altitude_m = m.initial.altitude_m.get();
+    let north = m.initial.north_m.get();
+    let east = m.initial.east_m.get();
+    // Depth such that the spherical altitude is exactly the requested one.
+    let r = titan_env::constants::MEAN_RADIUS_M;
+    let radial = r + initial_altitude_m;
+    let horizontal2 = north * north + east * east;
+    if horizontal2 >= radial * radial {
+        return Err(invalid(
+            "mission.initial",
+            "the deployment point is farther from the target than Titan's radius",
+        ));
+    }
+    let down = r - (radial * radial - horizontal2).sqrt();
+    let mission = Mission {
+        target_latitude_rad: m.target.latitude_deg.get().to_radians(),
+        target_longitude_rad: m.target.longitude_deg.get().to_radians(),
+        initial_position_ned_m: Vector3::new(north, east, down),
+        initial_altitude_m,
+        initial_airspeed_m_s: m.initial.airspeed_m_s.get(),
+        initial_heading_rad: m.initial.heading_deg.get().to_radians(),
+        max_flight_time_s: m.max_flight_time_s.get(),
+    };
+    let integration = Integration {
+        step_s: file.integration.step_s.get(),
+    };
+    if integration.step_s > 1.0 {
+        return Err(invalid(
+            "integration.step_s",
+            format!(
+                "{} s is too coarse for the 6-DOF dynamics (at most 1 s)",
+                integration.step_s
+            ),
+        ));
+    }
+    Ok(Scenario {
+        file,
+        environment,
+        perturbations,
+        mission,
+        integration,
+    })
+}
+
+fn perturbation_config(p: &file::PerturbationsFile) -> Result<PerturbationConfig, ScenarioError> {
+    let l = &p.large_scale;
+    let t = &p.turbulence;
+    let config = PerturbationConfig {
+        large_scale: l.enabled.then(|| LargeScaleConfig {
+            sigma_aloft_m_s: l.sigma_aloft_m_s.get(),
+            sigma_low_m_s: l.sigma_low_m_s.get(),
+            low_layer_top_m: l.low_layer_top_m.get(),
+            transition_depth_m: l.transition_depth_m.get(),
+            correlation_length_m: l.correlation_length_m.get(),
+            grid_spacing_m: l.grid_spacing_m.get(),
+            top_altitude_m: l.top_altitude_m.get(),
+        }),
+        turbulence: t.enabled.then(|| TurbulenceConfig {
+            sample_interval_s: t.sample_interval_s.get(),
+            boundary_layer_depth_m: t.boundary_layer_depth_m.get(),
+            sigma_boundary_m_s: t.sigma_boundary_m_s.get(),
+            sigma_aloft_m_s: t.sigma_aloft_m_s.get(),
+            length_scale_aloft_m: t.length_scale_aloft_m.get(),
+            min_length_scale_m: t.min_length_scale_m.get(),
+        }),
+        gusts: p
+            .gusts
+            .iter()
+            .map(|g| DiscreteGust {
+                start_time_s: g.start_time_s.get(),
+                duration_s: g.duration_s.get(),
+                amplitude_ned_m_s: g.amplitude_ned_m_s.map(Finite::get),
+            })
+            .collect(),
+    };
+    config
+        .validate()
+        .map_err(|e| invalid("environment.wind.perturbations", e))?;
+    Ok(config)
+}

@@ -1,0 +1,119 @@
+//! Checked number types for scenario files.
+//!
+//! Range checks happen while the YAML is deserialised, so a bad value is reported with the
+//! line and column of the offending scalar (serde-saphyr attaches the location), not later in
+//! a separate validation pass that has lost track of where the value came from.
+
+use std::fmt;
+
+use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+macro_rules! checked_f64 {
+    ($(#[$doc:meta])* $name:ident, $check:expr, $what:literal) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Copy, PartialEq, PartialOrd)]
+        pub struct $name(f64);
+
+        impl $name {
+            /// Wraps `value`, or explains why it is out of range.
+            pub fn new(value: f64) -> Result<Self, String> {
+                let ok: fn(f64) -> bool = $check;
+                if ok(value) {
+                    Ok(Self(value))
+                } else {
+                    Err(format!(concat!("must be ", $what, ", got {}"), value))
+                }
+            }
+
+            /// The wrapped value, in the unit its field name states.
+            #[inline]
+            pub fn get(self) -> f64 {
+                self.0
+            }
+        }
+
+        impl Serialize for $name {
+            fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+                s.serialize_f64(self.0)
+            }
+        }
+
+        impl<'de> Deserialize<'de> for $name {
+            fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+                let v = f64::deserialize(d)?;
+                Self::new(v).map_err(serde::de::Error::custom)
+            }
+        }
+
+        impl fmt::Display for $name {
+            fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                self.0.fmt(f)
+            }
+        }
+    };
+}
+
+checked_f64!(
+    /// A finite number (no NaN, no infinity).
+    Finite,
+    |v| v.is_finite(),
+    "a finite number"
+);
+checked_f64!(
+    /// A finite number strictly greater than zero (masses, lengths, densities, steps).
+    Positive,
+    |v| v.is_finite() && v > 0.0,
+    "a finite number greater than zero"
+);
+checked_f64!(
+    /// A finite number greater than or equal to zero (standard deviations, rates).
+    NonNegative,
+    |v| v.is_finite() && v >= 0.0,
+    "a finite number >= 0"
+);
+checked_f64!(
+    /// A finite number in [0, 1] (fractions, probabilities).
+    Fraction,
+    |v| v.is_finite() && (0.0..=1.0).contains(&v),
+    "a finite number between 0 and 1"
+);
+
+/// Shorthand constructor for defaults written in code; the value must be valid.
+pub(crate) const fn pos(v: f64) -> Positive {
+    Positive(v)
+}
+
+/// Shorthand constructor for defaults written in code; the value must be finite.
+pub(crate) const fn fin(v: f64) -> Finite {
+    Finite(v)
+}
+
+/// Shorthand constructor for defaults written in code; the value must be >= 0.
+pub(crate) const fn nonneg(v: f64) -> NonNegative {
+    NonNegative(v)
+}
+
+/// Shorthand constructor for defaults written in code; the value must be in [0, 1].
+pub(crate) const fn frac(v: f64) -> Fraction {
+    Fraction(v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn positive_rejects_zero_negative_nan_and_infinity() {
+        for v in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+            assert!(Positive::new(v).is_err(), "{v}");
+        }
+        assert_eq!(Positive::new(2.5).unwrap().get(), 2.5);
+    }
+
+    #[test]
+    fn fraction_bounds() {
+        assert!(Fraction::new(1.0).is_ok());
+        assert!(Fraction::new(1.0001).is_err());
+        assert!(Fraction::new(-0.1).is_err());
+    }
+}

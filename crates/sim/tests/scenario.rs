@@ -1,0 +1,138 @@
+//! Scenario loading: defaults, round trips, tables from files.
+
+use std::io::Write;
+
+use titan_env::{Atmosphere, TabulatedAtmosphere};
+use titan_sim::scenario::{DEFAULT_SCENARIO_YAML, parse_yaml, to_yaml};
+use titan_sim::{Scenario, ScenarioError, ScenarioFile};
+
+#[test]
+fn empty_file_is_the_embedded_default() {
+    let embedded = parse_yaml(DEFAULT_SCENARIO_YAML, "default").unwrap();
+    assert_eq!(embedded, ScenarioFile::default());
+    assert_eq!(parse_yaml("", "empty").unwrap(), ScenarioFile::default());
+    assert_eq!(
+        parse_yaml("# nothing\n", "c").unwrap(),
+        ScenarioFile::default()
+    );
+}
+
+#[test]
+fn resolved_yaml_round_trips() {
+    let s = Scenario::default_scenario().unwrap();
+    let text = s.to_yaml();
+    let back = parse_yaml(&text, "shown").unwrap();
+    assert_eq!(back, s.file);
+    assert_eq!(to_yaml(&back), text);
+}
+
+#[test]
+fn gusts_round_trip() {
+    let yaml = "environment:\n  wind:\n    perturbations:\n      gusts:\n        - start_time_s: 10\n          duration_s: 4\n          amplitude_ned_m_s: [0, 3, 0]\n";
+    let s = Scenario::from_yaml_str(yaml, "g", None).unwrap();
+    assert_eq!(s.perturbations.gusts.len(), 1);
+    assert_eq!(s.perturbations.gusts[0].amplitude_ned_m_s, [0.0, 3.0, 0.0]);
+    let back = parse_yaml(&s.to_yaml(), "again").unwrap();
+    assert_eq!(back, s.file);
+}
+
+#[test]
+fn deployment_point_has_the_requested_spherical_altitude() {
+    let s = Scenario::default_scenario().unwrap();
+    let p = s.mission.initial_position_ned_m;
+    assert_eq!((p.x, p.y), (-30_000.0, -30_000.0));
+    // Hand check: the NED depth is below -40 km by the curvature drop d^2 / 2R ~ 350 m.
+    assert!((titan_env::frame::altitude_m(&p) - 40_000.0).abs() < 1e-6);
+    assert!(
+        p.z > -40_000.0 + 300.0 && p.z < -40_000.0 + 400.0,
+        "{}",
+        p.z
+    );
+}
+
+#[test]
+fn csv_atmosphere_matches_the_built_in_table() {
+    let builtin = TabulatedAtmosphere::huygens();
+    let dir = tempfile::tempdir().unwrap();
+    let csv_path = dir.path().join("huygens.csv");
+    let mut f = std::fs::File::create(&csv_path).unwrap();
+    writeln!(f, "altitude_m,density_kg_m3,temperature_k,pressure_pa").unwrap();
+    for r in builtin.rows() {
+        // `{}` prints the shortest representation that reads back to the same f64.
+        writeln!(
+            f,
+            "{},{},{},{}",
+            r.altitude_m,
+            r.density_kg_m3,
+            r.temperature_k.unwrap(),
+            r.pressure_pa.unwrap()
+        )
+        .unwrap();
+    }
+    drop(f);
+    let scen_path = dir.path().join("s.yaml");
+    std::fs::write(
+        &scen_path,
+        "environment:\n  atmosphere:\n    model: table\n    file: huygens.csv\n",
+    )
+    .unwrap();
+    let s = Scenario::from_path(&scen_path).unwrap();
+    for i in 0..=300 {
+        let alt = -5_000.0 + 500.0 * f64::from(i);
+        let a = s.environment.atmosphere.density_kg_m3(alt);
+        assert_eq!(a, builtin.density_kg_m3(alt), "density at {alt}");
+        assert_eq!(
+            s.environment.atmosphere.temperature_k(alt),
+            builtin.temperature_k(alt)
+        );
+    }
+}
+
+#[test]
+fn csv_with_missing_column_is_rejected_with_the_file_and_line() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("w.csv"),
+        "altitude_m,east_m_s\n0,1\n1000,2\n",
+    )
+    .unwrap();
+    let scen = dir.path().join("s.yaml");
+    std::fs::write(
+        &scen,
+        "environment:\n  wind:\n    profile:\n      model: table\n      file: w.csv\n",
+    )
+    .unwrap();
+    let err = Scenario::from_path(&scen).unwrap_err();
+    let ScenarioError::Table { line, field, .. } = &err else {
+        panic!("expected a table error, got {err}");
+    };
+    assert_eq!(
+        (*line, field.as_str()),
+        (1, "environment.wind.profile.file")
+    );
+    assert!(err.to_string().contains("north_m_s"), "{err}");
+}
+
+#[test]
+fn parse_error_names_field_line_and_column() {
+    let err = parse_yaml("integration:\n  step_s: -0.1\n", "x.yaml").unwrap_err();
+    let ScenarioError::Parse {
+        field,
+        line,
+        column,
+        ..
+    } = &err
+    else {
+        panic!("{err}");
+    };
+    assert_eq!(
+        (field.as_str(), *line, *column),
+        ("integration.step_s", 2, 11)
+    );
+}
+
+#[test]
+fn too_coarse_step_is_rejected() {
+    let err = Scenario::from_yaml_str("integration:\n  step_s: 5\n", "x", None).unwrap_err();
+    assert!(err.to_string().contains("integration.step_s"), "{err}");
+}

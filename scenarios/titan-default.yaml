@@ -1,0 +1,115 @@
+# titan-default: the paper's parafoil, deployed at 40 km, guided to a target at the NED origin.
+#
+# Every field below is also the built-in default, so an empty file means this scenario.
+# Units are SI and in every field name; angles are degrees only where a name says `_deg`.
+# Frame: North-East-Down local tangent frame at the target (x north, y east, z down).
+name: titan-default
+
+environment:
+  # Corrected Yelle exponential fit (PHYSICS.md correction 1): rho = 5.43 exp(-h / 19.5 km).
+  # Alternatives: `model: huygens` (built-in HASI table) or `model: table` with `file: x.csv`.
+  atmosphere:
+    model: exponential
+    rho0_kg_m3: 5.43
+    scale_height_m: 19500.0
+  density_scale: 1.0
+  gravity:
+    model: inverse_square
+    gm_m3_s2: 8.978137e12
+    radius_m: 2574760.0
+  wind:
+    # Corrected Lorenz logistic zonal profile (PHYSICS.md correction 2), blowing toward the east,
+    # fitted to the Huygens Doppler winds below 60 km: W(40 km) = 17.7 m/s, W(10 km) = 1.67 m/s.
+    profile:
+      model: logistic
+      w300_m_s: 46.5
+      z0_m: 45200.0
+      scale_length_m: 10700.0
+    meridional_m_s: 0.0
+    # Seeded perturbations (PHYSICS.md section 6); `titan-sim env` shows the mean wind only.
+    perturbations:
+      large_scale:
+        enabled: true
+        sigma_aloft_m_s: 2.0
+        sigma_low_m_s: 0.75
+        low_layer_top_m: 5000.0
+        transition_depth_m: 5000.0
+        correlation_length_m: 3000.0
+        grid_spacing_m: 500.0
+        top_altitude_m: 200000.0
+      turbulence:
+        enabled: true
+        sample_interval_s: 0.1
+        boundary_layer_depth_m: 300.0
+        sigma_boundary_m_s: 0.1
+        sigma_aloft_m_s: 0.3
+        length_scale_aloft_m: 533.4
+        min_length_scale_m: 10.0
+      gusts: []
+
+vehicle:
+  # Paper Table 4 (with Table 1's derived quantities) and PHYSICS.md corrections 5, 6.
+  canopy:
+    span_m: 3.07
+    chord_m: 1.02
+    thickness_m: 0.075
+    arc_height_m: 0.164
+    line_length_m: 1.84
+    rigging_deg: -12.0
+    anhedral_deg: 47.74
+    mass_kg: 1.4
+  payload:
+    length_m: 0.5
+    width_m: 0.5
+    height_m: 0.5
+    mass_kg: 200.0
+    drag_coefficient: 0.4
+  # Paper Table 3 (the NPS "Snowflake" set) and Table 2's extra drag; per radian, and per unit
+  # deflection fraction for the controls (full deflection = 0.16 m trailing-edge pull).
+  aero:
+    c_drag_0: 0.25
+    c_drag_alpha2: 0.12
+    c_drag_delta_s: 0.1
+    c_drag_inlet: 0.07
+    c_drag_lines: 0.019
+    c_drag_roughness: 0.004
+    c_side_beta: -0.23
+    c_lift_0: 0.091
+    c_lift_alpha: 0.9
+    c_lift_delta_s: 0.15
+    c_pitch_0: 0.35
+    c_pitch_alpha: -0.72
+    c_pitch_q: -1.49
+    c_roll_beta: -0.036
+    c_roll_p: -0.84
+    c_roll_r: -0.082
+    c_roll_delta_a: -0.0035
+    c_yaw_beta: -0.0015
+    c_yaw_p: -0.082
+    c_yaw_r: -0.27
+    c_yaw_delta_a: 0.0115
+  actuator:
+    max_deflection: 1.0
+    rate_limit_per_s: 1.0
+    time_constant_s: 0.3
+  munk_moment: false
+  enclosed_air: true
+
+mission:
+  # Huygens' landing site, used only to report latitude/longitude.
+  target:
+    latitude_deg: -10.25
+    longitude_deg: 192.3
+  # The paper starts at {-30, 30, 40} km in a frame whose x axis lies along the strong wind:
+  # 30 km upwind and 30 km crosswind of the target. Titan's strong wind is zonal and blows east,
+  # so in NED the same geometry puts the deployment 30 km west and 30 km south of the target.
+  initial:
+    north_m: -30000.0
+    east_m: -30000.0
+    altitude_m: 40000.0
+    airspeed_m_s: 22.0
+    heading_deg: 45.0
+  max_flight_time_s: 20000.0
+
+integration:
+  step_s: 0.05

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# Runs every check and test of titan-sim: formatting, lints, Rust tests, Python package tests.
+# Needs only Rust, Python >= 3.11 and pip; installs the rest (into .venv) itself.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+step() { printf '\n==> %s\n' "$*"; }
+
+step "cargo fmt --check"
+cargo fmt --all -- --check
+
+step "cargo clippy (all crates, all targets, warnings are errors)"
+cargo clippy --workspace --all-targets --locked -- -D warnings
+
+step "cargo test (Rust workspace)"
+cargo test --locked
+
+step "Python package (venv, pip install ./crates/py, pytest, stubtest)"
+PY=${PYTHON:-python3}
+if [ ! -x .venv/bin/python ]; then
+  "$PY" -m venv .venv
+fi
+.venv/bin/python -m pip install --quiet --upgrade pip
+.venv/bin/python -m pip install --quiet numpy pytest mypy
+.venv/bin/python -m pip install --quiet --force-reinstall --no-deps ./crates/py
+.venv/bin/python -m pytest -q tests/python
+.venv/bin/python -m mypy.stubtest titan_sim --concise
+echo
+echo "all checks passed"

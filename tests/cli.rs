@@ -1,0 +1,339 @@
+//! End-to-end tests of the `titan-sim` binary: every command, and every bad-input case
+//! (clear message naming the field and line/column, exit code 2, nothing on stdout).
+
+use std::path::PathBuf;
+
+use assert_cmd::Command;
+use predicates::prelude::*;
+use serde_json::Value;
+
+fn titan_sim() -> Command {
+    Command::cargo_bin("titan-sim").expect("binary built")
+}
+
+/// Writes `contents` to `name` in a fresh temporary directory (kept alive by the guard).
+fn write_temp(name: &str, contents: &str) -> (tempfile::TempDir, PathBuf) {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join(name);
+    std::fs::write(&path, contents).expect("write fixture");
+    (dir, path)
+}
+
+fn env_json(args: &[&str]) -> Vec<Value> {
+    let out = titan_sim()
+        .arg("env")
+        .args(args)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice::<Vec<Value>>(&out.stdout).expect("JSON array")
+}
+
+fn num(v: &Value, key: &str) -> f64 {
+    v[key]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{key} missing in {v}"))
+}
+
+#[test]
+fn env_json_has_documented_keys_and_physics_values() {
+    let rows = env_json(&["--alt", "0,10000,40000"]);
+    assert_eq!(rows.len(), 3);
+    for key in [
+        "alt_m",
+        "density_kg_m3",
+        "temperature_k",
+        "gravity_m_s2",
+        "wind_north_m_s",
+        "wind_east_m_s",
+    ] {
+        assert!(rows[0].get(key).is_some(), "missing {key}");
+    }
+    // PHYSICS.md corrections 1-2 and section 3: rho = 5.43 exp(-h / 19.5 km);
+    // g = GM / (R + h)^2 = 1.3543 / 1.3132 m/s^2 at 0 / 40 km; W(40 km) = 17.7 m/s east.
+    assert!((num(&rows[0], "density_kg_m3") - 5.43).abs() < 1e-9);
+    let rho40 = 5.43 * (-40_000.0_f64 / 19_500.0).exp();
+    assert!((num(&rows[2], "density_kg_m3") - rho40).abs() < 1e-9 * rho40);
+    assert!((num(&rows[0], "gravity_m_s2") - 1.3543).abs() < 5e-4);
+    assert!((num(&rows[2], "gravity_m_s2") - 1.3132).abs() < 5e-4);
+    assert!((num(&rows[2], "wind_east_m_s") - 17.7).abs() < 0.05);
+    assert!((num(&rows[1], "wind_east_m_s") - 1.67).abs() < 0.02);
+    assert_eq!(num(&rows[1], "wind_north_m_s"), 0.0);
+    // The exponential model has no temperature.
+    assert!(rows[0]["temperature_k"].is_null());
+}
+
+#[test]
+fn env_table_is_readable() {
+    titan_sim()
+        .args(["env", "--alt", "0,40000"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("alt_km").and(predicate::str::contains("40.000")));
+}
+
+#[test]
+fn env_with_huygens_table_has_temperature_and_pressure() {
+    let (_d, path) = write_temp(
+        "huygens.yaml",
+        "environment:\n  atmosphere:\n    model: huygens\n  wind:\n    profile:\n      model: huygens\n",
+    );
+    let rows = env_json(&[path.to_str().unwrap(), "--alt", "0,40000"]);
+    // PHYSICS.md section 4: HASI 5.345 kg/m^3, 93.5 K at the surface; 0.6927 kg/m^3, 70.5 K,
+    // +17.6 m/s zonal at 40 km (table rows are reproduced exactly).
+    assert!((num(&rows[0], "density_kg_m3") - 5.345).abs() < 1e-9);
+    assert!((num(&rows[0], "temperature_k") - 93.5).abs() < 1e-9);
+    assert!((num(&rows[1], "density_kg_m3") - 0.6927).abs() < 1e-9);
+    assert!((num(&rows[1], "wind_east_m_s") - 17.6).abs() < 1e-9);
+    // Surface pressure 1467 hPa (Fulchignoni et al. 2005), within 1%.
+    assert!((num(&rows[0], "pressure_pa") - 146_700.0).abs() < 1467.0);
+}
+
+#[test]
+fn env_reads_csv_tables_relative_to_the_scenario() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("atm.csv"),
+        "altitude_m,density_kg_m3,temperature_k\n0,5.0,90\n10000,2.5,80\n",
+    )
+    .unwrap();
+    std::fs::write(
+        dir.path().join("wind.csv"),
+        "altitude_m,north_m_s,east_m_s\n0,1,2\n10000,3,6\n",
+    )
+    .unwrap();
+    let scen = dir.path().join("s.yaml");
+    std::fs::write(
+        &scen,
+        "environment:\n  atmosphere:\n    model: table\n    file: atm.csv\n  wind:\n    profile:\n      model: table\n      file: wind.csv\n",
+    )
+    .unwrap();
+    let rows = env_json(&[scen.to_str().unwrap(), "--alt", "5000"]);
+    // Log-linear density: sqrt(5.0 * 2.5); linear temperature and wind.
+    assert!((num(&rows[0], "density_kg_m3") - (12.5_f64).sqrt()).abs() < 1e-9);
+    assert!((num(&rows[0], "temperature_k") - 85.0).abs() < 1e-9);
+    assert!((num(&rows[0], "wind_north_m_s") - 2.0).abs() < 1e-9);
+    assert!((num(&rows[0], "wind_east_m_s") - 4.0).abs() < 1e-9);
+}
+
+#[test]
+fn scenario_show_round_trips() {
+    let out = titan_sim().args(["scenario", "show"]).output().unwrap();
+    assert!(out.status.success());
+    let yaml = String::from_utf8(out.stdout).unwrap();
+    assert!(yaml.contains("rigging_deg"));
+    let (_d, path) = write_temp("shown.yaml", &yaml);
+    let again = titan_sim()
+        .args(["scenario", "show", path.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(again.status.success());
+    assert_eq!(String::from_utf8(again.stdout).unwrap(), yaml);
+}
+
+#[test]
+fn scenario_show_fills_defaults_of_a_partial_file() {
+    let (_d, path) = write_temp("p.yaml", "vehicle:\n  payload:\n    mass_kg: 150\n");
+    titan_sim()
+        .args(["scenario", "show", path.to_str().unwrap()])
+        .assert()
+        .success()
+        .stdout(
+            predicate::str::contains("mass_kg: 150").and(predicate::str::contains("span_m: 3.07")),
+        );
+}
+
+/// Runs `scenario show` and `env` on a bad file: both must fail with exit code 2, print
+/// nothing on stdout, and name `needles` (field path, line:column) on stderr.
+fn assert_bad(yaml: &str, needles: &[&str]) {
+    let (_d, path) = write_temp("bad.yaml", yaml);
+    for args in [vec!["scenario", "show"], vec!["env"]] {
+        let assert = titan_sim()
+            .args(&args)
+            .arg(&path)
+            .assert()
+            .code(2)
+            .stdout(predicate::str::is_empty());
+        let stderr = String::from_utf8(assert.get_output().stderr.clone()).unwrap();
+        for n in needles {
+            assert!(stderr.contains(n), "{args:?}: `{n}` not in: {stderr}");
+        }
+        assert_eq!(stderr.matches("error").count(), 1, "printed once: {stderr}");
+    }
+}
+
+#[test]
+fn bad_unknown_field() {
+    assert_bad(
+        "vehicle:\n  payload:\n    mass_kg: 200\n    colour: red\n",
+        &["vehicle.payload.colour", ":4:5", "unknown field"],
+    );
+}
+
+#[test]
+fn bad_wrong_type() {
+    assert_bad(
+        "mission:\n  initial:\n    altitude_m: high\n",
+        &["mission.initial.altitude_m", ":3:17"],
+    );
+}
+
+#[test]
+fn bad_negative_mass() {
+    assert_bad(
+        "vehicle:\n  payload:\n    mass_kg: -200\n",
+        &["vehicle.payload.mass_kg", ":3:14", "greater than zero"],
+    );
+}
+
+#[test]
+fn bad_zero_length() {
+    assert_bad(
+        "vehicle:\n  canopy:\n    span_m: 0\n",
+        &["vehicle.canopy.span_m", ":3:13", "greater than zero"],
+    );
+}
+
+#[test]
+fn bad_negative_density() {
+    assert_bad(
+        "environment:\n  atmosphere:\n    model: exponential\n    rho0_kg_m3: -5.43\n",
+        &["environment.atmosphere.rho0_kg_m3", ":4:17"],
+    );
+}
+
+#[test]
+fn bad_nan() {
+    assert_bad(
+        "environment:\n  wind:\n    meridional_m_s: .nan\n",
+        &["environment.wind.meridional_m_s", ":3:21"],
+    );
+}
+
+#[test]
+fn bad_infinity() {
+    assert_bad(
+        "mission:\n  initial:\n    north_m: .inf\n",
+        &["mission.initial.north_m", ":3:14", "finite"],
+    );
+}
+
+#[test]
+fn bad_unknown_model() {
+    assert_bad(
+        "environment:\n  atmosphere:\n    model: jovian\n",
+        &["environment.atmosphere", "jovian", "exponential"],
+    );
+}
+
+#[test]
+fn bad_table_altitudes_not_increasing() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("atm.csv"),
+        "altitude_m,density_kg_m3\n0,5.0\n10000,2.5\n10000,2.0\n",
+    )
+    .unwrap();
+    let scen = dir.path().join("s.yaml");
+    std::fs::write(
+        &scen,
+        "environment:\n  atmosphere:\n    model: table\n    file: atm.csv\n",
+    )
+    .unwrap();
+    titan_sim()
+        .arg("env")
+        .arg(&scen)
+        .assert()
+        .code(2)
+        .stdout(predicate::str::is_empty())
+        .stderr(
+            predicate::str::contains("atm.csv:4")
+                .and(predicate::str::contains("increase"))
+                .and(predicate::str::contains("environment.atmosphere.file")),
+        );
+}
+
+#[test]
+fn bad_malformed_csv() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(
+        dir.path().join("atm.csv"),
+        "altitude_m,density_kg_m3\n0,5.0\n10000,lots\n",
+    )
+    .unwrap();
+    let scen = dir.path().join("s.yaml");
+    std::fs::write(
+        &scen,
+        "environment:\n  atmosphere:\n    model: table\n    file: atm.csv\n",
+    )
+    .unwrap();
+    titan_sim()
+        .arg("env")
+        .arg(&scen)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("atm.csv:3").and(predicate::str::contains("`lots`")));
+}
+
+#[test]
+fn bad_missing_file() {
+    titan_sim()
+        .args(["env", "/nonexistent/dir/scenario.yaml"])
+        .assert()
+        .code(2)
+        .stdout(predicate::str::is_empty())
+        .stderr(predicate::str::contains("/nonexistent/dir/scenario.yaml"));
+}
+
+#[test]
+fn bad_missing_table_file() {
+    let (_d, path) = write_temp(
+        "s.yaml",
+        "environment:\n  atmosphere:\n    model: table\n    file: nowhere.csv\n",
+    );
+    titan_sim()
+        .arg("env")
+        .arg(&path)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("nowhere.csv"));
+}
+
+#[test]
+fn bad_altitude_argument() {
+    titan_sim()
+        .args(["env", "--alt", "0,ten"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--alt"));
+}
+
+#[test]
+fn help_lists_only_working_commands() {
+    titan_sim()
+        .arg("--help")
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("env").and(predicate::str::contains("scenario")));
+}
+
+#[test]
+fn bad_field_of_another_model() {
+    assert_bad(
+        "environment:\n  atmosphere:\n    model: huygens\n    rho0_kg_m3: 5.0\n",
+        &["environment.atmosphere", "rho0_kg_m3", "model: huygens"],
+    );
+}
+
+#[test]
+fn bad_unknown_field_inside_a_model() {
+    assert_bad(
+        "environment:\n  wind:\n    profile:\n      model: logistic\n      w301_m_s: 40\n",
+        &["environment.wind.profile.w301_m_s", ":5:7", "unknown field"],
+    );
+}

@@ -1,0 +1,95 @@
+"""Tests of the Python bindings: scenarios and environment profiles.
+
+Expected values come from PHYSICS.md (corrections 1-2, section 3) and match the CLI tests.
+"""
+
+import json
+import math
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import titan_sim
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def test_default_scenario_round_trips_through_yaml():
+    sc = titan_sim.Scenario.default()
+    assert sc.name == "titan-default"
+    again = titan_sim.Scenario.from_yaml(sc.to_yaml())
+    assert again.to_yaml() == sc.to_yaml()
+
+
+def test_empty_yaml_is_the_default():
+    assert titan_sim.Scenario.from_yaml("{}\n").to_yaml() == titan_sim.Scenario.default().to_yaml()
+
+
+def test_from_path(tmp_path):
+    path = tmp_path / "s.yaml"
+    path.write_text("vehicle:\n  payload:\n    mass_kg: 150\n")
+    assert "mass_kg: 150" in titan_sim.Scenario.from_yaml(str(path)).to_yaml()
+
+
+def test_env_profile_arrays_and_values():
+    prof = titan_sim.env_profile(titan_sim.Scenario.default(), [0.0, 10_000.0, 40_000.0])
+    for key in ("alt_m", "density_kg_m3", "temperature_k", "gravity_m_s2",
+                "wind_north_m_s", "wind_east_m_s"):
+        assert prof[key].dtype == np.float64
+        assert prof[key].shape == (3,)
+    rho = prof["density_kg_m3"]
+    assert rho[0] == pytest.approx(5.43, rel=1e-12)
+    assert rho[2] == pytest.approx(5.43 * math.exp(-40.0 / 19.5), rel=1e-12)
+    assert prof["gravity_m_s2"][0] == pytest.approx(1.3543, abs=5e-4)
+    assert prof["wind_east_m_s"][2] == pytest.approx(17.7, abs=0.05)
+    assert np.isnan(prof["temperature_k"]).all()  # the exponential model has no temperature
+
+
+@pytest.mark.parametrize(
+    "yaml, needle",
+    [
+        ("vehicle:\n  payload:\n    mass_kg: -200\n", "vehicle.payload.mass_kg"),
+        ("vehicle:\n  canopy:\n    span_m: 0\n", "vehicle.canopy.span_m"),
+        ("vehicle:\n  payload:\n    colour: red\n", "vehicle.payload.colour"),
+        ("mission:\n  initial:\n    altitude_m: high\n", "mission.initial.altitude_m"),
+        ("environment:\n  wind:\n    meridional_m_s: .nan\n", "environment.wind.meridional_m_s"),
+        ("mission:\n  initial:\n    north_m: .inf\n", "mission.initial.north_m"),
+    ],
+)
+def test_bad_input_is_a_value_error_naming_the_field(yaml, needle):
+    with pytest.raises(ValueError, match=needle.replace(".", r"\.")):
+        titan_sim.Scenario.from_yaml(yaml)
+
+
+def test_missing_file_is_an_os_error():
+    with pytest.raises(OSError):
+        titan_sim.Scenario.from_yaml("/nonexistent/scenario.yaml")
+
+
+def test_non_finite_altitude_is_a_value_error():
+    with pytest.raises(ValueError, match="altitudes_m"):
+        titan_sim.env_profile(titan_sim.Scenario.default(), [float("nan")])
+
+
+def _cli():
+    for candidate in (ROOT / "target" / "debug" / "titan-sim", ROOT / "target" / "release" / "titan-sim"):
+        if candidate.exists():
+            return str(candidate)
+    return shutil.which("titan-sim")
+
+
+@pytest.mark.skipif(_cli() is None, reason="titan-sim binary not built")
+def test_python_and_cli_agree_bit_for_bit():
+    alts = [0.0, 1234.5, 40_000.0, 140_000.0]
+    out = subprocess.run(
+        [_cli(), "env", "--json", "--alt", ",".join(str(a) for a in alts)],
+        check=True, capture_output=True, text=True,
+    ).stdout
+    cli_rows = json.loads(out)
+    prof = titan_sim.env_profile(titan_sim.Scenario.default(), alts)
+    for i, row in enumerate(cli_rows):
+        for key in ("density_kg_m3", "gravity_m_s2", "wind_east_m_s"):
+            assert row[key] == prof[key][i], key
