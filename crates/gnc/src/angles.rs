@@ -1,0 +1,87 @@
+//! Planar angle helpers in the local horizontal plane (north, east): courses and headings are
+//! measured from north toward east, in radians.
+
+use std::f64::consts::{PI, TAU};
+
+/// `angle_rad` wrapped into (-pi, pi], rad.
+#[inline]
+pub fn wrap_pi(angle_rad: f64) -> f64 {
+    let a = (angle_rad + PI).rem_euclid(TAU) - PI;
+    if a <= -PI { a + TAU } else { a }
+}
+
+/// Bearing, rad from north toward east, of the point (`to_north_m`, `to_east_m`) seen from
+/// (`from_north_m`, `from_east_m`) (all m).
+#[inline]
+pub fn bearing_rad(from_north_m: f64, from_east_m: f64, to_north_m: f64, to_east_m: f64) -> f64 {
+    (to_east_m - from_east_m).atan2(to_north_m - from_north_m)
+}
+
+/// Air heading (rad) that makes the ground track follow `course_rad` (rad) with horizontal
+/// airspeed `air_speed_m_s` (m/s) in the horizontal wind (`wind_north_m_s`, `wind_east_m_s`)
+/// (m/s): the wind triangle `V sin(chi - c) = -W_cross`. When the crosswind exceeds the airspeed
+/// the crab saturates at 90 deg (best effort: fight the crosswind).
+#[inline]
+pub fn wind_corrected_heading(
+    course_rad: f64,
+    air_speed_m_s: f64,
+    wind_north_m_s: f64,
+    wind_east_m_s: f64,
+) -> f64 {
+    let (sc, cc) = course_rad.sin_cos();
+    // Wind component to the right of the course.
+    let w_cross = -wind_north_m_s * sc + wind_east_m_s * cc;
+    let s = if air_speed_m_s > 0.0 {
+        (w_cross / air_speed_m_s).clamp(-1.0, 1.0)
+    } else {
+        0.0
+    };
+    wrap_pi(course_rad - s.asin())
+}
+
+/// Ground speed along `course_rad` (m/s) when flying the wind-corrected heading for that course
+/// with horizontal airspeed `air_speed_m_s` (m/s) in the wind (`wind_north_m_s`,
+/// `wind_east_m_s`) (m/s). Negative when the head wind exceeds the achievable penetration.
+#[inline]
+pub fn ground_speed_along(
+    course_rad: f64,
+    air_speed_m_s: f64,
+    wind_north_m_s: f64,
+    wind_east_m_s: f64,
+) -> f64 {
+    let (sc, cc) = course_rad.sin_cos();
+    let w_cross = -wind_north_m_s * sc + wind_east_m_s * cc;
+    let w_along = wind_north_m_s * cc + wind_east_m_s * sc;
+    (air_speed_m_s * air_speed_m_s - w_cross * w_cross)
+        .max(0.0)
+        .sqrt()
+        + w_along
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wrap_is_in_half_open_interval() {
+        for a in [-7.0, -PI, 0.0, PI, 3.5, 10.0] {
+            let w = wrap_pi(a);
+            assert!(w > -PI && w <= PI, "{a} -> {w}");
+            assert!(((a - w) / TAU - ((a - w) / TAU).round()).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn crab_cancels_the_crosswind() {
+        // Course north, 5 m/s wind from the west (blowing east), 10 m/s airspeed: the heading
+        // points left of north by asin(0.5) = 30 deg and the ground speed is 10 cos 30.
+        let chi = wind_corrected_heading(0.0, 10.0, 0.0, 5.0);
+        assert!((chi + 30f64.to_radians()).abs() < 1e-12);
+        let vg_east = 10.0 * chi.sin() + 5.0;
+        assert!(vg_east.abs() < 1e-12);
+        assert!(
+            (ground_speed_along(0.0, 10.0, 0.0, 5.0) - 10.0 * 30f64.to_radians().cos()).abs()
+                < 1e-12
+        );
+    }
+}

@@ -1,0 +1,711 @@
+//! Guidance (paper section 10): the configuration, the flight phases, the planning model (the
+//! 3-DOF point mass with the *estimated* wind and the onboard density model) and the guidance
+//! laws shared by the planner's simulation and the real-time loop, so that what the planner
+//! predicts is what the vehicle will try to do.
+//!
+//! # Phases
+//!
+//! * **Homing**: fly toward the energy-management area (or the target), heading rate from the
+//!   paper's path-shaping law (eq. 13) `dchi/dt = 2 V cos(gamma) sin(chi_des - chi) / (k d)`; with
+//!   k = 1 this is the circular arc through the target tangent to the current velocity (its
+//!   curvature is `2 sin(dchi) / d`); larger k shapes a wider path. Beyond 90 deg off the desired
+//!   heading the sine is held at +-1 so a vehicle pointing away still turns.
+//! * **Energy management**: the planner chooses, from the excess glide distance
+//!   `E = G - d - turn allowance` (G: glide distance toward the target with the planning wind):
+//!   none (`E` within the terminal margin), S-turns (`E` within what the terminal weave can burn)
+//!   or a loiter on a ground-fixed circle (radius scheduled with altitude, so a slow spiral) placed
+//!   downwind of the target, so that the final leg is flown into the wind.
+//! * **Terminal approach**: the weave law: fly at an offset `theta` from the bearing to the target
+//!   with `cos(theta) = (d - d_s) / (G - d_s)`, which keeps the excess proportional to the distance
+//!   to go so both vanish together at `d_s` before the final straight; the offset alternates sides
+//!   to stay within a corridor around the approach line (S-turns).
+//! * **Flare**: symmetric `delta_s` below the flare altitude, the course held.
+
+use std::f64::consts::FRAC_PI_2;
+
+use parafoil_dyn::point_mass::{PointMassParams, SteadyGlide, spherical_gravity_m_s2};
+use titan_env::constants::MEAN_RADIUS_M;
+
+use crate::angles::{bearing_rad, ground_speed_along, wrap_pi};
+use crate::density_estimator::DensityModel;
+use crate::error::{GncError, in_range, non_negative, positive};
+
+/// Flight phase, in the order they are flown (the real-time phase only moves forward).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Phase {
+    /// GNC off: fixed controls.
+    Unguided,
+    /// Flying toward the energy-management area or the target.
+    Homing,
+    /// Burning excess altitude on a loiter circle.
+    EnergyManagement,
+    /// Final approach with S-turns toward the target.
+    TerminalApproach,
+    /// Flare: symmetric brakes near the ground.
+    Flare,
+}
+
+/// A-priori shape of the wind profile used for planning below (and above) the current altitude.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum WindPrior {
+    /// The current estimate at every altitude.
+    Constant,
+    /// Logistic mean profile `W(h) = w300 / (1 + exp((z0 - h) / L))` blowing toward
+    /// `toward_azimuth_rad` (rad from north; pi/2 = eastward), corrected near the current altitude
+    /// by the difference between estimate and profile (see [`PlanningWind`]). Default: the
+    /// PHYSICS.md fit to the Huygens winds, 46.5 m/s, 45.2 km, 10.7 km, eastward.
+    Logistic {
+        /// Asymptotic speed W300, m/s.
+        w300_m_s: f64,
+        /// Reference altitude z0, m.
+        z0_m: f64,
+        /// Length scale L, m.
+        scale_m: f64,
+        /// Direction the wind blows toward, rad from north toward east.
+        toward_azimuth_rad: f64,
+    },
+}
+
+impl Default for WindPrior {
+    fn default() -> Self {
+        Self::Logistic {
+            w300_m_s: 46.5,
+            z0_m: 45_200.0,
+            scale_m: 10_700.0,
+            toward_azimuth_rad: FRAC_PI_2,
+        }
+    }
+}
+
+impl WindPrior {
+    /// Prior wind (north, east), m/s, and its altitude derivative (north, east), 1/s, at
+    /// altitude `altitude_m` (m). Zero for [`WindPrior::Constant`].
+    #[inline]
+    fn eval(&self, altitude_m: f64) -> ([f64; 2], [f64; 2]) {
+        match *self {
+            Self::Constant => ([0.0; 2], [0.0; 2]),
+            Self::Logistic {
+                w300_m_s,
+                z0_m,
+                scale_m,
+                toward_azimuth_rad,
+            } => {
+                let x = ((z0_m - altitude_m) / scale_m).exp();
+                let w = w300_m_s / (1.0 + x);
+                let dw = w300_m_s * x / (scale_m * (1.0 + x) * (1.0 + x));
+                let (s, c) = toward_azimuth_rad.sin_cos();
+                ([w * c, w * s], [dw * c, dw * s])
+            }
+        }
+    }
+}
+
+/// The horizontal wind assumed by the planner at every altitude: the prior profile plus the
+/// difference between the current estimate and the prior at the current altitude, that
+/// difference fading with altitude separation over the correlation length (PHYSICS.md section 6:
+/// perturbations are altitude-correlated over a few km). With [`WindPrior::Constant`] it is
+/// the estimate everywhere. Vertical wind is not planned for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanningWind {
+    prior: WindPrior,
+    offset: [f64; 2],
+    reference_altitude_m: f64,
+    correlation_length_m: f64,
+}
+
+impl PlanningWind {
+    /// Planning wind from the prior `prior`, the estimate (north, east) `estimate_ne_m_s` (m/s)
+    /// at altitude `altitude_m` (m) and the correlation length `correlation_length_m` (m).
+    pub fn new(
+        prior: WindPrior,
+        estimate_ne_m_s: [f64; 2],
+        altitude_m: f64,
+        correlation_length_m: f64,
+    ) -> Self {
+        let (w, _) = prior.eval(altitude_m);
+        Self {
+            prior,
+            offset: [estimate_ne_m_s[0] - w[0], estimate_ne_m_s[1] - w[1]],
+            reference_altitude_m: altitude_m,
+            correlation_length_m,
+        }
+    }
+
+    #[inline]
+    fn fade(&self, altitude_m: f64) -> (f64, f64) {
+        if matches!(self.prior, WindPrior::Constant) {
+            return (1.0, 0.0);
+        }
+        let dz = altitude_m - self.reference_altitude_m;
+        let f = (-dz.abs() / self.correlation_length_m).exp();
+        (f, -dz.signum() * f / self.correlation_length_m)
+    }
+
+    /// Planned wind (north, east), m/s, at altitude `altitude_m` (m).
+    #[inline]
+    pub fn wind_ne(&self, altitude_m: f64) -> [f64; 2] {
+        let (w, _) = self.prior.eval(altitude_m);
+        let (f, _) = self.fade(altitude_m);
+        [w[0] + f * self.offset[0], w[1] + f * self.offset[1]]
+    }
+
+    /// Altitude derivative of the planned wind (north, east), 1/s, at `altitude_m` (m).
+    #[inline]
+    pub fn wind_gradient_ne(&self, altitude_m: f64) -> [f64; 2] {
+        let (_, dw) = self.prior.eval(altitude_m);
+        let (_, df) = self.fade(altitude_m);
+        [dw[0] + df * self.offset[0], dw[1] + df * self.offset[1]]
+    }
+}
+
+/// Guidance settings (planner, phase logic, replanning). Defaults are documented per field.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GuidanceConfig {
+    /// Bank-angle limit of planned paths, rad (default 0.35, 20 deg: gentle enough for the 6-DOF
+    /// to follow; the paper's figures use up to 0.7).
+    pub max_bank_rad: f64,
+    /// Path-shaping parameter k of eq. 13 for homing (default 1: circular arc to the aim point).
+    pub path_shaping_k: f64,
+    /// k of the direct retry when the shaped path cannot reach the target (default 0.25).
+    pub direct_k: f64,
+    /// Smallest distance used in eq. 13's denominator, m (default 200).
+    pub min_shaping_distance_m: f64,
+    /// Time constant of the planner's heading-tracking law outside homing, s (default 4).
+    pub heading_time_constant_s: f64,
+    /// RK4 step of the planning simulation, s (default 1).
+    pub plan_step_s: f64,
+    /// Plan time between waypoints, s (default 5).
+    pub waypoint_interval_s: f64,
+    /// Longest simulated flight of one plan, s (default 20000; bounds every planning loop).
+    pub max_plan_duration_s: f64,
+    /// Loiter-circle radius factor over the ground turn radius at the bank limit (default 1.5).
+    pub loiter_radius_factor: f64,
+    /// Smallest loiter radius, m (default 150).
+    pub loiter_min_radius_m: f64,
+    /// Energy management starts within this multiple of the loiter radius of its centre
+    /// (default 1.3).
+    pub loiter_capture_factor: f64,
+    /// Distance of the loiter centre from the target (downwind), m (default 1000).
+    pub loiter_centre_distance_m: f64,
+    /// Without a loiter, the terminal approach starts within this distance of the target, m
+    /// (default 5000).
+    pub terminal_entry_distance_m: f64,
+    /// Terminal margin: excess glide distance left to the S-turns when leaving the loiter,
+    /// fraction of the distance to go (default 0.1) ...
+    pub terminal_margin_fraction: f64,
+    /// ... plus this constant, m (default 50).
+    pub terminal_margin_m: f64,
+    /// Largest S-turn offset from the bearing to the target, rad (default 60 deg).
+    pub weave_max_angle_rad: f64,
+    /// Half-width of the S-turn corridor around the approach line, m (default 300; never below
+    /// the turn radius nor above half the distance to go).
+    pub weave_corridor_m: f64,
+    /// Fraction of the weave's theoretical capacity `d (1/cos(theta_max) - 1)` the planner
+    /// counts on when choosing S-turns over a loiter (default 0.5: turns cost height too).
+    pub weave_capacity_fraction: f64,
+    /// Final straight leg flown without S-turns, m (default 150).
+    pub final_straight_m: f64,
+    /// Below this ground wind the loiter is placed on the vehicle's side of the target rather
+    /// than downwind, m/s (default 0.5).
+    pub into_wind_min_m_s: f64,
+    /// Flare altitude, m (default 10).
+    pub flare_altitude_m: f64,
+    /// Symmetric brake commanded in the flare, fraction of full deflection (default 1).
+    pub flare_delta_s: f64,
+    /// Replanning interval, s (default 30).
+    pub replan_interval_s: f64,
+    /// Least time between threshold-triggered replans, s (default 5).
+    pub min_replan_interval_s: f64,
+    /// Cross-track error from the plan that triggers a replan, m (default 300).
+    pub replan_cross_track_m: f64,
+    /// Altitude error against the plan that triggers a replan, m (default 150).
+    pub replan_altitude_error_m: f64,
+    /// The controller aims at the first waypoint at least this many seconds of sink below the
+    /// vehicle, s (default 5).
+    pub lookahead_s: f64,
+    /// A plan landing farther than this from the target declares it unreachable, m
+    /// (default 1000).
+    pub unreachable_miss_m: f64,
+    /// Simpson intervals of the glide-distance integral (even, default 16).
+    pub glide_integration_steps: usize,
+    /// Wind-profile prior for planning (default: logistic Huygens fit).
+    pub wind_prior: WindPrior,
+    /// Altitude correlation length of the estimate-minus-prior wind offset, m (default 5000).
+    pub wind_correlation_length_m: f64,
+}
+
+impl Default for GuidanceConfig {
+    fn default() -> Self {
+        Self {
+            max_bank_rad: 0.35,
+            path_shaping_k: 1.0,
+            direct_k: 0.25,
+            min_shaping_distance_m: 200.0,
+            heading_time_constant_s: 4.0,
+            plan_step_s: 1.0,
+            waypoint_interval_s: 5.0,
+            max_plan_duration_s: 20_000.0,
+            loiter_radius_factor: 1.5,
+            loiter_min_radius_m: 150.0,
+            loiter_capture_factor: 1.3,
+            loiter_centre_distance_m: 1000.0,
+            terminal_entry_distance_m: 5000.0,
+            terminal_margin_fraction: 0.1,
+            terminal_margin_m: 50.0,
+            weave_max_angle_rad: 60f64.to_radians(),
+            weave_corridor_m: 300.0,
+            weave_capacity_fraction: 0.5,
+            final_straight_m: 150.0,
+            into_wind_min_m_s: 0.5,
+            flare_altitude_m: 10.0,
+            flare_delta_s: 1.0,
+            replan_interval_s: 30.0,
+            min_replan_interval_s: 5.0,
+            replan_cross_track_m: 300.0,
+            replan_altitude_error_m: 150.0,
+            lookahead_s: 5.0,
+            unreachable_miss_m: 1000.0,
+            glide_integration_steps: 16,
+            wind_prior: WindPrior::default(),
+            wind_correlation_length_m: 5000.0,
+        }
+    }
+}
+
+impl GuidanceConfig {
+    /// Checks every field; the error names the first bad one by its path under `guidance.`.
+    pub fn validate(&self) -> Result<(), GncError> {
+        in_range(
+            "guidance.max_bank_rad",
+            self.max_bank_rad,
+            0.01,
+            1.2,
+            "must be in [0.01, 1.2] rad",
+        )?;
+        positive("guidance.path_shaping_k", self.path_shaping_k)?;
+        positive("guidance.direct_k", self.direct_k)?;
+        positive(
+            "guidance.min_shaping_distance_m",
+            self.min_shaping_distance_m,
+        )?;
+        positive(
+            "guidance.heading_time_constant_s",
+            self.heading_time_constant_s,
+        )?;
+        in_range(
+            "guidance.plan_step_s",
+            self.plan_step_s,
+            0.01,
+            10.0,
+            "must be in [0.01, 10] s",
+        )?;
+        positive("guidance.waypoint_interval_s", self.waypoint_interval_s)?;
+        in_range(
+            "guidance.max_plan_duration_s",
+            self.max_plan_duration_s,
+            1.0,
+            1e6,
+            "must be in [1, 1e6] s",
+        )?;
+        in_range(
+            "guidance.loiter_radius_factor",
+            self.loiter_radius_factor,
+            1.0,
+            100.0,
+            "must be in [1, 100]",
+        )?;
+        positive("guidance.loiter_min_radius_m", self.loiter_min_radius_m)?;
+        in_range(
+            "guidance.loiter_capture_factor",
+            self.loiter_capture_factor,
+            1.0,
+            100.0,
+            "must be in [1, 100]",
+        )?;
+        non_negative(
+            "guidance.loiter_centre_distance_m",
+            self.loiter_centre_distance_m,
+        )?;
+        non_negative(
+            "guidance.terminal_entry_distance_m",
+            self.terminal_entry_distance_m,
+        )?;
+        in_range(
+            "guidance.terminal_margin_fraction",
+            self.terminal_margin_fraction,
+            0.0,
+            1.0,
+            "must be in [0, 1]",
+        )?;
+        non_negative("guidance.terminal_margin_m", self.terminal_margin_m)?;
+        in_range(
+            "guidance.weave_max_angle_rad",
+            self.weave_max_angle_rad,
+            0.0,
+            1.4,
+            "must be in [0, 1.4] rad",
+        )?;
+        positive("guidance.weave_corridor_m", self.weave_corridor_m)?;
+        in_range(
+            "guidance.weave_capacity_fraction",
+            self.weave_capacity_fraction,
+            0.0,
+            1.0,
+            "must be in [0, 1]",
+        )?;
+        non_negative("guidance.final_straight_m", self.final_straight_m)?;
+        non_negative("guidance.into_wind_min_m_s", self.into_wind_min_m_s)?;
+        non_negative("guidance.flare_altitude_m", self.flare_altitude_m)?;
+        in_range(
+            "guidance.flare_delta_s",
+            self.flare_delta_s,
+            0.0,
+            1.0,
+            "must be in [0, 1]",
+        )?;
+        positive("guidance.replan_interval_s", self.replan_interval_s)?;
+        non_negative("guidance.min_replan_interval_s", self.min_replan_interval_s)?;
+        positive("guidance.replan_cross_track_m", self.replan_cross_track_m)?;
+        positive(
+            "guidance.replan_altitude_error_m",
+            self.replan_altitude_error_m,
+        )?;
+        non_negative("guidance.lookahead_s", self.lookahead_s)?;
+        positive("guidance.unreachable_miss_m", self.unreachable_miss_m)?;
+        if self.glide_integration_steps < 2
+            || !self.glide_integration_steps.is_multiple_of(2)
+            || self.glide_integration_steps > 10_000
+        {
+            return Err(GncError::InvalidConfig {
+                field: "guidance.glide_integration_steps",
+                value: self.glide_integration_steps as f64,
+                reason: "must be even and in 2..=10000",
+            });
+        }
+        if let WindPrior::Logistic {
+            w300_m_s,
+            z0_m,
+            scale_m,
+            toward_azimuth_rad,
+        } = self.wind_prior
+        {
+            non_negative("guidance.wind_prior.w300_m_s", w300_m_s)?;
+            in_range(
+                "guidance.wind_prior.z0_m",
+                z0_m,
+                -1e6,
+                1e6,
+                "must be finite (|z0| <= 1e6 m)",
+            )?;
+            positive("guidance.wind_prior.scale_m", scale_m)?;
+            in_range(
+                "guidance.wind_prior.toward_azimuth_rad",
+                toward_azimuth_rad,
+                -10.0,
+                10.0,
+                "must be finite (|azimuth| <= 10 rad)",
+            )?;
+        }
+        positive(
+            "guidance.wind_correlation_length_m",
+            self.wind_correlation_length_m,
+        )
+    }
+
+    /// Excess glide distance kept for the S-turns when leaving the loiter, m, at distance
+    /// `distance_m` (m) from the target.
+    #[inline]
+    pub fn terminal_margin(&self, distance_m: f64) -> f64 {
+        self.terminal_margin_m + self.terminal_margin_fraction * distance_m
+    }
+
+    /// Excess glide distance the S-turns are trusted to burn over `distance_m` (m), m.
+    #[inline]
+    pub fn weave_capacity(&self, distance_m: f64) -> f64 {
+        let d = (distance_m - self.final_straight_m).max(0.0);
+        self.weave_capacity_fraction * d * (1.0 / self.weave_max_angle_rad.cos() - 1.0)
+    }
+}
+
+/// The planning model: point-mass vehicle, onboard density model, planned wind, Titan's
+/// spherical gravity and the guidance settings. Borrowed, cheap to build every tick.
+#[derive(Debug, Clone, Copy)]
+pub struct PlanningModel<'a> {
+    /// Point-mass parameters (approximate trim of the vehicle).
+    pub params: &'a PointMassParams,
+    /// Onboard density model.
+    pub density: &'a DensityModel,
+    /// Planned wind profile.
+    pub wind: PlanningWind,
+    /// Guidance settings.
+    pub config: &'a GuidanceConfig,
+}
+
+impl PlanningModel<'_> {
+    /// Gravity at altitude `altitude_m` (m), m/s^2 (spherical Titan).
+    #[inline]
+    pub fn gravity_m_s2(&self, altitude_m: f64) -> f64 {
+        spherical_gravity_m_s2(MEAN_RADIUS_M + altitude_m)
+    }
+
+    /// Steady straight glide at altitude `altitude_m` (m). Non-finite only for a model that
+    /// [`crate::Gnc::new`] would have rejected.
+    #[inline]
+    pub fn steady(&self, altitude_m: f64) -> SteadyGlide {
+        let rho = self.density.density_kg_m3(altitude_m);
+        self.params
+            .steady_glide(rho, self.gravity_m_s2(altitude_m))
+            .unwrap_or(SteadyGlide {
+                airspeed_m_s: f64::NAN,
+                flight_path_angle_rad: f64::NAN,
+                sink_rate_m_s: f64::NAN,
+                horizontal_speed_m_s: f64::NAN,
+                glide_ratio: f64::NAN,
+            })
+    }
+
+    /// Highest heading rate at the bank limit, rad/s, at altitude `altitude_m` (m):
+    /// g' tan(phi_max) / V.
+    #[inline]
+    pub fn max_turn_rate_rad_s(&self, altitude_m: f64) -> f64 {
+        let rho = self.density.density_kg_m3(altitude_m);
+        let g = self
+            .params
+            .effective_gravity_m_s2(rho, self.gravity_m_s2(altitude_m));
+        g * self.config.max_bank_rad.tan() / self.steady(altitude_m).airspeed_m_s
+    }
+
+    /// Air-relative turn radius at the bank limit, m, at altitude `altitude_m` (m).
+    #[inline]
+    pub fn turn_radius_m(&self, altitude_m: f64) -> f64 {
+        self.steady(altitude_m).horizontal_speed_m_s / self.max_turn_rate_rad_s(altitude_m)
+    }
+
+    /// Loiter radius at altitude `altitude_m` (m): the factor times the *ground* turn radius on
+    /// the downwind side, `(V_h + |W|)^2 / (g' tan phi_max)`, and at least the minimum radius.
+    pub fn loiter_radius_m(&self, altitude_m: f64) -> f64 {
+        let vh = self.steady(altitude_m).horizontal_speed_m_s;
+        let w = self.wind.wind_ne(altitude_m);
+        let vg = vh + w[0].hypot(w[1]);
+        let r = vg * vg / (vh * self.max_turn_rate_rad_s(altitude_m));
+        (self.config.loiter_radius_factor * r).max(self.config.loiter_min_radius_m)
+    }
+
+    /// Ground distance, m, covered when gliding straight along `course_rad` (rad) from altitude
+    /// `altitude_m` (m) to the ground in the planned wind: Simpson's rule on
+    /// `dG/dh = ground speed / sink rate` (ground speed along the course with the crab angle).
+    pub fn glide_distance_m(&self, altitude_m: f64, course_rad: f64) -> f64 {
+        if altitude_m <= 0.0 {
+            return 0.0;
+        }
+        let n = self.config.glide_integration_steps;
+        let dh = altitude_m / n as f64;
+        let f = |h: f64| {
+            let s = self.steady(h);
+            let w = self.wind.wind_ne(h);
+            ground_speed_along(course_rad, s.horizontal_speed_m_s, w[0], w[1]).max(0.0)
+                / s.sink_rate_m_s
+        };
+        let mut sum = f(0.0) + f(altitude_m);
+        for i in 1..n {
+            let w = if i % 2 == 1 { 4.0 } else { 2.0 };
+            sum += w * f(i as f64 * dh);
+        }
+        sum * dh / 3.0
+    }
+
+    /// Excess glide distance, m, of a vehicle at (`north_m`, `east_m`) (m, target NED) and
+    /// altitude `altitude_m` (m) moving along the ground course `course_rad` (rad): the glide
+    /// distance toward the target, less the distance and an allowance `R (dpsi - sin dpsi)` for
+    /// the turn of `dpsi` onto the bearing at the bank-limited radius R.
+    pub fn energy_excess_m(
+        &self,
+        north_m: f64,
+        east_m: f64,
+        altitude_m: f64,
+        course_rad: f64,
+    ) -> f64 {
+        let d = north_m.hypot(east_m);
+        let b = bearing_rad(north_m, east_m, 0.0, 0.0);
+        let dpsi = wrap_pi(b - course_rad).abs();
+        self.glide_distance_m(altitude_m, b)
+            - d
+            - self.turn_radius_m(altitude_m) * (dpsi - dpsi.sin())
+    }
+}
+
+/// A ground-fixed loiter circle (its radius follows the altitude, see
+/// [`PlanningModel::loiter_radius_m`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Loiter {
+    /// Centre north, m (target NED).
+    pub centre_north_m: f64,
+    /// Centre east, m (target NED).
+    pub centre_east_m: f64,
+    /// Turning right (heading increasing) when true.
+    pub clockwise: bool,
+}
+
+impl Loiter {
+    /// The loiter for a vehicle at (`north_m`, `east_m`) (m) on ground course `course_rad`
+    /// (rad): centred `loiter_centre_distance_m` downwind of the target (wind at the ground from
+    /// the planning wind) or, in near calm, on the vehicle's side; turning toward the centre
+    /// (clockwise when the centre lies to the right of the course).
+    pub fn choose(model: &PlanningModel<'_>, north_m: f64, east_m: f64, course_rad: f64) -> Self {
+        let cfg = model.config;
+        let w = model.wind.wind_ne(0.0);
+        let wn = w[0].hypot(w[1]);
+        let (un, ue) = if wn >= cfg.into_wind_min_m_s {
+            (w[0] / wn, w[1] / wn)
+        } else {
+            let d = north_m.hypot(east_m);
+            if d > 1.0 {
+                (north_m / d, east_m / d)
+            } else {
+                (1.0, 0.0)
+            }
+        };
+        let (cn, ce) = (
+            un * cfg.loiter_centre_distance_m,
+            ue * cfg.loiter_centre_distance_m,
+        );
+        let (sc, cc) = course_rad.sin_cos();
+        let cross = cc * (ce - east_m) - sc * (cn - north_m);
+        Self {
+            centre_north_m: cn,
+            centre_east_m: ce,
+            clockwise: cross >= 0.0,
+        }
+    }
+
+    /// Distance from (`north_m`, `east_m`) (m) to the centre, m.
+    #[inline]
+    pub fn distance_m(&self, north_m: f64, east_m: f64) -> f64 {
+        (north_m - self.centre_north_m).hypot(east_m - self.centre_east_m)
+    }
+
+    /// Desired ground course, rad, on the circle of radius `radius_m` (m) for a vehicle at
+    /// (`north_m`, `east_m`) (m): the tangent, turned toward the circle by
+    /// `atan((rho - R) / R)` (a vector field converging on the circle from inside and outside).
+    pub fn course_rad(&self, north_m: f64, east_m: f64, radius_m: f64) -> f64 {
+        let (dn, de) = (north_m - self.centre_north_m, east_m - self.centre_east_m);
+        let rho = dn.hypot(de);
+        let theta = de.atan2(dn);
+        let s = if self.clockwise { 1.0 } else { -1.0 };
+        let alpha = ((rho - radius_m) / radius_m).atan();
+        wrap_pi(theta + s * (FRAC_PI_2 + alpha))
+    }
+}
+
+/// S-turn state of the terminal approach.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Weave {
+    /// Ground course of the approach line through the target, rad (the bearing to the target
+    /// when the approach began).
+    pub approach_course_rad: f64,
+    /// +1: offset to the right of the bearing; -1: to the left.
+    pub side: f64,
+}
+
+impl Weave {
+    /// Weave starting at (`north_m`, `east_m`) (m) on ground course `course_rad` (rad): the
+    /// approach line is the current bearing to the target, the first offset on the side the
+    /// vehicle already points to.
+    pub fn start(north_m: f64, east_m: f64, course_rad: f64) -> Self {
+        let b = bearing_rad(north_m, east_m, 0.0, 0.0);
+        Self {
+            approach_course_rad: b,
+            side: if wrap_pi(course_rad - b) >= 0.0 {
+                1.0
+            } else {
+                -1.0
+            },
+        }
+    }
+
+    /// Desired ground course, rad, of the terminal weave law for a vehicle at (`north_m`,
+    /// `east_m`) (m) and altitude `altitude_m` (m); updates the side when the cross-track from
+    /// the approach line leaves the corridor.
+    pub fn course_rad(
+        &mut self,
+        model: &PlanningModel<'_>,
+        north_m: f64,
+        east_m: f64,
+        altitude_m: f64,
+    ) -> f64 {
+        let cfg = model.config;
+        let d = north_m.hypot(east_m);
+        if d < 1.0 {
+            return self.approach_course_rad;
+        }
+        let b = bearing_rad(north_m, east_m, 0.0, 0.0);
+        let ds = cfg.final_straight_m;
+        let mut theta = 0.0;
+        if d > ds {
+            let g = model.glide_distance_m(altitude_m, b);
+            if g > d {
+                let ratio = ((d - ds) / (g - ds)).clamp(0.0, 1.0);
+                theta = ratio.acos().min(cfg.weave_max_angle_rad);
+                // Holding the offset turns the line of sight at v sin(theta) / d: keep that
+                // within half the turn capability so the law stays flyable near the target.
+                let s = model.steady(altitude_m);
+                let w = model.wind.wind_ne(altitude_m);
+                let vg = s.horizontal_speed_m_s + w[0].hypot(w[1]);
+                let sin_max = 0.5 * model.max_turn_rate_rad_s(altitude_m) * d / vg;
+                if sin_max < 1.0 {
+                    theta = theta.min(sin_max.asin());
+                }
+            }
+        }
+        if theta > 0.0 {
+            let (sa, ca) = self.approach_course_rad.sin_cos();
+            let y = -north_m * sa + east_m * ca;
+            let corridor = cfg
+                .weave_corridor_m
+                .min(0.5 * d)
+                .max(model.turn_radius_m(altitude_m));
+            if self.side > 0.0 && y > corridor {
+                self.side = -1.0;
+            } else if self.side < 0.0 && y < -corridor {
+                self.side = 1.0;
+            }
+        }
+        wrap_pi(b + self.side * theta)
+    }
+}
+
+/// Heading rate of eq. 13 toward the desired heading `desired_rad` from `heading_rad` (rad) at
+/// airspeed `airspeed_m_s` (m/s), flight-path angle `gamma_rad` and distance `distance_m` (m) to
+/// the aim point, with path-shaping parameter `k`; rad/s. Beyond 90 deg the sine is held at +-1.
+#[inline]
+pub fn shaping_heading_rate(
+    desired_rad: f64,
+    heading_rad: f64,
+    airspeed_m_s: f64,
+    gamma_rad: f64,
+    distance_m: f64,
+    k: f64,
+) -> f64 {
+    let e = wrap_pi(desired_rad - heading_rad);
+    let s = if e.abs() <= FRAC_PI_2 {
+        e.sin()
+    } else {
+        e.signum()
+    };
+    2.0 * airspeed_m_s * gamma_rad.cos() * s / (k * distance_m)
+}
+
+/// Bank angle, rad, for heading rate `heading_rate_rad_s` (rad/s) at airspeed `airspeed_m_s`
+/// (m/s) and effective gravity `g_eff_m_s2` (m/s^2): `tan(phi) = V dchi/dt / g'` (the paper's
+/// eq. 13 without the negligible V^2/r term), clamped to +-`max_bank_rad`.
+#[inline]
+pub fn bank_for_heading_rate(
+    heading_rate_rad_s: f64,
+    airspeed_m_s: f64,
+    g_eff_m_s2: f64,
+    max_bank_rad: f64,
+) -> f64 {
+    (airspeed_m_s * heading_rate_rad_s / g_eff_m_s2)
+        .atan()
+        .clamp(-max_bank_rad, max_bank_rad)
+}
