@@ -1,10 +1,14 @@
 """Typed interface of the titan-sim extension module."""
 
+from typing import final
+
 import numpy as np
 import numpy.typing as npt
 
+__all__ = ["Scenario", "env_profile", "__version__"]
 __version__: str
 
+@final
 class Scenario:
     """A validated titan-sim scenario."""
 
