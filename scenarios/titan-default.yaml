@@ -64,6 +64,7 @@ vehicle:
     height_m: 0.5
     mass_kg: 200.0
     drag_coefficient: 0.4
+    harness_length_m: 1.0
   # Paper Table 3 (the NPS "Snowflake" set) and Table 2's extra drag; per radian, and per unit
   # deflection fraction for the controls (full deflection = 0.16 m trailing-edge pull).
   aero:
@@ -91,7 +92,7 @@ vehicle:
   actuator:
     max_deflection: 1.0
     rate_limit_per_s: 1.0
-    time_constant_s: 0.3
+    time_constant_s: 0.25
   munk_moment: false
   enclosed_air: true
 

@@ -337,3 +337,96 @@ fn bad_unknown_field_inside_a_model() {
         &["environment.wind.profile.w301_m_s", ":5:7", "unknown field"],
     );
 }
+
+fn trim_json(args: &[&str]) -> Value {
+    let out = titan_sim()
+        .arg("trim")
+        .args(args)
+        .arg("--json")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("JSON object")
+}
+
+#[test]
+fn trim_json_keys_and_steady_glide_physics() {
+    let sea = trim_json(&["--alt", "0"]);
+    for key in [
+        "alt_m",
+        "airspeed_m_s",
+        "alpha_deg",
+        "glide_angle_deg",
+        "sink_rate_m_s",
+        "glide_ratio",
+        "turn_rate_deg_s",
+        "density_kg_m3",
+        "eigenvalues",
+    ] {
+        assert!(sea.get(key).is_some(), "missing {key}");
+    }
+    // A trim is a fixed point of the dynamics.
+    assert!(num(&sea, "residual") < 1e-8);
+    // Straight glide: no turn; glide ratio = horizontal / sink = 1 / tan(glide angle).
+    assert!(num(&sea, "turn_rate_deg_s").abs() < 1e-9);
+    let gamma = num(&sea, "glide_angle_deg").to_radians();
+    assert!((num(&sea, "glide_ratio") - 1.0 / gamma.tan()).abs() < 1e-9);
+    // Hand check: the same alpha at another density needs airspeed ~ 1/sqrt(rho) (lift =
+    // weight); the enclosed air is neutrally buoyant so only gravity differs (1.3543 vs 1.3132).
+    let high = trim_json(&["--alt", "40000"]);
+    let ratio = num(&high, "airspeed_m_s") / num(&sea, "airspeed_m_s");
+    let expected = (num(&sea, "density_kg_m3") / num(&high, "density_kg_m3")).sqrt()
+        * (num(&high, "gravity_m_s2") / num(&sea, "gravity_m_s2")).sqrt();
+    assert!(
+        (ratio / expected - 1.0).abs() < 0.02,
+        "{ratio} vs {expected}"
+    );
+    // Eigenvalues: pairs of numbers, all stable or neutral for this vehicle at trim.
+    let eig = sea["eigenvalues"].as_array().unwrap();
+    assert!(eig.len() >= 8);
+    for e in eig {
+        let pair = e.as_array().unwrap();
+        assert_eq!(pair.len(), 2);
+        assert!(pair[0].as_f64().unwrap() <= 1e-9, "unstable mode {e}");
+    }
+}
+
+#[test]
+fn trim_positive_delta_a_turns_right() {
+    let right = trim_json(&["--alt", "10000", "--delta-a", "0.3"]);
+    let left = trim_json(&["--alt", "10000", "--delta-a", "-0.3"]);
+    assert!(num(&right, "turn_rate_deg_s") > 0.5);
+    assert!(num(&left, "turn_rate_deg_s") < -0.5);
+    // The vehicle is laterally symmetric: mirror controls give mirror turns.
+    assert!((num(&right, "turn_rate_deg_s") + num(&left, "turn_rate_deg_s")).abs() < 1e-6);
+    assert!(right["turn_radius_m"].as_f64().unwrap() > 0.0);
+}
+
+#[test]
+fn trim_table_prints_modes() {
+    titan_sim()
+        .args(["trim", "--alt", "20000"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("glide ratio").and(predicate::str::contains("pendulum")));
+}
+
+#[test]
+fn bad_trim_arguments() {
+    for (flag, value, needle) in [
+        ("--delta-a", "1.5", "delta_a"),
+        ("--delta-s", "-0.2", "delta_s"),
+        ("--alt", "-100", "alt_m"),
+    ] {
+        titan_sim()
+            .args(["trim", flag, value])
+            .assert()
+            .code(2)
+            .stdout(predicate::str::is_empty())
+            .stderr(predicate::str::contains(needle));
+    }
+}

@@ -24,6 +24,8 @@ pub enum Command {
     Scenario(ScenarioCommand),
     /// Print the environment (density, temperature, pressure, gravity, mean wind) at altitudes.
     Env(EnvArgs),
+    /// Steady glide or turn of the vehicle at an altitude, with the modes of the linearised dynamics.
+    Trim(TrimArgs),
 }
 
 /// `titan-sim scenario ...`
@@ -50,6 +52,25 @@ pub struct EnvArgs {
     )]
     pub altitudes_m: Vec<f64>,
     /// Print a JSON array of objects instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `titan-sim trim`
+#[derive(Debug, Args)]
+pub struct TrimArgs {
+    /// Scenario file (YAML); the embedded default when omitted.
+    pub file: Option<PathBuf>,
+    /// Altitude above the reference sphere, m.
+    #[arg(long = "alt", default_value_t = 0.0, allow_negative_numbers = true)]
+    pub alt_m: f64,
+    /// Asymmetric deflection, fraction of full in [-1, 1] (positive turns right).
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub delta_a: f64,
+    /// Symmetric deflection (brakes), fraction of full in [0, 1].
+    #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+    pub delta_s: f64,
+    /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
 }

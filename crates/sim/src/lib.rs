@@ -9,7 +9,9 @@
 pub mod error;
 pub mod profile;
 pub mod scenario;
+pub mod trim;
 
 pub use error::ScenarioError;
 pub use profile::{EnvRow, env_profile};
 pub use scenario::{Scenario, ScenarioFile};
+pub use trim::{ModeReport, TrimReport, trim_report};

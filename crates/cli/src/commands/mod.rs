@@ -2,6 +2,7 @@
 
 mod env;
 mod scenario;
+mod trim;
 
 use anyhow::Result;
 
@@ -12,5 +13,6 @@ pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Scenario(ScenarioCommand::Show { file }) => scenario::show(file.as_deref()),
         Command::Env(args) => env::run(&args),
+        Command::Trim(args) => trim::run(&args),
     }
 }

@@ -396,6 +396,8 @@ pub struct PayloadFile {
     pub mass_kg: Positive,
     /// Payload drag coefficient on its frontal area, dimensionless (0.4, Table 3).
     pub drag_coefficient: NonNegative,
+    /// Harness length from the lines' confluence point to the top of the box, m (1.0, Table 4).
+    pub harness_length_m: NonNegative,
 }
 
 impl Default for PayloadFile {
@@ -406,6 +408,7 @@ impl Default for PayloadFile {
             height_m: pos(0.5),
             mass_kg: pos(200.0),
             drag_coefficient: nonneg(0.4),
+            harness_length_m: nonneg(1.0),
         }
     }
 }
@@ -479,8 +482,8 @@ pub struct ActuatorFile {
     pub max_deflection: Fraction,
     /// Rate limit, deflection fraction per second.
     pub rate_limit_per_s: Positive,
-    /// First-order lag time constant, s.
-    pub time_constant_s: Positive,
+    /// First-order lag time constant, s (0: the deflection follows the rate-limited command).
+    pub time_constant_s: NonNegative,
 }
 
 impl Default for ActuatorFile {
@@ -488,7 +491,7 @@ impl Default for ActuatorFile {
         Self {
             max_deflection: frac(1.0),
             rate_limit_per_s: pos(1.0),
-            time_constant_s: pos(0.3),
+            time_constant_s: nonneg(0.25),
         }
     }
 }

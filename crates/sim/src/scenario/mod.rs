@@ -20,6 +20,8 @@ use titan_env::{
 
 pub use file::ScenarioFile;
 
+use parafoil_dyn::{ActuatorParams, AeroCoefficients, CanopyParams, PayloadParams, VehicleParams};
+
 use crate::error::ScenarioError;
 use units::Finite;
 
@@ -38,6 +40,8 @@ pub struct Scenario {
     pub file: ScenarioFile,
     /// Atmosphere, gravity and mean wind.
     pub environment: Environment,
+    /// The parafoil-payload vehicle (SI, radians).
+    pub vehicle: VehicleParams,
     /// Seeded wind perturbations drawn by each run.
     pub perturbations: PerturbationConfig,
     /// Target and initial state.
@@ -251,6 +255,7 @@ pub fn resolve(mut file: ScenarioFile, base_dir: Option<&Path>) -> Result<Scenar
     };
 
     let perturbations = perturbation_config(&file.environment.wind.perturbations)?;
+    let vehicle = vehicle_params(&file.vehicle)?;
 
     let m = &file.mission;
     let initial_altitude_m = m.initial.altitude_m.get();
@@ -291,6 +296,7 @@ pub fn resolve(mut file: ScenarioFile, base_dir: Option<&Path>) -> Result<Scenar
     Ok(Scenario {
         file,
         environment,
+        vehicle,
         perturbations,
         mission,
         integration,
@@ -332,4 +338,60 @@ fn perturbation_config(p: &file::PerturbationsFile) -> Result<PerturbationConfig
         .validate()
         .map_err(|e| invalid("environment.wind.perturbations", e))?;
     Ok(config)
+}
+
+fn vehicle_params(v: &file::VehicleFile) -> Result<VehicleParams, ScenarioError> {
+    let (c, p, a, act) = (&v.canopy, &v.payload, &v.aero, &v.actuator);
+    let params = VehicleParams {
+        canopy: CanopyParams {
+            span_m: c.span_m.get(),
+            chord_m: c.chord_m.get(),
+            thickness_m: c.thickness_m.get(),
+            arc_height_m: c.arc_height_m.get(),
+            line_length_m: c.line_length_m.get(),
+            rigging_rad: c.rigging_deg.get().to_radians(),
+            anhedral_rad: c.anhedral_deg.get().to_radians(),
+            mass_kg: c.mass_kg.get(),
+        },
+        payload: PayloadParams {
+            length_m: p.length_m.get(),
+            width_m: p.width_m.get(),
+            height_m: p.height_m.get(),
+            mass_kg: p.mass_kg.get(),
+            drag_coefficient: p.drag_coefficient.get(),
+            harness_length_m: p.harness_length_m.get(),
+        },
+        aero: AeroCoefficients {
+            cd0: a.c_drag_0.get(),
+            cd_alpha2: a.c_drag_alpha2.get(),
+            cd_delta_s: a.c_drag_delta_s.get(),
+            cy_beta: a.c_side_beta.get(),
+            cl0: a.c_lift_0.get(),
+            cl_alpha: a.c_lift_alpha.get(),
+            cl_delta_s: a.c_lift_delta_s.get(),
+            cm0: a.c_pitch_0.get(),
+            cm_alpha: a.c_pitch_alpha.get(),
+            cm_q: a.c_pitch_q.get(),
+            cl_beta: a.c_roll_beta.get(),
+            cl_p: a.c_roll_p.get(),
+            cl_r: a.c_roll_r.get(),
+            cl_delta_a: a.c_roll_delta_a.get(),
+            cn_beta: a.c_yaw_beta.get(),
+            cn_p: a.c_yaw_p.get(),
+            cn_r: a.c_yaw_r.get(),
+            cn_delta_a: a.c_yaw_delta_a.get(),
+            cd_inlet: a.c_drag_inlet.get(),
+            cd_lines: a.c_drag_lines.get(),
+            cd_roughness: a.c_drag_roughness.get(),
+        },
+        actuator: ActuatorParams {
+            max_deflection: act.max_deflection.get(),
+            rate_limit_per_s: act.rate_limit_per_s.get(),
+            time_constant_s: act.time_constant_s.get(),
+        },
+        munk_moment: v.munk_moment,
+        enclosed_air: v.enclosed_air,
+    };
+    parafoil_dyn::Vehicle::new(&params).map_err(|e| invalid("vehicle", e))?;
+    Ok(params)
 }
