@@ -19,6 +19,7 @@
 #![warn(missing_docs)]
 
 pub mod angles;
+pub mod calibration;
 pub mod controller;
 pub mod density_estimator;
 pub mod error;
@@ -29,6 +30,7 @@ pub mod sensors;
 pub mod system;
 pub mod wind_estimator;
 
+pub use calibration::{GlideCalibration, GlideCalibrationConfig};
 pub use controller::{ControllerConfig, HeadingController};
 pub use density_estimator::{DensityEstimator, DensityEstimatorConfig, DensityModel};
 pub use error::GncError;

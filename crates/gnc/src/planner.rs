@@ -243,10 +243,9 @@ fn simulate(
         // Phase transitions (the same rules as the real-time loop).
         match phase {
             Phase::Homing | Phase::Unguided => {
-                let excess = model.energy_excess_m(n, e, h, course);
                 let to_terminal = match loiter {
                     Some(l) => {
-                        if excess <= cfg.terminal_margin(d) {
+                        if model.energy_excess_m(n, e, h, course) <= cfg.terminal_margin(d) {
                             true
                         } else {
                             if l.distance_m(n, e)
@@ -257,11 +256,13 @@ fn simulate(
                             false
                         }
                     }
-                    None => d <= cfg.terminal_entry_distance_m || excess > cfg.terminal_margin(d),
+                    None => {
+                        d <= cfg.terminal_entry_distance_m || out.pattern == EnergyPattern::STurns
+                    }
                 };
                 if to_terminal {
                     phase = Phase::TerminalApproach;
-                    weave = Some(Weave::start(n, e, course));
+                    weave = Some(weave.unwrap_or_else(|| Weave::start(n, e, course)));
                 }
             }
             Phase::EnergyManagement => {

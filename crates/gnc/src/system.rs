@@ -12,12 +12,13 @@ use rand::Rng;
 use titan_env::constants::MEAN_RADIUS_M;
 
 use crate::angles::{bearing_rad, wind_corrected_heading};
+use crate::calibration::{GlideCalibration, GlideCalibrationConfig};
 use crate::controller::{ControllerConfig, HeadingController};
 use crate::density_estimator::{DensityEstimator, DensityEstimatorConfig};
 use crate::error::{GncError, in_range};
 use crate::guidance::{GuidanceConfig, Loiter, Phase, PlanningModel, PlanningWind, Weave};
 use crate::navigation::{NavConfig, NavFilter};
-use crate::planner::{Plan, PlanStart, Planner, Waypoint};
+use crate::planner::{EnergyPattern, Plan, PlanStart, Planner, Waypoint};
 use crate::sensors::{Measurements, SensorConfig, SensorRngs, Sensors, TruthSample};
 use crate::wind_estimator::{WindEstimator, WindEstimatorConfig};
 
@@ -59,6 +60,8 @@ pub struct GncConfig {
     pub guidance: GuidanceConfig,
     /// Heading controller.
     pub control: ControllerConfig,
+    /// In-flight calibration of the planning model's glide ratio and force coefficient.
+    pub calibration: GlideCalibrationConfig,
 }
 
 impl Default for GncConfig {
@@ -73,6 +76,7 @@ impl Default for GncConfig {
             density: DensityEstimatorConfig::default(),
             guidance: GuidanceConfig::default(),
             control: ControllerConfig::default(),
+            calibration: GlideCalibrationConfig::default(),
         }
     }
 }
@@ -98,6 +102,7 @@ impl GncConfig {
         self.density.validate()?;
         self.guidance.validate()?;
         self.control.validate()?;
+        self.calibration.validate()?;
         // The planning model must glide at the densest air it can meet.
         let rho = self.density.model.density_kg_m3(-1000.0);
         self.vehicle
@@ -231,6 +236,10 @@ pub struct Telemetry {
     pub nav_fix_received: bool,
     /// Plans made so far.
     pub plan_count: u32,
+    /// Glide ratio the planner uses (calibrated when enabled).
+    pub planning_glide_ratio: f64,
+    /// Straight-flight samples accepted by the glide calibration.
+    pub calibration_samples: u64,
     /// Commanded asymmetric brake.
     pub delta_a: f64,
     /// Commanded symmetric brake.
@@ -265,6 +274,8 @@ impl Default for Telemetry {
             altimeter_locked: false,
             nav_fix_received: false,
             plan_count: 0,
+            planning_glide_ratio: f64::NAN,
+            calibration_samples: 0,
             delta_a: 0.0,
             delta_s: 0.0,
         }
@@ -282,8 +293,12 @@ pub struct Gnc {
     planner: Planner,
     plan: Plan,
     controller: HeadingController,
+    calibration: GlideCalibration,
+    planning_params: PointMassParams,
+    last_delta_a: f64,
     phase: Phase,
     loiter: Option<Loiter>,
+    pattern: EnergyPattern,
     weave: Option<Weave>,
     flare_course_rad: f64,
     last_time_s: Option<f64>,
@@ -312,6 +327,12 @@ impl Gnc {
         let wind = WindEstimator::new(config.wind)?;
         let density = DensityEstimator::new(config.density.clone())?;
         let controller = HeadingController::new(config.control)?;
+        let calibration = GlideCalibration::new(
+            config.calibration,
+            config.vehicle,
+            config.density.model.clone(),
+        )?;
+        let planning_params = calibration.params();
         let phase = match config.mode {
             GncMode::Guided => Phase::Homing,
             GncMode::Off { .. } => Phase::Unguided,
@@ -325,8 +346,12 @@ impl Gnc {
             planner: Planner::new(),
             plan: Plan::default(),
             controller,
+            calibration,
+            planning_params,
+            last_delta_a: 0.0,
             phase,
             loiter: None,
+            pattern: EnergyPattern::None,
             weave: None,
             flare_course_rad: 0.0,
             last_time_s: None,
@@ -403,12 +428,18 @@ impl Gnc {
         self.density
             .update(m.altimeter_m.unwrap_or_else(|| self.nav.altitude_m()));
         self.sensor_events(&m);
+        let h_est = self.nav.altitude_m();
+        let climb = titan_env::frame::climb_rate_m_s(&self.nav.position_ned(), &m.velocity_ned_m_s);
+        self.calibration
+            .update(&m, self.last_delta_a, h_est, climb, dt);
+        self.planning_params = self.calibration.params();
 
         let (delta_a, delta_s, course_cmd, heading_cmd, excess) = match self.config.mode {
             GncMode::Off { delta_a, delta_s } => (delta_a, delta_s, f64::NAN, f64::NAN, f64::NAN),
             GncMode::Guided => self.guide(&m, dt),
         };
 
+        self.last_delta_a = delta_a;
         self.fill_telemetry(truth, &m, delta_a, delta_s, course_cmd, heading_cmd, excess);
         GncOutput {
             delta_a,
@@ -513,24 +544,44 @@ impl Gnc {
         if let Some(reason) = self.replan_reason(t, n, e, h) {
             let g = &self.config.guidance;
             let model = PlanningModel {
-                params: &self.config.vehicle,
+                params: &self.planning_params,
                 density: self.density.model(),
                 wind: PlanningWind::new(g.wind_prior, [w.x, w.y], h, g.wind_correlation_length_m),
                 config: g,
             };
+            // An approach begun far out (S-turns chosen on an earlier wind estimate) is
+            // reconsidered as homing: the new plan may prefer a loiter.
+            let early_terminal =
+                self.phase == Phase::TerminalApproach && d > g.terminal_entry_distance_m;
             let start = PlanStart {
                 time_s: t,
                 north_m: n,
                 east_m: e,
                 altitude_m: h,
                 heading_rad: m.heading_rad,
-                phase: self.phase,
+                phase: if early_terminal {
+                    Phase::Homing
+                } else {
+                    self.phase
+                },
                 loiter: self.loiter,
                 weave: self.weave,
             };
             self.planner.plan(&model, &start, &mut self.plan);
-            if self.phase <= Phase::Homing {
+            if start.phase <= Phase::Homing {
                 self.loiter = self.plan.loiter;
+                self.pattern = self.plan.pattern;
+                if early_terminal && self.plan.pattern == EnergyPattern::Loiter {
+                    self.phase = Phase::Homing;
+                    self.weave = None;
+                    self.events.push(GncEvent {
+                        time_s: t,
+                        kind: GncEventKind::PhaseChange {
+                            from: Phase::TerminalApproach,
+                            to: Phase::Homing,
+                        },
+                    });
+                }
             }
             self.planned = true;
             self.last_plan_time_s = t;
@@ -566,7 +617,7 @@ impl Gnc {
 
         let g = &self.config.guidance;
         let model = PlanningModel {
-            params: &self.config.vehicle,
+            params: &self.planning_params,
             density: self.density.model(),
             wind: PlanningWind::new(g.wind_prior, [w.x, w.y], h, g.wind_correlation_length_m),
             config: g,
@@ -589,7 +640,8 @@ impl Gnc {
                         }
                     }
                     None => {
-                        if d <= g.terminal_entry_distance_m || excess > g.terminal_margin(d) {
+                        if d <= g.terminal_entry_distance_m || self.pattern == EnergyPattern::STurns
+                        {
                             next_phase = Phase::TerminalApproach;
                         }
                     }
@@ -602,6 +654,7 @@ impl Gnc {
                 }
             }
             Phase::TerminalApproach => {
+                excess = model.energy_excess_m(n, e, h, course);
                 if h <= g.flare_altitude_m {
                     next_phase = Phase::Flare;
                     self.flare_course_rad = course;
@@ -676,6 +729,10 @@ impl Gnc {
             _ => None,
         };
         let pe = self.nav.position_ned();
+        let (glide_ratio, samples) = (
+            self.planning_params.cl / self.planning_params.cd,
+            self.calibration.samples(),
+        );
         let tel = &mut self.telemetry;
         tel.time_s = truth.time_s;
         tel.phase = self.phase;
@@ -700,6 +757,8 @@ impl Gnc {
         tel.carrot = carrot;
         tel.altimeter_locked = m.altimeter_m.is_some();
         tel.nav_fix_received = m.nav_fix_ned_m.is_some();
+        tel.planning_glide_ratio = glide_ratio;
+        tel.calibration_samples = samples;
         tel.delta_a = delta_a;
         tel.delta_s = delta_s;
     }

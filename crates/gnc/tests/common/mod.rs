@@ -151,6 +151,18 @@ pub fn fly(
             let e = tel.wind_est_ned_m_s - tel.wind_true_ned_m_s;
             wind_errors.push(e.x.hypot(e.y));
             density_errors.push(tel.density_est_kg_m3 / tel.density_true_kg_m3 - 1.0);
+            if std::env::var("GNC_TRACE").is_ok() && k.is_multiple_of(3000) {
+                eprintln!(
+                    "t {:.0} h {:.0} d {:.0} {:?} L/D {:.4} n {} E {:.0}",
+                    t,
+                    tel.altitude_true_m,
+                    tel.distance_true_m,
+                    tel.phase,
+                    tel.planning_glide_ratio,
+                    tel.calibration_samples,
+                    tel.energy_excess_m
+                );
+            }
         }
         k += 1;
         let bank_cmd = BANK_PER_DELTA_A * out.delta_a;
