@@ -16,9 +16,12 @@
 //!   or a loiter on a ground-fixed circle (radius scheduled with altitude, so a slow spiral) placed
 //!   downwind of the target, so that the final leg is flown into the wind.
 //! * **Terminal approach**: the weave law: fly at an offset `theta` from the bearing to the target
-//!   with `cos(theta) = (d - d_s) / (G - d_s)`, which keeps the excess proportional to the distance
-//!   to go so both vanish together at `d_s` before the final straight; the offset alternates sides
-//!   to stay within a corridor around the approach line (S-turns).
+//!   with `cos(theta) = D' / (D' + E)` (excess `E = G - d`), which burns the excess over the
+//!   distance `D'`: the whole way `D = d - d_s` to the end of the weave (the final straight plus
+//!   two turn radii to line up) when far, a fraction f of it within the burn horizon, so that the
+//!   weave fades out before `d_s`; re-evaluated continuously. The offset
+//!   alternates sides to stay within a corridor around the approach line that narrows toward
+//!   `d_s` (S-turns).
 //! * **Flare**: symmetric `delta_s` below the flare altitude, the course held.
 
 use std::f64::consts::FRAC_PI_2;
@@ -197,13 +200,21 @@ pub struct GuidanceConfig {
     pub terminal_margin_m: f64,
     /// Largest S-turn offset from the bearing to the target, rad (default 60 deg).
     pub weave_max_angle_rad: f64,
-    /// Half-width of the S-turn corridor around the approach line, m (default 300; never below
-    /// the turn radius nor above half the distance to go).
+    /// Half-width of the S-turn corridor around the approach line, m (default 300; narrowed
+    /// to 0.3 times the distance to the final straight, at least 5 m).
     pub weave_corridor_m: f64,
     /// Fraction of the weave's theoretical capacity `d (1/cos(theta_max) - 1)` the planner
     /// counts on when choosing S-turns over a loiter (default 0.5: turns cost height too).
     pub weave_capacity_fraction: f64,
-    /// Final straight leg flown without S-turns, m (default 150).
+    /// Within [`GuidanceConfig::weave_burn_horizon_m`] of the end of the weave, the S-turns aim to
+    /// burn the excess over this fraction of the remaining distance, 0.05..1 (default 0.6; 1
+    /// burns it just in time, smaller earlier).
+    pub weave_burn_fraction: f64,
+    /// Distance before the end of the weave over which the burn fraction applies, m
+    /// (default 1000).
+    pub weave_burn_horizon_m: f64,
+    /// Final straight leg flown without S-turns, m (default 150); the weave stops two turn radii
+    /// before it.
     pub final_straight_m: f64,
     /// Below this ground wind the loiter is placed on the vehicle's side of the target rather
     /// than downwind, m/s (default 0.5).
@@ -255,6 +266,8 @@ impl Default for GuidanceConfig {
             weave_max_angle_rad: 60f64.to_radians(),
             weave_corridor_m: 300.0,
             weave_capacity_fraction: 0.5,
+            weave_burn_fraction: 0.6,
+            weave_burn_horizon_m: 1000.0,
             final_straight_m: 150.0,
             into_wind_min_m_s: 0.5,
             flare_altitude_m: 10.0,
@@ -353,6 +366,14 @@ impl GuidanceConfig {
             1.0,
             "must be in [0, 1]",
         )?;
+        in_range(
+            "guidance.weave_burn_fraction",
+            self.weave_burn_fraction,
+            0.05,
+            1.0,
+            "must be in [0.05, 1]",
+        )?;
+        non_negative("guidance.weave_burn_horizon_m", self.weave_burn_horizon_m)?;
         non_negative("guidance.final_straight_m", self.final_straight_m)?;
         non_negative("guidance.into_wind_min_m_s", self.into_wind_min_m_s)?;
         non_negative("guidance.flare_altitude_m", self.flare_altitude_m)?;
@@ -639,12 +660,21 @@ impl Weave {
             return self.approach_course_rad;
         }
         let b = bearing_rad(north_m, east_m, 0.0, 0.0);
-        let ds = cfg.final_straight_m;
+        // The weave ends two turn radii before the final straight: room to roll out of the
+        // last reversal and line up on the target.
+        let ds = cfg.final_straight_m + 2.0 * model.turn_radius_m(altitude_m);
         let mut theta = 0.0;
         if d > ds {
             let g = model.glide_distance_m(altitude_m, b);
             if g > d {
-                let ratio = ((d - ds) / (g - ds)).clamp(0.0, 1.0);
+                // Burning the excess E = G - d over the distance D' needs
+                // cos(theta) = D' / (D' + E). Far out D' ~ D = d - d_s (the burn is spread, so
+                // errors of the long-range prediction are corrected as it goes); within the burn
+                // horizon D' = f D: E then shrinks faster than D, so the weave dies out before
+                // d_s instead of peaking there.
+                let dd = d - ds;
+                let f_d = dd - (1.0 - cfg.weave_burn_fraction) * dd.min(cfg.weave_burn_horizon_m);
+                let ratio = (f_d / (f_d + (g - d))).clamp(0.0, 1.0);
                 theta = ratio.acos().min(cfg.weave_max_angle_rad);
                 // Holding the offset turns the line of sight at v sin(theta) / d: keep that
                 // within half the turn capability so the law stays flyable near the target.
@@ -660,10 +690,9 @@ impl Weave {
         if theta > 0.0 {
             let (sa, ca) = self.approach_course_rad.sin_cos();
             let y = -north_m * sa + east_m * ca;
-            let corridor = cfg
-                .weave_corridor_m
-                .min(0.5 * d)
-                .max(model.turn_radius_m(altitude_m));
+            // The corridor narrows toward the final straight so the vehicle arrives there on
+            // the approach line instead of turning hard onto the target at the end.
+            let corridor = cfg.weave_corridor_m.min(0.3 * (d - ds)).max(5.0);
             if self.side > 0.0 && y > corridor {
                 self.side = -1.0;
             } else if self.side < 0.0 && y < -corridor {

@@ -1,0 +1,133 @@
+//! The motion planner on its own: bank limit, end point, reachability.
+
+use gnc::angles::wrap_pi;
+use gnc::{
+    DensityModel, EnergyPattern, GuidanceConfig, Phase, Plan, PlanStart, Planner, PlanningModel,
+    PlanningWind, WindPrior,
+};
+use parafoil_dyn::point_mass::{PointMassParams, spherical_gravity_m_s2};
+use titan_env::constants::MEAN_RADIUS_M;
+
+fn start(n: f64, e: f64, h: f64, heading: f64) -> PlanStart {
+    PlanStart {
+        time_s: 0.0,
+        north_m: n,
+        east_m: e,
+        altitude_m: h,
+        heading_rad: heading,
+        phase: Phase::Homing,
+        loiter: None,
+        weave: None,
+    }
+}
+
+fn plan_with(cfg: &GuidanceConfig, wind_est: [f64; 2], s: &PlanStart) -> Plan {
+    let params = PointMassParams::default();
+    let density = DensityModel::default();
+    let model = PlanningModel {
+        params: &params,
+        density: &density,
+        wind: PlanningWind::new(cfg.wind_prior, wind_est, s.altitude_m, cfg.wind_correlation_length_m),
+        config: cfg,
+    };
+    let mut out = Plan::default();
+    Planner::new().plan(&model, s, &mut out);
+    out
+}
+
+/// Largest ratio of the waypoints' ground-course rate to the bank-limited turn rate
+/// g' tan(phi_max) / V (steady-glide V at the waypoint's altitude). In calm air the ground course
+/// is the air heading, so this checks the bank limit from the path geometry alone.
+fn worst_turn_ratio(plan: &Plan, cfg: &GuidanceConfig) -> f64 {
+    let p = PointMassParams::default();
+    let d = DensityModel::default();
+    let w = &plan.waypoints;
+    let mut worst: f64 = 0.0;
+    for i in 1..w.len().saturating_sub(2) {
+        let (a, b, c) = (&w[i - 1], &w[i], &w[i + 1]);
+        let c1 = (b.east_m - a.east_m).atan2(b.north_m - a.north_m);
+        let c2 = (c.east_m - b.east_m).atan2(c.north_m - b.north_m);
+        let dt = 0.5 * (c.time_s - a.time_s);
+        let rate = wrap_pi(c2 - c1).abs() / dt;
+        let h = b.altitude_m;
+        let rho = d.density_kg_m3(h);
+        let g = spherical_gravity_m_s2(MEAN_RADIUS_M + h);
+        let v = p.steady_glide(rho, g).unwrap().airspeed_m_s;
+        let max_rate = p.effective_gravity_m_s2(rho, g) * cfg.max_bank_rad.tan() / v;
+        worst = worst.max(rate / max_rate);
+    }
+    worst
+}
+
+#[test]
+fn calm_plans_respect_the_bank_limit_and_end_at_the_target() {
+    let cfg = GuidanceConfig {
+        wind_prior: WindPrior::Constant,
+        ..GuidanceConfig::default()
+    };
+    for s in [
+        start(-3000.0, -4000.0, 5000.0, 2.0),
+        start(-30_000.0, -30_000.0, 40_000.0, 0.0),
+        start(1500.0, 500.0, 1500.0, 3.0),
+    ] {
+        let plan = plan_with(&cfg, [0.0, 0.0], &s);
+        let ratio = worst_turn_ratio(&plan, &cfg);
+        eprintln!(
+            "calm from {:?}: miss {:.1} m, {:?}, {} waypoints, max bank {:.3}, turn ratio {:.3}",
+            (s.north_m, s.east_m, s.altitude_m),
+            plan.miss_m,
+            plan.pattern,
+            plan.waypoints.len(),
+            plan.max_abs_bank_rad,
+            ratio
+        );
+        assert!(plan.complete && plan.reachable);
+        assert!(plan.max_abs_bank_rad <= cfg.max_bank_rad + 1e-12);
+        // Chords of 5 s average the rate; 5% covers the unsteady lift at bank onset.
+        assert!(ratio <= 1.05, "path turns faster than the bank limit allows: {ratio}");
+        // The planner's own model flies the plan: it should end within 20 m of the target.
+        assert!(plan.miss_m < 20.0, "plan ends {} m from the target", plan.miss_m);
+        let last = plan.waypoints.last().unwrap();
+        assert_eq!(last.altitude_m, 0.0);
+        assert!((last.north_m.hypot(last.east_m) - plan.miss_m).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn windy_40_km_plan_loiters_downwind_and_ends_at_the_target() {
+    let cfg = GuidanceConfig::default();
+    // Estimate = the logistic profile at 40 km (17.7 m/s east).
+    let w40 = 46.5 / (1.0 + ((45_200.0 - 40_000.0) / 10_700.0_f64).exp());
+    let plan = plan_with(&cfg, [0.0, w40], &start(-30_000.0, -30_000.0, 40_000.0, 0.0));
+    let l = plan.loiter.expect("tens of km of excess glide: a loiter");
+    eprintln!(
+        "windy: miss {:.1} m, {:?}, loiter {:?}, excess {:.0} m, max bank {:.3}",
+        plan.miss_m, plan.pattern, l, plan.initial_excess_m, plan.max_abs_bank_rad
+    );
+    assert_eq!(plan.pattern, EnergyPattern::Loiter);
+    // Ground wind blows east: the loiter sits east (downwind) of the target.
+    assert!(l.centre_east_m > 900.0 && l.centre_north_m.abs() < 1.0);
+    assert!(plan.initial_excess_m > 10_000.0);
+    assert!(plan.max_abs_bank_rad <= cfg.max_bank_rad + 1e-12);
+    assert!(plan.miss_m < 20.0, "plan ends {} m from the target", plan.miss_m);
+    // Phases appear in order along the plan.
+    let phases: Vec<Phase> = plan.waypoints.iter().map(|w| w.phase).collect();
+    assert!(phases.windows(2).all(|p| p[0] <= p[1]));
+    assert!(phases.contains(&Phase::EnergyManagement) && phases.contains(&Phase::TerminalApproach));
+}
+
+#[test]
+fn target_150_km_away_is_unreachable_and_the_plan_flies_toward_it() {
+    let cfg = GuidanceConfig::default();
+    let plan = plan_with(&cfg, [0.0, 0.0], &start(-150_000.0, 0.0, 40_000.0, 1.0));
+    eprintln!("far: miss {:.0} m, complete {}, {} waypoints", plan.miss_m, plan.complete, plan.waypoints.len());
+    assert!(!plan.reachable);
+    assert!(plan.complete, "the simulated glide still ends on the ground");
+    // Hand calculation: still-air glide from 40 km at L/D 1.35 covers ~54 km, so the closest
+    // reachable point is ~96 km short; allow 90-100 km.
+    assert!(plan.miss_m > 90_000.0 && plan.miss_m < 100_000.0, "{}", plan.miss_m);
+    assert!(plan.landing_north_m > -100_000.0, "flew toward the target");
+    // Bounded: one waypoint per 5 s of a ~6000 s descent, two simulations at most.
+    assert!(plan.waypoints.len() < 2000);
+}
+
