@@ -1,1 +1,64 @@
-//! placeholder
+//! Parafoil-payload vehicle dynamics for titan-sim: geometry, mass and apparent mass,
+//! aerodynamics, 6-DOF equations of motion, RK4 integration, trim and linearisation.
+//!
+//! The model follows the paper's sections 4-7 (Tables 1-4, eqs. 3-7) with the corrections of
+//! PHYSICS.md sections 1-2. Units are SI; angles in radians. Positions and wind are in the NED
+//! frame at the target (x north, y east, z down); body axes are forward-right-down with the origin
+//! at the mass centre B of the solid parts.
+//!
+//! * [`params`]: plain parameter structs whose `Default` is the paper's vehicle.
+//! * [`Vehicle`]: validated parameters with the derived geometry ([`vehicle`] explains it), mass
+//!   properties ([`mass`]) and Lissaman & Brown apparent mass ([`apparent_mass`]).
+//! * [`aero`]: paper eq. 6 plus payload drag; [`actuator`]: control sign convention (positive
+//!   `delta_a` turns right), saturation, rate limit and lag.
+//! * [`SixDof`]: momentum-form equations of motion ([`sixdof`] derives them), the derivative
+//!   and the fixed-step RK4 step ([`rk4`]); [`DEFAULT_STEP_S`] is the recommended step.
+//! * [`trim()`] and [`linearize()`]: steady glide or turn and the eigen-modes about it (paper
+//!   section 7).
+//!
+//! Minimal use:
+//!
+//! ```
+//! use nalgebra::Vector3;
+//! use parafoil_dyn::{Controls, SixDof, VehicleParams, DEFAULT_STEP_S, trim};
+//! use titan_env::UniformEnv;
+//!
+//! let model = SixDof::new(&VehicleParams::default()).unwrap();
+//! let t = trim(&model, 5.43, 1.354, &Controls::NEUTRAL).unwrap();
+//! let env = UniformEnv::new(5.43, 1.354, Vector3::zeros());
+//! let mut s = t.state;
+//! for i in 0..20 {
+//!     s = model.step(&s, &Controls::NEUTRAL, i as f64 * DEFAULT_STEP_S, DEFAULT_STEP_S, &env);
+//! }
+//! // Steady glide stays steady: the body velocity is unchanged.
+//! assert!((s.velocity_body_m_s - t.state.velocity_body_m_s).norm() < 1e-6);
+//! ```
+#![warn(missing_docs)]
+
+pub mod actuator;
+pub mod aero;
+pub mod apparent_mass;
+pub mod error;
+pub mod linearize;
+pub mod mass;
+pub mod params;
+pub mod rk4;
+pub mod sixdof;
+pub mod spd6;
+pub mod symmetric;
+pub mod trim;
+pub mod vehicle;
+
+pub use actuator::Controls;
+pub use aero::{AeroOutput, aerodynamics};
+pub use apparent_mass::ApparentMassShape;
+pub use error::DynError;
+pub use linearize::{Linearization, Mode, ModeKind, linearize};
+pub use params::{ActuatorParams, AeroCoefficients, CanopyParams, PayloadParams, VehicleParams};
+pub use rk4::{Integrable, rk4_step};
+pub use sixdof::{DEFAULT_STEP_S, MassMatrix, SixDof, SixDofDerivative, SixDofState};
+pub use trim::{Trim, trim};
+pub use vehicle::Vehicle;
+
+pub mod drogue;
+pub mod point_mass;

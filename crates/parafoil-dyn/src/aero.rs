@@ -1,0 +1,236 @@
+//! Aerodynamic forces and moments: canopy (paper eq. 6, Tables 2-3) plus payload drag.
+//!
+//! The canopy coefficients are evaluated from the air-relative velocity of the canopy centroid K,
+//! `v_K = v_r + w x r_K` (the rotation term matters: at p = 0.3 rad/s the canopy 2.9 m above B
+//! moves sideways at 0.9 m/s), expressed in the canopy frame (body frame rotated by the rigging
+//! angle), so alpha is measured from the canopy chord:
+//!
+//! * alpha = atan2(w_c, u_c), beta = atan2(v_c, sqrt(u_c^2 + w_c^2)) (= asin(v_c / V));
+//! * C_L = C_L0 + C_La alpha + C_Lds delta_s, C_D = C_D0 + C_Da2 alpha^2 + C_Dds delta_s plus the
+//!   Table 2 extras (inlet, lines, roughness), C_Y = C_Yb beta;
+//! * force, canopy frame: q S [(-C_D u + C_L w) / V, C_Y, (-C_D w - C_L u) / V] exactly as eq. 6
+//!   (lift normal to the air velocity in the symmetry plane, drag opposite its x-z part);
+//! * moment about K, canopy frame: q S [b C_l, c C_m, b C_n] with the rate terms p b / (2V),
+//!   q c / (2V), r b / (2V) of the canopy-frame rates; no chordwise offset of the aerodynamic
+//!   centre (eq. 6's x_pa) since the force already acts at K.
+//!
+//! The payload is a box with drag coefficient C_Ds on its projected area normal to the local air
+//! velocity `v_P = v_r + w x r_P`: A = (|u| A_yz + |v| A_xz + |w| A_xy) / V, so the force
+//! -1/2 rho C_Ds A V v_P needs no square root. Controls are fractions of full deflection
+//! ([`crate::actuator`]); this module takes them as given (already saturated).
+//!
+//! The linear coefficient model has no stall: it is meant for the attached-flow range
+//! (alpha roughly 0..0.8 rad) that steady gliding explores.
+
+use nalgebra::Vector3;
+
+use crate::actuator::Controls;
+use crate::symmetric::{cross_z, z_cross};
+use crate::vehicle::Vehicle;
+
+/// Below this canopy airspeed (m/s) the canopy coefficients are undefined and the aerodynamic
+/// force is taken as zero (it is O(V^2) anyway).
+pub const MIN_AIRSPEED_M_S: f64 = 1e-9;
+
+/// Aerodynamic loads and air data at one instant.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AeroOutput {
+    /// Total aerodynamic force (canopy plus payload), body frame, N.
+    pub force_body_n: Vector3<f64>,
+    /// Total aerodynamic moment about the solid mass centre B, body frame, N m.
+    pub moment_body_n_m: Vector3<f64>,
+    /// Aerodynamic force on the canopy alone (lines and inlet drag included), body frame, N.
+    pub canopy_force_body_n: Vector3<f64>,
+    /// Aerodynamic moment of the canopy about its own centroid K (the C_l, C_m, C_n part),
+    /// body frame, N m.
+    pub canopy_moment_n_m: Vector3<f64>,
+    /// Drag force on the payload, body frame, N.
+    pub payload_force_body_n: Vector3<f64>,
+    /// Air-relative speed of the canopy centroid, m/s.
+    pub airspeed_m_s: f64,
+    /// Canopy angle of attack, rad, measured from the canopy chord (includes rigging).
+    pub alpha_rad: f64,
+    /// Canopy sideslip angle, rad (positive: air coming from the right).
+    pub beta_rad: f64,
+    /// Dynamic pressure at the canopy, Pa.
+    pub dynamic_pressure_pa: f64,
+}
+
+/// Aerodynamic loads on `vehicle` for air-relative velocity of B `v_rel_body_m_s` (m/s, body
+/// frame: v_B - R_bn W), body rates `rates_body_rad_s` (rad/s), actual trailing-edge
+/// deflections `deflection` (fractions) and air density `density_kg_m3` (kg/m^3).
+#[inline]
+pub fn aerodynamics(
+    vehicle: &Vehicle,
+    v_rel_body_m_s: &Vector3<f64>,
+    rates_body_rad_s: &Vector3<f64>,
+    deflection: &Controls,
+    density_kg_m3: f64,
+) -> AeroOutput {
+    let v_k = v_rel_body_m_s + cross_z(rates_body_rad_s, vehicle.z_canopy_m());
+    let v_p = v_rel_body_m_s + cross_z(rates_body_rad_s, vehicle.z_payload_m());
+    aerodynamics_at(
+        vehicle,
+        &v_k,
+        &v_p,
+        rates_body_rad_s,
+        deflection,
+        density_kg_m3,
+    )
+}
+
+/// [`aerodynamics`] from the air-relative velocities of the canopy centroid `v_k` and the
+/// payload centre `v_p` (m/s, body frame), which the equations of motion already have.
+#[inline]
+pub(crate) fn aerodynamics_at(
+    vehicle: &Vehicle,
+    v_k: &Vector3<f64>,
+    v_p: &Vector3<f64>,
+    rates_body_rad_s: &Vector3<f64>,
+    deflection: &Controls,
+    density_kg_m3: f64,
+) -> AeroOutput {
+    let params = vehicle.params();
+    let k = &params.aero;
+    let canopy = &params.canopy;
+    let (cmu, smu) = vehicle.rigging_cos_sin();
+    // Canopy frame = body frame rotated by mu about y: x_c = T^T x_b.
+    let w = rates_body_rad_s;
+    let vc = Vector3::new(cmu * v_k.x - smu * v_k.z, v_k.y, smu * v_k.x + cmu * v_k.z);
+    let wc = Vector3::new(cmu * w.x - smu * w.z, w.y, smu * w.x + cmu * w.z);
+    let v2 = vc.norm_squared();
+    let airspeed = v2.sqrt();
+    let (canopy_force, canopy_moment, alpha, beta, qbar) = if airspeed > MIN_AIRSPEED_M_S {
+        let inv_v = 1.0 / airspeed;
+        // atan is several times cheaper than atan2 and equal to it for forward flow.
+        let alpha = if vc.x > 0.0 {
+            (vc.z / vc.x).atan()
+        } else {
+            vc.z.atan2(vc.x)
+        };
+        let beta = (vc.y * inv_v).clamp(-1.0, 1.0).asin();
+        let qbar = 0.5 * density_kg_m3 * v2;
+        let qs = qbar * vehicle.area_m2();
+        let b = canopy.span_m;
+        let c = canopy.chord_m;
+        let cl = k.cl0 + k.cl_alpha * alpha + k.cl_delta_s * deflection.delta_s;
+        let cd =
+            vehicle.cd_base() + k.cd_alpha2 * alpha * alpha + k.cd_delta_s * deflection.delta_s;
+        let cy = k.cy_beta * beta;
+        let fx = (-cd * vc.x + cl * vc.z) * inv_v * qs;
+        let fy = cy * qs;
+        let fz = (-cd * vc.z - cl * vc.x) * inv_v * qs;
+        let hb = 0.5 * b * inv_v;
+        let hc = 0.5 * c * inv_v;
+        let c_roll = k.cl_beta * beta
+            + hb * (k.cl_p * wc.x + k.cl_r * wc.z)
+            + k.cl_delta_a * deflection.delta_a;
+        let c_pitch = k.cm0 + k.cm_alpha * alpha + hc * k.cm_q * wc.y;
+        let c_yaw = k.cn_beta * beta
+            + hb * (k.cn_p * wc.x + k.cn_r * wc.z)
+            + k.cn_delta_a * deflection.delta_a;
+        let (mx, my, mz) = (b * c_roll * qs, c * c_pitch * qs, b * c_yaw * qs);
+        (
+            Vector3::new(cmu * fx + smu * fz, fy, -smu * fx + cmu * fz),
+            Vector3::new(cmu * mx + smu * mz, my, -smu * mx + cmu * mz),
+            alpha,
+            beta,
+            qbar,
+        )
+    } else {
+        (Vector3::zeros(), Vector3::zeros(), 0.0, 0.0, 0.0)
+    };
+
+    // Payload: -1/2 rho C_D (projected area x V) v_P, with area x V = |v_P| . face areas.
+    let area_times_speed = v_p.abs().dot(vehicle.payload_area_factors_m2());
+    let payload_force =
+        v_p * (-0.5 * density_kg_m3 * params.payload.drag_coefficient * area_times_speed);
+
+    AeroOutput {
+        force_body_n: canopy_force + payload_force,
+        moment_body_n_m: canopy_moment
+            + z_cross(vehicle.z_canopy_m(), &canopy_force)
+            + z_cross(vehicle.z_payload_m(), &payload_force),
+        canopy_force_body_n: canopy_force,
+        canopy_moment_n_m: canopy_moment,
+        payload_force_body_n: payload_force,
+        airspeed_m_s: airspeed,
+        alpha_rad: alpha,
+        beta_rad: beta,
+        dynamic_pressure_pa: qbar,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::VehicleParams;
+
+    fn vehicle() -> Vehicle {
+        Vehicle::new(&VehicleParams::default()).unwrap()
+    }
+
+    #[test]
+    fn lift_and_drag_match_coefficients() {
+        // Pure translation at canopy alpha = 0.3 rad: the force along the air velocity must be
+        // -q S C_D - payload drag, the normal component q S C_L (eq. 6 by hand).
+        let veh = vehicle();
+        let mu = veh.params().canopy.rigging_rad;
+        let alpha_c: f64 = 0.3;
+        let v = 6.0;
+        // Canopy alpha = body alpha + mu.
+        let a_b = alpha_c - mu;
+        let vr = Vector3::new(v * a_b.cos(), 0.0, v * a_b.sin());
+        let rho = 5.43;
+        let out = aerodynamics(&veh, &vr, &Vector3::zeros(), &Controls::NEUTRAL, rho);
+        assert!((out.alpha_rad - alpha_c).abs() < 1e-12);
+        assert!(out.beta_rad.abs() < 1e-15);
+        let k = veh.params().aero;
+        let qs = 0.5 * rho * v * v * veh.area_m2();
+        let cd = k.cd0 + k.cd_inlet + k.cd_lines + k.cd_roughness + k.cd_alpha2 * alpha_c.powi(2);
+        let cl = k.cl0 + k.cl_alpha * alpha_c;
+        let dir = vr / v;
+        let drag = -out.canopy_force_body_n.dot(&dir);
+        let lift = (out.canopy_force_body_n + dir * drag).norm();
+        assert!((drag - qs * cd).abs() < 1e-9 * qs);
+        assert!((lift - qs * cl).abs() < 1e-9 * qs);
+        // Lift points "up" in the body (negative z) for a forward glide.
+        assert!(out.canopy_force_body_n.z < 0.0);
+        // Payload: cube 0.5 m, projected area (|cos a| + |sin a|) 0.25 m^2.
+        let area = 0.25 * (a_b.cos().abs() + a_b.sin().abs());
+        let pd = 0.5 * rho * v * v * 0.4 * area;
+        assert!((out.payload_force_body_n.norm() - pd).abs() < 1e-9 * pd);
+        assert!((out.payload_force_body_n.normalize() + dir).norm() < 1e-12);
+    }
+
+    #[test]
+    fn positive_delta_a_yaws_right() {
+        // Table 3: C_n_da = +0.0115 > 0, so the yawing moment about body z is positive.
+        let veh = vehicle();
+        let vr = Vector3::new(6.0, 0.0, 2.0);
+        let base = aerodynamics(&veh, &vr, &Vector3::zeros(), &Controls::NEUTRAL, 5.0);
+        let right = aerodynamics(&veh, &vr, &Vector3::zeros(), &Controls::new(0.5, 0.0), 5.0);
+        let dn = right.moment_body_n_m.z - base.moment_body_n_m.z;
+        assert!(dn > 0.0, "{dn}");
+    }
+
+    #[test]
+    fn rotation_term_changes_canopy_sideslip() {
+        // Roll rate p with the canopy above B (r_K = (0, 0, -h)): w x r_K = (0, p h, 0), the
+        // canopy moves to the right through the air, i.e. the air meets it from the right:
+        // beta = asin(p h / V_K) > 0, with V_K = |(6, p h, 2)|. (Rigging about y leaves the
+        // y component unchanged.)
+        let veh = vehicle();
+        let vr = Vector3::new(6.0, 0.0, 2.0);
+        let out = aerodynamics(
+            &veh,
+            &vr,
+            &Vector3::new(0.2, 0.0, 0.0),
+            &Controls::NEUTRAL,
+            5.0,
+        );
+        let h = -veh.r_canopy_m().z;
+        let expected = (0.2 * h / (40.0 + (0.2 * h).powi(2)).sqrt()).asin();
+        assert!((out.beta_rad - expected).abs() < 1e-12, "{}", out.beta_rad);
+    }
+}

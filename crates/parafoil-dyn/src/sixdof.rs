@@ -1,0 +1,640 @@
+//! Rigid-body 6-DOF equations of motion with apparent mass, in momentum (Kirchhoff) form.
+//!
+//! # Equations (body frame FRD, about the solid mass centre B)
+//!
+//! Generalised velocities ν = [v_B; w] (ground-relative) and ν_r = [v_r; w] with
+//! v_r = v_B - W_b, W_b = R_bn W the wind in body axes. Two quadratic forms carry the kinetic
+//! energy:
+//!
+//! * the rigid parts, `M_rb(ρ)` ([`Vehicle::rigid_mass_matrix`]): the solid canopy and
+//!   payload (mass centre at B, so block-diagonal) plus the enclosed air, a mass ρ V_e at the
+//!   canopy centroid K moving with the canopy (ground-relative velocity);
+//! * the fluid, `M_f(ρ)` ([`Vehicle::fluid_mass_matrix`]): the Lissaman & Brown apparent mass
+//!   and inertia at K, acting on the air-relative ν_r.
+//!
+//! Momenta P_rb = M_rb ν and P_f = M_f ν_r split as [linear; angular about B]:
+//! P = P_rb,lin + p_a, H = H_rb + h_a. Kirchhoff's equations in the rotating body frame,
+//! with the point B moving at v_B (rigid parts) or v_r relative to the fluid (fluid part):
+//!
+//! ```text
+//! dP/dt + w x P                            = F
+//! dH/dt + w x H + v_B x P_rb,lin + v_r x p_a = M_B
+//! ```
+//!
+//! This is PHYSICS.md section 2 (there B is the mass centre of everything rigid, so
+//! v_B x P_rb,lin vanishes; here the enclosed air sits off B and the term stays, which is what
+//! lets B stay fixed in the structure as the air mass changes with altitude). Expanding
+//! dν_r/dt = dν/dt + [a_W; 0] with a_W = w x W_b - R_bn dW/dt (the body-frame derivative of
+//! -R_bn W) gives
+//!
+//! ```text
+//! (M_rb + M_f) dν/dt = [F; M_B] - [w x P; w x H + v_B x P_rb,lin + v_r x p_a] - M_f [a_W; 0]
+//! ```
+//!
+//! where M_rb + M_f = [[m I + M_a, -M_a S(r)], [S(r) M_a, I_B + J_a - S(r) M_a S(r)]] plus the
+//! enclosed-air block: symmetric positive definite. The right-hand side is not copied from the
+//! paper's eq. 7; the tests check it through invariants (momentum, angular momentum and energy
+//! conservation in free motion, steady glide balance, Galilean invariance under constant wind).
+//!
+//! The steady Munk moment, the part v_r x (M_a v_r) of v_r x p_a, is kept only with
+//! [`VehicleParams::munk_moment`](crate::VehicleParams::munk_moment) (default off: Table 3's C_m
+//! was identified in flight and already contains it). Only with it on is the model exactly
+//! energy-conserving in free motion.
+//!
+//! External loads: aerodynamics ([`crate::aero`]) from the stage density; the solid weight
+//! m g at B; buoyancy plus Froude-Krylov force ρ V (dW/dt - g) on the payload volume at its
+//! centre; the enclosed air is neutrally buoyant (its weight and the buoyancy of its volume
+//! cancel) and feels the Froude-Krylov force ρ V_e dW/dt at K. The apparent-mass rate term
+//! (dρ/dt) M_f ν_r is neglected: ρ̇/ρ ~ 1.5e-4 /s in descent, and EnvSample carries no dρ/dt.
+//!
+//! # Integration
+//!
+//! Fixed-step RK4 ([`crate::rk4`]) on position (NED), body velocity, raw quaternion components
+//! and body rates; the quaternion is renormalised after each step. The mass matrix is built and
+//! Cholesky-factored once per step at the step-start density (it changes by ~1e-5 relative per
+//! step), used by all four stages for the inertial terms; the aerodynamic and buoyancy loads use
+//! each stage's own environment sample. Actuator deflections advance once per step
+//! ([`crate::actuator`]) and are interpolated linearly across the stages.
+
+use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3, Vector6};
+use titan_env::{EnvSample, EnvSampler};
+
+use crate::actuator::Controls;
+use crate::aero::{AeroOutput, aerodynamics, aerodynamics_at};
+use crate::error::DynError;
+use crate::params::VehicleParams;
+use crate::rk4::{Integrable, rk4_step};
+use crate::spd6::MassFactor;
+use crate::symmetric::{XzTensor, cross_z, z_cross};
+use crate::vehicle::Vehicle;
+
+/// Default integration step, s. The half-step test (5 km turning descent in an exponential
+/// atmosphere lands within 1 m, `tests/step_size.rs`) passes with it, it divides the 10 Hz GNC
+/// period, and RK4 stays well inside its stability limit (|λ dt| < 2.8) for the fastest mode
+/// (roll subsidence, a few 1/s at the surface).
+pub const DEFAULT_STEP_S: f64 = 0.05;
+
+/// The 6-DOF state of the parafoil-payload system.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SixDofState {
+    /// Position of the solid mass centre B, NED frame at the target, m.
+    pub position_ned_m: Vector3<f64>,
+    /// Ground-relative velocity of B, body frame (FRD), m/s.
+    pub velocity_body_m_s: Vector3<f64>,
+    /// Attitude: rotation from the body frame to NED (unit quaternion).
+    pub attitude: UnitQuaternion<f64>,
+    /// Angular velocity of the body relative to NED, body frame [p, q, r], rad/s.
+    pub rates_body_rad_s: Vector3<f64>,
+    /// Actual trailing-edge deflections (fractions of full deflection; [`crate::actuator`]).
+    pub deflection: Controls,
+}
+
+impl SixDofState {
+    /// State at `position_ned_m` (m, NED) with ground velocity `velocity_body_m_s` (m/s, body),
+    /// attitude from Euler angles `roll_rad`, `pitch_rad`, `yaw_rad` (rad, ZYX), zero rates and
+    /// neutral deflection.
+    pub fn from_euler(
+        position_ned_m: Vector3<f64>,
+        velocity_body_m_s: Vector3<f64>,
+        roll_rad: f64,
+        pitch_rad: f64,
+        yaw_rad: f64,
+    ) -> Self {
+        Self {
+            position_ned_m,
+            velocity_body_m_s,
+            attitude: UnitQuaternion::from_euler_angles(roll_rad, pitch_rad, yaw_rad),
+            rates_body_rad_s: Vector3::zeros(),
+            deflection: Controls::NEUTRAL,
+        }
+    }
+
+    /// Ground-relative velocity of B in NED, m/s.
+    #[inline]
+    pub fn velocity_ned_m_s(&self) -> Vector3<f64> {
+        self.attitude * self.velocity_body_m_s
+    }
+
+    /// Euler angles (roll, pitch, yaw), rad, ZYX convention, body to NED.
+    #[inline]
+    pub fn euler_angles(&self) -> (f64, f64, f64) {
+        self.attitude.euler_angles()
+    }
+
+    /// True if every component is finite.
+    pub fn is_finite(&self) -> bool {
+        self.position_ned_m.iter().all(|x| x.is_finite())
+            && self.velocity_body_m_s.iter().all(|x| x.is_finite())
+            && self.attitude.coords.iter().all(|x| x.is_finite())
+            && self.rates_body_rad_s.iter().all(|x| x.is_finite())
+            && self.deflection.delta_a.is_finite()
+            && self.deflection.delta_s.is_finite()
+    }
+
+    fn nan() -> Self {
+        let n = Vector3::repeat(f64::NAN);
+        Self {
+            position_ned_m: n,
+            velocity_body_m_s: n,
+            attitude: UnitQuaternion::new_unchecked(Quaternion::new(
+                f64::NAN,
+                f64::NAN,
+                f64::NAN,
+                f64::NAN,
+            )),
+            rates_body_rad_s: n,
+            deflection: Controls::new(f64::NAN, f64::NAN),
+        }
+    }
+}
+
+/// Time derivative of the integrated part of [`SixDofState`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SixDofDerivative {
+    /// Ground velocity of B in NED, m/s.
+    pub position_rate_ned_m_s: Vector3<f64>,
+    /// Rate of change of the body-frame velocity components, m/s^2.
+    pub velocity_rate_body_m_s2: Vector3<f64>,
+    /// Rate of change of the attitude quaternion's components, 1/s: 1/2 q (0, w).
+    pub attitude_rate: Quaternion<f64>,
+    /// Angular acceleration, body frame, rad/s^2.
+    pub rates_rate_body_rad_s2: Vector3<f64>,
+}
+
+impl SixDofDerivative {
+    /// [dv/dt; dw/dt] stacked, m/s^2 and rad/s^2.
+    #[inline]
+    pub fn generalized_acceleration(&self) -> Vector6<f64> {
+        Vector6::new(
+            self.velocity_rate_body_m_s2.x,
+            self.velocity_rate_body_m_s2.y,
+            self.velocity_rate_body_m_s2.z,
+            self.rates_rate_body_rad_s2.x,
+            self.rates_rate_body_rad_s2.y,
+            self.rates_rate_body_rad_s2.z,
+        )
+    }
+}
+
+/// Inertial data at one density: the pieces the equations of motion use and the Cholesky
+/// factor of the total 6x6 mass matrix ([`Vehicle::mass_matrix`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MassMatrix {
+    density_kg_m3: f64,
+    enclosed_air_mass_kg: f64,
+    rigid_mass_kg: f64,
+    rigid_inertia: XzTensor,
+    apparent_mass: XzTensor,
+    apparent_inertia: XzTensor,
+    inertia_sum: XzTensor,
+    factor: MassFactor,
+}
+
+impl MassMatrix {
+    /// Density at which the matrices were built, kg/m^3.
+    #[inline]
+    pub fn density_kg_m3(&self) -> f64 {
+        self.density_kg_m3
+    }
+
+    /// Enclosed-air mass, kg.
+    #[inline]
+    pub fn enclosed_air_mass_kg(&self) -> f64 {
+        self.enclosed_air_mass_kg
+    }
+
+    /// Solid plus enclosed-air mass, kg.
+    #[inline]
+    pub fn rigid_mass_kg(&self) -> f64 {
+        self.rigid_mass_kg
+    }
+
+    /// Inertia of the solid parts and the enclosed air about B, body frame, kg m^2.
+    pub fn rigid_inertia_kg_m2(&self) -> Matrix3<f64> {
+        self.rigid_inertia.to_matrix()
+    }
+
+    /// Apparent-mass tensor M_a, body frame, kg.
+    pub fn apparent_mass_kg(&self) -> Matrix3<f64> {
+        self.apparent_mass.to_matrix()
+    }
+
+    /// Apparent-inertia tensor J_a about the canopy centroid, body frame, kg m^2.
+    pub fn apparent_inertia_kg_m2(&self) -> Matrix3<f64> {
+        self.apparent_inertia.to_matrix()
+    }
+
+    /// Cholesky factor of the total 6x6 mass matrix.
+    #[inline]
+    pub fn factor(&self) -> &MassFactor {
+        &self.factor
+    }
+}
+
+/// Raw integration state: the quaternion's components are advanced linearly by RK4.
+#[derive(Debug, Clone, Copy)]
+struct Kin {
+    pos: Vector3<f64>,
+    vel: Vector3<f64>,
+    quat: Quaternion<f64>,
+    rates: Vector3<f64>,
+}
+
+impl Integrable for Kin {
+    type Derivative = SixDofDerivative;
+
+    #[inline]
+    fn advance(&self, d: &SixDofDerivative, h: f64) -> Self {
+        Self {
+            pos: self.pos + d.position_rate_ned_m_s * h,
+            vel: self.vel + d.velocity_rate_body_m_s2 * h,
+            quat: self.quat + d.attitude_rate * h,
+            rates: self.rates + d.rates_rate_body_rad_s2 * h,
+        }
+    }
+
+    #[inline]
+    fn renormalize(self) -> Self {
+        let n = self.quat.norm();
+        Self {
+            quat: self.quat / n,
+            ..self
+        }
+    }
+}
+
+/// Body-to-NED rotation matrix of a quaternion that may be slightly off unit norm (RK4 stages):
+/// the exact rotation of the normalised quaternion, without a square root.
+#[inline]
+fn rotation_body_to_ned(q: &Quaternion<f64>) -> Matrix3<f64> {
+    let (w, x, y, z) = (q.w, q.i, q.j, q.k);
+    let s = 2.0 / (w * w + x * x + y * y + z * z);
+    let (xx, yy, zz) = (x * x * s, y * y * s, z * z * s);
+    let (xy, xz, yz) = (x * y * s, x * z * s, y * z * s);
+    let (wx, wy, wz) = (w * x * s, w * y * s, w * z * s);
+    Matrix3::new(
+        1.0 - yy - zz,
+        xy - wz,
+        xz + wy,
+        xy + wz,
+        1.0 - xx - zz,
+        yz - wx,
+        xz - wy,
+        yz + wx,
+        1.0 - xx - yy,
+    )
+}
+
+/// 1/2 q (0, w): the quaternion rate for body rates `w` (rad/s), without the products by the
+/// zero real part that a generic quaternion product would spend.
+#[inline]
+fn quaternion_rate(q: &Quaternion<f64>, w: &Vector3<f64>) -> Quaternion<f64> {
+    let (qw, qx, qy, qz) = (0.5 * q.w, 0.5 * q.i, 0.5 * q.j, 0.5 * q.k);
+    Quaternion::new(
+        -qx * w.x - qy * w.y - qz * w.z,
+        qw * w.x + qy * w.z - qz * w.y,
+        qw * w.y + qz * w.x - qx * w.z,
+        qw * w.z + qx * w.y - qy * w.x,
+    )
+}
+
+#[inline]
+fn split(v: &Vector6<f64>) -> (Vector3<f64>, Vector3<f64>) {
+    (
+        Vector3::new(v[0], v[1], v[2]),
+        Vector3::new(v[3], v[4], v[5]),
+    )
+}
+
+#[inline]
+fn stack(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector6<f64> {
+    Vector6::new(a.x, a.y, a.z, b.x, b.y, b.z)
+}
+
+/// The 6-DOF parafoil-payload model: a [`Vehicle`] plus its equations of motion.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SixDof {
+    vehicle: Vehicle,
+    /// Actuator lag factor exp(-DEFAULT_STEP_S / tau), cached: the common step needs no exp.
+    default_step_decay: f64,
+}
+
+impl SixDof {
+    /// Model of an already validated vehicle.
+    pub fn from_vehicle(vehicle: Vehicle) -> Self {
+        let default_step_decay = vehicle.params().actuator.decay(DEFAULT_STEP_S);
+        Self {
+            vehicle,
+            default_step_decay,
+        }
+    }
+
+    /// Validates `params` and builds the model.
+    ///
+    /// # Errors
+    /// [`DynError::InvalidParameter`] naming the offending field.
+    pub fn new(params: &VehicleParams) -> Result<Self, DynError> {
+        Ok(Self::from_vehicle(Vehicle::new(params)?))
+    }
+
+    /// The vehicle.
+    #[inline]
+    pub fn vehicle(&self) -> &Vehicle {
+        &self.vehicle
+    }
+
+    /// Mass matrices at `density_kg_m3` (kg/m^3) and the Cholesky factor of their sum.
+    ///
+    /// # Errors
+    /// [`DynError::InvalidArgument`] if the density is negative or not finite (the matrix is
+    /// positive definite for every density >= 0).
+    #[inline]
+    pub fn mass_matrix(&self, density_kg_m3: f64) -> Result<MassMatrix, DynError> {
+        let bad = |reason| DynError::InvalidArgument {
+            name: "density_kg_m3",
+            value: density_kg_m3,
+            reason,
+        };
+        if !(density_kg_m3.is_finite() && density_kg_m3 >= 0.0) {
+            return Err(bad("must be non-negative and finite"));
+        }
+        let veh = &self.vehicle;
+        let (a, b) = veh.mass_matrix_affine();
+        let factor = MassFactor::factor_affine(a, b, density_kg_m3, veh.is_laterally_symmetric())
+            .ok_or_else(|| bad("mass matrix is not positive definite"))?;
+        let enclosed_air_mass_kg = veh.enclosed_air_mass_kg(density_kg_m3);
+        let rigid_inertia = veh
+            .solid_inertia_xz()
+            .plus(&veh.enclosed_air_inertia_xz_m5().scaled(density_kg_m3));
+        let apparent_inertia = veh.apparent_inertia_xz_m5().scaled(density_kg_m3);
+        Ok(MassMatrix {
+            density_kg_m3,
+            enclosed_air_mass_kg,
+            rigid_mass_kg: veh.solid_mass_kg() + enclosed_air_mass_kg,
+            rigid_inertia,
+            apparent_mass: veh.apparent_mass_xz_m3().scaled(density_kg_m3),
+            apparent_inertia,
+            inertia_sum: rigid_inertia.plus(&apparent_inertia),
+            factor,
+        })
+    }
+
+    /// Aerodynamic loads and air data for `state` in the environment `env` (for logging).
+    #[inline]
+    pub fn aero(&self, state: &SixDofState, env: &EnvSample) -> AeroOutput {
+        let v_r =
+            state.velocity_body_m_s - state.attitude.inverse_transform_vector(&env.wind_ned_m_s);
+        aerodynamics(
+            &self.vehicle,
+            &v_r,
+            &state.rates_body_rad_s,
+            &state.deflection,
+            env.density_kg_m3,
+        )
+    }
+
+    /// Time derivative of `state` (with its own `deflection`) in the environment sample `env`,
+    /// factoring the mass matrix at `env.density_kg_m3`. For trim, linearisation and tests;
+    /// [`SixDof::step`] factors once per step instead. Non-finite if the density is invalid.
+    pub fn derivative(&self, state: &SixDofState, env: &EnvSample) -> SixDofDerivative {
+        match self.mass_matrix(env.density_kg_m3) {
+            Ok(mass) => self.derivative_with(state, &state.deflection, env, &mass),
+            Err(_) => {
+                let n = Vector3::repeat(f64::NAN);
+                SixDofDerivative {
+                    position_rate_ned_m_s: n,
+                    velocity_rate_body_m_s2: n,
+                    attitude_rate: Quaternion::new(f64::NAN, f64::NAN, f64::NAN, f64::NAN),
+                    rates_rate_body_rad_s2: n,
+                }
+            }
+        }
+    }
+
+    /// Time derivative of `state` with actual deflections `deflection`, environment sample
+    /// `env` and a precomputed mass matrix `mass` (which may be at a slightly different density
+    /// than `env`: inertial terms use `mass`, loads use `env`).
+    #[inline]
+    pub fn derivative_with(
+        &self,
+        state: &SixDofState,
+        deflection: &Controls,
+        env: &EnvSample,
+        mass: &MassMatrix,
+    ) -> SixDofDerivative {
+        self.eval(
+            &Kin {
+                pos: state.position_ned_m,
+                vel: state.velocity_body_m_s,
+                quat: *state.attitude.quaternion(),
+                rates: state.rates_body_rad_s,
+            },
+            &rotation_body_to_ned(state.attitude.quaternion()),
+            deflection,
+            env,
+            mass,
+        )
+    }
+
+    #[inline(always)]
+    fn eval(
+        &self,
+        k: &Kin,
+        r_nb: &Matrix3<f64>,
+        deflection: &Controls,
+        env: &EnvSample,
+        mass: &MassMatrix,
+    ) -> SixDofDerivative {
+        let veh = &self.vehicle;
+        let v = k.vel;
+        let w = k.rates;
+        let wind_b = r_nb.tr_mul(&env.wind_ned_m_s);
+        let wind_rate_b = r_nb.tr_mul(&env.wind_rate_ned_m_s2);
+        let g_b = r_nb.tr_mul(&env.gravity_ned_m_s2);
+        let v_r = v - wind_b;
+        let rho = env.density_kg_m3;
+        // K and P lie on the body z axis (crate::symmetric): cross products have two terms.
+        let zk = veh.z_canopy_m();
+        let zp = veh.z_payload_m();
+        let m_a = &mass.apparent_mass;
+
+        // Momenta. Rigid: P = m_t v + m_e w x r_K, H = I_rb w + m_e r_K x v.
+        // Fluid: p_a = M_a (v_r + w x r_K) = M_a v_K, h_a = J_a w + r_K x p_a.
+        let w_x_rk = cross_z(&w, zk);
+        let v_k = v_r + w_x_rk;
+        let v_p = v_r + cross_z(&w, zp);
+        let m_e = mass.enclosed_air_mass_kg;
+        let p_rb = v * mass.rigid_mass_kg + w_x_rk * m_e;
+        let p_a = m_a.mul(&v_k);
+        let p_tot = p_rb + p_a;
+        let h_tot = mass.inertia_sum.mul(&w) + z_cross(zk, &(v * m_e + p_a));
+
+        let aero = aerodynamics_at(veh, &v_k, &v_p, &w, deflection, rho);
+        let f_payload_fluid = (wind_rate_b - g_b) * (rho * veh.payload_volume_m3());
+        let f_air_fk = wind_rate_b * (rho * veh.enclosed_air_volume_m3());
+        // Wind part of d(v_r)/dt, moved to the right-hand side: M_f [a_W; 0] =
+        // [M_a a_W; r_K x M_a a_W].
+        let a_w = w.cross(&wind_b) - wind_rate_b;
+        let fw_lin = m_a.mul(&a_w);
+        let f_at_k = aero.canopy_force_body_n + f_air_fk - fw_lin;
+        let f_at_p = aero.payload_force_body_n + f_payload_fluid;
+        let force = f_at_k + f_at_p + g_b * veh.solid_mass_kg();
+        let moment = aero.canopy_moment_n_m + z_cross(zk, &f_at_k) + z_cross(zp, &f_at_p);
+
+        // v_r x p_a, or without the steady Munk part v_r x M_a v_r: v_r x M_a (w x r_K).
+        let munk_like = if veh.params().munk_moment {
+            v_r.cross(&p_a)
+        } else {
+            v_r.cross(&m_a.mul(&w_x_rk))
+        };
+        let gyro_ang = w.cross(&h_tot) + v.cross(&p_rb) + munk_like;
+        let rhs = stack(&(force - w.cross(&p_tot)), &(moment - gyro_ang));
+        let acc = mass.factor.solve(&rhs);
+        let (dv, dw) = split(&acc);
+
+        SixDofDerivative {
+            position_rate_ned_m_s: r_nb * v,
+            velocity_rate_body_m_s2: dv,
+            attitude_rate: quaternion_rate(&k.quat, &w),
+            rates_rate_body_rad_s2: dw,
+        }
+    }
+
+    /// One RK4 step of `dt_s` (s) from `state` at time `t_s` (s) with the deflection command
+    /// `command` held over the step, sampling `env` at each stage's time, position and NED
+    /// velocity. Allocation-free. Returns a non-finite state if the step-start density is
+    /// negative or not finite (the runner reports that as a failed run).
+    pub fn step<E: EnvSampler + ?Sized>(
+        &self,
+        state: &SixDofState,
+        command: &Controls,
+        t_s: f64,
+        dt_s: f64,
+        env: &E,
+    ) -> SixDofState {
+        let r0 = rotation_body_to_ned(state.attitude.quaternion());
+        let first = env.sample(t_s, &state.position_ned_m, &(r0 * state.velocity_body_m_s));
+        let Ok(mass) = self.mass_matrix(first.density_kg_m3) else {
+            return SixDofState::nan();
+        };
+        let d_start = state.deflection;
+        let actuator = &self.vehicle.params().actuator;
+        let decay = if dt_s == DEFAULT_STEP_S {
+            self.default_step_decay
+        } else {
+            actuator.decay(dt_s)
+        };
+        let d_end = actuator.advance_with_decay(&d_start, command, dt_s, decay);
+        let inv_dt = if dt_s != 0.0 { 1.0 / dt_s } else { 0.0 };
+        let kin = Kin {
+            pos: state.position_ned_m,
+            vel: state.velocity_body_m_s,
+            quat: *state.attitude.quaternion(),
+            rates: state.rates_body_rad_s,
+        };
+        let mut first = Some((first, r0));
+        let next = rk4_step(&kin, t_s, dt_s, |t, k| {
+            let deflection = d_start.lerp(&d_end, (t - t_s) * inv_dt);
+            let (sample, r_nb) = match first.take() {
+                Some(s) => s,
+                None => {
+                    let r_nb = rotation_body_to_ned(&k.quat);
+                    (env.sample(t, &k.pos, &(r_nb * k.vel)), r_nb)
+                }
+            };
+            self.eval(k, &r_nb, &deflection, &sample, &mass)
+        });
+        SixDofState {
+            position_ned_m: next.pos,
+            velocity_body_m_s: next.vel,
+            attitude: UnitQuaternion::new_unchecked(next.quat),
+            rates_body_rad_s: next.rates,
+            deflection: d_end,
+        }
+    }
+
+    /// Total kinetic energy (rigid parts plus fluid) of `state` at density `density_kg_m3`
+    /// (kg/m^3) in a uniform wind `wind_ned_m_s` (m/s, NED), J:
+    /// 1/2 ν^T M_rb ν + 1/2 ν_r^T M_f ν_r.
+    pub fn kinetic_energy_j(
+        &self,
+        state: &SixDofState,
+        density_kg_m3: f64,
+        wind_ned_m_s: &Vector3<f64>,
+    ) -> f64 {
+        let nu = stack(&state.velocity_body_m_s, &state.rates_body_rad_s);
+        let v_r = state.velocity_body_m_s - state.attitude.inverse_transform_vector(wind_ned_m_s);
+        let nu_r = stack(&v_r, &state.rates_body_rad_s);
+        0.5 * nu.dot(&(self.vehicle.rigid_mass_matrix(density_kg_m3) * nu))
+            + 0.5 * nu_r.dot(&(self.vehicle.fluid_mass_matrix(density_kg_m3) * nu_r))
+    }
+
+    /// Linear momentum (kg m/s) and angular momentum about the NED origin (kg m^2/s) of the
+    /// body plus its apparent (fluid) impulse, both in NED, at density `density_kg_m3`
+    /// (kg/m^3) in a uniform wind `wind_ned_m_s` (m/s, NED). Conserved in free motion.
+    pub fn momentum_ned(
+        &self,
+        state: &SixDofState,
+        density_kg_m3: f64,
+        wind_ned_m_s: &Vector3<f64>,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let nu = stack(&state.velocity_body_m_s, &state.rates_body_rad_s);
+        let v_r = state.velocity_body_m_s - state.attitude.inverse_transform_vector(wind_ned_m_s);
+        let nu_r = stack(&v_r, &state.rates_body_rad_s);
+        let total = self.vehicle.rigid_mass_matrix(density_kg_m3) * nu
+            + self.vehicle.fluid_mass_matrix(density_kg_m3) * nu_r;
+        let (p, h) = split(&total);
+        let p_ned = state.attitude * p;
+        let h_ned = state.attitude * h + state.position_ned_m.cross(&p_ned);
+        (p_ned, h_ned)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use titan_env::UniformEnv;
+
+    #[test]
+    fn quaternion_rate_matches_product() {
+        let q = UnitQuaternion::from_euler_angles(0.3, -0.2, 1.1).into_inner();
+        let w = Vector3::new(0.4, -0.1, 0.25);
+        let reference = q * Quaternion::from_imag(w) * 0.5;
+        assert!((quaternion_rate(&q, &w) - reference).norm() < 1e-16);
+    }
+
+    #[test]
+    fn rotation_matrix_matches_nalgebra_and_ignores_scale() {
+        let q = UnitQuaternion::from_euler_angles(0.3, -0.2, 1.1);
+        let r = rotation_body_to_ned(q.quaternion());
+        assert!((r - q.to_rotation_matrix().into_inner()).abs().max() < 1e-15);
+        let r2 = rotation_body_to_ned(&(q.quaternion() * 1.3));
+        assert!((r2 - r).abs().max() < 1e-15);
+    }
+
+    #[test]
+    fn hanging_at_rest_accelerates_at_g_with_added_mass() {
+        // Released from rest, level, no wind: only gravity and buoyancy act at t = 0, so
+        // M6 [dv; dw] = [m g - rho V_s g; r_P x (-rho V_s g)]. Solve it independently with a
+        // general LU on the assembled matrix and compare.
+        let model = SixDof::new(&VehicleParams::default()).unwrap();
+        let rho = 5.43;
+        let g = 1.354;
+        let env = UniformEnv::new(rho, g, Vector3::zeros());
+        let s = SixDofState::from_euler(Vector3::zeros(), Vector3::zeros(), 0.0, 0.0, 0.0);
+        let d = model.derivative(&s, &env.0);
+        let veh = model.vehicle();
+        let fb = Vector3::new(
+            0.0,
+            0.0,
+            g * (veh.solid_mass_kg() - rho * veh.payload_volume_m3()),
+        );
+        let mb =
+            veh.r_payload_m()
+                .cross(&Vector3::new(0.0, 0.0, -g * rho * veh.payload_volume_m3()));
+        let expected = veh.mass_matrix(rho).lu().solve(&stack(&fb, &mb)).unwrap();
+        assert!((d.generalized_acceleration() - expected).norm() < 1e-12);
+        // Heave: dw/dt < g because the apparent mass C cos^2(mu) ~ 9.8 kg resists.
+        assert!(d.velocity_rate_body_m_s2.z < g && d.velocity_rate_body_m_s2.z > 0.9 * g);
+    }
+}
