@@ -112,5 +112,12 @@ mission:
     heading_deg: 45.0
   max_flight_time_s: 20000.0
 
+gnc:
+  # `off` holds off_delta_a / off_delta_s: the unguided comparison.
+  mode: guided
+  off_delta_a: 0.0
+  off_delta_s: 0.0
+  rate_hz: 10.0
+
 integration:
   step_s: 0.05

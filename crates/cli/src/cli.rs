@@ -26,6 +26,8 @@ pub enum Command {
     Env(EnvArgs),
     /// Steady glide or turn of the vehicle at an altitude, with the modes of the linearised dynamics.
     Trim(TrimArgs),
+    /// Fly one case from parafoil deployment to touchdown and summarise it.
+    Run(RunArgs),
 }
 
 /// `titan-sim scenario ...`
@@ -73,4 +75,20 @@ pub struct TrimArgs {
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
+}
+
+/// `titan-sim run`
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// Scenario file (YAML); the embedded default when omitted.
+    pub file: Option<PathBuf>,
+    /// Seed of the random streams (turbulence, sensor noise).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Print the result as JSON instead of a summary.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the trajectory (one row per GNC tick) to this CSV file.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
 }

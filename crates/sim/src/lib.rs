@@ -8,10 +8,14 @@
 
 pub mod error;
 pub mod profile;
+pub mod record;
+pub mod rng;
+pub mod runner;
 pub mod scenario;
 pub mod trim;
 
 pub use error::ScenarioError;
 pub use profile::{EnvRow, env_profile};
+pub use runner::{Observer, RunEvent, RunResult, RunStatus, Sample, fly};
 pub use scenario::{Scenario, ScenarioFile};
 pub use trim::{ModeReport, TrimReport, trim_report};

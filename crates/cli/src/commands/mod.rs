@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 mod env;
+mod run;
 mod scenario;
 mod trim;
 
@@ -14,5 +15,6 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Scenario(ScenarioCommand::Show { file }) => scenario::show(file.as_deref()),
         Command::Env(args) => env::run(&args),
         Command::Trim(args) => trim::run(&args),
+        Command::Run(args) => run::run(&args),
     }
 }

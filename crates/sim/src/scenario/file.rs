@@ -11,7 +11,9 @@ use std::path::PathBuf;
 use serde::{Deserialize, Serialize};
 
 use super::raw;
-use super::units::{Finite, Fraction, NonNegative, Positive, fin, frac, nonneg, pos};
+use super::units::{
+    Finite, Fraction, NonNegative, Positive, SignedFraction, fin, frac, nonneg, pos, sfrac,
+};
 
 /// A whole scenario file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -25,6 +27,8 @@ pub struct ScenarioFile {
     pub vehicle: VehicleFile,
     /// Target, initial state at parafoil deployment and run limits.
     pub mission: MissionFile,
+    /// Guidance, navigation and control.
+    pub gnc: GncFile,
     /// Numerical integration settings.
     pub integration: IntegrationFile,
 }
@@ -36,6 +40,7 @@ impl Default for ScenarioFile {
             environment: EnvironmentFile::default(),
             vehicle: VehicleFile::default(),
             mission: MissionFile::default(),
+            gnc: GncFile::default(),
             integration: IntegrationFile::default(),
         }
     }
@@ -580,4 +585,39 @@ impl Default for IntegrationFile {
     fn default() -> Self {
         Self { step_s: pos(0.05) }
     }
+}
+
+/// `gnc:` section.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GncFile {
+    /// `guided` (default) or `off` (hold `off_delta_a` / `off_delta_s`: the unguided comparison).
+    pub mode: GncModeFile,
+    /// Asymmetric deflection held with `mode: off`, fraction of full in [-1, 1].
+    pub off_delta_a: SignedFraction,
+    /// Symmetric deflection held with `mode: off`, fraction of full in [0, 1].
+    pub off_delta_s: Fraction,
+    /// Rate of the GNC loop, Hz (10).
+    pub rate_hz: Positive,
+}
+
+impl Default for GncFile {
+    fn default() -> Self {
+        Self {
+            mode: GncModeFile::Guided,
+            off_delta_a: sfrac(0.0),
+            off_delta_s: frac(0.0),
+            rate_hz: pos(10.0),
+        }
+    }
+}
+
+/// `gnc.mode:`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum GncModeFile {
+    /// Full guidance and control.
+    Guided,
+    /// Fixed controls.
+    Off,
 }

@@ -44,6 +44,9 @@ pub struct Scenario {
     pub vehicle: VehicleParams,
     /// Seeded wind perturbations drawn by each run.
     pub perturbations: PerturbationConfig,
+    /// Guidance, navigation and control settings (the planner's lift and drag coefficients
+    /// are replaced by the 6-DOF trim at deployment when a run starts).
+    pub gnc: gnc::GncConfig,
     /// Target and initial state.
     pub mission: Mission,
     /// Integration settings.
@@ -256,6 +259,7 @@ pub fn resolve(mut file: ScenarioFile, base_dir: Option<&Path>) -> Result<Scenar
 
     let perturbations = perturbation_config(&file.environment.wind.perturbations)?;
     let vehicle = vehicle_params(&file.vehicle)?;
+    let gnc = gnc_config(&file.gnc)?;
 
     let m = &file.mission;
     let initial_altitude_m = m.initial.altitude_m.get();
@@ -298,6 +302,7 @@ pub fn resolve(mut file: ScenarioFile, base_dir: Option<&Path>) -> Result<Scenar
         environment,
         vehicle,
         perturbations,
+        gnc,
         mission,
         integration,
     })
@@ -394,4 +399,22 @@ fn vehicle_params(v: &file::VehicleFile) -> Result<VehicleParams, ScenarioError>
     };
     parafoil_dyn::Vehicle::new(&params).map_err(|e| invalid("vehicle", e))?;
     Ok(params)
+}
+
+fn gnc_config(g: &file::GncFile) -> Result<gnc::GncConfig, ScenarioError> {
+    let mut config = gnc::GncConfig {
+        rate_hz: g.rate_hz.get(),
+        ..gnc::GncConfig::default()
+    };
+    if g.mode == file::GncModeFile::Off {
+        config.mode = gnc::GncMode::Off {
+            delta_a: g.off_delta_a.get(),
+            delta_s: g.off_delta_s.get(),
+        };
+    }
+    config.validate().map_err(|e| match &e {
+        gnc::GncError::InvalidConfig { field, .. } => invalid(&format!("gnc.{field}"), &e),
+        _ => invalid("gnc", &e),
+    })?;
+    Ok(config)
 }

@@ -78,6 +78,13 @@ checked_f64!(
     "a finite number between 0 and 1"
 );
 
+checked_f64!(
+    /// A finite number in [-1, 1] (signed deflection fractions).
+    SignedFraction,
+    |v| v.is_finite() && (-1.0..=1.0).contains(&v),
+    "a finite number between -1 and 1"
+);
+
 /// Shorthand constructor for defaults written in code; the value must be valid.
 pub(crate) const fn pos(v: f64) -> Positive {
     Positive(v)
@@ -91,6 +98,11 @@ pub(crate) const fn fin(v: f64) -> Finite {
 /// Shorthand constructor for defaults written in code; the value must be >= 0.
 pub(crate) const fn nonneg(v: f64) -> NonNegative {
     NonNegative(v)
+}
+
+/// Shorthand constructor for defaults written in code; the value must be in [-1, 1].
+pub(crate) const fn sfrac(v: f64) -> SignedFraction {
+    SignedFraction(v)
 }
 
 /// Shorthand constructor for defaults written in code; the value must be in [0, 1].

@@ -1,0 +1,81 @@
+//! `titan-sim run`: one descent, summarised.
+
+use std::io::Write;
+
+use anyhow::Result;
+use titan_sim::record::CsvTrajectory;
+use titan_sim::{RunResult, fly};
+
+use crate::cli::RunArgs;
+use crate::input::{BadInput, load_scenario};
+
+/// Flies the case and prints the summary (or JSON); exit code 0 whatever the run's status.
+pub fn run(args: &RunArgs) -> Result<()> {
+    let scenario = load_scenario(args.file.as_deref())?;
+    let result = match &args.csv {
+        Some(path) => {
+            // Created before the flight, so an unwritable path fails before any work.
+            let mut recorder = CsvTrajectory::create(path).map_err(|e| BadInput(e.to_string()))?;
+            let result = fly(&scenario, args.seed, 0, &mut recorder)?;
+            recorder.finish()?;
+            result
+        }
+        None => fly(&scenario, args.seed, 0, &mut ())?,
+    };
+    let mut out = std::io::stdout().lock();
+    if args.json {
+        serde_json::to_writer_pretty(&mut out, &result)?;
+        writeln!(out)?;
+    } else {
+        write_summary(&mut out, &scenario.file.name, args.seed, &result)?;
+    }
+    Ok(())
+}
+
+fn write_summary(
+    out: &mut impl Write,
+    name: &str,
+    seed: u64,
+    r: &RunResult,
+) -> std::io::Result<()> {
+    writeln!(out, "{name}, seed {seed}: {}", r.status.as_str())?;
+    if let Some(reason) = &r.reason {
+        writeln!(out, "  reason             {reason}")?;
+    }
+    writeln!(
+        out,
+        "  deployment         {:.0} m N, {:.0} m E, {:.0} m altitude",
+        r.deploy_north_m, r.deploy_east_m, r.deploy_altitude_m
+    )?;
+    writeln!(
+        out,
+        "  landing point      {:.1} m N, {:.1} m E of the target",
+        r.landing_north_m, r.landing_east_m
+    )?;
+    writeln!(out, "  miss distance      {:.1} m", r.miss_m)?;
+    writeln!(out, "  flight time        {:.1} s", r.flight_time_s)?;
+    writeln!(
+        out,
+        "  touchdown speed    {:.2} m/s vertical, {:.2} m/s horizontal",
+        r.touchdown_vertical_m_s, r.touchdown_horizontal_m_s
+    )?;
+    writeln!(
+        out,
+        "  control usage      mean |delta_a| {:.3}, travel {:.1}, saturated {:.1}% of the time",
+        r.mean_abs_delta_a,
+        r.delta_a_travel,
+        100.0 * r.delta_a_saturated_fraction
+    )?;
+    writeln!(
+        out,
+        "  final estimates    wind error {:.2} m/s, density error {:+.2}%",
+        r.final_wind_error_m_s,
+        100.0 * r.final_density_error
+    )?;
+    let replans = r.events.iter().filter(|e| e.kind == "replan").count();
+    writeln!(out, "  timeline           ({replans} replans not listed)")?;
+    for e in r.events.iter().filter(|e| e.kind != "replan") {
+        writeln!(out, "    {:>9.1} s  {:<12} {}", e.time_s, e.kind, e.detail)?;
+    }
+    Ok(())
+}

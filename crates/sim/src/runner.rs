@@ -1,0 +1,474 @@
+//! One descent from parafoil deployment to touchdown: the multirate run loop.
+//!
+//! The GNC ticks at its own rate; between ticks the commanded deflections are held and the
+//! 6-DOF dynamics take whole RK4 steps (the step is shortened, if needed, so that a whole
+//! number of steps fits in a GNC period). Turbulence and sensor noise advance on their own
+//! clocks, never on the integration step. Touchdown is found by interpolating within the step
+//! that crosses zero altitude.
+
+use gnc::{Gnc, GncConfig, GncEventKind, Phase, SensorRngs, TruthSample};
+use nalgebra::{UnitQuaternion, Vector3};
+use parafoil_dyn::point_mass::PointMassParams;
+use parafoil_dyn::{AeroOutput, Controls, SixDof, SixDofState, trim};
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+use titan_env::{Atmosphere, EnvSample, EnvSampler, Gravity, WindPerturbation, frame};
+
+use crate::rng::{Purpose, stream};
+use crate::{Scenario, ScenarioError};
+
+/// How a run ended. A physical failure is a status, never an error.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RunStatus {
+    /// Touched down; the target was reachable.
+    Landed,
+    /// Touched down, but guidance had found the target out of reach and flew to the closest
+    /// reachable point.
+    Unreachable,
+    /// The state became non-finite or unphysical.
+    Diverged,
+    /// Still flying at the scenario's `mission.max_flight_time_s`.
+    Timeout,
+}
+
+impl RunStatus {
+    /// The snake-case name used in files (`landed`, `unreachable`, ...).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Landed => "landed",
+            Self::Unreachable => "unreachable",
+            Self::Diverged => "diverged",
+            Self::Timeout => "timeout",
+        }
+    }
+}
+
+/// Snake-case name of a guidance phase.
+pub fn phase_name(phase: Phase) -> &'static str {
+    match phase {
+        Phase::Unguided => "unguided",
+        Phase::Homing => "homing",
+        Phase::EnergyManagement => "energy_management",
+        Phase::TerminalApproach => "terminal_approach",
+        Phase::Flare => "flare",
+    }
+}
+
+/// Something that happened during a run, at a simulation time.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunEvent {
+    /// Simulation time, s since deployment.
+    pub time_s: f64,
+    /// Short machine-readable kind: `deploy`, `phase`, `replan`, `unreachable`, `reachable`,
+    /// `altimeter`, `nav_fix`, `touchdown`, `diverged`, `timeout`.
+    pub kind: &'static str,
+    /// Human-readable detail.
+    pub detail: String,
+}
+
+/// The outcome of one run: one row of a Monte Carlo table.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunResult {
+    /// How the run ended.
+    pub status: RunStatus,
+    /// Why, for a failed run.
+    pub reason: Option<String>,
+    /// Landing (or final) point, m north of the target.
+    pub landing_north_m: f64,
+    /// Landing (or final) point, m east of the target.
+    pub landing_east_m: f64,
+    /// Horizontal distance from the target, m.
+    pub miss_m: f64,
+    /// Time from deployment to touchdown (or the end of the run), s.
+    pub flight_time_s: f64,
+    /// Vertical speed at touchdown, m/s (positive down).
+    pub touchdown_vertical_m_s: f64,
+    /// Horizontal ground speed at touchdown, m/s.
+    pub touchdown_horizontal_m_s: f64,
+    /// Deployment point, m north of the target.
+    pub deploy_north_m: f64,
+    /// Deployment point, m east of the target.
+    pub deploy_east_m: f64,
+    /// Deployment altitude, m.
+    pub deploy_altitude_m: f64,
+    /// Mean of |delta_a| commanded over the flight, fraction of full deflection.
+    pub mean_abs_delta_a: f64,
+    /// Total travel of the commanded delta_a, sum of |change|, fractions of full deflection.
+    pub delta_a_travel: f64,
+    /// Fraction of the flight with |delta_a| commanded at the actuator limit.
+    pub delta_a_saturated_fraction: f64,
+    /// Horizontal wind-estimate error at the end, m/s (estimate minus truth, norm).
+    pub final_wind_error_m_s: f64,
+    /// Relative density-estimate error at the end (estimate / truth - 1).
+    pub final_density_error: f64,
+    /// Events in time order.
+    pub events: Vec<RunEvent>,
+}
+
+/// What an observer sees at each GNC tick (and at touchdown).
+#[derive(Debug, Clone, Copy)]
+pub struct Sample<'a> {
+    /// Simulation time, s.
+    pub time_s: f64,
+    /// Altitude above the reference sphere, m.
+    pub altitude_m: f64,
+    /// 6-DOF truth state.
+    pub state: &'a SixDofState,
+    /// Environment at the vehicle.
+    pub env: &'a EnvSample,
+    /// Aerodynamic forces, moments and air data.
+    pub aero: &'a AeroOutput,
+    /// Commanded deflections held until the next tick.
+    pub command: Controls,
+    /// Guidance phase.
+    pub phase: Phase,
+    /// GNC telemetry (estimates next to truth).
+    pub telemetry: &'a gnc::Telemetry,
+}
+
+/// Receives samples and events of a run; reads, never steers. `()` records nothing.
+pub trait Observer {
+    /// Called at every GNC tick and once at touchdown.
+    fn sample(&mut self, sample: &Sample<'_>);
+    /// Called for every event, in time order.
+    fn event(&mut self, _event: &RunEvent) {}
+}
+
+impl Observer for () {
+    fn sample(&mut self, _sample: &Sample<'_>) {}
+}
+
+/// Builds the GNC configuration of a scenario: its `gnc` settings, with the planning model's
+/// lift and drag coefficients taken from the 6-DOF trim at deployment.
+fn gnc_config(scenario: &Scenario, model: &SixDof, trim_state: &parafoil_dyn::Trim) -> GncConfig {
+    let mut config = scenario.gnc.clone();
+    let v = trim_state.airspeed_m_s;
+    let q_s = 0.5 * trim_state.density_kg_m3 * v * v * model.vehicle().area_m2();
+    let buoyancy_volume = config.vehicle.buoyancy_volume_m3;
+    let mass = model.vehicle().solid_mass_kg();
+    let force = (mass - trim_state.density_kg_m3 * buoyancy_volume) * trim_state.gravity_m_s2;
+    config.vehicle = PointMassParams {
+        mass_kg: mass,
+        area_m2: model.vehicle().area_m2(),
+        cl: force * trim_state.glide_angle_rad.cos() / q_s,
+        cd: force * trim_state.glide_angle_rad.sin() / q_s,
+        buoyancy_volume_m3: buoyancy_volume,
+    };
+    config
+}
+
+/// Appends the events the GNC raised during its last tick.
+fn push_gnc_events(gnc: &Gnc, events: &mut Vec<RunEvent>) {
+    for e in gnc.events() {
+        let (kind, detail) = match e.kind {
+            GncEventKind::PhaseChange { from, to } => (
+                "phase",
+                format!("{} -> {}", phase_name(from), phase_name(to)),
+            ),
+            GncEventKind::Replan {
+                reason,
+                predicted_miss_m,
+            } => (
+                "replan",
+                format!("{reason:?}, predicted miss {predicted_miss_m:.0} m"),
+            ),
+            GncEventKind::Unreachable { predicted_miss_m } => (
+                "unreachable",
+                format!("target out of reach, predicted miss {predicted_miss_m:.0} m"),
+            ),
+            GncEventKind::Reachable { predicted_miss_m } => (
+                "reachable",
+                format!("target reachable again, predicted miss {predicted_miss_m:.0} m"),
+            ),
+            GncEventKind::AltimeterLock { locked } => (
+                "altimeter",
+                if locked { "lock acquired" } else { "lock lost" }.to_owned(),
+            ),
+            GncEventKind::NavFixOutage { active } => (
+                "nav_fix",
+                if active {
+                    "outage began"
+                } else {
+                    "fixes resumed"
+                }
+                .to_owned(),
+            ),
+        };
+        events.push(RunEvent {
+            time_s: e.time_s,
+            kind,
+            detail,
+        });
+    }
+}
+
+/// Flies one descent of `scenario` with random streams of campaign `seed`, run `run`,
+/// reporting to `observer`.
+///
+/// # Errors
+/// Only for a scenario the models reject (e.g. a vehicle that cannot trim); a run that
+/// diverges or times out is an `Ok` result with that status.
+pub fn fly<O: Observer + ?Sized>(
+    scenario: &Scenario,
+    seed: u64,
+    run: u64,
+    observer: &mut O,
+) -> Result<RunResult, ScenarioError> {
+    let invalid = |field: &str, e: String| ScenarioError::Invalid {
+        field: field.to_owned(),
+        message: e,
+    };
+    let env = &scenario.environment;
+    let mission = &scenario.mission;
+    let model = SixDof::new(&scenario.vehicle).map_err(|e| invalid("vehicle", e.to_string()))?;
+
+    let p0 = mission.initial_position_ned_m;
+    let alt0 = mission.initial_altitude_m;
+    let rho0 = env.density_scale * env.atmosphere.density_kg_m3(alt0);
+    let g0 = env.gravity.gravity_m_s2(alt0);
+    let trim0 = trim(&model, rho0, g0, &Controls::NEUTRAL)
+        .map_err(|e| invalid("vehicle", format!("no trimmed glide at deployment: {e}")))?;
+    let gnc_cfg = gnc_config(scenario, &model, &trim0);
+    let mut gnc = Gnc::new(gnc_cfg).map_err(|e| invalid("gnc", e.to_string()))?;
+
+    let mut profile_rng = stream(seed, run, Purpose::WindLargeScale);
+    let mut turbulence_rng = stream(seed, run, Purpose::Turbulence);
+    let mut perturbation = WindPerturbation::new(&scenario.perturbations, &mut profile_rng)
+        .map_err(|e| invalid("environment.wind.perturbations", e.to_string()))?;
+    let mut sensor_rngs: SensorRngs<ChaCha8Rng> = SensorRngs {
+        velocity: stream(seed, run, Purpose::VelocitySensor),
+        air_data: stream(seed, run, Purpose::AirDataSensor),
+        altimeter: stream(seed, run, Purpose::Altimeter),
+        nav_fix: stream(seed, run, Purpose::NavFix),
+    };
+
+    // Deployment: the trimmed glide attitude turned to the initial heading, at the initial
+    // airspeed, carried by the local wind. The mismatch with trim is the deployment transient.
+    let (roll, pitch, _) = trim0.state.attitude.euler_angles();
+    let attitude = UnitQuaternion::from_euler_angles(roll, pitch, mission.initial_heading_rad);
+    perturbation.advance(0.0, mission.initial_airspeed_m_s, alt0, &mut turbulence_rng);
+    let wind0 = env
+        .sampler(Some(&perturbation))
+        .sample(0.0, &p0, &Vector3::zeros());
+    let air_body =
+        trim0.state.velocity_body_m_s * (mission.initial_airspeed_m_s / trim0.airspeed_m_s);
+    let mut state = SixDofState {
+        position_ned_m: p0,
+        velocity_body_m_s: air_body + attitude.inverse() * wind0.wind_ned_m_s,
+        attitude,
+        rates_body_rad_s: Vector3::zeros(),
+        deflection: Controls::NEUTRAL,
+    };
+
+    let period = gnc.period_s();
+    let substeps = (period / scenario.integration.step_s).ceil().max(1.0);
+    let h = period / substeps;
+    let substeps = substeps as usize;
+    let max_time = mission.max_flight_time_s;
+    let actuator_limit = scenario.vehicle.actuator.max_deflection;
+
+    let mut events = vec![RunEvent {
+        time_s: 0.0,
+        kind: "deploy",
+        detail: format!(
+            "parafoil deployed at {:.0} m, {:.0} m N, {:.0} m E of the target",
+            alt0, p0.x, p0.y
+        ),
+    }];
+    observer.event(&events[0]);
+    let mut t = 0.0_f64;
+    let mut ticks: u64 = 0;
+    let mut sum_abs_da = 0.0;
+    let mut travel_da = 0.0;
+    let mut saturated_ticks: u64 = 0;
+    let mut last_cmd = Controls::NEUTRAL;
+
+    let finish = |status: RunStatus,
+                  reason: Option<String>,
+                  t_end: f64,
+                  p: Vector3<f64>,
+                  v: Vector3<f64>,
+                  gnc: &Gnc,
+                  mut events: Vec<RunEvent>,
+                  ticks: u64,
+                  sums: (f64, f64, u64)| {
+        let tel = gnc.telemetry();
+        let wind_err = tel.wind_est_ned_m_s - tel.wind_true_ned_m_s;
+        let n = ticks.max(1) as f64;
+        events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+        RunResult {
+            status,
+            reason,
+            landing_north_m: p.x,
+            landing_east_m: p.y,
+            miss_m: p.x.hypot(p.y),
+            flight_time_s: t_end,
+            touchdown_vertical_m_s: -frame::climb_rate_m_s(&p, &v),
+            touchdown_horizontal_m_s: {
+                let down = frame::local_down_ned(&p);
+                (v - down * down.dot(&v)).norm()
+            },
+            deploy_north_m: p0.x,
+            deploy_east_m: p0.y,
+            deploy_altitude_m: alt0,
+            mean_abs_delta_a: sums.0 / n,
+            delta_a_travel: sums.1,
+            delta_a_saturated_fraction: sums.2 as f64 / n,
+            final_wind_error_m_s: wind_err.x.hypot(wind_err.y),
+            final_density_error: tel.density_est_kg_m3 / tel.density_true_kg_m3 - 1.0,
+            events,
+        }
+    };
+
+    loop {
+        // GNC tick on the current truth.
+        let v_ned = state.velocity_ned_m_s();
+        let sampler = env.sampler(Some(&perturbation));
+        let here = sampler.sample(t, &state.position_ned_m, &v_ned);
+        let truth = TruthSample::from_air_velocity(
+            t,
+            state.position_ned_m,
+            v_ned,
+            v_ned - here.wind_ned_m_s,
+            here.density_kg_m3,
+        );
+        let out = gnc.tick(&truth, &mut sensor_rngs);
+        let command = Controls {
+            delta_a: out.delta_a,
+            delta_s: out.delta_s,
+        };
+        ticks += 1;
+        sum_abs_da += command.delta_a.abs();
+        travel_da += (command.delta_a - last_cmd.delta_a).abs();
+        if command.delta_a.abs() >= actuator_limit - 1e-9 {
+            saturated_ticks += 1;
+        }
+        last_cmd = command;
+        let aero = model.aero(&state, &here);
+        observer.sample(&Sample {
+            time_s: t,
+            altitude_m: truth.altitude_m,
+            state: &state,
+            env: &here,
+            aero: &aero,
+            command,
+            phase: out.phase,
+            telemetry: gnc.telemetry(),
+        });
+        let before = events.len();
+        push_gnc_events(&gnc, &mut events);
+        for e in &events[before..] {
+            observer.event(e);
+        }
+
+        // Dynamics until the next tick.
+        for _ in 0..substeps {
+            let alt_before = frame::altitude_m(&state.position_ned_m);
+            let airspeed = (state.velocity_ned_m_s() - here.wind_ned_m_s).norm();
+            perturbation.advance(t + h, airspeed, alt_before, &mut turbulence_rng);
+            let next = model.step(&state, &command, t, h, &env.sampler(Some(&perturbation)));
+            let speed = next.velocity_body_m_s.norm();
+            if !next.is_finite() || speed > 1.0e3 {
+                let reason = format!(
+                    "state became {} at t = {:.2} s",
+                    if next.is_finite() {
+                        "unphysical (speed > 1 km/s)"
+                    } else {
+                        "non-finite"
+                    },
+                    t + h
+                );
+                let mut evs = events;
+                evs.push(RunEvent {
+                    time_s: t + h,
+                    kind: "diverged",
+                    detail: reason.clone(),
+                });
+                observer.event(evs.last().expect("just pushed"));
+                return Ok(finish(
+                    RunStatus::Diverged,
+                    Some(reason),
+                    t,
+                    state.position_ned_m,
+                    state.velocity_ned_m_s(),
+                    &gnc,
+                    evs,
+                    ticks,
+                    (sum_abs_da, travel_da, saturated_ticks),
+                ));
+            }
+            let alt_after = frame::altitude_m(&next.position_ned_m);
+            if alt_after <= 0.0 {
+                // Linear interpolation of the crossing within this step.
+                let f = alt_before / (alt_before - alt_after);
+                let p = state.position_ned_m.lerp(&next.position_ned_m, f);
+                let v = state.velocity_ned_m_s().lerp(&next.velocity_ned_m_s(), f);
+                let t_td = t + f * h;
+                let status = if out.unreachable {
+                    RunStatus::Unreachable
+                } else {
+                    RunStatus::Landed
+                };
+                let mut evs = events;
+                let miss = p.x.hypot(p.y);
+                evs.push(RunEvent {
+                    time_s: t_td,
+                    kind: "touchdown",
+                    detail: format!("landed {miss:.1} m from the target"),
+                });
+                observer.event(evs.last().expect("just pushed"));
+                let td_state = SixDofState {
+                    position_ned_m: p,
+                    ..next
+                };
+                let td_env = env.sampler(Some(&perturbation)).sample(t_td, &p, &v);
+                let td_aero = model.aero(&td_state, &td_env);
+                observer.sample(&Sample {
+                    time_s: t_td,
+                    altitude_m: 0.0,
+                    state: &td_state,
+                    env: &td_env,
+                    aero: &td_aero,
+                    command,
+                    phase: gnc.phase(),
+                    telemetry: gnc.telemetry(),
+                });
+                return Ok(finish(
+                    status,
+                    None,
+                    t_td,
+                    p,
+                    v,
+                    &gnc,
+                    evs,
+                    ticks,
+                    (sum_abs_da, travel_da, saturated_ticks),
+                ));
+            }
+            state = next;
+            t += h;
+        }
+        if t >= max_time {
+            let reason = format!("still flying after {max_time:.0} s");
+            let mut evs = events;
+            evs.push(RunEvent {
+                time_s: t,
+                kind: "timeout",
+                detail: reason.clone(),
+            });
+            observer.event(evs.last().expect("just pushed"));
+            return Ok(finish(
+                RunStatus::Timeout,
+                Some(reason),
+                t,
+                state.position_ned_m,
+                state.velocity_ned_m_s(),
+                &gnc,
+                evs,
+                ticks,
+                (sum_abs_da, travel_da, saturated_ticks),
+            ));
+        }
+    }
+}
