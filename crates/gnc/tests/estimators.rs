@@ -19,9 +19,18 @@ fn rngs(seed: u64) -> SensorRngs<ChaCha8Rng> {
 
 /// Straight glide at airspeed 10 m/s, gamma -0.64 rad, heading 30 deg, in `wind(h)`, sampled at
 /// 10 Hz from `h0` for `n` ticks; calls `f(truth, k)` for each tick.
-fn descend(h0: f64, n: usize, wind: impl Fn(f64) -> Vector3<f64>, mut f: impl FnMut(&TruthSample, usize)) {
+fn descend(
+    h0: f64,
+    n: usize,
+    wind: impl Fn(f64) -> Vector3<f64>,
+    mut f: impl FnMut(&TruthSample, usize),
+) {
     let (v, gamma, chi) = (10.0_f64, -0.64_f64, 30f64.to_radians());
-    let va = Vector3::new(v * gamma.cos() * chi.cos(), v * gamma.cos() * chi.sin(), -v * gamma.sin());
+    let va = Vector3::new(
+        v * gamma.cos() * chi.cos(),
+        v * gamma.cos() * chi.sin(),
+        -v * gamma.sin(),
+    );
     let mut p = Vector3::new(0.0, 0.0, -h0);
     for k in 0..n {
         let h = -p.z;
@@ -88,26 +97,32 @@ fn density_estimate_tracks_the_model_at_the_true_altitude() {
     let mut sensors = Sensors::new(SensorConfig::default()).unwrap();
     let mut est = DensityEstimator::new(DensityEstimatorConfig::default()).unwrap();
     let mut r = rngs(7);
-    let (mut sum2, mut n_hi, mut worst_hi, mut worst_lo): (f64, usize, f64, f64) = (0.0, 0, 0.0, 0.0);
+    let (mut sum2, mut n_hi, mut worst_hi, mut worst_lo): (f64, usize, f64, f64) =
+        (0.0, 0, 0.0, 0.0);
     let mut locked = 0;
-    descend(33_000.0, 60_000, |_| Vector3::zeros(), |t, _k| {
-        let m = sensors.measure(t, &mut r);
-        if let Some(h) = m.altimeter_m {
-            let rho = est.update(h);
-            locked += 1;
-            if locked <= 50 {
-                return;
+    descend(
+        33_000.0,
+        60_000,
+        |_| Vector3::zeros(),
+        |t, _k| {
+            let m = sensors.measure(t, &mut r);
+            if let Some(h) = m.altimeter_m {
+                let rho = est.update(h);
+                locked += 1;
+                if locked <= 50 {
+                    return;
+                }
+                let e = (rho / model.density_kg_m3(t.altitude_m) - 1.0).abs();
+                if t.altitude_m > 5000.0 {
+                    sum2 += e * e;
+                    n_hi += 1;
+                    worst_hi = worst_hi.max(e);
+                } else if t.altitude_m > 200.0 {
+                    worst_lo = worst_lo.max(e);
+                }
             }
-            let e = (rho / model.density_kg_m3(t.altitude_m) - 1.0).abs();
-            if t.altitude_m > 5000.0 {
-                sum2 += e * e;
-                n_hi += 1;
-                worst_hi = worst_hi.max(e);
-            } else if t.altitude_m > 200.0 {
-                worst_lo = worst_lo.max(e);
-            }
-        }
-    });
+        },
+    );
     let rms = (sum2 / n_hi as f64).sqrt();
     eprintln!("rms {rms:.4} worst {worst_hi:.4} low {worst_lo:.5}");
     assert!(n_hi > 10_000);

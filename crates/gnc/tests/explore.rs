@@ -24,11 +24,26 @@ fn explore() {
         let mut misses = vec![];
         for seed in 0..6u64 {
             let hd = seed as f64 * 1.1;
-            let o = fly(cfg.clone(), seed, -30_000.0, -30_000.0, 40_000.0, hd, logistic_wind, 20_000.0);
+            let o = fly(
+                cfg.clone(),
+                seed,
+                -30_000.0,
+                -30_000.0,
+                40_000.0,
+                hd,
+                logistic_wind,
+                20_000.0,
+            );
             misses.push(o.miss_m);
         }
         misses.sort_by(|a, b| a.partial_cmp(b).unwrap());
-        eprintln!("{name}: {:?}", misses.iter().map(|m| (m * 10.0).round() / 10.0).collect::<Vec<_>>());
+        eprintln!(
+            "{name}: {:?}",
+            misses
+                .iter()
+                .map(|m| (m * 10.0).round() / 10.0)
+                .collect::<Vec<_>>()
+        );
     }
 }
 
@@ -39,8 +54,20 @@ fn explore_one() {
         let mut c = GncConfig::default();
         c.guidance.wind_prior = WindPrior::Constant;
         c.calibration.enabled = enabled;
-        let o = fly(c, 1, -30_000.0, -30_000.0, 40_000.0, 1.1, logistic_wind, 20_000.0);
-        eprintln!("calib {enabled}: miss {:.1} landing {:?} plans {}", o.miss_m, o.landing, o.plans);
+        let o = fly(
+            c,
+            1,
+            -30_000.0,
+            -30_000.0,
+            40_000.0,
+            1.1,
+            logistic_wind,
+            20_000.0,
+        );
+        eprintln!(
+            "calib {enabled}: miss {:.1} landing {:?} plans {}",
+            o.miss_m, o.landing, o.plans
+        );
         for e in &o.events {
             if !matches!(e.kind, gnc::GncEventKind::Replan { .. }) {
                 eprintln!("   {:.1} {:?}", e.time_s, e.kind);

@@ -27,7 +27,12 @@ fn plan_with(cfg: &GuidanceConfig, wind_est: [f64; 2], s: &PlanStart) -> Plan {
     let model = PlanningModel {
         params: &params,
         density: &density,
-        wind: PlanningWind::new(cfg.wind_prior, wind_est, s.altitude_m, cfg.wind_correlation_length_m),
+        wind: PlanningWind::new(
+            cfg.wind_prior,
+            wind_est,
+            s.altitude_m,
+            cfg.wind_correlation_length_m,
+        ),
         config: cfg,
     };
     let mut out = Plan::default();
@@ -84,9 +89,16 @@ fn calm_plans_respect_the_bank_limit_and_end_at_the_target() {
         assert!(plan.complete && plan.reachable);
         assert!(plan.max_abs_bank_rad <= cfg.max_bank_rad + 1e-12);
         // Chords of 5 s average the rate; 5% covers the unsteady lift at bank onset.
-        assert!(ratio <= 1.05, "path turns faster than the bank limit allows: {ratio}");
+        assert!(
+            ratio <= 1.05,
+            "path turns faster than the bank limit allows: {ratio}"
+        );
         // The planner's own model flies the plan: it should end within 20 m of the target.
-        assert!(plan.miss_m < 20.0, "plan ends {} m from the target", plan.miss_m);
+        assert!(
+            plan.miss_m < 20.0,
+            "plan ends {} m from the target",
+            plan.miss_m
+        );
         let last = plan.waypoints.last().unwrap();
         assert_eq!(last.altitude_m, 0.0);
         assert!((last.north_m.hypot(last.east_m) - plan.miss_m).abs() < 1e-9);
@@ -98,7 +110,11 @@ fn windy_40_km_plan_loiters_downwind_and_ends_at_the_target() {
     let cfg = GuidanceConfig::default();
     // Estimate = the logistic profile at 40 km (17.7 m/s east).
     let w40 = 46.5 / (1.0 + ((45_200.0 - 40_000.0) / 10_700.0_f64).exp());
-    let plan = plan_with(&cfg, [0.0, w40], &start(-30_000.0, -30_000.0, 40_000.0, 0.0));
+    let plan = plan_with(
+        &cfg,
+        [0.0, w40],
+        &start(-30_000.0, -30_000.0, 40_000.0, 0.0),
+    );
     let l = plan.loiter.expect("tens of km of excess glide: a loiter");
     eprintln!(
         "windy: miss {:.1} m, {:?}, loiter {:?}, excess {:.0} m, max bank {:.3}",
@@ -109,7 +125,11 @@ fn windy_40_km_plan_loiters_downwind_and_ends_at_the_target() {
     assert!(l.centre_east_m > 900.0 && l.centre_north_m.abs() < 1.0);
     assert!(plan.initial_excess_m > 10_000.0);
     assert!(plan.max_abs_bank_rad <= cfg.max_bank_rad + 1e-12);
-    assert!(plan.miss_m < 20.0, "plan ends {} m from the target", plan.miss_m);
+    assert!(
+        plan.miss_m < 20.0,
+        "plan ends {} m from the target",
+        plan.miss_m
+    );
     // Phases appear in order along the plan.
     let phases: Vec<Phase> = plan.waypoints.iter().map(|w| w.phase).collect();
     assert!(phases.windows(2).all(|p| p[0] <= p[1]));
@@ -120,14 +140,25 @@ fn windy_40_km_plan_loiters_downwind_and_ends_at_the_target() {
 fn target_150_km_away_is_unreachable_and_the_plan_flies_toward_it() {
     let cfg = GuidanceConfig::default();
     let plan = plan_with(&cfg, [0.0, 0.0], &start(-150_000.0, 0.0, 40_000.0, 1.0));
-    eprintln!("far: miss {:.0} m, complete {}, {} waypoints", plan.miss_m, plan.complete, plan.waypoints.len());
+    eprintln!(
+        "far: miss {:.0} m, complete {}, {} waypoints",
+        plan.miss_m,
+        plan.complete,
+        plan.waypoints.len()
+    );
     assert!(!plan.reachable);
-    assert!(plan.complete, "the simulated glide still ends on the ground");
+    assert!(
+        plan.complete,
+        "the simulated glide still ends on the ground"
+    );
     // Hand calculation: still-air glide from 40 km at L/D 1.35 covers ~54 km, so the closest
     // reachable point is ~96 km short; allow 90-100 km.
-    assert!(plan.miss_m > 90_000.0 && plan.miss_m < 100_000.0, "{}", plan.miss_m);
+    assert!(
+        plan.miss_m > 90_000.0 && plan.miss_m < 100_000.0,
+        "{}",
+        plan.miss_m
+    );
     assert!(plan.landing_north_m > -100_000.0, "flew toward the target");
     // Bounded: one waypoint per 5 s of a ~6000 s descent, two simulations at most.
     assert!(plan.waypoints.len() < 2000);
 }
-
