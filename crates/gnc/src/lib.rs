@@ -16,6 +16,40 @@
 //! Frames and units: SI; angles in radians; positions in the NED frame at the target (x north,
 //! y east, z down), altitudes above Titan's reference sphere. The target is the NED origin.
 //! Headings and courses are measured from north toward east; positive `delta_a` turns right.
+//!
+//! Choices worth knowing (each configurable, see the config structs):
+//! * The controller steers toward the first waypoint at least `lookahead_s` of sink below the
+//!   vehicle (the paper's "nearest waypoint below the current altitude" is `lookahead_s = 0`),
+//!   with the air heading corrected for the estimated wind so the *ground track* points there.
+//! * The terminal approach is flown by a real-time law (S-turns sized by the glide distance left,
+//!   [`guidance`]) rather than by waypoints, so the last kilometres follow the current estimates.
+//! * The planner's point-mass C_L and C_D are recalibrated in flight from the measured glide
+//!   angle and airspeed in straight flight ([`calibration`]), absorbing trim and model errors.
+//! * The planning wind is the current estimate blended into an a-priori profile (default the
+//!   logistic Huygens fit) with an altitude correlation length ([`PlanningWind`]).
+//!
+//! ```
+//! use gnc::{Gnc, GncConfig, Phase, SensorRngs, TruthSample};
+//! use nalgebra::Vector3;
+//! use rand::SeedableRng;
+//! use rand_chacha::ChaCha8Rng;
+//!
+//! let mut gnc = Gnc::new(GncConfig::default()).unwrap();
+//! let mut rngs = SensorRngs {
+//!     velocity: ChaCha8Rng::seed_from_u64(1),
+//!     air_data: ChaCha8Rng::seed_from_u64(2),
+//!     altimeter: ChaCha8Rng::seed_from_u64(3),
+//!     nav_fix: ChaCha8Rng::seed_from_u64(4),
+//! };
+//! // 8 km up, 5 km south of the target, gliding north in still air.
+//! let v_air = Vector3::new(9.0, 0.0, 5.0);
+//! let truth = TruthSample::from_air_velocity(
+//!     0.0, Vector3::new(-5000.0, 0.0, -8000.0), v_air, v_air, 3.0);
+//! let out = gnc.tick(&truth, &mut rngs);
+//! assert!(out.delta_a.abs() <= 1.0 && !out.unreachable);
+//! assert!(gnc.waypoints().len() > 10);
+//! assert!(out.phase >= Phase::Homing);
+//! ```
 #![warn(missing_docs)]
 
 pub mod angles;
