@@ -18,14 +18,19 @@
 //!
 //! * |lambda| ~ 0 with psi dominant: heading (neutral);
 //! * longitudinal share (u, w, theta, q) > 1/2:
-//!   oscillatory and theta+q above u+w: pitch pendulum; oscillatory otherwise: phugoid;
-//!   real: heave subsidence if w leads, surge subsidence if u leads, pitch subsidence if
-//!   theta+q lead;
+//!   oscillatory with w >= u (angle of attack varies: the payload swings): pitch pendulum;
+//!   oscillatory with u > w (speed varies at nearly constant angle of attack): phugoid;
+//!   real: pitch subsidence if theta+q lead, else heave (w) or surge (u) subsidence;
 //! * lateral (v, phi, psi, p, r) otherwise:
 //!   oscillatory and phi+p above psi+r: roll pendulum; oscillatory otherwise: dutch roll;
-//!   real: roll subsidence if phi+p lead and the mode is faster than 1/s... (faster than the
-//!   slowest real lateral root), spiral for the slowest real lateral root, yaw/sideslip
-//!   subsidence otherwise.
+//!   real: spiral for the slowest non-zero real lateral root; roll subsidence if phi+p lead,
+//!   yaw/sideslip subsidence otherwise.
+//!
+//! For the paper's vehicle in a straight glide at Titan's surface this gives: heading (0), spiral
+//! (-0.18 /s), phugoid (period 32 s, damping 0.65), pitch pendulum (2.1 s, 0.89), and three
+//! real lateral roots (roll subsidence -1.5 /s, yaw/sideslip subsidences -4.2 and -10.8 /s:
+//! the lateral pendulum is overdamped). At 40 km the lateral pendulum becomes an oscillatory
+//! roll pendulum (2.4 s, 0.42).
 //!
 //! The classification is a label for humans; the eigenvalues and participations are the data.
 
@@ -98,7 +103,8 @@ pub struct Mode {
     pub eigenvalue_im: f64,
     /// Damped period 2 pi / Im, s (`None` for a real root).
     pub period_s: Option<f64>,
-    /// Damping ratio -Re / |lambda| (1 for a stable real root, -1 unstable, NaN at zero).
+    /// Damping ratio -Re / |lambda| (1 for a stable real root, -1 unstable, NaN for a root
+    /// below 1e-7 /s, i.e. neutral).
     pub damping_ratio: f64,
     /// Time to halve (stable) or double (unstable) the amplitude, ln 2 / |Re|, s
     /// (infinite for a neutral root).
@@ -188,7 +194,9 @@ fn classify(lambda: Complex<f64>, part: &[f64; N_STATES], slowest_lateral_real: 
     let longitudinal = u + w + theta + q;
     if longitudinal > 0.5 {
         if oscillatory {
-            if theta + q > u + w {
+            // A swinging payload changes the angle of attack (w); a phugoid trades speed (u)
+            // and flight-path angle at nearly constant angle of attack.
+            if w >= u {
                 ModeKind::PitchPendulum
             } else {
                 ModeKind::Phugoid
@@ -301,12 +309,17 @@ pub fn linearize(model: &SixDof, trim: &Trim) -> Result<Linearization, DynError>
         .map(|(lambda, part)| {
             let mag = lambda.norm();
             let oscillatory = lambda.im > 1e-6 * (1.0 + mag);
+            let neutral = mag < 1e-7;
             Mode {
                 eigenvalue_re: lambda.re,
                 eigenvalue_im: if oscillatory { lambda.im } else { 0.0 },
                 period_s: oscillatory.then(|| 2.0 * std::f64::consts::PI / lambda.im),
-                damping_ratio: -lambda.re / mag,
-                time_to_half_or_double_s: std::f64::consts::LN_2 / lambda.re.abs(),
+                damping_ratio: if neutral { f64::NAN } else { -lambda.re / mag },
+                time_to_half_or_double_s: if neutral {
+                    f64::INFINITY
+                } else {
+                    std::f64::consts::LN_2 / lambda.re.abs()
+                },
                 kind: classify(*lambda, part, slowest_lateral_real),
                 participation: *part,
             }

@@ -190,7 +190,7 @@ impl Default for ActuatorParams {
 }
 
 /// All parameters of the parafoil-payload vehicle.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VehicleParams {
     /// Canopy geometry and mass.
     pub canopy: CanopyParams,
@@ -208,6 +208,19 @@ pub struct VehicleParams {
     /// Include the air enclosed in the inflated canopy (0.09 c^2 b rho, paper section 6) as a
     /// neutrally buoyant mass moving with the canopy. Default `true`.
     pub enclosed_air: bool,
+}
+
+impl Default for VehicleParams {
+    fn default() -> Self {
+        Self {
+            canopy: CanopyParams::default(),
+            payload: PayloadParams::default(),
+            aero: AeroCoefficients::default(),
+            actuator: ActuatorParams::default(),
+            munk_moment: false,
+            enclosed_air: true,
+        }
+    }
 }
 
 fn positive(field: &'static str, value: f64) -> Result<(), DynError> {
@@ -358,6 +371,8 @@ mod tests {
     fn defaults_are_valid_and_match_table_4() {
         let p = VehicleParams::default();
         p.validate().unwrap();
+        // Switch defaults documented on the fields (PHYSICS.md section 2).
+        assert!(p.enclosed_air && !p.munk_moment);
         // Table 4: m_p = 1.4 kg is sigma S = 0.45 kg/m^2 * 3.07 m * 1.02 m = 1.409 kg.
         assert!((p.canopy.mass_kg - 0.45 * 3.07 * 1.02).abs() < 0.01);
         // Table 4: eps = 47.74 deg = b / (2 R) = 47.80 deg within the table's rounding (0.1 deg).

@@ -68,10 +68,15 @@ use crate::spd6::MassFactor;
 use crate::symmetric::{XzTensor, cross_z, z_cross};
 use crate::vehicle::Vehicle;
 
-/// Default integration step, s. The half-step test (5 km turning descent in an exponential
-/// atmosphere lands within 1 m, `tests/step_size.rs`) passes with it, it divides the 10 Hz GNC
-/// period, and RK4 stays well inside its stability limit (|λ dt| < 2.8) for the fastest mode
-/// (roll subsidence, a few 1/s at the surface).
+/// Default integration step, s.
+///
+/// * Accuracy: a 5 km turning descent in the exponential atmosphere lands 5 mm from the same
+///   descent at half the step (`tests/step_size.rs`, requirement 1 m).
+/// * Stability: the fastest root of the linearised model is ~ -11 /s at the surface (a
+///   yaw/sideslip subsidence, [`crate::linearize()`]), so |λ dt| = 0.55, well inside RK4's
+///   real-axis limit of 2.79, and the 2 s pitch pendulum is resolved with 40 steps per period
+///   for the attitude motion the sensors see.
+/// * It divides the 10 Hz GNC period.
 pub const DEFAULT_STEP_S: f64 = 0.05;
 
 /// The 6-DOF state of the parafoil-payload system.

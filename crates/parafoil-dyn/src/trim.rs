@@ -119,6 +119,60 @@ fn initial_guess(model: &SixDof, density: f64, gravity: f64, controls: &Controls
     X::new(speed * gamma.cos(), 0.0, speed * gamma.sin(), 0.0, 0.0, 0.0)
 }
 
+/// Damped Newton iteration on the residual from `x`: returns the last iterate, its residual
+/// norm and the number of iterations (the caller judges convergence).
+fn newton(
+    model: &SixDof,
+    env: &EnvSample,
+    mut x: X,
+    controls: &Controls,
+) -> Result<(X, f64, usize), DynError> {
+    let mut f = residual(model, env, &x, controls);
+    let mut norm = inf_norm(&f);
+    let mut iterations = 0;
+    // NaN-safe: a NaN residual is never converged.
+    while !(norm < TRIM_TOLERANCE || iterations >= 50) {
+        iterations += 1;
+        let mut jac = SMatrix::<f64, 6, 6>::zeros();
+        for j in 0..6 {
+            let h = 1e-6 * x[j].abs().max(1.0);
+            let mut xp = x;
+            let mut xm = x;
+            xp[j] += h;
+            xm[j] -= h;
+            let col = (residual(model, env, &xp, controls) - residual(model, env, &xm, controls))
+                / (2.0 * h);
+            jac.set_column(j, &col);
+        }
+        let Some(dx) = jac.lu().solve(&(-f)) else {
+            return Err(DynError::TrimFailed {
+                reason: "singular Jacobian",
+                residual: norm,
+            });
+        };
+        // Backtracking: accept the first step length that reduces the residual.
+        let mut lambda = 1.0;
+        let mut accepted = false;
+        for _ in 0..30 {
+            let xt = x + dx * lambda;
+            let ft = residual(model, env, &xt, controls);
+            let nt = inf_norm(&ft);
+            if nt < norm || (norm.is_nan() && nt.is_finite()) {
+                x = xt;
+                f = ft;
+                norm = nt;
+                accepted = true;
+                break;
+            }
+            lambda *= 0.5;
+        }
+        if !accepted {
+            break;
+        }
+    }
+    Ok((x, norm, iterations))
+}
+
 fn inf_norm(x: &X) -> f64 {
     x.iter().fold(
         0.0,
@@ -187,52 +241,8 @@ pub fn trim(
         x = guess;
     }
 
-    // Newton polish.
-    let mut f = residual(model, &env, &x, &controls);
-    let mut norm = inf_norm(&f);
-    let mut iterations = 0;
-    // NaN-safe: a NaN residual is never converged.
+    let (x, norm, iterations) = newton(model, &env, x, &controls)?;
     let converged = |n: f64| n < TRIM_TOLERANCE;
-    while !converged(norm) && iterations < 50 {
-        iterations += 1;
-        let mut jac = SMatrix::<f64, 6, 6>::zeros();
-        for j in 0..6 {
-            let h = 1e-6 * x[j].abs().max(1.0);
-            let mut xp = x;
-            let mut xm = x;
-            xp[j] += h;
-            xm[j] -= h;
-            let col = (residual(model, &env, &xp, &controls)
-                - residual(model, &env, &xm, &controls))
-                / (2.0 * h);
-            jac.set_column(j, &col);
-        }
-        let Some(dx) = jac.lu().solve(&(-f)) else {
-            return Err(DynError::TrimFailed {
-                reason: "singular Jacobian",
-                residual: norm,
-            });
-        };
-        // Backtracking: accept the first step length that reduces the residual.
-        let mut lambda = 1.0;
-        let mut accepted = false;
-        for _ in 0..30 {
-            let xt = x + dx * lambda;
-            let ft = residual(model, &env, &xt, &controls);
-            let nt = inf_norm(&ft);
-            if nt < norm || (nt.is_finite() && lambda == 1.0 && nt < 2.0 * norm && norm > 1e-3) {
-                x = xt;
-                f = ft;
-                norm = nt;
-                accepted = true;
-                break;
-            }
-            lambda *= 0.5;
-        }
-        if !accepted {
-            break;
-        }
-    }
     if !converged(norm) {
         return Err(DynError::TrimFailed {
             reason: "Newton iteration stalled",
@@ -277,4 +287,41 @@ pub fn trim(
         residual: norm,
         newton_iterations: iterations,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::params::VehicleParams;
+
+    #[test]
+    fn newton_alone_reaches_the_same_trim() {
+        // The Newton polish started from the crude point-mass guess (no settling) must land on
+        // the same fixed point as the full solver: both solve the same six equations.
+        let model = SixDof::new(&VehicleParams::default()).unwrap();
+        for controls in [Controls::NEUTRAL, Controls::new(0.5, 0.2)] {
+            let full = trim(&model, 5.43, 1.354, &controls).unwrap();
+            let env = UniformEnv::new(5.43, 1.354, Vector3::zeros()).0;
+            let guess = initial_guess(&model, 5.43, 1.354, &controls);
+            let (x, norm, iterations) = newton(&model, &env, guess, &controls).unwrap();
+            assert!(norm < TRIM_TOLERANCE, "residual {norm}");
+            assert!(iterations > 0);
+            let xf = unknowns_from_state(&full.state);
+            assert!((x - xf).amax() < 1e-7, "{x} vs {xf}");
+        }
+    }
+
+    #[test]
+    fn rejects_bad_arguments() {
+        let model = SixDof::new(&VehicleParams::default()).unwrap();
+        assert!(matches!(
+            trim(&model, -1.0, 1.354, &Controls::NEUTRAL),
+            Err(DynError::InvalidArgument {
+                name: "density_kg_m3",
+                ..
+            })
+        ));
+        assert!(trim(&model, 5.43, f64::NAN, &Controls::NEUTRAL).is_err());
+        assert!(trim(&model, 5.43, 1.354, &Controls::new(f64::NAN, 0.0)).is_err());
+    }
 }
