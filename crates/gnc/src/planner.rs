@@ -241,6 +241,10 @@ fn simulate(
         let d = n.hypot(e);
 
         // Phase transitions (the same rules as the real-time loop).
+        if h <= cfg.flare_altitude_m && phase < Phase::Flare {
+            phase = Phase::Flare;
+            flare_course = course;
+        }
         match phase {
             Phase::Homing | Phase::Unguided => {
                 let to_terminal = match loiter {

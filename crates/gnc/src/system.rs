@@ -626,41 +626,49 @@ impl Gnc {
         // Phase logic: the planner's rules, on the estimates.
         let mut excess = f64::NAN;
         let mut next_phase = self.phase;
-        match self.phase {
-            Phase::Homing | Phase::Unguided => {
-                excess = model.energy_excess_m(n, e, h, course);
-                match self.loiter {
-                    Some(l) => {
-                        if excess <= g.terminal_margin(d) {
-                            next_phase = Phase::TerminalApproach;
-                        } else if l.distance_m(n, e)
-                            <= g.loiter_capture_factor * model.loiter_radius_m(h)
-                        {
-                            next_phase = Phase::EnergyManagement;
+        if h <= g.flare_altitude_m && self.phase < Phase::Flare {
+            // Flare near the ground whatever the phase (also short of an unreachable target).
+            excess = model.energy_excess_m(n, e, h, course);
+            next_phase = Phase::Flare;
+            self.flare_course_rad = course;
+        } else {
+            match self.phase {
+                Phase::Homing | Phase::Unguided => {
+                    excess = model.energy_excess_m(n, e, h, course);
+                    match self.loiter {
+                        Some(l) => {
+                            if excess <= g.terminal_margin(d) {
+                                next_phase = Phase::TerminalApproach;
+                            } else if l.distance_m(n, e)
+                                <= g.loiter_capture_factor * model.loiter_radius_m(h)
+                            {
+                                next_phase = Phase::EnergyManagement;
+                            }
+                        }
+                        None => {
+                            if d <= g.terminal_entry_distance_m
+                                || self.pattern == EnergyPattern::STurns
+                            {
+                                next_phase = Phase::TerminalApproach;
+                            }
                         }
                     }
-                    None => {
-                        if d <= g.terminal_entry_distance_m || self.pattern == EnergyPattern::STurns
-                        {
-                            next_phase = Phase::TerminalApproach;
-                        }
+                }
+                Phase::EnergyManagement => {
+                    excess = model.energy_excess_m(n, e, h, course);
+                    if excess <= g.terminal_margin(d) {
+                        next_phase = Phase::TerminalApproach;
                     }
                 }
-            }
-            Phase::EnergyManagement => {
-                excess = model.energy_excess_m(n, e, h, course);
-                if excess <= g.terminal_margin(d) {
-                    next_phase = Phase::TerminalApproach;
+                Phase::TerminalApproach => {
+                    excess = model.energy_excess_m(n, e, h, course);
+                    if h <= g.flare_altitude_m {
+                        next_phase = Phase::Flare;
+                        self.flare_course_rad = course;
+                    }
                 }
+                Phase::Flare => {}
             }
-            Phase::TerminalApproach => {
-                excess = model.energy_excess_m(n, e, h, course);
-                if h <= g.flare_altitude_m {
-                    next_phase = Phase::Flare;
-                    self.flare_course_rad = course;
-                }
-            }
-            Phase::Flare => {}
         }
         if next_phase == Phase::TerminalApproach && self.phase < Phase::TerminalApproach {
             self.weave = Some(Weave::start(n, e, course));

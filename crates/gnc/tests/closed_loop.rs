@@ -150,6 +150,11 @@ fn target_150_km_away_is_reported_unreachable_and_the_run_ends() {
         .expect("an Unreachable event");
     assert_eq!(first.time_s, 0.0, "detected by the first plan");
     assert!(o.unreachable);
+    assert_eq!(
+        o.final_phase,
+        Phase::Flare,
+        "flares short of the target all the same"
+    );
     // The run ends on the ground in the normal descent time (~6000 s from 40 km), having
     // flown toward the target: still-air glide ~54 km plus ~20 km of eastward drift.
     assert!(o.time_s < 10_000.0);
