@@ -111,6 +111,9 @@ mission:
     airspeed_m_s: 22.0
     heading_deg: 45.0
   max_flight_time_s: 20000.0
+  # The Huygens-like baseline (`titan-sim mc --baseline`): the same deployment under an
+  # unguided parachute with Huygens' stabilizer mass per drag area (PHYSICS.md section 5).
+  baseline_mass_per_drag_area_kg_m2: 41.6
 
 gnc:
   # `off` holds off_delta_a / off_delta_s: the unguided comparison.
@@ -118,6 +121,34 @@ gnc:
   off_delta_a: 0.0
   off_delta_s: 0.0
   rate_hz: 10.0
+
+# What `titan-sim mc` scatters from run to run (each quantity from its own random stream).
+# Distributions: {model: fixed, value}, {model: uniform, min, max},
+# {model: normal, mean, sigma[, min][, max]}. Offsets add; `_scale` factors multiply.
+# Also available: deploy_altitude_m, deploy_heading_deg, deploy_airspeed_m_s, wind_z0_scale,
+# wind_length_scale, turbulence_scale, payload_mass_scale, lift_scale, drag_scale,
+# sensor_noise_scale.
+dispersions:
+  # The paper's Monte Carlo: deployment points on a 5 km disk about the nominal one.
+  deploy_position:
+    model: disk
+    radius_m: 5000.0
+  wind_speed_scale:
+    model: normal
+    mean: 1.0
+    sigma: 0.1
+    min: 0.6
+    max: 1.4
+  wind_meridional_m_s:
+    model: normal
+    mean: 0.0
+    sigma: 1.0
+  density_scale:
+    model: normal
+    mean: 1.0
+    sigma: 0.03
+    min: 0.85
+    max: 1.15
 
 integration:
   step_s: 0.05

@@ -6,12 +6,17 @@
 //! where a field name says `_deg`. Positions are in the North-East-Down frame at the target.
 #![warn(missing_docs)]
 
+pub mod descent;
+pub mod dispersion;
 pub mod error;
+pub mod mc;
+pub mod output;
 pub mod profile;
 pub mod record;
 pub mod rng;
 pub mod runner;
 pub mod scenario;
+pub mod stats;
 pub mod trim;
 
 pub use error::ScenarioError;

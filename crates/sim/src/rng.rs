@@ -50,6 +50,17 @@ pub fn stream(seed: u64, run: u64, purpose: Purpose) -> ChaCha8Rng {
     rng
 }
 
+/// A stream for a named quantity (e.g. a dispersed scenario parameter): its key mixes the
+/// name's FNV-1a hash into the seed, so every name has a stream of its own.
+pub fn named_stream(seed: u64, run: u64, name: &str) -> ChaCha8Rng {
+    let mut h: u64 = 0xCBF2_9CE4_8422_2325;
+    for b in name.bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01B3);
+    }
+    stream(seed ^ h.rotate_left(17), run, Purpose::Dispersions)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -30,6 +30,8 @@ pub enum RunStatus {
     Diverged,
     /// Still flying at the scenario's `mission.max_flight_time_s`.
     Timeout,
+    /// The run could not start (e.g. a dispersed vehicle with no trimmed glide).
+    Error,
 }
 
 impl RunStatus {
@@ -40,6 +42,7 @@ impl RunStatus {
             Self::Unreachable => "unreachable",
             Self::Diverged => "diverged",
             Self::Timeout => "timeout",
+            Self::Error => "error",
         }
     }
 }

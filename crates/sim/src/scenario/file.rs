@@ -29,6 +29,8 @@ pub struct ScenarioFile {
     pub mission: MissionFile,
     /// Guidance, navigation and control.
     pub gnc: GncFile,
+    /// What a Monte Carlo campaign scatters from run to run.
+    pub dispersions: crate::dispersion::DispersionsFile,
     /// Numerical integration settings.
     pub integration: IntegrationFile,
 }
@@ -41,6 +43,7 @@ impl Default for ScenarioFile {
             vehicle: VehicleFile::default(),
             mission: MissionFile::default(),
             gnc: GncFile::default(),
+            dispersions: crate::dispersion::DispersionsFile::default(),
             integration: IntegrationFile::default(),
         }
     }
@@ -513,6 +516,10 @@ pub struct MissionFile {
     pub initial: InitialFile,
     /// A run that has not touched down after this long stops with status `timeout`, s.
     pub max_flight_time_s: Positive,
+    /// Mass per drag area m / (C_D A) of the unguided parachute flown by the Huygens-like
+    /// baseline (`titan-sim mc --baseline`), kg/m^2 (41.6: Huygens' stabilizer, PHYSICS.md
+    /// section 5).
+    pub baseline_mass_per_drag_area_kg_m2: Positive,
 }
 
 impl Default for MissionFile {
@@ -521,6 +528,7 @@ impl Default for MissionFile {
             target: TargetFile::default(),
             initial: InitialFile::default(),
             max_flight_time_s: pos(20_000.0),
+            baseline_mass_per_drag_area_kg_m2: pos(41.6),
         }
     }
 }

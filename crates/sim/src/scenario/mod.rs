@@ -47,6 +47,8 @@ pub struct Scenario {
     /// Guidance, navigation and control settings (the planner's lift and drag coefficients
     /// are replaced by the 6-DOF trim at deployment when a run starts).
     pub gnc: gnc::GncConfig,
+    /// What a Monte Carlo campaign scatters (validated).
+    pub dispersions: crate::dispersion::DispersionsFile,
     /// Target and initial state.
     pub mission: Mission,
     /// Integration settings.
@@ -71,6 +73,8 @@ pub struct Mission {
     pub initial_heading_rad: f64,
     /// Maximum flight time before a `timeout` status, s.
     pub max_flight_time_s: f64,
+    /// Mass per drag area of the unguided baseline parachute, kg/m^2.
+    pub baseline_mass_per_drag_area_kg_m2: f64,
 }
 
 /// Numerical integration settings.
@@ -112,6 +116,18 @@ impl Scenario {
     pub fn to_yaml(&self) -> String {
         to_yaml(&self.file)
     }
+}
+
+/// NED depth (m) at which the point `north`, `east` (m) has spherical altitude `alt_m` (m).
+fn depth_for_altitude(north: f64, east: f64, alt_m: f64) -> f64 {
+    let r = titan_env::constants::MEAN_RADIUS_M;
+    let radial = r + alt_m;
+    r - (radial * radial - north * north - east * east).max(0.0).sqrt()
+}
+
+/// The NED position (m) `north`, `east` at spherical altitude `alt_m` (m).
+pub fn ned_at_altitude(north: f64, east: f64, alt_m: f64) -> Vector3<f64> {
+    Vector3::new(north, east, depth_for_altitude(north, east, alt_m))
 }
 
 /// Serialises a scenario file to YAML.
@@ -260,22 +276,23 @@ pub fn resolve(mut file: ScenarioFile, base_dir: Option<&Path>) -> Result<Scenar
     let perturbations = perturbation_config(&file.environment.wind.perturbations)?;
     let vehicle = vehicle_params(&file.vehicle)?;
     let gnc = gnc_config(&file.gnc)?;
+    file.dispersions
+        .validate()
+        .map_err(|(field, message)| ScenarioError::Invalid { field, message })?;
+    let dispersions = file.dispersions.clone();
 
     let m = &file.mission;
     let initial_altitude_m = m.initial.altitude_m.get();
     let north = m.initial.north_m.get();
     let east = m.initial.east_m.get();
-    // Depth such that the spherical altitude is exactly the requested one.
-    let r = titan_env::constants::MEAN_RADIUS_M;
-    let radial = r + initial_altitude_m;
-    let horizontal2 = north * north + east * east;
-    if horizontal2 >= radial * radial {
+    let radial = titan_env::constants::MEAN_RADIUS_M + initial_altitude_m;
+    if north * north + east * east >= radial * radial {
         return Err(invalid(
             "mission.initial",
             "the deployment point is farther from the target than Titan's radius",
         ));
     }
-    let down = r - (radial * radial - horizontal2).sqrt();
+    let down = depth_for_altitude(north, east, initial_altitude_m);
     let mission = Mission {
         target_latitude_rad: m.target.latitude_deg.get().to_radians(),
         target_longitude_rad: m.target.longitude_deg.get().to_radians(),
@@ -284,6 +301,7 @@ pub fn resolve(mut file: ScenarioFile, base_dir: Option<&Path>) -> Result<Scenar
         initial_airspeed_m_s: m.initial.airspeed_m_s.get(),
         initial_heading_rad: m.initial.heading_deg.get().to_radians(),
         max_flight_time_s: m.max_flight_time_s.get(),
+        baseline_mass_per_drag_area_kg_m2: m.baseline_mass_per_drag_area_kg_m2.get(),
     };
     let integration = Integration {
         step_s: file.integration.step_s.get(),
@@ -303,6 +321,7 @@ pub fn resolve(mut file: ScenarioFile, base_dir: Option<&Path>) -> Result<Scenar
         vehicle,
         perturbations,
         gnc,
+        dispersions,
         mission,
         integration,
     })

@@ -1,0 +1,470 @@
+//! Monte Carlo dispersions: distributions in the scenario file and their per-run draws.
+//!
+//! Each dispersed quantity draws from its own random stream, keyed by the campaign seed, the
+//! run index and the quantity's name (`rng::named_stream`), so run k's value of one quantity
+//! does not depend on the thread count, the shard split, or which other quantities are
+//! dispersed.
+
+use rand::Rng;
+use rand_distr::{Distribution as _, StandardNormal};
+use serde::{Deserialize, Serialize};
+
+use crate::rng::named_stream;
+
+/// A scalar distribution, chosen by `model:`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Distribution {
+    /// Always `value`.
+    Fixed {
+        /// The value, in the unit of the quantity.
+        value: f64,
+    },
+    /// Uniform in `[min, max]`.
+    Uniform {
+        /// Lower bound.
+        min: f64,
+        /// Upper bound.
+        max: f64,
+    },
+    /// Normal with `mean` and `sigma`, optionally truncated to `[min, max]` (by redrawing).
+    Normal {
+        /// Mean.
+        mean: f64,
+        /// Standard deviation (>= 0).
+        sigma: f64,
+        /// Optional lower bound.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        min: Option<f64>,
+        /// Optional upper bound.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        max: Option<f64>,
+    },
+}
+
+impl Distribution {
+    /// Checks the parameters; the message says what is wrong.
+    pub fn validate(&self) -> Result<(), String> {
+        let finite = |name: &str, v: f64| {
+            if v.is_finite() {
+                Ok(())
+            } else {
+                Err(format!("`{name}` must be finite, got {v}"))
+            }
+        };
+        match *self {
+            Self::Fixed { value } => finite("value", value),
+            Self::Uniform { min, max } => {
+                finite("min", min)?;
+                finite("max", max)?;
+                if min > max {
+                    return Err(format!("`min` ({min}) is greater than `max` ({max})"));
+                }
+                Ok(())
+            }
+            Self::Normal {
+                mean,
+                sigma,
+                min,
+                max,
+            } => {
+                finite("mean", mean)?;
+                finite("sigma", sigma)?;
+                if sigma < 0.0 {
+                    return Err(format!("`sigma` must be >= 0, got {sigma}"));
+                }
+                let lo = min.unwrap_or(f64::NEG_INFINITY);
+                let hi = max.unwrap_or(f64::INFINITY);
+                if let Some(m) = min {
+                    finite("min", m)?;
+                }
+                if let Some(m) = max {
+                    finite("max", m)?;
+                }
+                if !(lo <= mean && mean <= hi) {
+                    return Err(format!(
+                        "the bounds [{lo}, {hi}] exclude the mean {mean}"
+                    ));
+                }
+                Ok(())
+            }
+        }
+    }
+
+    /// One draw. Truncated normals redraw (at most 1000 times, then clamp: with bounds that
+    /// contain the mean the chance of getting there is below 0.5^1000).
+    pub fn sample<R: Rng + ?Sized>(&self, rng: &mut R) -> f64 {
+        match *self {
+            Self::Fixed { value } => value,
+            Self::Uniform { min, max } => min + (max - min) * rng.random::<f64>(),
+            Self::Normal {
+                mean,
+                sigma,
+                min,
+                max,
+            } => {
+                let lo = min.unwrap_or(f64::NEG_INFINITY);
+                let hi = max.unwrap_or(f64::INFINITY);
+                for _ in 0..1000 {
+                    let n: f64 = StandardNormal.sample(rng);
+                    let x = mean + sigma * n;
+                    if (lo..=hi).contains(&x) {
+                        return x;
+                    }
+                }
+                mean.clamp(lo, hi)
+            }
+        }
+    }
+}
+
+/// How the deployment (or entry) point is scattered horizontally.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
+pub enum PositionDispersion {
+    /// Not dispersed.
+    None,
+    /// Uniform over a disk of `radius_m` (m) about the nominal point (the paper's 5 km).
+    Disk {
+        /// Radius, m.
+        radius_m: f64,
+    },
+    /// Independent normal offsets north and east with `sigma_m` (m) each.
+    Normal {
+        /// Standard deviation per axis, m.
+        sigma_m: f64,
+    },
+}
+
+impl PositionDispersion {
+    /// Checks the parameters.
+    pub fn validate(&self) -> Result<(), String> {
+        match *self {
+            Self::None => Ok(()),
+            Self::Disk { radius_m: v } | Self::Normal { sigma_m: v } => {
+                if v.is_finite() && v >= 0.0 {
+                    Ok(())
+                } else {
+                    Err(format!("must be a finite number >= 0, got {v}"))
+                }
+            }
+        }
+    }
+
+    /// Offset (north, east), m.
+    pub fn sample<R: Rng + ?Sized>(&self, rng: &mut R) -> (f64, f64) {
+        match *self {
+            Self::None => (0.0, 0.0),
+            Self::Disk { radius_m } => {
+                let r = radius_m * rng.random::<f64>().sqrt();
+                let a = std::f64::consts::TAU * rng.random::<f64>();
+                (r * a.cos(), r * a.sin())
+            }
+            Self::Normal { sigma_m } => {
+                let n: f64 = StandardNormal.sample(rng);
+                let e: f64 = StandardNormal.sample(rng);
+                (sigma_m * n, sigma_m * e)
+            }
+        }
+    }
+}
+
+/// Draws `name`'s value for run `run` of campaign `seed` from its own stream.
+pub fn draw(dist: &Distribution, seed: u64, run: u64, name: &str) -> f64 {
+    dist.sample(&mut named_stream(seed, run, name))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    #[test]
+    fn bad_specs_are_rejected() {
+        assert!(
+            Distribution::Normal { mean: 1.0, sigma: -0.1, min: None, max: None }
+                .validate()
+                .is_err()
+        );
+        assert!(
+            Distribution::Normal { mean: 1.0, sigma: 0.1, min: Some(1.5), max: None }
+                .validate()
+                .unwrap_err()
+                .contains("exclude the mean")
+        );
+        assert!(Distribution::Uniform { min: 2.0, max: 1.0 }.validate().is_err());
+        assert!(PositionDispersion::Disk { radius_m: -1.0 }.validate().is_err());
+    }
+
+    #[test]
+    fn truncated_normal_stays_in_bounds_and_uniform_disk_fills_area() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let d = Distribution::Normal { mean: 0.0, sigma: 1.0, min: Some(-0.5), max: Some(2.0) };
+        for _ in 0..10_000 {
+            let x = d.sample(&mut rng);
+            assert!((-0.5..=2.0).contains(&x));
+        }
+        // Uniform disk: the fraction inside half the radius is 1/4 (area ratio), +- 4 sigma.
+        let disk = PositionDispersion::Disk { radius_m: 1000.0 };
+        let n = 40_000;
+        let inside = (0..n)
+            .filter(|_| {
+                let (a, b) = disk.sample(&mut rng);
+                a.hypot(b) < 500.0
+            })
+            .count() as f64
+            / n as f64;
+        let sigma = (0.25_f64 * 0.75 / n as f64).sqrt();
+        assert!((inside - 0.25).abs() < 4.0 * sigma, "{inside}");
+    }
+}
+
+/// `dispersions:` section of the scenario: what a Monte Carlo campaign scatters from run to
+/// run. A quantity left out (or `null`) is not dispersed. Offsets add to the nominal value;
+/// `_scale` factors multiply it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DispersionsFile {
+    /// Horizontal scatter of the deployment point (default: uniform disk of 5 km, the paper's).
+    pub deploy_position: PositionDispersion,
+    /// Offset of the deployment altitude, m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub deploy_altitude_m: Option<Distribution>,
+    /// Offset of the deployment heading, degrees.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub deploy_heading_deg: Option<Distribution>,
+    /// Offset of the deployment airspeed, m/s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub deploy_airspeed_m_s: Option<Distribution>,
+    /// Factor on the mean wind speed (W300 of the logistic profile, or every row of a table).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind_speed_scale: Option<Distribution>,
+    /// Factor on the logistic profile's reference altitude z0.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind_z0_scale: Option<Distribution>,
+    /// Factor on the logistic profile's length scale L.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind_length_scale: Option<Distribution>,
+    /// Offset of the constant meridional (northward) wind, m/s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind_meridional_m_s: Option<Distribution>,
+    /// Factor on the turbulence standard deviations (intensity).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub turbulence_scale: Option<Distribution>,
+    /// Factor on the atmosphere's density (the onboard density model is not told).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub density_scale: Option<Distribution>,
+    /// Factor on the payload mass.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub payload_mass_scale: Option<Distribution>,
+    /// Factor on the lift coefficients (C_L0, C_La, C_Lds).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lift_scale: Option<Distribution>,
+    /// Factor on the drag coefficients (C_D0, C_Da2, C_Dds and the Table 2 terms).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub drag_scale: Option<Distribution>,
+    /// Factor on every sensor noise standard deviation.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sensor_noise_scale: Option<Distribution>,
+}
+
+impl Default for DispersionsFile {
+    fn default() -> Self {
+        Self {
+            deploy_position: PositionDispersion::Disk { radius_m: 5_000.0 },
+            deploy_altitude_m: None,
+            deploy_heading_deg: None,
+            deploy_airspeed_m_s: None,
+            wind_speed_scale: Some(Distribution::Normal {
+                mean: 1.0,
+                sigma: 0.1,
+                min: Some(0.6),
+                max: Some(1.4),
+            }),
+            wind_z0_scale: None,
+            wind_length_scale: None,
+            wind_meridional_m_s: Some(Distribution::Normal {
+                mean: 0.0,
+                sigma: 1.0,
+                min: None,
+                max: None,
+            }),
+            turbulence_scale: None,
+            density_scale: Some(Distribution::Normal {
+                mean: 1.0,
+                sigma: 0.03,
+                min: Some(0.85),
+                max: Some(1.15),
+            }),
+            payload_mass_scale: None,
+            lift_scale: None,
+            drag_scale: None,
+            sensor_noise_scale: None,
+        }
+    }
+}
+
+impl DispersionsFile {
+    /// The scalar dispersions with their names, in a fixed order (the runs.csv column order).
+    pub fn scalars(&self) -> [(&'static str, Option<&Distribution>); 13] {
+        [
+            ("deploy_altitude_m", self.deploy_altitude_m.as_ref()),
+            ("deploy_heading_deg", self.deploy_heading_deg.as_ref()),
+            ("deploy_airspeed_m_s", self.deploy_airspeed_m_s.as_ref()),
+            ("wind_speed_scale", self.wind_speed_scale.as_ref()),
+            ("wind_z0_scale", self.wind_z0_scale.as_ref()),
+            ("wind_length_scale", self.wind_length_scale.as_ref()),
+            ("wind_meridional_m_s", self.wind_meridional_m_s.as_ref()),
+            ("turbulence_scale", self.turbulence_scale.as_ref()),
+            ("density_scale", self.density_scale.as_ref()),
+            ("payload_mass_scale", self.payload_mass_scale.as_ref()),
+            ("lift_scale", self.lift_scale.as_ref()),
+            ("drag_scale", self.drag_scale.as_ref()),
+            ("sensor_noise_scale", self.sensor_noise_scale.as_ref()),
+        ]
+    }
+
+    /// Checks every distribution; the error names the field (`dispersions.<name>`).
+    pub fn validate(&self) -> Result<(), (String, String)> {
+        self.deploy_position
+            .validate()
+            .map_err(|m| ("dispersions.deploy_position".to_owned(), m))?;
+        for (name, d) in self.scalars() {
+            if let Some(d) = d {
+                d.validate().map_err(|m| (format!("dispersions.{name}"), m))?;
+                let scale = name.ends_with("_scale");
+                let positive_support = match *d {
+                    Distribution::Fixed { value } => value > 0.0,
+                    Distribution::Uniform { min, .. } => min > 0.0,
+                    Distribution::Normal { min, .. } => min.is_some_and(|m| m > 0.0),
+                };
+                if scale && !positive_support {
+                    return Err((
+                        format!("dispersions.{name}"),
+                        "a scale factor must stay positive: give `min` > 0".to_owned(),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// The dispersed inputs of one run, by name, in [`DispersionsFile::scalars`] order (only the
+/// dispersed ones), preceded by the deployment offsets when the position is dispersed.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct DispersedInputs {
+    /// (column name, value) pairs.
+    pub values: Vec<(&'static str, f64)>,
+}
+
+impl DispersedInputs {
+    /// The value of `name`, if dispersed.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        self.values.iter().find(|(n, _)| *n == name).map(|&(_, v)| v)
+    }
+}
+
+/// Draws run `run`'s dispersed inputs of campaign `seed`.
+pub fn draw_inputs(spec: &DispersionsFile, seed: u64, run: u64) -> DispersedInputs {
+    let mut values = Vec::new();
+    if spec.deploy_position != PositionDispersion::None {
+        let (dn, de) = spec
+            .deploy_position
+            .sample(&mut named_stream(seed, run, "deploy_position"));
+        values.push(("deploy_offset_north_m", dn));
+        values.push(("deploy_offset_east_m", de));
+    }
+    for (name, d) in spec.scalars() {
+        if let Some(d) = d {
+            values.push((name, draw(d, seed, run, name)));
+        }
+    }
+    DispersedInputs { values }
+}
+
+/// Column names of the dispersed inputs of a spec (the same for every run).
+pub fn input_columns(spec: &DispersionsFile) -> Vec<&'static str> {
+    draw_inputs(spec, 0, 0)
+        .values
+        .into_iter()
+        .map(|(n, _)| n)
+        .collect()
+}
+
+/// The scenario of one run: `nominal` with `inputs` applied.
+pub fn apply(nominal: &crate::Scenario, inputs: &DispersedInputs) -> crate::Scenario {
+    use titan_env::WindProfile;
+
+    let mut s = nominal.clone();
+    let get = |n: &str| inputs.get(n);
+    let m = &mut s.mission;
+    let north = m.initial_position_ned_m.x + get("deploy_offset_north_m").unwrap_or(0.0);
+    let east = m.initial_position_ned_m.y + get("deploy_offset_east_m").unwrap_or(0.0);
+    // Altitudes stay above 100 m so a wild draw cannot start the run underground.
+    m.initial_altitude_m = (m.initial_altitude_m + get("deploy_altitude_m").unwrap_or(0.0)).max(100.0);
+    m.initial_position_ned_m =
+        crate::scenario::ned_at_altitude(north, east, m.initial_altitude_m);
+    m.initial_heading_rad += get("deploy_heading_deg").unwrap_or(0.0).to_radians();
+    m.initial_airspeed_m_s = (m.initial_airspeed_m_s + get("deploy_airspeed_m_s").unwrap_or(0.0)).max(1.0);
+
+    let wind = &mut s.environment.wind;
+    if let Some(k) = get("wind_speed_scale") {
+        match &mut wind.profile {
+            WindProfile::Calm => {}
+            WindProfile::Logistic(l) => l.w300_m_s *= k,
+            WindProfile::Table(t) => {
+                let rows = t
+                    .rows()
+                    .iter()
+                    .map(|r| titan_env::WindRow {
+                        north_m_s: r.north_m_s * k,
+                        east_m_s: r.east_m_s * k,
+                        ..*r
+                    })
+                    .collect();
+                // Scaling finite rows keeps them valid; keep the nominal table otherwise.
+                if let Ok(scaled) = titan_env::TabulatedWind::new(rows) {
+                    *t = scaled;
+                }
+            }
+        }
+    }
+    if let WindProfile::Logistic(l) = &mut wind.profile {
+        l.z0_m *= get("wind_z0_scale").unwrap_or(1.0);
+        l.scale_length_m *= get("wind_length_scale").unwrap_or(1.0);
+    }
+    wind.meridional_m_s += get("wind_meridional_m_s").unwrap_or(0.0);
+    if let (Some(k), Some(t)) = (get("turbulence_scale"), s.perturbations.turbulence.as_mut()) {
+        t.sigma_aloft_m_s *= k;
+        t.sigma_boundary_m_s *= k;
+    }
+    s.environment.density_scale *= get("density_scale").unwrap_or(1.0);
+    s.vehicle.payload.mass_kg *= get("payload_mass_scale").unwrap_or(1.0);
+    if let Some(k) = get("lift_scale") {
+        let a = &mut s.vehicle.aero;
+        a.cl0 *= k;
+        a.cl_alpha *= k;
+        a.cl_delta_s *= k;
+    }
+    if let Some(k) = get("drag_scale") {
+        let a = &mut s.vehicle.aero;
+        a.cd0 *= k;
+        a.cd_alpha2 *= k;
+        a.cd_delta_s *= k;
+        a.cd_inlet *= k;
+        a.cd_lines *= k;
+        a.cd_roughness *= k;
+    }
+    if let Some(k) = get("sensor_noise_scale") {
+        let sensors = &mut s.gnc.sensors;
+        sensors.velocity_sigma_m_s *= k;
+        sensors.airspeed_sigma_m_s *= k;
+        sensors.flight_path_sigma_rad *= k;
+        sensors.heading_sigma_rad *= k;
+        sensors.altimeter.relative_sigma_high *= k;
+        sensors.altimeter.relative_sigma_low *= k;
+        sensors.nav_fix.sigma_m *= k;
+    }
+    s
+}

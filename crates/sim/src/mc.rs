@@ -1,0 +1,343 @@
+//! Monte Carlo campaigns: many dispersed descents in parallel, reduced in run order.
+//!
+//! Runs are independent: run k's scenario and random streams depend only on (seed, k), so a
+//! campaign gives bit-identical rows for any thread count and any split into run ranges.
+//! Rows are collected in run order and every sum over them is sequential.
+
+use std::ops::Range;
+use std::time::Instant;
+
+use parafoil_dyn::drogue::DrogueParams;
+use rayon::prelude::*;
+use serde::Serialize;
+use titan_env::WindPerturbation;
+
+use crate::descent::{ParachuteLanding, drifting_start, parachute_landing};
+use crate::dispersion::{DispersedInputs, apply, draw_inputs};
+use crate::rng::{Purpose, stream};
+use crate::runner::{Observer, RunResult, RunStatus, fly};
+use crate::stats::{LandingStats, landing_stats, percentile};
+use crate::{Scenario, ScenarioError};
+
+/// One run of a campaign: its dispersed inputs, its result and (with `--baseline`) the
+/// unguided parachute descent from the same deployment through the same wind.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunRow {
+    /// Run index within the campaign.
+    pub run: u64,
+    /// Dispersed inputs.
+    pub inputs: DispersedInputs,
+    /// The guided (or `gnc: off`) descent.
+    pub result: RunResult,
+    /// The unguided baseline, when requested and it reached the ground.
+    pub baseline: Option<ParachuteLanding>,
+    /// CPU time of this run (machine-dependent: summary only, never in runs.csv), s.
+    pub cpu_s: f64,
+}
+
+/// Options of a campaign.
+#[derive(Debug, Clone)]
+pub struct CampaignOptions {
+    /// Campaign seed.
+    pub seed: u64,
+    /// Runs to fly (a slice `A..B` of the campaign, or `0..N`).
+    pub runs: Range<u64>,
+    /// Also fly the Huygens-like unguided baseline of each run.
+    pub baseline: bool,
+    /// Worker threads (`None`: rayon's default, one per core).
+    pub threads: Option<usize>,
+}
+
+/// Error of a campaign as a whole (bad options); a failing run is a row, not an error.
+#[derive(Debug, thiserror::Error)]
+pub enum CampaignError {
+    /// The options are invalid.
+    #[error("{0}")]
+    Options(String),
+    /// The thread pool could not be built.
+    #[error("cannot start {threads} worker threads: {message}")]
+    Threads {
+        /// Requested thread count.
+        threads: usize,
+        /// Why.
+        message: String,
+    },
+}
+
+/// Flies run `run` of campaign `seed`: dispersions drawn, scenario built, descent flown.
+pub fn fly_run(nominal: &Scenario, seed: u64, run: u64, baseline: bool) -> RunRow {
+    fly_run_observed(nominal, seed, run, baseline, &mut ())
+}
+
+/// [`fly_run`] reporting the guided descent to `observer` (for `rerun --csv`).
+pub fn fly_run_observed<O: Observer + ?Sized>(
+    nominal: &Scenario,
+    seed: u64,
+    run: u64,
+    baseline: bool,
+    observer: &mut O,
+) -> RunRow {
+    let start = Instant::now();
+    let inputs = draw_inputs(&nominal.dispersions, seed, run);
+    let scenario = apply(nominal, &inputs);
+    let result =
+        fly(&scenario, seed, run, observer).unwrap_or_else(|e| error_result(&scenario, &e));
+    let baseline = baseline.then(|| baseline_landing(&scenario, seed, run)).flatten();
+    RunRow {
+        run,
+        inputs,
+        result,
+        baseline,
+        cpu_s: start.elapsed().as_secs_f64(),
+    }
+}
+
+fn error_result(s: &Scenario, e: &ScenarioError) -> RunResult {
+    let p = s.mission.initial_position_ned_m;
+    RunResult {
+        status: RunStatus::Error,
+        reason: Some(e.to_string()),
+        landing_north_m: f64::NAN,
+        landing_east_m: f64::NAN,
+        miss_m: f64::NAN,
+        flight_time_s: 0.0,
+        touchdown_vertical_m_s: f64::NAN,
+        touchdown_horizontal_m_s: f64::NAN,
+        deploy_north_m: p.x,
+        deploy_east_m: p.y,
+        deploy_altitude_m: s.mission.initial_altitude_m,
+        mean_abs_delta_a: 0.0,
+        delta_a_travel: 0.0,
+        delta_a_saturated_fraction: 0.0,
+        final_wind_error_m_s: f64::NAN,
+        final_density_error: f64::NAN,
+        events: Vec::new(),
+    }
+}
+
+/// The Huygens-like baseline: the same deployment flown to the ground under an unguided
+/// parachute of the scenario's `mission.baseline_mass_per_drag_area_kg_m2`, through the same
+/// wind realisation (same random streams as the guided run).
+pub fn baseline_landing(s: &Scenario, seed: u64, run: u64) -> Option<ParachuteLanding> {
+    let mass = s.vehicle.canopy.mass_kg + s.vehicle.payload.mass_kg;
+    let params =
+        DrogueParams::from_mass_per_drag_area(mass, s.mission.baseline_mass_per_drag_area_kg_m2)
+            .ok()?;
+    let mut profile_rng = stream(seed, run, Purpose::WindLargeScale);
+    let mut turbulence_rng = stream(seed, run, Purpose::Turbulence);
+    let mut perturbation = WindPerturbation::new(&s.perturbations, &mut profile_rng).ok()?;
+    let start = drifting_start(
+        &s.environment,
+        &perturbation,
+        &params,
+        s.mission.initial_position_ned_m,
+    );
+    parachute_landing(
+        &s.environment,
+        &mut perturbation,
+        &mut turbulence_rng,
+        &params,
+        start,
+        10.0 * s.mission.max_flight_time_s,
+    )
+}
+
+/// Flies the campaign's runs in parallel and returns the rows in run order. `progress` is
+/// called once per finished run (from worker threads).
+pub fn run_campaign(
+    scenario: &Scenario,
+    options: &CampaignOptions,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<RunRow>, CampaignError> {
+    if options.runs.is_empty() {
+        return Err(CampaignError::Options(format!(
+            "the run range {}..{} is empty",
+            options.runs.start, options.runs.end
+        )));
+    }
+    let work = || {
+        options
+            .runs
+            .clone()
+            .into_par_iter()
+            .map(|run| {
+                let row = fly_run(scenario, options.seed, run, options.baseline);
+                progress();
+                row
+            })
+            .collect::<Vec<_>>()
+    };
+    match options.threads {
+        None => Ok(work()),
+        Some(threads) => {
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .map_err(|e| CampaignError::Threads {
+                    threads,
+                    message: e.to_string(),
+                })?;
+            Ok(pool.install(work))
+        }
+    }
+}
+
+/// Counts of runs by status.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct StatusCounts {
+    /// Landed (target reachable).
+    pub landed: usize,
+    /// Landed after guidance found the target out of reach.
+    pub unreachable: usize,
+    /// Diverged.
+    pub diverged: usize,
+    /// Timed out.
+    pub timeout: usize,
+    /// Could not start.
+    pub error: usize,
+}
+
+/// Machine-dependent timing of a campaign.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Timing {
+    /// Wall time of the whole campaign, s.
+    pub wall_s: f64,
+    /// Worker threads used.
+    pub threads: usize,
+    /// Mean CPU time per run, s.
+    pub cpu_per_run_mean_s: f64,
+    /// 95th percentile of the CPU time per run, s.
+    pub cpu_per_run_p95_s: f64,
+    /// Sum of per-run CPU time / (wall time x threads).
+    pub parallel_efficiency: f64,
+}
+
+/// Guided-versus-unguided comparison.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BaselineComparison {
+    /// Statistics of the unguided landings.
+    pub unguided: LandingStats,
+    /// Median miss of the unguided descents minus that of the guided ones, m: the reduction
+    /// of the delivery error (the paper's goal: at least 100 km from a Huygens-like entry).
+    pub delivery_error_reduction_m: f64,
+    /// 99th-percentile miss, unguided minus guided, m.
+    pub r99_reduction_m: f64,
+}
+
+/// `summary.json` of a campaign.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    /// Scenario name.
+    pub scenario: String,
+    /// Campaign seed.
+    pub seed: u64,
+    /// First run index.
+    pub run_start: u64,
+    /// One past the last run index.
+    pub run_end: u64,
+    /// Number of runs.
+    pub runs: usize,
+    /// Runs that touched down with the target reachable (status `landed`).
+    pub ok: usize,
+    /// Runs by status.
+    pub status_counts: StatusCounts,
+    /// Statistics of every landing point (status `landed` and `unreachable`).
+    pub landing: Option<LandingStats>,
+    /// Median distance from the target, m (the same as `landing.cep50_target_m`).
+    pub cep50_target_m: Option<f64>,
+    /// The 99% ellipse (the same as `landing.ellipses[3]`).
+    pub ellipse_99: Option<crate::stats::Ellipse>,
+    /// With `--baseline`: the unguided comparison.
+    pub baseline: Option<BaselineComparison>,
+    /// Timing (absent from merged results' reproducibility checks).
+    pub timing: Option<Timing>,
+}
+
+/// What the summary needs of a run (also rebuilt from runs.csv when merging slices).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Outcome {
+    /// Run index.
+    pub run: u64,
+    /// Status.
+    pub status: RunStatus,
+    /// Landing point (north, east), m.
+    pub landing: (f64, f64),
+    /// Baseline landing point (north, east), m.
+    pub baseline: Option<(f64, f64)>,
+}
+
+impl From<&RunRow> for Outcome {
+    fn from(r: &RunRow) -> Self {
+        Self {
+            run: r.run,
+            status: r.result.status,
+            landing: (r.result.landing_north_m, r.result.landing_east_m),
+            baseline: r.baseline.map(|b| (b.north_m, b.east_m)),
+        }
+    }
+}
+
+/// Reduces outcomes (in run order) to the campaign summary.
+pub fn summarize(
+    scenario_name: &str,
+    seed: u64,
+    rows: &[Outcome],
+    timing: Option<Timing>,
+) -> Summary {
+    let mut counts = StatusCounts::default();
+    for r in rows {
+        match r.status {
+            RunStatus::Landed => counts.landed += 1,
+            RunStatus::Unreachable => counts.unreachable += 1,
+            RunStatus::Diverged => counts.diverged += 1,
+            RunStatus::Timeout => counts.timeout += 1,
+            RunStatus::Error => counts.error += 1,
+        }
+    }
+    let points: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| matches!(r.status, RunStatus::Landed | RunStatus::Unreachable))
+        .map(|r| r.landing)
+        .collect();
+    let landing = landing_stats(&points);
+    let baseline_points: Vec<(f64, f64)> = rows
+        .iter()
+        .filter_map(|r| r.baseline)
+        .collect();
+    let baseline = landing_stats(&baseline_points).and_then(|unguided| {
+        let guided = landing.as_ref()?;
+        Some(BaselineComparison {
+            delivery_error_reduction_m: unguided.cep50_target_m - guided.cep50_target_m,
+            r99_reduction_m: unguided.r99_m - guided.r99_m,
+            unguided,
+        })
+    });
+    Summary {
+        scenario: scenario_name.to_owned(),
+        seed,
+        run_start: rows.first().map_or(0, |r| r.run),
+        run_end: rows.last().map_or(0, |r| r.run + 1),
+        runs: rows.len(),
+        ok: counts.landed,
+        status_counts: counts,
+        cep50_target_m: landing.as_ref().map(|l| l.cep50_target_m),
+        ellipse_99: landing.as_ref().map(|l| l.ellipses[3]),
+        landing,
+        baseline,
+        timing,
+    }
+}
+
+/// Timing of a campaign from its rows and wall time.
+pub fn timing(rows: &[RunRow], wall_s: f64, threads: usize) -> Timing {
+    let mut cpu: Vec<f64> = rows.iter().map(|r| r.cpu_s).collect();
+    let total: f64 = cpu.iter().sum();
+    cpu.sort_by(f64::total_cmp);
+    Timing {
+        wall_s,
+        threads,
+        cpu_per_run_mean_s: total / rows.len().max(1) as f64,
+        cpu_per_run_p95_s: percentile(&cpu, 95.0),
+        parallel_efficiency: total / (wall_s * threads as f64),
+    }
+}

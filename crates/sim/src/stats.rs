@@ -1,0 +1,211 @@
+//! Landing-dispersion statistics as EDL teams report them (PHYSICS.md section 7).
+
+use nalgebra::{Matrix2, SymmetricEigen, Vector2};
+use serde::Serialize;
+
+/// Probabilities of the reported ellipses.
+pub const ELLIPSE_PROBABILITIES: [f64; 4] = [0.50, 0.90, 0.95, 0.99];
+
+/// A p-probability ellipse of a 2-D Gaussian fitted to the landing points.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Ellipse {
+    /// Probability p the ellipse would hold for a Gaussian.
+    pub probability: f64,
+    /// sqrt(-2 ln(1 - p)): the semi-axes are k sigma_major, k sigma_minor.
+    pub k: f64,
+    /// Semi-major axis, m.
+    pub semi_major_m: f64,
+    /// Semi-minor axis, m.
+    pub semi_minor_m: f64,
+    /// Azimuth of the major axis, degrees clockwise from north, in [0, 180).
+    pub azimuth_deg: f64,
+    /// Fraction of the landing points actually inside.
+    pub fraction_inside: f64,
+}
+
+/// Summary statistics of a set of landing points (NED at the target, m).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LandingStats {
+    /// Number of landing points.
+    pub count: usize,
+    /// Mean landing point, m north.
+    pub mean_north_m: f64,
+    /// Mean landing point, m east.
+    pub mean_east_m: f64,
+    /// Sample covariance [[nn, ne], [ne, ee]], m^2.
+    pub covariance_m2: [[f64; 2]; 2],
+    /// 50/90/95/99% ellipses about the mean.
+    pub ellipses: Vec<Ellipse>,
+    /// Median distance from the target (accuracy), m.
+    pub cep50_target_m: f64,
+    /// Median distance from the mean landing point (precision), m.
+    pub cep50_mean_m: f64,
+    /// 90th percentile of the distance from the target, m.
+    pub r90_m: f64,
+    /// 95th percentile of the distance from the target, m.
+    pub r95_m: f64,
+    /// 99th percentile of the distance from the target, m.
+    pub r99_m: f64,
+    /// Miss-distance percentiles (p, metres) for p = 0, 10, 25, 50, 75, 90, 95, 99, 100.
+    pub miss_percentiles_m: Vec<(f64, f64)>,
+}
+
+/// Percentile `p` in [0, 100] of sorted data, linear between order statistics (numpy's default).
+pub fn percentile(sorted: &[f64], p: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    let rank = (p / 100.0).clamp(0.0, 1.0) * (sorted.len() - 1) as f64;
+    let lo = rank.floor() as usize;
+    let hi = rank.ceil() as usize;
+    sorted[lo] + (sorted[hi] - sorted[lo]) * (rank - lo as f64)
+}
+
+fn sorted(mut v: Vec<f64>) -> Vec<f64> {
+    v.sort_by(f64::total_cmp);
+    v
+}
+
+/// Statistics of `points` (north, east), m. Sums run sequentially in the given order, so the
+/// result does not depend on how the points were computed.
+pub fn landing_stats(points: &[(f64, f64)]) -> Option<LandingStats> {
+    let n = points.len();
+    if n == 0 {
+        return None;
+    }
+    let nf = n as f64;
+    let (sn, se) = points
+        .iter()
+        .fold((0.0, 0.0), |(a, b), &(x, y)| (a + x, b + y));
+    let mean = Vector2::new(sn / nf, se / nf);
+    let mut c = Matrix2::zeros();
+    for &(x, y) in points {
+        let d = Vector2::new(x, y) - mean;
+        c += d * d.transpose();
+    }
+    if n > 1 {
+        c /= nf - 1.0;
+    }
+    let eig = SymmetricEigen::new(c);
+    let (i_major, i_minor) = if eig.eigenvalues[0] >= eig.eigenvalues[1] {
+        (0, 1)
+    } else {
+        (1, 0)
+    };
+    let var_major = eig.eigenvalues[i_major].max(0.0);
+    let var_minor = eig.eigenvalues[i_minor].max(0.0);
+    let axis = eig.eigenvectors.column(i_major);
+    let mut azimuth = axis[1].atan2(axis[0]).to_degrees();
+    azimuth = azimuth.rem_euclid(180.0);
+    // Mahalanobis distance^2 of each point, for the fraction inside each ellipse.
+    let inv = c.try_inverse();
+    let d2: Vec<f64> = points
+        .iter()
+        .map(|&(x, y)| {
+            let d = Vector2::new(x, y) - mean;
+            inv.map_or(f64::INFINITY, |m| (d.transpose() * m * d)[(0, 0)])
+        })
+        .collect();
+    let ellipses = ELLIPSE_PROBABILITIES
+        .iter()
+        .map(|&p| {
+            let k = (-2.0 * (1.0 - p).ln()).sqrt();
+            let inside = d2.iter().filter(|&&v| v <= k * k).count();
+            Ellipse {
+                probability: p,
+                k,
+                semi_major_m: k * var_major.sqrt(),
+                semi_minor_m: k * var_minor.sqrt(),
+                azimuth_deg: azimuth,
+                fraction_inside: inside as f64 / nf,
+            }
+        })
+        .collect();
+    let miss = sorted(points.iter().map(|&(x, y)| x.hypot(y)).collect());
+    let about_mean = sorted(
+        points
+            .iter()
+            .map(|&(x, y)| (x - mean.x).hypot(y - mean.y))
+            .collect(),
+    );
+    Some(LandingStats {
+        count: n,
+        mean_north_m: mean.x,
+        mean_east_m: mean.y,
+        covariance_m2: [[c[(0, 0)], c[(0, 1)]], [c[(1, 0)], c[(1, 1)]]],
+        ellipses,
+        cep50_target_m: percentile(&miss, 50.0),
+        cep50_mean_m: percentile(&about_mean, 50.0),
+        r90_m: percentile(&miss, 90.0),
+        r95_m: percentile(&miss, 95.0),
+        r99_m: percentile(&miss, 99.0),
+        miss_percentiles_m: [0.0, 10.0, 25.0, 50.0, 75.0, 90.0, 95.0, 99.0, 100.0]
+            .iter()
+            .map(|&p| (p, percentile(&miss, p)))
+            .collect(),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, StandardNormal};
+
+    /// Samples of a Gaussian with sigma_major 3000 m along azimuth 30 deg and sigma_minor 800 m.
+    fn gaussian(n: usize) -> Vec<(f64, f64)> {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let az = 30.0_f64.to_radians();
+        (0..n)
+            .map(|_| {
+                let a: f64 = StandardNormal.sample(&mut rng);
+                let b: f64 = StandardNormal.sample(&mut rng);
+                let (u, v) = (3000.0 * a, 800.0 * b);
+                (
+                    100.0 + u * az.cos() - v * az.sin(),
+                    -50.0 + u * az.sin() + v * az.cos(),
+                )
+            })
+            .collect()
+    }
+
+    #[test]
+    fn ellipses_of_a_known_gaussian() {
+        let s = landing_stats(&gaussian(100_000)).unwrap();
+        let e99 = s.ellipses[3];
+        // PHYSICS.md section 7: k(99%) = 3.0349; 99% +- 0.5% of the samples inside.
+        assert!((e99.k - 3.0349).abs() < 1e-4);
+        assert!((e99.fraction_inside - 0.99).abs() < 0.005, "{}", e99.fraction_inside);
+        assert!((s.ellipses[0].fraction_inside - 0.50).abs() < 0.005);
+        // Semi-axes within 1.5% of k sigma, azimuth within 1 degree.
+        assert!((e99.semi_major_m / (3.0349 * 3000.0) - 1.0).abs() < 0.015);
+        assert!((e99.semi_minor_m / (3.0349 * 800.0) - 1.0).abs() < 0.015);
+        assert!((e99.azimuth_deg - 30.0).abs() < 1.0, "{}", e99.azimuth_deg);
+        assert!((s.mean_north_m - 100.0).abs() < 30.0 && (s.mean_east_m + 50.0).abs() < 30.0);
+    }
+
+    #[test]
+    fn cep_of_a_circular_gaussian() {
+        // Circular Gaussian: CEP50 = sigma sqrt(2 ln 2) = 1.1774 sigma (Rayleigh median).
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let pts: Vec<(f64, f64)> = (0..100_000)
+            .map(|_| {
+                let a: f64 = StandardNormal.sample(&mut rng);
+                let b: f64 = StandardNormal.sample(&mut rng);
+                (10.0 * a, 10.0 * b)
+            })
+            .collect();
+        let s = landing_stats(&pts).unwrap();
+        assert!((s.cep50_target_m / 11.774 - 1.0).abs() < 0.01, "{}", s.cep50_target_m);
+        // R99: sigma sqrt(-2 ln 0.01) = 30.349.
+        assert!((s.r99_m / 30.349 - 1.0).abs() < 0.02, "{}", s.r99_m);
+    }
+
+    #[test]
+    fn percentile_interpolates_like_numpy() {
+        let v = [1.0, 2.0, 3.0, 4.0];
+        assert_eq!(percentile(&v, 50.0), 2.5);
+        assert_eq!(percentile(&v, 100.0), 4.0);
+        assert_eq!(percentile(&v, 0.0), 1.0);
+    }
+}
