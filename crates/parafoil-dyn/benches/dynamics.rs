@@ -79,10 +79,7 @@ fn rk4_step(bencher: divan::Bencher) {
     });
 }
 
-fn main() {
-    divan::main();
-}
-
+/// One sample of the inline environment (two exponentials, a square root, two divisions).
 #[divan::bench(sample_count = 200, sample_size = 500)]
 fn env_sample(bencher: divan::Bencher) {
     let (_, s) = setup();
@@ -91,22 +88,31 @@ fn env_sample(bencher: divan::Bencher) {
     bencher.bench_local(|| env.sample(0.0, black_box(&s.position_ned_m), black_box(&v)));
 }
 
-#[divan::bench(sample_count = 200, sample_size = 500)]
-fn aero_only(bencher: divan::Bencher) {
-    let (model, s) = setup();
-    bencher.bench_local(|| {
-        parafoil_dyn::aerodynamics(
-            model.vehicle(),
-            black_box(&s.velocity_body_m_s),
-            black_box(&s.rates_body_rad_s),
-            black_box(&s.deflection),
-            black_box(3.5),
-        )
-    });
-}
-
+/// Mass matrix at one density and its Cholesky factor: once per step.
 #[divan::bench(sample_count = 200, sample_size = 500)]
 fn mass_matrix_factor(bencher: divan::Bencher) {
     let (model, _) = setup();
     bencher.bench_local(|| model.mass_matrix(black_box(3.5)).unwrap());
+}
+
+/// The same step with a constant environment: the difference to `rk4_step` is the cost of the
+/// four realistic environment samples.
+#[divan::bench(sample_count = 200, sample_size = 500)]
+fn rk4_step_uniform_env(bencher: divan::Bencher) {
+    let (model, s) = setup();
+    let env = titan_env::UniformEnv::new(3.5, 1.34, Vector3::new(0.0, 3.0, 0.0));
+    let cmd = Controls::new(0.3, 0.1);
+    bencher.bench_local(|| {
+        model.step(
+            black_box(&s),
+            black_box(&cmd),
+            0.0,
+            DEFAULT_STEP_S,
+            black_box(&env),
+        )
+    });
+}
+
+fn main() {
+    divan::main();
 }

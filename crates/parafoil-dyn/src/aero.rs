@@ -102,9 +102,9 @@ pub(crate) fn aerodynamics_at(
     let airspeed = v2.sqrt();
     let (canopy_force, canopy_moment, alpha, beta, qbar) = if airspeed > MIN_AIRSPEED_M_S {
         let inv_v = 1.0 / airspeed;
-        // atan is several times cheaper than atan2 and equal to it for forward flow.
+        // For forward flow atan2(z, x) = atan(z / x); the inline atan avoids a libm call.
         let alpha = if vc.x > 0.0 {
-            (vc.z / vc.x).atan()
+            atan(vc.z / vc.x)
         } else {
             vc.z.atan2(vc.x)
         };
@@ -161,8 +161,58 @@ pub(crate) fn aerodynamics_at(
     }
 }
 
+/// Arc tangent, rad, to within 2 ulp: Moshier's Cephes `atan` (range reduction at tan(3 pi/8)
+/// and 0.66, then a degree 4/5 rational approximation in x^2). Inlined because it sits on the
+/// derivative's critical path, where the libm call costs about twice as much.
+#[inline]
+pub(crate) fn atan(x: f64) -> f64 {
+    const T3P8: f64 = 2.414_213_562_373_095; // tan(3 pi / 8)
+    const MOREBITS: f64 = 6.123_233_995_736_766e-17;
+    const P: [f64; 5] = [
+        -8.750_608_600_031_904e-1,
+        -1.615_753_718_733_365e1,
+        -7.500_855_792_314_705e1,
+        -1.228_866_684_490_136_2e2,
+        -6.485_021_904_942_025e1,
+    ];
+    const Q: [f64; 5] = [
+        2.485_846_490_142_306_3e1,
+        1.650_270_098_316_988_6e2,
+        4.328_810_604_912_903e2,
+        4.853_903_996_359_137e2,
+        1.945_506_571_482_614e2,
+    ];
+    let a = x.abs();
+    let (base, t, extra) = if a > T3P8 {
+        (std::f64::consts::FRAC_PI_2, -1.0 / a, MOREBITS)
+    } else if a <= 0.66 {
+        (0.0, a, 0.0)
+    } else {
+        (std::f64::consts::FRAC_PI_4, (a - 1.0) / (a + 1.0), 0.5 * MOREBITS)
+    };
+    let z = t * t;
+    let p = (((P[0] * z + P[1]) * z + P[2]) * z + P[3]) * z + P[4];
+    let q = ((((z + Q[0]) * z + Q[1]) * z + Q[2]) * z + Q[3]) * z + Q[4];
+    let r = base + (t * (z * p / q) + t + extra);
+    r.copysign(x)
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn inline_atan_matches_libm() {
+        // Dense sweep over all three reduction ranges and both signs; relative error within
+        // 4 ulp of libm's correctly rounded-ish result.
+        for i in -20_000..=20_000 {
+            let x = (i as f64 / 2000.0).powi(3);
+            let (ours, reference) = (super::atan(x), x.atan());
+            let err = (ours - reference).abs();
+            assert!(err <= 4.0 * f64::EPSILON * reference.abs(), "x {x}: {ours} vs {reference}");
+        }
+        assert_eq!(super::atan(0.0), 0.0);
+        assert!((super::atan(1e300) - std::f64::consts::FRAC_PI_2).abs() < 1e-16);
+    }
+
     use super::*;
     use crate::params::VehicleParams;
 

@@ -55,6 +55,11 @@
 //! step), used by all four stages for the inertial terms; the aerodynamic and buoyancy loads use
 //! each stage's own environment sample. Actuator deflections advance once per step
 //! ([`crate::actuator`]) and are interpolated linearly across the stages.
+//!
+//! The derivative evaluates the momenta with the structured forms of [`crate::symmetric`] (the
+//! vehicle is mirror-symmetric about its x-z plane, so the factor is two 3x3 L D L^T blocks,
+//! [`crate::spd6`]); [`SixDof::kinetic_energy_j`] and [`SixDof::momentum_ned`] use the full 6x6
+//! matrices instead, so the conservation tests compare two independent codings.
 
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3, Vector6};
 use titan_env::{EnvSample, EnvSampler};
@@ -505,10 +510,11 @@ impl SixDof {
         }
     }
 
-    /// One RK4 step of `dt_s` (s) from `state` at time `t_s` (s) with the deflection command
-    /// `command` held over the step, sampling `env` at each stage's time, position and NED
-    /// velocity. Allocation-free. Returns a non-finite state if the step-start density is
-    /// negative or not finite (the runner reports that as a failed run).
+    /// One RK4 step of `dt_s` (s, > 0; [`DEFAULT_STEP_S`] recommended) from `state` at time
+    /// `t_s` (s) with the deflection command `command` held over the step, sampling `env` at
+    /// each stage's time, position and NED velocity. Allocation-free. Returns a non-finite state
+    /// if the step-start density is negative or not finite (the runner reports that as a failed
+    /// run).
     pub fn step<E: EnvSampler + ?Sized>(
         &self,
         state: &SixDofState,

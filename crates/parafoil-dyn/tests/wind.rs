@@ -75,3 +75,77 @@ fn constant_wind_shifts_track_by_w_t() {
         }
     }
 }
+
+/// Uniformly accelerating wind W(t) = a t, no gravity.
+struct AcceleratingWind {
+    density: f64,
+    a: Vector3<f64>,
+}
+
+impl titan_env::EnvSampler for AcceleratingWind {
+    fn sample(&self, t: f64, _p: &Vector3<f64>, _v: &Vector3<f64>) -> titan_env::EnvSample {
+        titan_env::EnvSample {
+            density_kg_m3: self.density,
+            gravity_ned_m_s2: Vector3::zeros(),
+            wind_ned_m_s: self.a * t,
+            wind_rate_ned_m_s2: self.a,
+        }
+    }
+}
+
+#[test]
+fn neutrally_buoyant_body_is_carried_by_an_accelerating_fluid() {
+    // Classical result (e.g. Auton, Hunt & Prud'homme 1988): a body whose mass equals the mass
+    // of fluid it displaces, in a uniformly accelerating ideal fluid, accelerates with the fluid
+    // whatever its added-mass tensor: (m + M_a) dv/dt = (rho V + M_a) a. Here the payload box
+    // (0.125 m^3) weighs rho V_s = 0.5 kg at rho = 4 kg/m^3, the canopy shell is negligible
+    // (1e-9 kg) and the enclosed air is neutrally buoyant by construction; aerodynamics off.
+    // This exercises the wind-rate terms: the apparent-mass M_a dW/dt, the Froude-Krylov forces
+    // on the payload and the enclosed air, and their moments about B.
+    let mut params = common::no_aero_params();
+    params.payload.mass_kg = 0.5;
+    params.canopy.mass_kg = 1e-9;
+    let model = SixDof::new(&params).unwrap();
+    let env = AcceleratingWind {
+        density: 4.0,
+        a: Vector3::new(0.3, -0.2, 0.1),
+    };
+    let mut s = SixDofState {
+        position_ned_m: Vector3::zeros(),
+        velocity_body_m_s: Vector3::zeros(),
+        attitude: UnitQuaternion::from_euler_angles(0.3, -0.2, 0.7),
+        rates_body_rad_s: Vector3::zeros(),
+        deflection: Controls::NEUTRAL,
+    };
+    let dt = DEFAULT_STEP_S;
+    let n = 400;
+    for i in 0..n {
+        s = model.step(&s, &Controls::NEUTRAL, i as f64 * dt, dt, &env);
+    }
+    let t = n as f64 * dt;
+    // Exact: v = a t, x = a t^2 / 2, no rotation. RK4 integrates polynomials of degree <= 4
+    // exactly, so the only errors are round-off and the 1e-9 kg canopy's torque: ~m_c r_K a =
+    // 1e-9 N m on a pitch inertia ~10 kg m^2 (enclosed air at 2.9 m), i.e. ~2e-9 rad/s after
+    // 20 s; tolerance 1e-8 rad/s.
+    let v = s.velocity_ned_m_s();
+    assert!((v - env.a * t).norm() < 1e-8 * (env.a * t).norm(), "v {v}");
+    assert!((s.position_ned_m - env.a * (0.5 * t * t)).norm() < 1e-7);
+    assert!(
+        s.rates_body_rad_s.norm() < 1e-8,
+        "rates {}",
+        s.rates_body_rad_s
+    );
+
+    // Control: the paper's vehicle, 120 times heavier than the fluid it displaces (payload box
+    // plus canopy volume), lags far behind the fluid under the same forcing.
+    let heavy = SixDof::new(&common::no_aero_params()).unwrap();
+    let mut s2 = SixDofState {
+        velocity_body_m_s: Vector3::zeros(),
+        ..s
+    };
+    s2.attitude = UnitQuaternion::identity();
+    for i in 0..n {
+        s2 = heavy.step(&s2, &Controls::NEUTRAL, i as f64 * dt, dt, &env);
+    }
+    assert!(s2.velocity_ned_m_s().norm() < 0.2 * (env.a * t).norm());
+}
