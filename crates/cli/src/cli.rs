@@ -28,6 +28,12 @@ pub enum Command {
     Trim(TrimArgs),
     /// Fly one case from parafoil deployment to touchdown and summarise it.
     Run(RunArgs),
+    /// Monte Carlo campaign: landing dispersion of many dispersed descents, in parallel.
+    Mc(McArgs),
+    /// Combine campaign slices (`mc --runs-range`) into one campaign.
+    Merge(MergeArgs),
+    /// Replay one run of a campaign bit-identically.
+    Rerun(RerunArgs),
 }
 
 /// `titan-sim scenario ...`
@@ -89,6 +95,77 @@ pub struct RunArgs {
     #[arg(long)]
     pub json: bool,
     /// Write the trajectory (one row per GNC tick) to this CSV file.
+    #[arg(long, value_name = "FILE")]
+    pub csv: Option<PathBuf>,
+}
+
+/// A run range `A..B` (A included, B excluded).
+fn parse_range(s: &str) -> Result<std::ops::Range<u64>, String> {
+    let (a, b) = s
+        .split_once("..")
+        .ok_or_else(|| format!("`{s}` is not a range A..B"))?;
+    let a: u64 = a
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{a}` is not a run index"))?;
+    let b: u64 = b
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{b}` is not a run index"))?;
+    if a >= b {
+        return Err(format!("the range {a}..{b} is empty"));
+    }
+    Ok(a..b)
+}
+
+/// `titan-sim mc`
+#[derive(Debug, Args)]
+pub struct McArgs {
+    /// Scenario file (YAML); the embedded default when omitted.
+    pub file: Option<PathBuf>,
+    /// Number of runs of the campaign.
+    #[arg(long, default_value_t = 1000)]
+    pub runs: u64,
+    /// Run only this slice A..B of the campaign (for batch jobs; combine with `merge`).
+    #[arg(long, value_parser = parse_range, value_name = "A..B")]
+    pub runs_range: Option<std::ops::Range<u64>>,
+    /// Campaign seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Output folder (default `titan-mc-<seed>`).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Also fly each run as a Huygens-like unguided parachute descent, for comparison.
+    #[arg(long)]
+    pub baseline: bool,
+    /// Worker threads (default: one per core).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// `titan-sim merge`
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// Campaign folders written by `mc --runs-range` with the same scenario and seed.
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
+    /// Output folder.
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+/// `titan-sim rerun`
+#[derive(Debug, Args)]
+pub struct RerunArgs {
+    /// Campaign folder written by `mc`.
+    pub dir: PathBuf,
+    /// Run index to replay.
+    #[arg(long)]
+    pub run: u64,
+    /// Write the replayed trajectory to this CSV file.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
 }

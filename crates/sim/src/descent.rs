@@ -28,31 +28,42 @@ pub struct ParachuteLanding {
     pub touchdown_vertical_m_s: f64,
 }
 
-/// Flies a parachute (`params`) from `start` at time `t0_s` to the ground (or `until_alt_m`)
-/// through `env` with the wind perturbation `perturbation` (advanced with `turbulence_rng`).
-/// Returns the final state and time; `None` if it did not get there within `max_time_s`.
+/// The air a parachute falls through: the environment, one run's wind perturbation, and the
+/// turbulence stream that advances it.
+pub struct Air<'a, R: ?Sized> {
+    /// Atmosphere, gravity and mean wind.
+    pub env: &'a Environment,
+    /// The run's wind perturbation.
+    pub perturbation: &'a mut WindPerturbation,
+    /// The run's turbulence stream.
+    pub turbulence_rng: &'a mut R,
+}
+
+/// Flies a parachute (`params`) from `start` at time `t0_s` (s) down to `until_alt_m` (m)
+/// through `air`. Returns the final state and time; `None` if it did not get there within
+/// `max_time_s` (s).
 pub fn descend<R: rand::Rng + ?Sized>(
-    env: &Environment,
-    perturbation: &mut WindPerturbation,
-    turbulence_rng: &mut R,
+    air: &mut Air<'_, R>,
     params: &DrogueParams,
     start: DrogueState,
     t0_s: f64,
     until_alt_m: f64,
     max_time_s: f64,
 ) -> Option<(DrogueState, f64)> {
+    let env = air.env;
     let h = PARACHUTE_STEP_S;
     let mut s = start;
     let mut t = t0_s;
     let mut alt = frame::altitude_m(&s.position_ned_m);
     while t - t0_s < max_time_s {
         let wind = env
-            .sampler(Some(perturbation))
+            .sampler(Some(air.perturbation))
             .sample(t, &s.position_ned_m, &s.velocity_ned_m_s)
             .wind_ned_m_s;
         let airspeed = (s.velocity_ned_m_s - wind).norm();
-        perturbation.advance(t + h, airspeed, alt, turbulence_rng);
-        let sampler = env.sampler(Some(perturbation));
+        air.perturbation
+            .advance(t + h, airspeed, alt, air.turbulence_rng);
+        let sampler = env.sampler(Some(air.perturbation));
         let next = rk4_step(params, &s, t, h, |tt, p, v| sampler.sample(tt, p, v));
         let next_alt = frame::altitude_m(&next.position_ned_m);
         if !next_alt.is_finite() {
@@ -86,16 +97,12 @@ pub fn parachute_landing<R: rand::Rng + ?Sized>(
     start: DrogueState,
     max_time_s: f64,
 ) -> Option<ParachuteLanding> {
-    let (end, t) = descend(
+    let mut air = Air {
         env,
         perturbation,
         turbulence_rng,
-        params,
-        start,
-        0.0,
-        0.0,
-        max_time_s,
-    )?;
+    };
+    let (end, t) = descend(&mut air, params, start, 0.0, 0.0, max_time_s)?;
     let p = end.position_ned_m;
     Some(ParachuteLanding {
         north_m: p.x,

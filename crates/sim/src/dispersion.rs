@@ -82,9 +82,7 @@ impl Distribution {
                     finite("max", m)?;
                 }
                 if !(lo <= mean && mean <= hi) {
-                    return Err(format!(
-                        "the bounds [{lo}, {hi}] exclude the mean {mean}"
-                    ));
+                    return Err(format!("the bounds [{lo}, {hi}] exclude the mean {mean}"));
                 }
                 Ok(())
             }
@@ -182,24 +180,47 @@ mod tests {
     #[test]
     fn bad_specs_are_rejected() {
         assert!(
-            Distribution::Normal { mean: 1.0, sigma: -0.1, min: None, max: None }
+            Distribution::Normal {
+                mean: 1.0,
+                sigma: -0.1,
+                min: None,
+                max: None
+            }
+            .validate()
+            .is_err()
+        );
+        assert!(
+            Distribution::Normal {
+                mean: 1.0,
+                sigma: 0.1,
+                min: Some(1.5),
+                max: None
+            }
+            .validate()
+            .unwrap_err()
+            .contains("exclude the mean")
+        );
+        assert!(
+            Distribution::Uniform { min: 2.0, max: 1.0 }
                 .validate()
                 .is_err()
         );
         assert!(
-            Distribution::Normal { mean: 1.0, sigma: 0.1, min: Some(1.5), max: None }
+            PositionDispersion::Disk { radius_m: -1.0 }
                 .validate()
-                .unwrap_err()
-                .contains("exclude the mean")
+                .is_err()
         );
-        assert!(Distribution::Uniform { min: 2.0, max: 1.0 }.validate().is_err());
-        assert!(PositionDispersion::Disk { radius_m: -1.0 }.validate().is_err());
     }
 
     #[test]
     fn truncated_normal_stays_in_bounds_and_uniform_disk_fills_area() {
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
-        let d = Distribution::Normal { mean: 0.0, sigma: 1.0, min: Some(-0.5), max: Some(2.0) };
+        let d = Distribution::Normal {
+            mean: 0.0,
+            sigma: 1.0,
+            min: Some(-0.5),
+            max: Some(2.0),
+        };
         for _ in 0..10_000 {
             let x = d.sample(&mut rng);
             assert!((-0.5..=2.0).contains(&x));
@@ -331,7 +352,8 @@ impl DispersionsFile {
             .map_err(|m| ("dispersions.deploy_position".to_owned(), m))?;
         for (name, d) in self.scalars() {
             if let Some(d) = d {
-                d.validate().map_err(|m| (format!("dispersions.{name}"), m))?;
+                d.validate()
+                    .map_err(|m| (format!("dispersions.{name}"), m))?;
                 let scale = name.ends_with("_scale");
                 let positive_support = match *d {
                     Distribution::Fixed { value } => value > 0.0,
@@ -361,7 +383,10 @@ pub struct DispersedInputs {
 impl DispersedInputs {
     /// The value of `name`, if dispersed.
     pub fn get(&self, name: &str) -> Option<f64> {
-        self.values.iter().find(|(n, _)| *n == name).map(|&(_, v)| v)
+        self.values
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|&(_, v)| v)
     }
 }
 
@@ -402,11 +427,12 @@ pub fn apply(nominal: &crate::Scenario, inputs: &DispersedInputs) -> crate::Scen
     let north = m.initial_position_ned_m.x + get("deploy_offset_north_m").unwrap_or(0.0);
     let east = m.initial_position_ned_m.y + get("deploy_offset_east_m").unwrap_or(0.0);
     // Altitudes stay above 100 m so a wild draw cannot start the run underground.
-    m.initial_altitude_m = (m.initial_altitude_m + get("deploy_altitude_m").unwrap_or(0.0)).max(100.0);
-    m.initial_position_ned_m =
-        crate::scenario::ned_at_altitude(north, east, m.initial_altitude_m);
+    m.initial_altitude_m =
+        (m.initial_altitude_m + get("deploy_altitude_m").unwrap_or(0.0)).max(100.0);
+    m.initial_position_ned_m = crate::scenario::ned_at_altitude(north, east, m.initial_altitude_m);
     m.initial_heading_rad += get("deploy_heading_deg").unwrap_or(0.0).to_radians();
-    m.initial_airspeed_m_s = (m.initial_airspeed_m_s + get("deploy_airspeed_m_s").unwrap_or(0.0)).max(1.0);
+    m.initial_airspeed_m_s =
+        (m.initial_airspeed_m_s + get("deploy_airspeed_m_s").unwrap_or(0.0)).max(1.0);
 
     let wind = &mut s.environment.wind;
     if let Some(k) = get("wind_speed_scale") {

@@ -82,7 +82,9 @@ pub fn fly_run_observed<O: Observer + ?Sized>(
     let scenario = apply(nominal, &inputs);
     let result =
         fly(&scenario, seed, run, observer).unwrap_or_else(|e| error_result(&scenario, &e));
-    let baseline = baseline.then(|| baseline_landing(&scenario, seed, run)).flatten();
+    let baseline = baseline
+        .then(|| baseline_landing(&scenario, seed, run))
+        .flatten();
     RunRow {
         run,
         inputs,
@@ -300,10 +302,7 @@ pub fn summarize(
         .map(|r| r.landing)
         .collect();
     let landing = landing_stats(&points);
-    let baseline_points: Vec<(f64, f64)> = rows
-        .iter()
-        .filter_map(|r| r.baseline)
-        .collect();
+    let baseline_points: Vec<(f64, f64)> = rows.iter().filter_map(|r| r.baseline).collect();
     let baseline = landing_stats(&baseline_points).and_then(|unguided| {
         let guided = landing.as_ref()?;
         Some(BaselineComparison {

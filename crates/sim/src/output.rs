@@ -9,11 +9,11 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use crate::Scenario;
 use crate::dispersion::input_columns;
 use crate::mc::{Outcome, RunRow, Summary};
 use crate::record::{AtomicFile, RecordError};
 use crate::runner::RunStatus;
-use crate::Scenario;
 
 /// `campaign.json`: what is needed, with `scenario.yaml`, to replay or merge a campaign.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -67,7 +67,11 @@ pub fn write_text(path: &Path, text: &str) -> Result<(), RecordError> {
 /// Columns of runs.csv for a scenario (and with/without baseline).
 pub fn run_columns(scenario: &Scenario, baseline: bool) -> Vec<String> {
     let mut cols: Vec<String> = ["run", "status", "reason"].map(String::from).to_vec();
-    cols.extend(input_columns(&scenario.dispersions).into_iter().map(String::from));
+    cols.extend(
+        input_columns(&scenario.dispersions)
+            .into_iter()
+            .map(String::from),
+    );
     cols.extend(
         [
             "deploy_north_m",
@@ -127,9 +131,9 @@ pub fn run_fields(row: &RunRow, baseline: bool) -> Vec<String> {
     );
     if baseline {
         match row.baseline {
-            Some(b) => f.extend(
-                [b.north_m, b.east_m, b.miss_m, b.flight_time_s].map(|v| v.to_string()),
-            ),
+            Some(b) => {
+                f.extend([b.north_m, b.east_m, b.miss_m, b.flight_time_s].map(|v| v.to_string()))
+            }
             None => f.extend(std::iter::repeat_n(String::new(), 4)),
         }
     }
@@ -261,8 +265,12 @@ pub fn write_dispersion_svg(
             ys.extend([l.mean_north_m / 1000.0 - r, l.mean_north_m / 1000.0 + r]);
         }
     }
-    let (xmin, xmax) = xs.iter().fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
-    let (ymin, ymax) = ys.iter().fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
+    let (xmin, xmax) = xs
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
+    let (ymin, ymax) = ys
+        .iter()
+        .fold((f64::MAX, f64::MIN), |(a, b), &v| (a.min(v), b.max(v)));
     let span = (xmax - xmin).max(ymax - ymin).max(0.02) * 1.1;
     let (cx, cy) = ((xmin + xmax) / 2.0, (ymin + ymax) / 2.0);
     let (x0, y0) = (cx - span / 2.0, cy - span / 2.0);
@@ -335,16 +343,12 @@ pub fn write_dispersion_svg(
             sy(n / 1000.0)
         );
     }
-    for &(n, e) in &guided {
-        let _ = writeln!(
-            s,
-            r##"<circle cx="{:.1}" cy="{:.1}" r="2" fill="#1f77b4" fill-opacity="0.6"/>"##,
-            sx(e / 1000.0),
-            sy(n / 1000.0)
-        );
-    }
     if let Some(l) = &summary.landing {
-        for el in l.ellipses.iter().filter(|e| e.probability == 0.5 || e.probability == 0.99) {
+        for el in l
+            .ellipses
+            .iter()
+            .filter(|e| e.probability == 0.5 || e.probability == 0.99)
+        {
             let px_per_km = (w - 2.0 * m) / span;
             let (rx, ry) = (
                 el.semi_major_m / 1000.0 * px_per_km,
@@ -360,14 +364,26 @@ pub fn write_dispersion_svg(
             );
             let _ = writeln!(
                 s,
-                r##"<text x="{:.1}" y="{:.1}" fill="#2ca02c">{:.0}% ellipse ({:.0} x {:.0} m)</text>"##,
-                ex + rx.max(ry) + 4.0,
-                ey - 4.0 - if el.probability > 0.9 { 14.0 } else { 0.0 },
+                r##"<text x="{:.1}" y="{:.1}" fill="#2ca02c">{:.0}% ellipse (semi-axes {:.0} x {:.0} m)</text>"##,
+                ex + rx.max(ry).min(w) * 0.3 + 6.0,
+                if el.probability > 0.9 {
+                    ey - 10.0
+                } else {
+                    ey + 18.0
+                },
                 el.probability * 100.0,
-                2.0 * el.semi_major_m,
-                2.0 * el.semi_minor_m
+                el.semi_major_m,
+                el.semi_minor_m
             );
         }
+    }
+    for &(n, e) in &guided {
+        let _ = writeln!(
+            s,
+            r##"<circle cx="{:.1}" cy="{:.1}" r="3" fill="#1f77b4" fill-opacity="0.7"/>"##,
+            sx(e / 1000.0),
+            sy(n / 1000.0)
+        );
     }
     let (tx, ty) = (sx(0.0), sy(0.0));
     let _ = writeln!(
@@ -416,9 +432,15 @@ fn nice_step(raw: f64) -> f64 {
 
 fn fmt_tick(v: f64, step: f64) -> String {
     let decimals = (-step.log10().floor()).max(0.0) as usize;
-    format!("{:.*}", decimals, if v.abs() < step * 1e-6 { 0.0 } else { v })
+    format!(
+        "{:.*}",
+        decimals,
+        if v.abs() < step * 1e-6 { 0.0 } else { v }
+    )
 }
 
 fn xml_escape(s: &str) -> String {
-    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
 }

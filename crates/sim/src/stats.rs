@@ -175,7 +175,11 @@ mod tests {
         let e99 = s.ellipses[3];
         // PHYSICS.md section 7: k(99%) = 3.0349; 99% +- 0.5% of the samples inside.
         assert!((e99.k - 3.0349).abs() < 1e-4);
-        assert!((e99.fraction_inside - 0.99).abs() < 0.005, "{}", e99.fraction_inside);
+        assert!(
+            (e99.fraction_inside - 0.99).abs() < 0.005,
+            "{}",
+            e99.fraction_inside
+        );
         assert!((s.ellipses[0].fraction_inside - 0.50).abs() < 0.005);
         // Semi-axes within 1.5% of k sigma, azimuth within 1 degree.
         assert!((e99.semi_major_m / (3.0349 * 3000.0) - 1.0).abs() < 0.015);
@@ -196,7 +200,11 @@ mod tests {
             })
             .collect();
         let s = landing_stats(&pts).unwrap();
-        assert!((s.cep50_target_m / 11.774 - 1.0).abs() < 0.01, "{}", s.cep50_target_m);
+        assert!(
+            (s.cep50_target_m / 11.774 - 1.0).abs() < 0.01,
+            "{}",
+            s.cep50_target_m
+        );
         // R99: sigma sqrt(-2 ln 0.01) = 30.349.
         assert!((s.r99_m / 30.349 - 1.0).abs() < 0.02, "{}", s.r99_m);
     }

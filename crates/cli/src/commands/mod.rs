@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 mod env;
+mod mc;
 mod run;
 mod scenario;
 mod trim;
@@ -16,5 +17,8 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Env(args) => env::run(&args),
         Command::Trim(args) => trim::run(&args),
         Command::Run(args) => run::run(&args),
+        Command::Mc(args) => mc::run(&args),
+        Command::Merge(args) => mc::merge(&args),
+        Command::Rerun(args) => mc::rerun(&args),
     }
 }

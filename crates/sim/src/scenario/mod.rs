@@ -122,7 +122,9 @@ impl Scenario {
 fn depth_for_altitude(north: f64, east: f64, alt_m: f64) -> f64 {
     let r = titan_env::constants::MEAN_RADIUS_M;
     let radial = r + alt_m;
-    r - (radial * radial - north * north - east * east).max(0.0).sqrt()
+    r - (radial * radial - north * north - east * east)
+        .max(0.0)
+        .sqrt()
 }
 
 /// The NED position (m) `north`, `east` at spherical altitude `alt_m` (m).

@@ -1,0 +1,196 @@
+//! End-to-end tests of `titan-sim mc`, `merge` and `rerun` on a short (2.5 km) descent.
+
+use std::path::Path;
+
+use assert_cmd::Command;
+use predicates::prelude::*;
+use serde_json::Value;
+
+const SHORT: &str = "name: short
+mission:
+  initial: {north_m: -1500, east_m: -1000, altitude_m: 2500, airspeed_m_s: 9, heading_deg: 30}
+dispersions:
+  deploy_position: {model: disk, radius_m: 300}
+  wind_meridional_m_s: {model: normal, mean: 0, sigma: 0.5}
+";
+
+fn titan_sim() -> Command {
+    Command::cargo_bin("titan-sim").expect("binary built")
+}
+
+fn scenario(dir: &Path, text: &str) -> String {
+    let p = dir.join("s.yaml");
+    std::fs::write(&p, text).unwrap();
+    p.to_str().unwrap().to_owned()
+}
+
+fn mc(dir: &Path, scen: &str, out: &str, extra: &[&str]) {
+    titan_sim()
+        .args(["mc", scen, "--quiet", "--seed", "7", "--out"])
+        .arg(dir.join(out))
+        .args(extra)
+        .assert()
+        .success();
+}
+
+fn read(dir: &Path, out: &str, file: &str) -> String {
+    std::fs::read_to_string(dir.join(out).join(file)).unwrap()
+}
+
+#[test]
+fn runs_csv_is_identical_for_1_2_and_3_threads_and_slices_merge_byte_for_byte() {
+    let d = tempfile::tempdir().unwrap();
+    let s = scenario(d.path(), SHORT);
+    mc(d.path(), &s, "t1", &["--runs", "9", "--threads", "1"]);
+    mc(d.path(), &s, "t2", &["--runs", "9", "--threads", "2"]);
+    mc(d.path(), &s, "t3", &["--runs", "9", "--threads", "3"]);
+    let one = read(d.path(), "t1", "runs.csv");
+    assert_eq!(one.lines().count(), 10, "header + 9 rows");
+    assert_eq!(one, read(d.path(), "t2", "runs.csv"));
+    assert_eq!(one, read(d.path(), "t3", "runs.csv"));
+
+    mc(d.path(), &s, "a", &["--runs", "9", "--runs-range", "0..4"]);
+    mc(
+        d.path(),
+        &s,
+        "b",
+        &["--runs", "9", "--runs-range", "4..9", "--threads", "1"],
+    );
+    titan_sim()
+        .arg("merge")
+        .arg(d.path().join("b"))
+        .arg(d.path().join("a"))
+        .arg("--out")
+        .arg(d.path().join("m"))
+        .assert()
+        .success();
+    assert_eq!(one, read(d.path(), "m", "runs.csv"));
+    // The merged summary has the same statistics as the single campaign (timing aside).
+    let strip = |t: String| {
+        let mut v: Value = serde_json::from_str(&t).unwrap();
+        v.as_object_mut().unwrap().remove("timing");
+        v
+    };
+    assert_eq!(
+        strip(read(d.path(), "t1", "summary.json")),
+        strip(read(d.path(), "m", "summary.json"))
+    );
+}
+
+#[test]
+fn summary_has_the_documented_keys_and_rerun_reproduces_a_row() {
+    let d = tempfile::tempdir().unwrap();
+    let s = scenario(d.path(), SHORT);
+    mc(d.path(), &s, "c", &["--runs", "4", "--baseline"]);
+    let summary: Value = serde_json::from_str(&read(d.path(), "c", "summary.json")).unwrap();
+    assert_eq!(summary["runs"], 4);
+    assert!(summary["ok"].as_u64().is_some());
+    assert!(summary["cep50_target_m"].as_f64().is_some());
+    for k in ["semi_major_m", "semi_minor_m", "azimuth_deg"] {
+        assert!(summary["ellipse_99"][k].as_f64().is_some(), "{k}");
+    }
+    assert!(
+        summary["baseline"]["delivery_error_reduction_m"]
+            .as_f64()
+            .is_some()
+    );
+    let svg = read(d.path(), "c", "dispersion.svg");
+    assert!(svg.contains("99% ellipse") && svg.contains("east of target [km]"));
+    let header = read(d.path(), "c", "runs.csv");
+    for col in [
+        "run",
+        "status",
+        "deploy_offset_north_m",
+        "wind_meridional_m_s",
+        "landing_north_m",
+        "miss_m",
+        "baseline_miss_m",
+    ] {
+        assert!(
+            header.lines().next().unwrap().split(',').any(|c| c == col),
+            "{col}"
+        );
+    }
+    titan_sim()
+        .arg("rerun")
+        .arg(d.path().join("c"))
+        .args(["--run", "2", "--csv"])
+        .arg(d.path().join("r2.csv"))
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("identical to run 2"));
+    assert!(
+        std::fs::read_to_string(d.path().join("r2.csv"))
+            .unwrap()
+            .lines()
+            .count()
+            > 10
+    );
+}
+
+#[test]
+fn a_diverging_run_is_a_row_and_the_others_finish() {
+    // A 0.25 s step at 4 Hz GNC is unstable for the lightest payloads (mass x 0.005).
+    let d = tempfile::tempdir().unwrap();
+    let s = scenario(
+        d.path(),
+        "mission:
+  initial: {north_m: -1500, east_m: -1000, altitude_m: 2500, airspeed_m_s: 9, heading_deg: 30}
+gnc: {rate_hz: 4}
+integration: {step_s: 0.25}
+dispersions:
+  payload_mass_scale: {model: uniform, min: 0.005, max: 1.0}
+",
+    );
+    titan_sim()
+        .args(["mc", &s, "--quiet", "--runs", "10", "--out"])
+        .arg(d.path().join("o"))
+        .assert()
+        .success();
+    let csv = read(d.path(), "o", "runs.csv");
+    assert_eq!(csv.lines().count(), 11);
+    assert!(csv.contains(",diverged,"), "{csv}");
+    assert!(csv.contains(",landed,"), "{csv}");
+}
+
+#[test]
+fn bad_dispersion_specs_fail_before_any_run() {
+    for (spec, needle) in [
+        (
+            "density_scale: {model: normal, mean: 1, sigma: -0.1, min: 0.5}",
+            "dispersions.density_scale",
+        ),
+        (
+            "wind_meridional_m_s: {model: normal, mean: 0, sigma: 1, min: 0.5}",
+            "exclude the mean",
+        ),
+        (
+            "deploy_position: {model: disk, radius_m: -5}",
+            "dispersions.deploy_position",
+        ),
+    ] {
+        let d = tempfile::tempdir().unwrap();
+        let s = scenario(d.path(), &format!("dispersions:\n  {spec}\n"));
+        titan_sim()
+            .args(["mc", &s, "--runs", "2", "--quiet", "--out"])
+            .arg(d.path().join("o"))
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains(needle));
+        assert!(!d.path().join("o").exists(), "no output for a bad spec");
+    }
+}
+
+#[test]
+fn bad_mc_arguments() {
+    titan_sim().args(["mc", "--runs", "0"]).assert().code(2);
+    titan_sim()
+        .args(["mc", "--runs-range", "5..2"])
+        .assert()
+        .code(2);
+    titan_sim()
+        .args(["mc", "--runs", "2", "--out", "/proc/forbidden/x"])
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--out"));
+}
