@@ -18,20 +18,21 @@ struct BenchEnv;
 impl EnvSampler for BenchEnv {
     #[inline]
     fn sample(&self, _t: f64, p: &Vector3<f64>, v: &Vector3<f64>) -> EnvSample {
-        // One square root serves altitude, local vertical and inverse-square gravity.
+        // One square root serves altitude, local vertical and inverse-square gravity; divisions
+        // by constants are written as products with their (compile-time) reciprocals.
         let to_centre = centre_ned_m() - p;
         let r = to_centre.norm();
         let h = r - MEAN_RADIUS_M;
         let inv_r = 1.0 / r;
         let gravity = to_centre * (GM_M3_S2 * inv_r * inv_r * inv_r);
         let climb = to_centre.dot(v) * -inv_r;
-        let e = ((45_200.0 - h) / 10_700.0).exp();
+        let e = ((45_200.0 - h) * (1.0 / 10_700.0)).exp();
         let inv_1e = 1.0 / (1.0 + e);
         let wind = 46.5 * inv_1e;
         // dW/dh = W300 e / (L (1 + e)^2).
         let dwdh = 46.5 / 10_700.0 * e * inv_1e * inv_1e;
         EnvSample {
-            density_kg_m3: 5.43 * (-h / 19_500.0).exp(),
+            density_kg_m3: 5.43 * (h * (-1.0 / 19_500.0)).exp(),
             gravity_ned_m_s2: gravity,
             wind_ned_m_s: Vector3::new(0.0, wind, 0.0),
             wind_rate_ned_m_s2: Vector3::new(0.0, dwdh * climb, 0.0),

@@ -81,7 +81,7 @@ pub fn aerodynamics(
 
 /// [`aerodynamics`] from the air-relative velocities of the canopy centroid `v_k` and the
 /// payload centre `v_p` (m/s, body frame), which the equations of motion already have.
-#[inline]
+#[inline(always)]
 pub(crate) fn aerodynamics_at(
     vehicle: &Vehicle,
     v_k: &Vector3<f64>,
@@ -188,7 +188,11 @@ pub(crate) fn atan(x: f64) -> f64 {
     } else if a <= 0.66 {
         (0.0, a, 0.0)
     } else {
-        (std::f64::consts::FRAC_PI_4, (a - 1.0) / (a + 1.0), 0.5 * MOREBITS)
+        (
+            std::f64::consts::FRAC_PI_4,
+            (a - 1.0) / (a + 1.0),
+            0.5 * MOREBITS,
+        )
     };
     let z = t * t;
     let p = (((P[0] * z + P[1]) * z + P[2]) * z + P[3]) * z + P[4];
@@ -207,7 +211,10 @@ mod tests {
             let x = (i as f64 / 2000.0).powi(3);
             let (ours, reference) = (super::atan(x), x.atan());
             let err = (ours - reference).abs();
-            assert!(err <= 4.0 * f64::EPSILON * reference.abs(), "x {x}: {ours} vs {reference}");
+            assert!(
+                err <= 4.0 * f64::EPSILON * reference.abs(),
+                "x {x}: {ours} vs {reference}"
+            );
         }
         assert_eq!(super::atan(0.0), 0.0);
         assert!((super::atan(1e300) - std::f64::consts::FRAC_PI_2).abs() < 1e-16);

@@ -370,7 +370,7 @@ impl SixDof {
         }
         let veh = &self.vehicle;
         let (a, b) = veh.mass_matrix_affine();
-        let factor = MassFactor::factor_affine(a, b, density_kg_m3, veh.is_laterally_symmetric())
+        let factor = MassFactor::factor_affine(a, b, density_kg_m3)
             .ok_or_else(|| bad("mass matrix is not positive definite"))?;
         let enclosed_air_mass_kg = veh.enclosed_air_mass_kg(density_kg_m3);
         let rigid_inertia = veh

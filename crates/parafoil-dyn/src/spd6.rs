@@ -1,87 +1,14 @@
 //! Cholesky factorisation and solve for the 6x6 symmetric positive definite mass matrix.
 //!
-//! The generic nalgebra decomposition costs about as much as a whole derivative evaluation; these
-//! fixed-size versions (loops over constants, unrolled by the compiler, reciprocal pivots kept
-//! so the solve has no division; the 3x3 blocks use the square-root-free L D L^T form) are
-//! several times faster. The mass matrix is factored once per
-//! integration step and solved four times.
-//!
-//! A vehicle symmetric about its x-z plane (every vehicle [`crate::Vehicle::new`] builds: all
-//! centres on the body z axis, rigging about y, payload box aligned) has a mass matrix that
-//! couples only the longitudinal [u, w, q] and only the lateral [v, p, r] velocities.
-//! [`MassFactor`] then factors two independent 3x3 blocks, which halves the serial chain of
-//! square roots and divisions; any other matrix takes the full 6x6 path.
+//! Every vehicle [`crate::Vehicle::new`] builds is mirror-symmetric about its body x-z plane
+//! ([`crate::symmetric`]), so its mass matrix couples only the longitudinal [u, w, q] and only
+//! the lateral [v, p, r] velocities ([`is_split`] checks it exactly; `Vehicle::new` refuses
+//! anything else). [`MassFactor`] therefore factors two independent 3x3 blocks in the
+//! square-root-free L D L^T form, keeping the reciprocal pivots so each solve is division-free.
+//! It is built once per integration step and solved at each of the four RK4 stages; being a
+//! small `Copy` value (no 6x6 fallback variant) it never costs a memcpy in the loop.
 
 use nalgebra::{Matrix6, Vector6};
-
-/// Lower-triangular Cholesky factor L (M = L L^T) of a 6x6 SPD matrix.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Spd6 {
-    /// Rows of L; entries above the diagonal are zero.
-    l: [[f64; 6]; 6],
-    inv_diag: [f64; 6],
-}
-
-impl Spd6 {
-    /// Factors `m` (only its lower triangle is read). `None` if it is not positive definite
-    /// (or not finite).
-    #[inline]
-    #[allow(clippy::needless_range_loop)] // triangular index loops read like the textbook
-    pub fn factor(m: &Matrix6<f64>) -> Option<Self> {
-        let mut l = [[0.0; 6]; 6];
-        let mut inv_diag = [0.0; 6];
-        for j in 0..6 {
-            let mut d = m[(j, j)];
-            for k in 0..j {
-                d -= l[j][k] * l[j][k];
-            }
-            if !(d > 0.0 && d.is_finite()) {
-                return None;
-            }
-            let djj = d.sqrt();
-            l[j][j] = djj;
-            let inv = 1.0 / djj;
-            inv_diag[j] = inv;
-            for i in (j + 1)..6 {
-                let mut s = m[(i, j)];
-                for k in 0..j {
-                    s -= l[i][k] * l[j][k];
-                }
-                l[i][j] = s * inv;
-            }
-        }
-        Some(Self { l, inv_diag })
-    }
-
-    /// Solves M x = b.
-    #[inline]
-    #[allow(clippy::needless_range_loop)]
-    pub fn solve(&self, b: &Vector6<f64>) -> Vector6<f64> {
-        let l = &self.l;
-        let mut y = [0.0; 6];
-        for i in 0..6 {
-            let mut s = b[i];
-            for k in 0..i {
-                s -= l[i][k] * y[k];
-            }
-            y[i] = s * self.inv_diag[i];
-        }
-        let mut x = [0.0; 6];
-        for i in (0..6).rev() {
-            let mut s = y[i];
-            for k in (i + 1)..6 {
-                s -= l[k][i] * x[k];
-            }
-            x[i] = s * self.inv_diag[i];
-        }
-        Vector6::from_column_slice(&x)
-    }
-
-    /// The factor L as a matrix.
-    pub fn lower(&self) -> Matrix6<f64> {
-        Matrix6::from_fn(|i, j| self.l[i][j])
-    }
-}
 
 /// Square-root-free Cholesky factor L D L^T (unit lower L) of a 3x3 SPD matrix; the
 /// reciprocal pivots are stored so the solve has no division.
@@ -140,83 +67,42 @@ pub fn is_split(m: &Matrix6<f64>) -> bool {
         .all(|&i| LAT.iter().all(|&j| m[(i, j)] == 0.0 && m[(j, i)] == 0.0))
 }
 
-/// Cholesky factor of the mass matrix: two 3x3 L D L^T blocks for a symmetric vehicle, else
-/// the 6x6 L L^T.
+/// Cholesky factor of a mass matrix that [`is_split`]: longitudinal and lateral 3x3 blocks.
 #[derive(Debug, Clone, Copy, PartialEq)]
-// A stack value built once per step; boxing the large variant would allocate in the loop.
-#[allow(clippy::large_enum_variant)]
-pub enum MassFactor {
-    /// Decoupled longitudinal [u, w, q] and lateral [v, p, r] blocks.
-    Split {
-        /// Factor of the [u, w, q] block.
-        lon: Spd3,
-        /// Factor of the [v, p, r] block.
-        lat: Spd3,
-    },
-    /// General 6x6 factor.
-    Full(Spd6),
+pub struct MassFactor {
+    /// Factor of the [u, w, q] block.
+    lon: Spd3,
+    /// Factor of the [v, p, r] block.
+    lat: Spd3,
 }
 
 impl MassFactor {
-    /// Factors `m`, using the split form when `split` is true (the caller guarantees that
-    /// [`is_split`] holds for `m`). `None` if not positive definite.
+    /// Factors `a + rho * b` (both [`is_split`], which the caller guarantees; the coupling
+    /// entries are not read). `None` if a block is not positive definite.
     #[inline]
-    pub fn factor(m: &Matrix6<f64>, split: bool) -> Option<Self> {
-        if split {
-            let block = |ix: [usize; 3]| {
-                Spd3::factor(
-                    m[(ix[0], ix[0])],
-                    m[(ix[1], ix[0])],
-                    m[(ix[1], ix[1])],
-                    m[(ix[2], ix[0])],
-                    m[(ix[2], ix[1])],
-                    m[(ix[2], ix[2])],
-                )
-            };
-            Some(Self::Split {
-                lon: block(LON)?,
-                lat: block(LAT)?,
-            })
-        } else {
-            Spd6::factor(m).map(Self::Full)
-        }
+    pub fn factor_affine(a: &Matrix6<f64>, b: &Matrix6<f64>, rho: f64) -> Option<Self> {
+        let (a, b) = (a.as_slice(), b.as_slice());
+        // Column-major entry (i, j) of a + rho b.
+        let e = |i: usize, j: usize| a[i + 6 * j] + rho * b[i + 6 * j];
+        let lon = Spd3::factor(e(0, 0), e(2, 0), e(2, 2), e(4, 0), e(4, 2), e(4, 4));
+        let lat = Spd3::factor(e(1, 1), e(3, 1), e(3, 3), e(5, 1), e(5, 3), e(5, 5));
+        Some(Self {
+            lon: lon?,
+            lat: lat?,
+        })
     }
 
-    /// Factors `a + rho * b` without assembling the unused entries (split form when `split`;
-    /// the caller guarantees [`is_split`] for both `a` and `b`).
-    #[inline]
-    pub fn factor_affine(
-        a: &Matrix6<f64>,
-        b: &Matrix6<f64>,
-        rho: f64,
-        split: bool,
-    ) -> Option<Self> {
-        if split {
-            let (a, b) = (a.as_slice(), b.as_slice());
-            // Column-major entry (i, j) of a + rho b.
-            let e = |i: usize, j: usize| a[i + 6 * j] + rho * b[i + 6 * j];
-            let lon = Spd3::factor(e(0, 0), e(2, 0), e(2, 2), e(4, 0), e(4, 2), e(4, 4));
-            let lat = Spd3::factor(e(1, 1), e(3, 1), e(3, 3), e(5, 1), e(5, 3), e(5, 5));
-            Some(Self::Split {
-                lon: lon?,
-                lat: lat?,
-            })
-        } else {
-            Spd6::factor(&(a + b * rho)).map(Self::Full)
-        }
+    /// Factors `m` ([`is_split`] assumed).
+    pub fn factor(m: &Matrix6<f64>) -> Option<Self> {
+        Self::factor_affine(m, &Matrix6::zeros(), 0.0)
     }
 
     /// Solves M x = b.
     #[inline]
     pub fn solve(&self, b: &Vector6<f64>) -> Vector6<f64> {
-        match self {
-            Self::Split { lon, lat } => {
-                let xl = lon.solve([b[0], b[2], b[4]]);
-                let xa = lat.solve([b[1], b[3], b[5]]);
-                Vector6::new(xl[0], xa[0], xl[1], xa[1], xl[2], xa[2])
-            }
-            Self::Full(f) => f.solve(b),
-        }
+        let xl = self.lon.solve([b[0], b[2], b[4]]);
+        let xa = self.lat.solve([b[1], b[3], b[5]]);
+        Vector6::new(xl[0], xa[0], xl[1], xa[1], xl[2], xa[2])
     }
 }
 
@@ -224,61 +110,49 @@ impl MassFactor {
 mod tests {
     use super::*;
 
-    #[test]
-    fn split_factor_solves_block_matrix() {
-        // Build a matrix with only lon-lon and lat-lat couplings; both paths must solve it.
-        let full = spd();
-        let mut m = full;
+    /// An SPD matrix with only lon-lon and lat-lat couplings: the principal blocks of A^T A + I.
+    fn split_spd() -> Matrix6<f64> {
+        let a = Matrix6::from_fn(|i, j| ((i * 7 + j * 3) % 5) as f64 - 1.7 + 0.1 * (i * j) as f64);
+        let mut m = a.transpose() * a + Matrix6::identity();
         for &i in &LON {
             for &j in &LAT {
                 m[(i, j)] = 0.0;
                 m[(j, i)] = 0.0;
             }
         }
-        // Principal blocks of an SPD matrix are SPD, so m is too.
-        assert!(is_split(&m) && !is_split(&full));
-        let b = Vector6::new(0.3, -1.0, 2.0, 0.7, -0.2, 1.1);
-        let xs = MassFactor::factor(&m, true).unwrap().solve(&b);
-        let xf = MassFactor::factor(&m, false).unwrap().solve(&b);
-        // Affine form: m = (m - 2 I) + 0.5 * (4 I).
-        let id4 = Matrix6::identity() * 4.0;
-        let xa = MassFactor::factor_affine(&(m - id4 * 0.5), &id4, 0.5, true)
-            .unwrap()
-            .solve(&b);
-        assert!((m * xs - b).norm() < 1e-12);
-        assert!((xs - xf).norm() < 1e-12);
-        assert!((xa - xs).norm() < 1e-12);
-        let mut bad = m;
-        bad[(4, 4)] = -1.0;
-        assert!(MassFactor::factor(&bad, true).is_none());
-    }
-
-    fn spd() -> Matrix6<f64> {
-        // A^T A + I is SPD for any A.
-        let a = Matrix6::from_fn(|i, j| ((i * 7 + j * 3) % 5) as f64 - 1.7 + 0.1 * (i * j) as f64);
-        a.transpose() * a + Matrix6::identity()
+        m
     }
 
     #[test]
-    fn matches_nalgebra_and_reconstructs() {
-        let m = spd();
-        let f = Spd6::factor(&m).unwrap();
-        let l = f.lower();
-        assert!((l * l.transpose() - m).abs().max() < 1e-12);
-        let reference = m.cholesky().unwrap().l();
-        assert!((l - reference).abs().max() < 1e-12);
-        let b = Vector6::new(1.0, -2.0, 0.5, 3.0, 0.0, -1.0);
-        let x = f.solve(&b);
+    fn solves_block_matrix_like_a_general_solver() {
+        let m = split_spd();
+        assert!(is_split(&m));
+        let b = Vector6::new(0.3, -1.0, 2.0, 0.7, -0.2, 1.1);
+        let x = MassFactor::factor(&m).unwrap().solve(&b);
+        let reference = m.cholesky().unwrap().solve(&b);
         assert!((m * x - b).norm() < 1e-12);
+        assert!((x - reference).norm() < 1e-12);
+        // Affine form: m = (m - 2 I) + 0.5 * (4 I).
+        let id4 = Matrix6::identity() * 4.0;
+        let xa = MassFactor::factor_affine(&(m - id4 * 0.5), &id4, 0.5)
+            .unwrap()
+            .solve(&b);
+        assert!((xa - x).norm() < 1e-12);
     }
 
     #[test]
     fn rejects_indefinite_and_nan() {
-        let mut m = spd();
-        m[(3, 3)] = -1.0;
-        assert!(Spd6::factor(&m).is_none());
-        let mut m = spd();
-        m[(2, 0)] = f64::NAN;
-        assert!(Spd6::factor(&m).is_none());
+        let mut bad = split_spd();
+        bad[(4, 4)] = -1.0;
+        assert!(MassFactor::factor(&bad).is_none());
+        let mut bad = split_spd();
+        bad[(3, 1)] = f64::NAN;
+        assert!(MassFactor::factor(&bad).is_none());
+        let mut bad = split_spd();
+        bad[(5, 5)] = f64::INFINITY;
+        assert!(MassFactor::factor(&bad).is_none());
+        let mut m = split_spd();
+        m[(0, 1)] = 1.0;
+        assert!(!is_split(&m));
     }
 }

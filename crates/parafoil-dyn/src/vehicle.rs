@@ -84,7 +84,6 @@ pub struct Vehicle {
     rigid_air_unit6: Matrix6<f64>,
     fluid_unit6: Matrix6<f64>,
     density_unit6: Matrix6<f64>,
-    symmetric: bool,
     z_canopy_m: f64,
     z_payload_m: f64,
     cd_base: f64,
@@ -160,7 +159,6 @@ impl Vehicle {
         );
 
         let density_unit6 = rigid_air_unit6 + fluid_unit6;
-        let symmetric = is_split(&rigid_solid6) && is_split(&density_unit6);
         // Mirror symmetry holds by construction (module docs); these checks cannot fail for
         // finite parameters but keep the hot path's assumption honest.
         let xz = |m: &Matrix3<f64>| {
@@ -174,6 +172,13 @@ impl Vehicle {
         let apparent_inertia_xz_m5 = xz(&apparent_inertia_unit_m5)?;
         let solid_inertia_xz = xz(&inertia_kg_m2)?;
         let air_inertia_xz_m5 = xz(&rigid_air_unit_inertia_m5)?;
+        if !(is_split(&rigid_solid6) && is_split(&density_unit6)) {
+            return Err(DynError::InvalidParameter {
+                field: "canopy.rigging_rad",
+                value: c.rigging_rad,
+                reason: "mass matrix couples longitudinal and lateral motion",
+            });
+        }
         Ok(Self {
             params: *params,
             area_m2,
@@ -199,7 +204,6 @@ impl Vehicle {
             rigid_air_unit6,
             fluid_unit6,
             density_unit6,
-            symmetric,
             z_canopy_m: r_canopy_m.z,
             z_payload_m: r_payload_m.z,
             cd_base: params.aero.cd_base(),
@@ -397,13 +401,6 @@ impl Vehicle {
     pub(crate) fn mass_matrix_affine(&self) -> (&Matrix6<f64>, &Matrix6<f64>) {
         (&self.rigid_solid6, &self.density_unit6)
     }
-
-    /// True if the mass matrix decouples longitudinal [u, w, q] from lateral [v, p, r]
-    /// motion exactly (symmetry about the body x-z plane), which the factorisation exploits.
-    #[inline]
-    pub fn is_laterally_symmetric(&self) -> bool {
-        self.symmetric
-    }
 }
 
 #[cfg(test)]
@@ -425,7 +422,7 @@ mod tests {
         assert!((v.r_payload_m().z - 0.02005).abs() < 1e-4);
         assert!(v.r_canopy_m().x == 0.0 && v.r_canopy_m().y == 0.0);
         // Symmetric about the x-z plane, so the mass matrix splits exactly.
-        assert!(v.is_laterally_symmetric());
+        assert!(crate::spd6::is_split(&v.mass_matrix(5.43)));
         // B is the mass centre of the solid parts: first moment vanishes.
         let first = v.r_canopy_m() * 1.4 + v.r_payload_m() * 200.0;
         assert!(first.norm() < 1e-12);
