@@ -15,6 +15,17 @@
 //!   and the fixed-step RK4 step ([`rk4`]); [`DEFAULT_STEP_S`] is the recommended step.
 //! * [`trim()`] and [`linearize()`]: steady glide or turn and the eigen-modes about it (paper
 //!   section 7).
+//! * [`symmetric`] and [`spd6`]: the vehicle's mirror symmetry about its x-z plane, which the
+//!   hot path exploits (two-term cross products, 4-entry tensors, the mass matrix factored as two
+//!   3x3 blocks).
+//! * [`point_mass`] and [`drogue`]: reduced models for planning and the drogue stage.
+//!
+//! Performance-relevant facts for the integrator: one RK4 step costs four derivative
+//! evaluations and four environment samples; the mass matrix is factored once per step. The
+//! canopy coefficients of Table 3 give a glide ratio of about 1.2 (canopy alpha 25.6 deg); the
+//! steady turn rate at a given deflection grows with airspeed (yaw-damping balance,
+//! r ~ 2 V C_nda delta_a / (b C_nr)), so large deflections at high altitude end in steep spiral
+//! dives.
 //!
 //! Minimal use:
 //!
