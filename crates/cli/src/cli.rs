@@ -7,7 +7,8 @@ use clap::{Args, Parser, Subcommand};
 /// Simulator of guided parafoil descent and precision landing on Titan.
 ///
 /// With no scenario FILE, commands use the embedded default scenario
-/// (`scenarios/titan-default.yaml`: the paper's parafoil deployed at 40 km).
+/// (`scenarios/titan-default.yaml`: the paper's parafoil deployed at 40 km). FILE may also
+/// name an embedded scenario: `titan-default` or `titan-full-descent`.
 #[derive(Debug, Parser)]
 #[command(name = "titan-sim", version, about, long_about = None)]
 pub struct Cli {
@@ -34,11 +35,15 @@ pub enum Command {
     Merge(MergeArgs),
     /// Replay one run of a campaign bit-identically.
     Rerun(RerunArgs),
+    /// List the channels of an MCAP recording (`run --mcap`): schemas, message counts, times.
+    Inspect(InspectArgs),
 }
 
 /// `titan-sim scenario ...`
 #[derive(Debug, Subcommand)]
 pub enum ScenarioCommand {
+    /// List the scenarios embedded in the binary (usable by name wherever a FILE is taken).
+    List,
     /// Print the fully resolved scenario (every default filled in) as YAML.
     Show {
         /// Scenario file (YAML); the embedded default when omitted.
@@ -97,6 +102,35 @@ pub struct RunArgs {
     /// Write the trajectory (one row per GNC tick) to this CSV file.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
+    /// MCAP recording for Foxglove.
+    #[command(flatten)]
+    pub mcap: McapArgs,
+}
+
+/// `--mcap` options of `run` and `rerun`.
+#[derive(Debug, Args)]
+pub struct McapArgs {
+    /// Record the case (3-D scene, every signal, events) to this MCAP file for Foxglove.
+    #[arg(long = "mcap", value_name = "FILE")]
+    pub path: Option<PathBuf>,
+    /// Recording rate of the MCAP file, Hz of simulation time (default: every 10 Hz GNC tick).
+    #[arg(
+        long = "mcap-rate-hz",
+        value_name = "HZ",
+        default_value_t = 10.0,
+        allow_negative_numbers = true
+    )]
+    pub rate_hz: f64,
+}
+
+/// `titan-sim inspect`
+#[derive(Debug, Args)]
+pub struct InspectArgs {
+    /// MCAP file written by `run --mcap` or `rerun --mcap`.
+    pub file: PathBuf,
+    /// Print JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// A run range `A..B` (A included, B excluded).
@@ -168,4 +202,7 @@ pub struct RerunArgs {
     /// Write the replayed trajectory to this CSV file.
     #[arg(long, value_name = "FILE")]
     pub csv: Option<PathBuf>,
+    /// MCAP recording for Foxglove.
+    #[command(flatten)]
+    pub mcap: McapArgs,
 }

@@ -10,10 +10,14 @@ use titan_sim::{Scenario, ScenarioError};
 #[error("{0}")]
 pub struct BadInput(pub String);
 
-/// The scenario in `file`, or the embedded default.
+/// The scenario in `file`, or the embedded scenario of that name (`titan-default`,
+/// `titan-full-descent`) when no such file exists, or the embedded default.
 pub fn load_scenario(file: Option<&Path>) -> Result<Scenario> {
     Ok(match file {
-        Some(path) => Scenario::from_path(path)?,
+        Some(path) => match path.to_str().and_then(Scenario::embedded) {
+            Some(embedded) if !path.exists() => embedded?,
+            _ => Scenario::from_path(path)?,
+        },
         None => Scenario::default_scenario()?,
     })
 }

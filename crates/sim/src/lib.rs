@@ -13,11 +13,13 @@ pub mod mc;
 pub mod output;
 pub mod profile;
 pub mod record;
+pub mod record_mcap;
 pub mod rng;
 pub mod runner;
 pub mod scenario;
 pub mod stats;
 pub mod trim;
+pub mod validate;
 
 pub use error::ScenarioError;
 pub use profile::{EnvRow, env_profile};

@@ -8,11 +8,14 @@
 
 use gnc::{Gnc, GncConfig, GncEventKind, Phase, SensorRngs, TruthSample};
 use nalgebra::{UnitQuaternion, Vector3};
+use parafoil_dyn::drogue::DrogueParams;
 use parafoil_dyn::point_mass::PointMassParams;
 use parafoil_dyn::{AeroOutput, Controls, SixDof, SixDofState, trim};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
 use titan_env::{Atmosphere, EnvSample, EnvSampler, Gravity, WindPerturbation, frame};
+
+use crate::descent::{Air, descend, drifting_start};
 
 use crate::rng::{Purpose, stream};
 use crate::{Scenario, ScenarioError};
@@ -226,15 +229,6 @@ pub fn fly<O: Observer + ?Sized>(
     let mission = &scenario.mission;
     let model = SixDof::new(&scenario.vehicle).map_err(|e| invalid("vehicle", e.to_string()))?;
 
-    let p0 = mission.initial_position_ned_m;
-    let alt0 = mission.initial_altitude_m;
-    let rho0 = env.density_scale * env.atmosphere.density_kg_m3(alt0);
-    let g0 = env.gravity.gravity_m_s2(alt0);
-    let trim0 = trim(&model, rho0, g0, &Controls::NEUTRAL)
-        .map_err(|e| invalid("vehicle", format!("no trimmed glide at deployment: {e}")))?;
-    let gnc_cfg = gnc_config(scenario, &model, &trim0);
-    let mut gnc = Gnc::new(gnc_cfg).map_err(|e| invalid("gnc", e.to_string()))?;
-
     let mut profile_rng = stream(seed, run, Purpose::WindLargeScale);
     let mut turbulence_rng = stream(seed, run, Purpose::Turbulence);
     let mut perturbation = WindPerturbation::new(&scenario.perturbations, &mut profile_rng)
@@ -245,20 +239,84 @@ pub fn fly<O: Observer + ?Sized>(
         altimeter: stream(seed, run, Purpose::Altimeter),
         nav_fix: stream(seed, run, Purpose::NavFix),
     };
+    let p_start = mission.initial_position_ned_m;
+    let alt_start = mission.initial_altitude_m;
+    // The turbulence clock starts with the run.
+    perturbation.advance(
+        0.0,
+        mission.initial_airspeed_m_s,
+        alt_start,
+        &mut turbulence_rng,
+    );
+    let mut events = Vec::new();
 
-    // Deployment: the trimmed glide attitude turned to the initial heading, at the initial
-    // airspeed, carried by the local wind. The mismatch with trim is the deployment transient.
-    let (roll, pitch, _) = trim0.state.attitude.euler_angles();
-    let attitude = UnitQuaternion::from_euler_angles(roll, pitch, mission.initial_heading_rad);
-    perturbation.advance(0.0, mission.initial_airspeed_m_s, alt0, &mut turbulence_rng);
+    // Optional drogue stage: an unguided drag-area point mass down to parafoil deployment.
+    let (p0, drogue_velocity, t_deploy) = match &mission.drogue {
+        None => (p_start, None, 0.0),
+        Some(stage) => {
+            let mass = scenario.vehicle.canopy.mass_kg + scenario.vehicle.payload.mass_kg;
+            let params =
+                DrogueParams::from_mass_per_drag_area(mass, stage.mass_per_drag_area_kg_m2)
+                    .map_err(|e| invalid("mission.drogue", e.to_string()))?;
+            let start = drifting_start(env, &perturbation, &params, p_start);
+            events.push(RunEvent {
+                time_s: 0.0,
+                kind: "drogue",
+                detail: format!(
+                    "drogue descent from {alt_start:.0} m, {:.0} m N, {:.0} m E of the target",
+                    p_start.x, p_start.y
+                ),
+            });
+            let mut air = Air {
+                env,
+                perturbation: &mut perturbation,
+                turbulence_rng: &mut turbulence_rng,
+            };
+            match descend(
+                &mut air,
+                &params,
+                start,
+                0.0,
+                stage.parafoil_deploy_altitude_m,
+                mission.max_flight_time_s,
+            ) {
+                Some((s, t)) => (s.position_ned_m, Some(s.velocity_ned_m_s), t),
+                None => {
+                    return Ok(stage_failure(
+                        scenario,
+                        "the drogue did not reach the parafoil deployment altitude in time",
+                        events,
+                    ));
+                }
+            }
+        }
+    };
+    let alt0 = frame::altitude_m(&p0);
+    let rho0 = env.density_scale * env.atmosphere.density_kg_m3(alt0);
+    let g0 = env.gravity.gravity_m_s2(alt0);
+    let trim0 = trim(&model, rho0, g0, &Controls::NEUTRAL)
+        .map_err(|e| invalid("vehicle", format!("no trimmed glide at deployment: {e}")))?;
+    let gnc_cfg = gnc_config(scenario, &model, &trim0);
+    let mut gnc = Gnc::new(gnc_cfg).map_err(|e| invalid("gnc", e.to_string()))?;
+
+    // Deployment: the canopy opens in its trimmed glide attitude, at the initial heading (or,
+    // after a drogue, pointing at the target) and at the initial airspeed (or the drogue's
+    // airspeed), carried by the local wind. The mismatch with the trimmed airspeed is the
+    // deployment transient; the inflation itself is not modelled.
     let wind0 = env
         .sampler(Some(&perturbation))
-        .sample(0.0, &p0, &Vector3::zeros());
-    let air_body =
-        trim0.state.velocity_body_m_s * (mission.initial_airspeed_m_s / trim0.airspeed_m_s);
+        .sample(t_deploy, &p0, &Vector3::zeros())
+        .wind_ned_m_s;
+    let (heading0, airspeed0) = match drogue_velocity {
+        None => (mission.initial_heading_rad, mission.initial_airspeed_m_s),
+        Some(v) => ((-p0.y).atan2(-p0.x), (v - wind0).norm()),
+    };
+    let (roll, pitch, _) = trim0.state.attitude.euler_angles();
+    let attitude = UnitQuaternion::from_euler_angles(roll, pitch, heading0);
+    let air_body = trim0.state.velocity_body_m_s * (airspeed0 / trim0.airspeed_m_s);
     let mut state = SixDofState {
         position_ned_m: p0,
-        velocity_body_m_s: air_body + attitude.inverse() * wind0.wind_ned_m_s,
+        velocity_body_m_s: air_body + attitude.inverse() * wind0,
         attitude,
         rates_body_rad_s: Vector3::zeros(),
         deflection: Controls::NEUTRAL,
@@ -271,16 +329,18 @@ pub fn fly<O: Observer + ?Sized>(
     let max_time = mission.max_flight_time_s;
     let actuator_limit = scenario.vehicle.actuator.max_deflection;
 
-    let mut events = vec![RunEvent {
-        time_s: 0.0,
+    events.push(RunEvent {
+        time_s: t_deploy,
         kind: "deploy",
         detail: format!(
             "parafoil deployed at {:.0} m, {:.0} m N, {:.0} m E of the target",
             alt0, p0.x, p0.y
         ),
-    }];
-    observer.event(&events[0]);
-    let mut t = 0.0_f64;
+    });
+    for e in &events {
+        observer.event(e);
+    }
+    let mut t = t_deploy;
     let mut ticks: u64 = 0;
     let mut sum_abs_da = 0.0;
     let mut travel_da = 0.0;
@@ -473,5 +533,34 @@ pub fn fly<O: Observer + ?Sized>(
                 (sum_abs_da, travel_da, saturated_ticks),
             ));
         }
+    }
+}
+
+/// The result of a run whose drogue stage never reached parafoil deployment.
+fn stage_failure(scenario: &Scenario, reason: &str, mut events: Vec<RunEvent>) -> RunResult {
+    let p = scenario.mission.initial_position_ned_m;
+    events.push(RunEvent {
+        time_s: scenario.mission.max_flight_time_s,
+        kind: "timeout",
+        detail: reason.to_owned(),
+    });
+    RunResult {
+        status: RunStatus::Timeout,
+        reason: Some(reason.to_owned()),
+        landing_north_m: f64::NAN,
+        landing_east_m: f64::NAN,
+        miss_m: f64::NAN,
+        flight_time_s: scenario.mission.max_flight_time_s,
+        touchdown_vertical_m_s: f64::NAN,
+        touchdown_horizontal_m_s: f64::NAN,
+        deploy_north_m: p.x,
+        deploy_east_m: p.y,
+        deploy_altitude_m: f64::NAN,
+        mean_abs_delta_a: 0.0,
+        delta_a_travel: 0.0,
+        delta_a_saturated_fraction: 0.0,
+        final_wind_error_m_s: f64::NAN,
+        final_density_error: f64::NAN,
+        events,
     }
 }

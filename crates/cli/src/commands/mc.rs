@@ -14,9 +14,9 @@ use titan_sim::output::{
     CampaignInfo, outcomes_from_csv, read_runs_csv, run_columns, run_fields, write_dispersion_svg,
     write_runs_csv, write_summary, write_text,
 };
-use titan_sim::record::CsvTrajectory;
 
 use crate::cli::{McArgs, MergeArgs, RerunArgs};
+use crate::commands::run::{finish_recorders, open_recorders};
 use crate::input::{BadInput, load_scenario};
 
 /// Makes `dir` (and checks it is writable) before any work, so a bad `--out` fails at once.
@@ -327,15 +327,20 @@ pub fn rerun(args: &RerunArgs) -> Result<()> {
         ))
         .into());
     }
-    let row = match &args.csv {
-        Some(path) => {
-            let mut rec = CsvTrajectory::create(path).map_err(|e| BadInput(e.to_string()))?;
-            let row = fly_run_observed(&scenario, info.seed, args.run, info.baseline, &mut rec);
-            rec.finish()?;
-            row
-        }
-        None => fly_run_observed(&scenario, info.seed, args.run, info.baseline, &mut ()),
-    };
+    // The MCAP scene shows the vehicle of this run: the dispersed scenario it flies.
+    let flown = titan_sim::dispersion::apply(
+        &scenario,
+        &titan_sim::dispersion::draw_inputs(&scenario.dispersions, info.seed, args.run),
+    );
+    let mut recorders = open_recorders(args.csv.as_deref(), &args.mcap, &flown)?;
+    let row = fly_run_observed(
+        &scenario,
+        info.seed,
+        args.run,
+        info.baseline,
+        &mut recorders,
+    );
+    finish_recorders(recorders)?;
     let fields = run_fields(&row, info.baseline);
     let (header, rows) =
         read_runs_csv(&args.dir.join("runs.csv")).map_err(|e| BadInput(e.to_string()))?;

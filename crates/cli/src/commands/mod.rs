@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 mod env;
+mod inspect;
 mod mc;
 mod run;
 mod scenario;
@@ -14,11 +15,13 @@ use crate::cli::{Cli, Command, ScenarioCommand};
 pub fn run(cli: Cli) -> Result<()> {
     match cli.command {
         Command::Scenario(ScenarioCommand::Show { file }) => scenario::show(file.as_deref()),
+        Command::Scenario(ScenarioCommand::List) => scenario::list(),
         Command::Env(args) => env::run(&args),
         Command::Trim(args) => trim::run(&args),
         Command::Run(args) => run::run(&args),
         Command::Mc(args) => mc::run(&args),
         Command::Merge(args) => mc::merge(&args),
         Command::Rerun(args) => mc::rerun(&args),
+        Command::Inspect(args) => inspect::run(&args),
     }
 }

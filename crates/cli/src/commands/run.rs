@@ -2,26 +2,66 @@
 
 use std::io::Write;
 
+use std::path::Path;
+
 use anyhow::Result;
 use titan_sim::record::CsvTrajectory;
-use titan_sim::{RunResult, fly};
+use titan_sim::record_mcap::McapRecorder;
+use titan_sim::{RunResult, Scenario, fly};
 
-use crate::cli::RunArgs;
+use crate::cli::{McapArgs, RunArgs};
 use crate::input::{BadInput, load_scenario};
+
+/// The recorders a run asked for, both opened before the flight so that an unwritable path
+/// or a bad rate fails before any work (exit code 2), and both observing the same run.
+pub(crate) type Recorders = (Option<CsvTrajectory>, Option<McapRecorder>);
+
+/// Opens the `--csv` and `--mcap` recorders; `scenario` is the one that will be flown.
+pub(crate) fn open_recorders(
+    csv: Option<&Path>,
+    mcap: &McapArgs,
+    scenario: &Scenario,
+) -> Result<Recorders> {
+    let csv = csv
+        .map(CsvTrajectory::create)
+        .transpose()
+        .map_err(|e| BadInput(e.to_string()))?;
+    let mcap = match &mcap.path {
+        Some(path) => {
+            if !(mcap.rate_hz.is_finite() && mcap.rate_hz > 0.0) {
+                return Err(BadInput(format!(
+                    "--mcap-rate-hz: must be a positive number of Hz, got {}",
+                    mcap.rate_hz
+                ))
+                .into());
+            }
+            Some(
+                McapRecorder::create(path, scenario, mcap.rate_hz)
+                    .map_err(|e| BadInput(e.to_string()))?,
+            )
+        }
+        None => None,
+    };
+    Ok((csv, mcap))
+}
+
+/// Completes the recorders' files (renamed into place only now).
+pub(crate) fn finish_recorders((csv, mcap): Recorders) -> Result<()> {
+    if let Some(csv) = csv {
+        csv.finish()?;
+    }
+    if let Some(mcap) = mcap {
+        mcap.finish()?;
+    }
+    Ok(())
+}
 
 /// Flies the case and prints the summary (or JSON); exit code 0 whatever the run's status.
 pub fn run(args: &RunArgs) -> Result<()> {
     let scenario = load_scenario(args.file.as_deref())?;
-    let result = match &args.csv {
-        Some(path) => {
-            // Created before the flight, so an unwritable path fails before any work.
-            let mut recorder = CsvTrajectory::create(path).map_err(|e| BadInput(e.to_string()))?;
-            let result = fly(&scenario, args.seed, 0, &mut recorder)?;
-            recorder.finish()?;
-            result
-        }
-        None => fly(&scenario, args.seed, 0, &mut ())?,
-    };
+    let mut recorders = open_recorders(args.csv.as_deref(), &args.mcap, &scenario)?;
+    let result = fly(&scenario, args.seed, 0, &mut recorders)?;
+    finish_recorders(recorders)?;
     let mut out = std::io::stdout().lock();
     if args.json {
         serde_json::to_writer_pretty(&mut out, &result)?;

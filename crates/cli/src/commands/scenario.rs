@@ -14,3 +14,18 @@ pub fn show(file: Option<&Path>) -> Result<()> {
     out.write_all(scenario.to_yaml().as_bytes())?;
     Ok(())
 }
+
+/// Lists the embedded scenarios with the first comment line of each.
+pub fn list() -> Result<()> {
+    let mut out = std::io::stdout().lock();
+    for (name, yaml) in titan_sim::scenario::EMBEDDED_SCENARIOS {
+        let about = yaml
+            .lines()
+            .next()
+            .and_then(|l| l.strip_prefix("# "))
+            .and_then(|l| l.split_once(": ").map(|(_, rest)| rest))
+            .unwrap_or("");
+        writeln!(out, "{name:<20} {about}")?;
+    }
+    Ok(())
+}

@@ -512,8 +512,11 @@ impl Default for ActuatorFile {
 pub struct MissionFile {
     /// The landing target: origin of the NED frame.
     pub target: TargetFile,
-    /// State at parafoil deployment.
+    /// State at the start of the run: parafoil deployment, or drogue deployment when the
+    /// drogue stage is enabled.
     pub initial: InitialFile,
+    /// Optional unguided drogue stage flown before the parafoil opens.
+    pub drogue: DrogueFile,
     /// A run that has not touched down after this long stops with status `timeout`, s.
     pub max_flight_time_s: Positive,
     /// Mass per drag area m / (C_D A) of the unguided parachute flown by the Huygens-like
@@ -527,6 +530,7 @@ impl Default for MissionFile {
         Self {
             target: TargetFile::default(),
             initial: InitialFile::default(),
+            drogue: DrogueFile::default(),
             max_flight_time_s: pos(20_000.0),
             baseline_mass_per_drag_area_kg_m2: pos(41.6),
         }
@@ -577,6 +581,30 @@ impl Default for InitialFile {
             altitude_m: pos(40_000.0),
             airspeed_m_s: pos(22.0),
             heading_deg: fin(45.0),
+        }
+    }
+}
+
+/// `mission.drogue:`: an unguided drogue descent (drag-area point mass) from `mission.initial`
+/// down to `parafoil_deploy_altitude_m`, where the parafoil opens and GNC starts.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DrogueFile {
+    /// Fly the drogue stage (default off: the run starts at parafoil deployment).
+    pub enabled: bool,
+    /// Mass per drag area m / (C_D A) under the drogue, kg/m^2 (41.6: Huygens' stabilizer,
+    /// which falls fast through the windy upper atmosphere).
+    pub mass_per_drag_area_kg_m2: Positive,
+    /// Altitude at which the parafoil opens, m (40 000: the paper's).
+    pub parafoil_deploy_altitude_m: Positive,
+}
+
+impl Default for DrogueFile {
+    fn default() -> Self {
+        Self {
+            enabled: false,
+            mass_per_drag_area_kg_m2: pos(41.6),
+            parafoil_deploy_altitude_m: pos(40_000.0),
         }
     }
 }

@@ -31,6 +31,16 @@ pub const DEFAULT_SCENARIO_YAML: &str = include_str!("../../../../scenarios/tita
 /// Name used in error messages for the embedded default scenario.
 pub const DEFAULT_SCENARIO_NAME: &str = "<embedded titan-default.yaml>";
 
+/// The scenarios embedded in the binary, by name: `titan-default` (parafoil deployment at
+/// 40 km) and `titan-full-descent` (drogue from 140 km, Huygens atmosphere and winds).
+pub const EMBEDDED_SCENARIOS: &[(&str, &str)] = &[
+    ("titan-default", DEFAULT_SCENARIO_YAML),
+    (
+        "titan-full-descent",
+        include_str!("../../../../scenarios/titan-full-descent.yaml"),
+    ),
+];
+
 /// A validated scenario, ready to run. SI units and radians throughout; positions in the NED
 /// frame at the target.
 #[derive(Debug, Clone)]
@@ -75,6 +85,17 @@ pub struct Mission {
     pub max_flight_time_s: f64,
     /// Mass per drag area of the unguided baseline parachute, kg/m^2.
     pub baseline_mass_per_drag_area_kg_m2: f64,
+    /// The unguided drogue stage before parafoil deployment, if any.
+    pub drogue: Option<DrogueStage>,
+}
+
+/// An unguided drogue stage: from the initial state down to the parafoil deployment altitude.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DrogueStage {
+    /// Mass per drag area under the drogue, kg/m^2.
+    pub mass_per_drag_area_kg_m2: f64,
+    /// Altitude at which the parafoil opens, m.
+    pub parafoil_deploy_altitude_m: f64,
 }
 
 /// Numerical integration settings.
@@ -88,6 +109,14 @@ impl Scenario {
     /// The embedded default scenario.
     pub fn default_scenario() -> Result<Self, ScenarioError> {
         Self::from_yaml_str(DEFAULT_SCENARIO_YAML, DEFAULT_SCENARIO_NAME, None)
+    }
+
+    /// The embedded scenario called `name` (see [`EMBEDDED_SCENARIOS`]), if there is one.
+    pub fn embedded(name: &str) -> Option<Result<Self, ScenarioError>> {
+        EMBEDDED_SCENARIOS
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(n, yaml)| Self::from_yaml_str(yaml, &format!("<embedded {n}.yaml>"), None))
     }
 
     /// Reads and validates a scenario file. Relative table paths are resolved against the
@@ -304,7 +333,22 @@ pub fn resolve(mut file: ScenarioFile, base_dir: Option<&Path>) -> Result<Scenar
         initial_heading_rad: m.initial.heading_deg.get().to_radians(),
         max_flight_time_s: m.max_flight_time_s.get(),
         baseline_mass_per_drag_area_kg_m2: m.baseline_mass_per_drag_area_kg_m2.get(),
+        drogue: m.drogue.enabled.then(|| DrogueStage {
+            mass_per_drag_area_kg_m2: m.drogue.mass_per_drag_area_kg_m2.get(),
+            parafoil_deploy_altitude_m: m.drogue.parafoil_deploy_altitude_m.get(),
+        }),
     };
+    if let Some(d) = &mission.drogue
+        && d.parafoil_deploy_altitude_m >= mission.initial_altitude_m
+    {
+        return Err(invalid(
+            "mission.drogue.parafoil_deploy_altitude_m",
+            format!(
+                "{} m is not below the drogue start altitude mission.initial.altitude_m = {} m",
+                d.parafoil_deploy_altitude_m, mission.initial_altitude_m
+            ),
+        ));
+    }
     let integration = Integration {
         step_s: file.integration.step_s.get(),
     };
