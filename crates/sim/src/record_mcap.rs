@@ -29,7 +29,7 @@
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::fs::File;
-use std::io::{BufWriter, Write};
+use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
 use gnc::Phase;
@@ -1875,7 +1875,7 @@ pub fn inspect(path: &Path) -> Result<McapInfo, RecordError> {
     let mut spans: BTreeMap<u16, (u64, u64, u64)> = BTreeMap::new();
     let mut channels: BTreeMap<u16, std::sync::Arc<mcap::Channel<'_>>> = BTreeMap::new();
     let mut indexed = false;
-    let mut add = |spans: &mut BTreeMap<u16, (u64, u64, u64)>, id: u16, t: u64| {
+    let add = |spans: &mut BTreeMap<u16, (u64, u64, u64)>, id: u16, t: u64| {
         let e = spans.entry(id).or_insert((0, u64::MAX, 0));
         e.0 += 1;
         e.1 = e.1.min(t);
