@@ -1,20 +1,26 @@
 //! Guidance (paper section 10): the configuration, the flight phases, the planning model (the
-//! 3-DOF point mass with the *estimated* wind and the onboard density model) and the guidance
-//! laws shared by the planner's simulation and the real-time loop, so that what the planner
-//! predicts is what the vehicle will try to do.
+//! point mass with the *estimated* wind and the onboard density model) and the guidance laws
+//! shared by the planner's simulation and the real-time loop, so that what the planner predicts
+//! is what the vehicle will try to do.
 //!
 //! # Phases
 //!
-//! * **Homing**: fly toward the energy-management area (or the target), heading rate from the
-//!   paper's path-shaping law (eq. 13) `dchi/dt = 2 V cos(gamma) sin(chi_des - chi) / (k d)`; with
-//!   k = 1 this is the circular arc through the target tangent to the current velocity (its
-//!   curvature is `2 sin(dchi) / d`); larger k shapes a wider path. Beyond 90 deg off the desired
-//!   heading the sine is held at +-1 so a vehicle pointing away still turns.
+//! * **Homing**: fly toward the energy-management area (or the target): the ground course is
+//!   steered to the bearing of the aim point, the air heading corrected for the estimated wind
+//!   (pursuit). The paper's eq. 13 arc shaping is not used: with a heading response of a few
+//!   seconds the vehicle is on the bearing within a minute either way, while a shaped path,
+//!   planned on a wind estimate that is wrong by metres per second aloft, has to be re-planned
+//!   to be followed. High up, where every turn costs altitude (the 6-DOF's glide ratio halves in
+//!   a moderate turn at 40 km), the vehicle flies straight.
 //! * **Energy management**: the planner chooses, from the excess glide distance
 //!   `E = G - d - turn allowance` (G: glide distance toward the target with the planning wind):
-//!   none (`E` within the terminal margin), S-turns (`E` within what the terminal weave can burn)
-//!   or a loiter on a ground-fixed circle (radius scheduled with altitude, so a slow spiral) placed
-//!   downwind of the target, so that the final leg is flown into the wind.
+//!   none (`E` within the terminal margin), S-turns (`E` within what the terminal weave can burn,
+//!   and only within the terminal-entry distance of the target: far out the excess is not known
+//!   well enough to be burnt) or a loiter on a ground-fixed circle (radius scheduled with
+//!   altitude, so a slow spiral) placed downwind of the target, so that the final leg is flown
+//!   into the wind. Far from the target with a modest excess the vehicle simply homes on the
+//!   target and decides when it gets there. The excess is burnt where the winds are weakest and
+//!   best known: over the target, low down.
 //! * **Terminal approach**: the weave law: fly at an offset `theta` from the bearing to the target
 //!   with `cos(theta) = D' / (D' + E)` (excess `E = G - d`), which burns the excess over the
 //!   distance `D'`: the whole way `D = d - d_s` to the end of the weave (the final straight plus
@@ -23,15 +29,23 @@
 //!   alternates sides to stay within a corridor around the approach line that narrows toward
 //!   `d_s` (S-turns).
 //! * **Flare**: symmetric `delta_s` below the flare altitude, the course held.
+//!
+//! # Cost
+//!
+//! The excess needs a glide-distance integral (a few to 17 evaluations of the steady glide and
+//! the planned wind). It is evaluated on a schedule rather than every tick: the excess cannot
+//! fall faster than ~4 ground speeds per second, so the next check that could cross the margin
+//! is `(E - margin) / (4 v_g)` away ([`GuidanceConfig::energy_recheck_s`]).
 
 use std::f64::consts::FRAC_PI_2;
 
 use parafoil_dyn::point_mass::{PointMassParams, SteadyGlide, spherical_gravity_m_s2};
 use titan_env::constants::MEAN_RADIUS_M;
 
-use crate::angles::{bearing_rad, ground_speed_along, wrap_pi};
+use crate::angles::{bearing_rad, wind_corrected_heading, wrap_pi};
 use crate::density_estimator::DensityModel;
 use crate::error::{GncError, in_range, non_negative, positive};
+use crate::quasi_steady::QuasiSteadyState;
 
 /// Flight phase, in the order they are flown (the real-time phase only moves forward).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
@@ -167,17 +181,21 @@ pub struct GuidanceConfig {
     /// Bank-angle limit of planned paths, rad (default 0.35, 20 deg: gentle enough for the 6-DOF
     /// to follow; the paper's figures use up to 0.7).
     pub max_bank_rad: f64,
-    /// Path-shaping parameter k of eq. 13 for homing (default 1: circular arc to the aim point).
-    pub path_shaping_k: f64,
-    /// k of the direct retry when the shaped path cannot reach the target (default 0.25).
-    pub direct_k: f64,
-    /// Smallest distance used in eq. 13's denominator, m (default 200).
-    pub min_shaping_distance_m: f64,
-    /// Time constant of the planner's heading-tracking law outside homing, s (default 4).
+    /// Turn-rate limit of planned paths, rad/s (default 0.045, 2.6 deg/s): what the vehicle
+    /// turns at under the heading controller's airspeed-scheduled authority, at any altitude
+    /// (its steady heading rate per unit delta_a grows with airspeed as the authority shrinks).
+    /// The lower of this and the bank limit's `g' tan(phi_max) / V` applies.
+    pub max_turn_rate_rad_s: f64,
+    /// Time constant of the planner's heading-tracking law, s (default 6: the closed-loop heading
+    /// response of the controller on the paper's vehicle; a 20 deg step settles in ~15-20 s).
     pub heading_time_constant_s: f64,
-    /// RK4 step of the planning simulation, s (default 1).
+    /// Integration step of the planning simulation, s (default 4; the quasi-steady point mass
+    /// has no fast mode, and the guidance laws vary on tens of seconds).
     pub plan_step_s: f64,
-    /// Plan time between waypoints, s (default 5).
+    /// Integration step of the planning simulation in the terminal approach and flare, s
+    /// (default 1: the S-turn reversals and the last line-up decide the landing point).
+    pub terminal_plan_step_s: f64,
+    /// Plan time between waypoints, s (default 8).
     pub waypoint_interval_s: f64,
     /// Longest simulated flight of one plan, s (default 20000; bounds every planning loop).
     pub max_plan_duration_s: f64,
@@ -190,13 +208,15 @@ pub struct GuidanceConfig {
     pub loiter_capture_factor: f64,
     /// Distance of the loiter centre from the target (downwind), m (default 1000).
     pub loiter_centre_distance_m: f64,
-    /// Without a loiter, the terminal approach starts within this distance of the target, m
-    /// (default 5000).
+    /// S-turns are chosen only within this distance of the target, and without a loiter the
+    /// terminal approach starts there, m (default 5000).
     pub terminal_entry_distance_m: f64,
     /// Terminal margin: excess glide distance left to the S-turns when leaving the loiter,
-    /// fraction of the distance to go (default 0.1) ...
+    /// fraction of the distance to go (default 0.15) ...
     pub terminal_margin_fraction: f64,
-    /// ... plus this constant, m (default 50).
+    /// ... plus this constant, m (default 100). The margin covers the error of the predicted
+    /// glide over the approach (wind below the vehicle, turns), since S-turns can burn excess
+    /// but never make up a deficit.
     pub terminal_margin_m: f64,
     /// Largest S-turn offset from the bearing to the target, rad (default 60 deg).
     pub weave_max_angle_rad: f64,
@@ -216,6 +236,13 @@ pub struct GuidanceConfig {
     /// Final straight leg flown without S-turns, m (default 150); the weave stops two turn radii
     /// before it.
     pub final_straight_m: f64,
+    /// Interval at which the real-time loop re-evaluates the weave offset, s (default 0.5).
+    pub weave_update_interval_s: f64,
+    /// Shortest interval between two evaluations of the excess glide distance for the phase
+    /// logic, s (default 1).
+    pub energy_check_min_interval_s: f64,
+    /// Longest interval between two such evaluations, s (default 120).
+    pub energy_check_max_interval_s: f64,
     /// Below this ground wind the loiter is placed on the vehicle's side of the target rather
     /// than downwind, m/s (default 0.5).
     pub into_wind_min_m_s: f64,
@@ -223,25 +250,33 @@ pub struct GuidanceConfig {
     pub flare_altitude_m: f64,
     /// Symmetric brake commanded in the flare, fraction of full deflection (default 1).
     pub flare_delta_s: f64,
-    /// Replanning interval, s (default 30).
+    /// Replanning interval while homing, s (default 300). Plans are made only while homing: later
+    /// phases fly real-time laws on the current estimates.
     pub replan_interval_s: f64,
-    /// Least time between threshold-triggered replans, s (default 5).
+    /// Threshold-triggered replans (wind, cross-track, altitude) are skipped while the current
+    /// plan reaches the target with a loiter whose excess clears the loiter-or-not decision by
+    /// more than this, m (default 2000): no new estimate could change what the vehicle does.
+    pub replan_excess_band_m: f64,
+    /// Least time between threshold-triggered replans, s (default 10).
     pub min_replan_interval_s: f64,
-    /// Cross-track error from the plan that triggers a replan, m (default 300).
+    /// Cross-track error from the plan that triggers a replan, m (default 500).
     pub replan_cross_track_m: f64,
-    /// Altitude error against the plan that triggers a replan, m (default 150).
+    /// Altitude error against the plan that triggers a replan, m (default 300).
     pub replan_altitude_error_m: f64,
-    /// The controller aims at the first waypoint at least this many seconds of sink below the
-    /// vehicle, s (default 5).
-    pub lookahead_s: f64,
+    /// Difference between the wind estimate and the plan's wind at the current altitude that
+    /// triggers a replan, m/s (default 1.5: the large-scale perturbations are ~2 m/s aloft).
+    pub replan_wind_error_m_s: f64,
     /// A plan landing farther than this from the target declares it unreachable, m
     /// (default 1000).
     pub unreachable_miss_m: f64,
-    /// Simpson intervals of the glide-distance integral (even, default 16).
+    /// Largest number of Simpson intervals of the glide-distance integral (even, default 16).
     pub glide_integration_steps: usize,
+    /// Target width of one Simpson interval, m (default 2500): low glides need few intervals.
+    pub glide_integration_spacing_m: f64,
     /// Wind-profile prior for planning (default: logistic Huygens fit).
     pub wind_prior: WindPrior,
-    /// Altitude correlation length of the estimate-minus-prior wind offset, m (default 5000).
+    /// Altitude correlation length of the estimate-minus-prior wind offset, m (default 3000, the
+    /// correlation length of Titan's large-scale perturbations, PHYSICS.md section 6).
     pub wind_correlation_length_m: f64,
 }
 
@@ -249,38 +284,42 @@ impl Default for GuidanceConfig {
     fn default() -> Self {
         Self {
             max_bank_rad: 0.35,
-            path_shaping_k: 1.0,
-            direct_k: 0.25,
-            min_shaping_distance_m: 200.0,
-            heading_time_constant_s: 4.0,
-            plan_step_s: 1.0,
-            waypoint_interval_s: 5.0,
+            max_turn_rate_rad_s: 0.045,
+            heading_time_constant_s: 6.0,
+            plan_step_s: 4.0,
+            terminal_plan_step_s: 1.0,
+            waypoint_interval_s: 8.0,
             max_plan_duration_s: 20_000.0,
             loiter_radius_factor: 1.5,
             loiter_min_radius_m: 150.0,
             loiter_capture_factor: 1.3,
             loiter_centre_distance_m: 1000.0,
             terminal_entry_distance_m: 5000.0,
-            terminal_margin_fraction: 0.1,
-            terminal_margin_m: 50.0,
+            terminal_margin_fraction: 0.15,
+            terminal_margin_m: 100.0,
             weave_max_angle_rad: 60f64.to_radians(),
             weave_corridor_m: 300.0,
             weave_capacity_fraction: 0.5,
             weave_burn_fraction: 0.6,
             weave_burn_horizon_m: 1000.0,
             final_straight_m: 150.0,
+            weave_update_interval_s: 0.5,
+            energy_check_min_interval_s: 1.0,
+            energy_check_max_interval_s: 120.0,
             into_wind_min_m_s: 0.5,
             flare_altitude_m: 10.0,
             flare_delta_s: 1.0,
-            replan_interval_s: 30.0,
-            min_replan_interval_s: 5.0,
-            replan_cross_track_m: 300.0,
-            replan_altitude_error_m: 150.0,
-            lookahead_s: 5.0,
+            replan_interval_s: 300.0,
+            replan_excess_band_m: 2000.0,
+            min_replan_interval_s: 10.0,
+            replan_cross_track_m: 500.0,
+            replan_altitude_error_m: 300.0,
+            replan_wind_error_m_s: 1.5,
             unreachable_miss_m: 1000.0,
             glide_integration_steps: 16,
+            glide_integration_spacing_m: 2500.0,
             wind_prior: WindPrior::default(),
-            wind_correlation_length_m: 5000.0,
+            wind_correlation_length_m: 3000.0,
         }
     }
 }
@@ -295,12 +334,7 @@ impl GuidanceConfig {
             1.2,
             "must be in [0.01, 1.2] rad",
         )?;
-        positive("guidance.path_shaping_k", self.path_shaping_k)?;
-        positive("guidance.direct_k", self.direct_k)?;
-        positive(
-            "guidance.min_shaping_distance_m",
-            self.min_shaping_distance_m,
-        )?;
+        positive("guidance.max_turn_rate_rad_s", self.max_turn_rate_rad_s)?;
         positive(
             "guidance.heading_time_constant_s",
             self.heading_time_constant_s,
@@ -308,6 +342,13 @@ impl GuidanceConfig {
         in_range(
             "guidance.plan_step_s",
             self.plan_step_s,
+            0.01,
+            10.0,
+            "must be in [0.01, 10] s",
+        )?;
+        in_range(
+            "guidance.terminal_plan_step_s",
+            self.terminal_plan_step_s,
             0.01,
             10.0,
             "must be in [0.01, 10] s",
@@ -375,6 +416,27 @@ impl GuidanceConfig {
         )?;
         non_negative("guidance.weave_burn_horizon_m", self.weave_burn_horizon_m)?;
         non_negative("guidance.final_straight_m", self.final_straight_m)?;
+        in_range(
+            "guidance.weave_update_interval_s",
+            self.weave_update_interval_s,
+            0.0,
+            60.0,
+            "must be in [0, 60] s",
+        )?;
+        in_range(
+            "guidance.energy_check_min_interval_s",
+            self.energy_check_min_interval_s,
+            0.0,
+            60.0,
+            "must be in [0, 60] s",
+        )?;
+        in_range(
+            "guidance.energy_check_max_interval_s",
+            self.energy_check_max_interval_s,
+            self.energy_check_min_interval_s,
+            600.0,
+            "must be in [energy_check_min_interval_s, 600] s",
+        )?;
         non_negative("guidance.into_wind_min_m_s", self.into_wind_min_m_s)?;
         non_negative("guidance.flare_altitude_m", self.flare_altitude_m)?;
         in_range(
@@ -385,13 +447,14 @@ impl GuidanceConfig {
             "must be in [0, 1]",
         )?;
         positive("guidance.replan_interval_s", self.replan_interval_s)?;
+        non_negative("guidance.replan_excess_band_m", self.replan_excess_band_m)?;
         non_negative("guidance.min_replan_interval_s", self.min_replan_interval_s)?;
         positive("guidance.replan_cross_track_m", self.replan_cross_track_m)?;
         positive(
             "guidance.replan_altitude_error_m",
             self.replan_altitude_error_m,
         )?;
-        non_negative("guidance.lookahead_s", self.lookahead_s)?;
+        positive("guidance.replan_wind_error_m_s", self.replan_wind_error_m_s)?;
         positive("guidance.unreachable_miss_m", self.unreachable_miss_m)?;
         if self.glide_integration_steps < 2
             || !self.glide_integration_steps.is_multiple_of(2)
@@ -403,6 +466,10 @@ impl GuidanceConfig {
                 reason: "must be even and in 2..=10000",
             });
         }
+        positive(
+            "guidance.glide_integration_spacing_m",
+            self.glide_integration_spacing_m,
+        )?;
         if let WindPrior::Logistic {
             w300_m_s,
             z0_m,
@@ -446,7 +513,35 @@ impl GuidanceConfig {
         let d = (distance_m - self.final_straight_m).max(0.0);
         self.weave_capacity_fraction * d * (1.0 / self.weave_max_angle_rad.cos() - 1.0)
     }
+
+    /// Time, s, after which the excess glide distance `excess_m` (m) must be evaluated again so
+    /// that its fall to `margin_m` (m) is caught in time, for a ground speed bounded by
+    /// `ground_speed_m_s` (m/s): the excess can fall by at most ~4 ground speeds per second
+    /// (glide distance and distance each by one, the turn allowance by two), clamped to
+    /// [`GuidanceConfig::energy_check_min_interval_s`,
+    /// `energy_check_max_interval_s`].
+    #[inline]
+    pub fn energy_recheck_s(&self, excess_m: f64, margin_m: f64, ground_speed_m_s: f64) -> f64 {
+        let rate = 4.0 * ground_speed_m_s.max(0.1);
+        let t = (excess_m - margin_m) / rate;
+        if t.is_finite() {
+            t.clamp(
+                self.energy_check_min_interval_s,
+                self.energy_check_max_interval_s,
+            )
+        } else {
+            self.energy_check_min_interval_s
+        }
+    }
 }
+
+/// Turns onto the bearing larger than this are simulated by [`PlanningModel::energy_excess_m`],
+/// rad (10 deg).
+pub const TURN_SIMULATION_MIN_RAD: f64 = 0.175;
+/// Step of that simulation, s.
+const TURN_SIMULATION_STEP_S: f64 = 3.0;
+/// Bound on its steps (a half turn at 0.045 rad/s takes ~25).
+const TURN_SIMULATION_MAX_STEPS: usize = 200;
 
 /// The planning model: point-mass vehicle, onboard density model, planned wind, Titan's
 /// spherical gravity and the guidance settings. Borrowed, cheap to build every tick.
@@ -462,6 +557,19 @@ pub struct PlanningModel<'a> {
     pub config: &'a GuidanceConfig,
 }
 
+/// Speeds of a steady glide or turn: airspeed, its horizontal part and the sink rate, m/s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GlideSpeeds {
+    /// Airspeed, m/s.
+    pub airspeed_m_s: f64,
+    /// Horizontal component of the airspeed, m/s.
+    pub horizontal_m_s: f64,
+    /// Sink rate, m/s (positive down).
+    pub sink_m_s: f64,
+    /// Effective gravity g' (weight less buoyancy, per unit mass), m/s^2.
+    pub g_eff_m_s2: f64,
+}
+
 impl PlanningModel<'_> {
     /// Gravity at altitude `altitude_m` (m), m/s^2 (spherical Titan).
     #[inline]
@@ -469,63 +577,104 @@ impl PlanningModel<'_> {
         spherical_gravity_m_s2(MEAN_RADIUS_M + altitude_m)
     }
 
+    /// Speeds of the steady turn at altitude `altitude_m` (m) and bank of cosine `cos_bank`
+    /// (1 for straight flight): `tan(-gamma) = C_D / (C_L cos phi)`,
+    /// `V^2 = 2 m g' cos(gamma) / (rho S C_L cos phi)` (the point mass of
+    /// [`PointMassParams::steady_turn`], without its trigonometry: this is the planner's inner
+    /// loop). Non-finite only for a model that [`crate::Gnc::new`] would have rejected.
+    #[inline]
+    pub fn turn_speeds(&self, altitude_m: f64, cos_bank: f64) -> GlideSpeeds {
+        let p = self.params;
+        let rho = self.density.density_kg_m3(altitude_m);
+        let g_eff = p.effective_gravity_m_s2(rho, self.gravity_m_s2(altitude_m));
+        let tan_g = p.cd / (p.cl * cos_bank);
+        let cos_g = 1.0 / (1.0 + tan_g * tan_g).sqrt();
+        let v = (2.0 * p.mass_kg * g_eff * cos_g / (rho * p.area_m2 * p.cl * cos_bank)).sqrt();
+        GlideSpeeds {
+            airspeed_m_s: v,
+            horizontal_m_s: v * cos_g,
+            sink_m_s: v * cos_g * tan_g,
+            g_eff_m_s2: g_eff,
+        }
+    }
+
+    /// Speeds of the steady straight glide at altitude `altitude_m` (m).
+    #[inline]
+    pub fn glide_speeds(&self, altitude_m: f64) -> GlideSpeeds {
+        self.turn_speeds(altitude_m, 1.0)
+    }
+
     /// Steady straight glide at altitude `altitude_m` (m). Non-finite only for a model that
     /// [`crate::Gnc::new`] would have rejected.
     #[inline]
     pub fn steady(&self, altitude_m: f64) -> SteadyGlide {
-        let rho = self.density.density_kg_m3(altitude_m);
-        self.params
-            .steady_glide(rho, self.gravity_m_s2(altitude_m))
-            .unwrap_or(SteadyGlide {
-                airspeed_m_s: f64::NAN,
-                flight_path_angle_rad: f64::NAN,
-                sink_rate_m_s: f64::NAN,
-                horizontal_speed_m_s: f64::NAN,
-                glide_ratio: f64::NAN,
-            })
+        let s = self.glide_speeds(altitude_m);
+        SteadyGlide {
+            airspeed_m_s: s.airspeed_m_s,
+            flight_path_angle_rad: -(self.params.cd / self.params.cl).atan(),
+            sink_rate_m_s: s.sink_m_s,
+            horizontal_speed_m_s: s.horizontal_m_s,
+            glide_ratio: self.params.cl / self.params.cd,
+        }
     }
 
-    /// Highest heading rate at the bank limit, rad/s, at altitude `altitude_m` (m):
-    /// g' tan(phi_max) / V.
+    /// Highest heading rate, rad/s, of a vehicle gliding at `speeds`: the turn-rate limit, or
+    /// the bank limit's `g' tan(phi_max) / V` if lower.
+    #[inline]
+    pub fn max_turn_rate_from(&self, speeds: &GlideSpeeds) -> f64 {
+        let c = self.config;
+        (speeds.g_eff_m_s2 * c.max_bank_rad.tan() / speeds.airspeed_m_s).min(c.max_turn_rate_rad_s)
+    }
+
+    /// Highest heading rate, rad/s, at altitude `altitude_m` (m)
+    /// ([`PlanningModel::max_turn_rate_from`]).
     #[inline]
     pub fn max_turn_rate_rad_s(&self, altitude_m: f64) -> f64 {
-        let rho = self.density.density_kg_m3(altitude_m);
-        let g = self
-            .params
-            .effective_gravity_m_s2(rho, self.gravity_m_s2(altitude_m));
-        g * self.config.max_bank_rad.tan() / self.steady(altitude_m).airspeed_m_s
+        self.max_turn_rate_from(&self.glide_speeds(altitude_m))
     }
 
-    /// Air-relative turn radius at the bank limit, m, at altitude `altitude_m` (m).
+    /// Air-relative turn radius at the highest heading rate, m, at altitude `altitude_m` (m).
     #[inline]
     pub fn turn_radius_m(&self, altitude_m: f64) -> f64 {
-        self.steady(altitude_m).horizontal_speed_m_s / self.max_turn_rate_rad_s(altitude_m)
+        let s = self.glide_speeds(altitude_m);
+        s.horizontal_m_s / self.max_turn_rate_from(&s)
     }
 
     /// Loiter radius at altitude `altitude_m` (m): the factor times the *ground* turn radius on
-    /// the downwind side, `(V_h + |W|)^2 / (g' tan phi_max)`, and at least the minimum radius.
+    /// the downwind side at the highest heading rate, `(V_h + |W|)^2 / (V_h omega_max)`, and at
+    /// least the minimum radius.
     pub fn loiter_radius_m(&self, altitude_m: f64) -> f64 {
-        let vh = self.steady(altitude_m).horizontal_speed_m_s;
+        let s = self.glide_speeds(altitude_m);
         let w = self.wind.wind_ne(altitude_m);
-        let vg = vh + w[0].hypot(w[1]);
-        let r = vg * vg / (vh * self.max_turn_rate_rad_s(altitude_m));
+        let vg = s.horizontal_m_s + w[0].hypot(w[1]);
+        let r = vg * vg / (s.horizontal_m_s * self.max_turn_rate_from(&s));
         (self.config.loiter_radius_factor * r).max(self.config.loiter_min_radius_m)
     }
 
     /// Ground distance, m, covered when gliding straight along `course_rad` (rad) from altitude
     /// `altitude_m` (m) to the ground in the planned wind: Simpson's rule on
-    /// `dG/dh = ground speed / sink rate` (ground speed along the course with the crab angle).
+    /// `dG/dh = ground speed / sink rate` (ground speed along the course with the crab angle),
+    /// with intervals of about `glide_integration_spacing_m`, at most
+    /// `glide_integration_steps`.
     pub fn glide_distance_m(&self, altitude_m: f64, course_rad: f64) -> f64 {
-        if altitude_m <= 0.0 {
+        if !(altitude_m > 0.0) {
             return 0.0;
         }
-        let n = self.config.glide_integration_steps;
+        let cfg = self.config;
+        let want = (altitude_m / cfg.glide_integration_spacing_m).ceil() as usize;
+        let n = (want + want % 2).clamp(2, cfg.glide_integration_steps);
         let dh = altitude_m / n as f64;
+        let (sc, cc) = course_rad.sin_cos();
         let f = |h: f64| {
-            let s = self.steady(h);
+            let s = self.glide_speeds(h);
             let w = self.wind.wind_ne(h);
-            ground_speed_along(course_rad, s.horizontal_speed_m_s, w[0], w[1]).max(0.0)
-                / s.sink_rate_m_s
+            let w_cross = -w[0] * sc + w[1] * cc;
+            let w_along = w[0] * cc + w[1] * sc;
+            let vg = (s.horizontal_m_s * s.horizontal_m_s - w_cross * w_cross)
+                .max(0.0)
+                .sqrt()
+                + w_along;
+            vg.max(0.0) / s.sink_m_s
         };
         let mut sum = f(0.0) + f(altitude_m);
         for i in 1..n {
@@ -537,8 +686,11 @@ impl PlanningModel<'_> {
 
     /// Excess glide distance, m, of a vehicle at (`north_m`, `east_m`) (m, target NED) and
     /// altitude `altitude_m` (m) moving along the ground course `course_rad` (rad): the glide
-    /// distance toward the target, less the distance and an allowance `R (dpsi - sin dpsi)` for
-    /// the turn of `dpsi` onto the bearing at the bank-limited radius R.
+    /// distance toward the target less the distance, once the vehicle has turned onto the
+    /// bearing. A turn of more than [`TURN_SIMULATION_MIN_RAD`] is flown with the planner's
+    /// quasi-steady point mass (heading law, turn-rate limit, the sink of the turn and the wind
+    /// drift while turning: turning back from a loiter costs ~400 m of glide distance, twice the
+    /// geometric `R (dpsi - sin dpsi)`); a smaller one is charged that geometric allowance.
     pub fn energy_excess_m(
         &self,
         north_m: f64,
@@ -549,9 +701,49 @@ impl PlanningModel<'_> {
         let d = north_m.hypot(east_m);
         let b = bearing_rad(north_m, east_m, 0.0, 0.0);
         let dpsi = wrap_pi(b - course_rad).abs();
-        self.glide_distance_m(altitude_m, b)
+        if dpsi <= TURN_SIMULATION_MIN_RAD || d < 1.0 || !(altitude_m > 0.0) {
+            return self.glide_distance_m(altitude_m, b)
+                - d
+                - self.turn_radius_m(altitude_m) * (dpsi - dpsi.sin());
+        }
+        let w = self.wind.wind_ne(altitude_m);
+        let vh = self.glide_speeds(altitude_m).horizontal_m_s;
+        let mut s = QuasiSteadyState {
+            north_m,
+            east_m,
+            altitude_m,
+            heading_rad: wind_corrected_heading(course_rad, vh, w[0], w[1]),
+        };
+        let dt = TURN_SIMULATION_STEP_S;
+        for _ in 0..TURN_SIMULATION_MAX_STEPS {
+            let b = bearing_rad(s.north_m, s.east_m, 0.0, 0.0);
+            let w = self.wind.wind_ne(s.altitude_m);
+            let vh = self.glide_speeds(s.altitude_m).horizontal_m_s;
+            let chi = wind_corrected_heading(b, vh, w[0], w[1]);
+            if wrap_pi(chi - s.heading_rad).abs() <= TURN_SIMULATION_MIN_RAD {
+                break;
+            }
+            let (next, _) = s.step(self, chi, dt);
+            if !(next.altitude_m > 0.0) {
+                // Still turning at the ground: what is left is the distance.
+                return -next.north_m.hypot(next.east_m);
+            }
+            s = next;
+        }
+        let d = s.north_m.hypot(s.east_m);
+        let b = bearing_rad(s.north_m, s.east_m, 0.0, 0.0);
+        let dpsi = wrap_pi(b - s.ground_course_rad(self)).abs();
+        self.glide_distance_m(s.altitude_m, b)
             - d
-            - self.turn_radius_m(altitude_m) * (dpsi - dpsi.sin())
+            - self.turn_radius_m(s.altitude_m) * (dpsi - dpsi.sin())
+    }
+
+    /// An upper bound of the ground speed at altitude `altitude_m` (m), m/s: horizontal airspeed
+    /// plus the planned wind speed (for [`GuidanceConfig::energy_recheck_s`]).
+    #[inline]
+    pub fn ground_speed_bound_m_s(&self, altitude_m: f64) -> f64 {
+        let w = self.wind.wind_ne(altitude_m);
+        self.glide_speeds(altitude_m).horizontal_m_s + w[0].hypot(w[1])
     }
 }
 
@@ -628,6 +820,16 @@ pub struct Weave {
     pub side: f64,
 }
 
+/// The weave offset at one point: the expensive part of the weave law (a glide-distance
+/// integral), evaluated at a lower rate than the steering in the real-time loop.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WeaveOffset {
+    /// Offset from the bearing to the target, rad, >= 0.
+    pub theta_rad: f64,
+    /// Distance from the target at which the weave ends, m (final straight plus two turn radii).
+    pub end_distance_m: f64,
+}
+
 impl Weave {
     /// Weave starting at (`north_m`, `east_m`) (m) on ground course `course_rad` (rad): the
     /// approach line is the current bearing to the target, the first offset on the side the
@@ -644,27 +846,22 @@ impl Weave {
         }
     }
 
-    /// Desired ground course, rad, of the terminal weave law for a vehicle at (`north_m`,
-    /// `east_m`) (m) and altitude `altitude_m` (m); updates the side when the cross-track from
-    /// the approach line leaves the corridor.
-    pub fn course_rad(
-        &mut self,
+    /// The offset of the weave law for a vehicle at (`north_m`, `east_m`) (m) and altitude
+    /// `altitude_m` (m).
+    pub fn offset(
         model: &PlanningModel<'_>,
         north_m: f64,
         east_m: f64,
         altitude_m: f64,
-    ) -> f64 {
+    ) -> WeaveOffset {
         let cfg = model.config;
         let d = north_m.hypot(east_m);
-        if d < 1.0 {
-            return self.approach_course_rad;
-        }
-        let b = bearing_rad(north_m, east_m, 0.0, 0.0);
         // The weave ends two turn radii before the final straight: room to roll out of the
         // last reversal and line up on the target.
         let ds = cfg.final_straight_m + 2.0 * model.turn_radius_m(altitude_m);
         let mut theta = 0.0;
         if d > ds {
+            let b = bearing_rad(north_m, east_m, 0.0, 0.0);
             let g = model.glide_distance_m(altitude_m, b);
             if g > d {
                 // Burning the excess E = G - d over the distance D' needs
@@ -678,21 +875,49 @@ impl Weave {
                 theta = ratio.acos().min(cfg.weave_max_angle_rad);
                 // Holding the offset turns the line of sight at v sin(theta) / d: keep that
                 // within half the turn capability so the law stays flyable near the target.
-                let s = model.steady(altitude_m);
                 let w = model.wind.wind_ne(altitude_m);
-                let vg = s.horizontal_speed_m_s + w[0].hypot(w[1]);
+                let vg = model.glide_speeds(altitude_m).horizontal_m_s + w[0].hypot(w[1]);
                 let sin_max = 0.5 * model.max_turn_rate_rad_s(altitude_m) * d / vg;
                 if sin_max < 1.0 {
                     theta = theta.min(sin_max.asin());
                 }
             }
         }
+        WeaveOffset {
+            theta_rad: theta,
+            end_distance_m: ds,
+        }
+    }
+
+    /// Desired ground course, rad, for a vehicle at (`north_m`, `east_m`) (m) flying the offset
+    /// `offset` (from [`Weave::offset`], possibly evaluated a little earlier); switches sides when
+    /// the cross-track from the approach line leaves the corridor.
+    pub fn steer(
+        &mut self,
+        config: &GuidanceConfig,
+        north_m: f64,
+        east_m: f64,
+        offset: &WeaveOffset,
+    ) -> f64 {
+        let d = north_m.hypot(east_m);
+        if d < 1.0 {
+            return self.approach_course_rad;
+        }
+        let b = bearing_rad(north_m, east_m, 0.0, 0.0);
+        let theta = if d > offset.end_distance_m {
+            offset.theta_rad
+        } else {
+            0.0
+        };
         if theta > 0.0 {
             let (sa, ca) = self.approach_course_rad.sin_cos();
             let y = -north_m * sa + east_m * ca;
             // The corridor narrows toward the final straight so the vehicle arrives there on
             // the approach line instead of turning hard onto the target at the end.
-            let corridor = cfg.weave_corridor_m.min(0.3 * (d - ds)).max(5.0);
+            let corridor = config
+                .weave_corridor_m
+                .min(0.3 * (d - offset.end_distance_m))
+                .max(5.0);
             if self.side > 0.0 && y > corridor {
                 self.side = -1.0;
             } else if self.side < 0.0 && y < -corridor {
@@ -701,27 +926,19 @@ impl Weave {
         }
         wrap_pi(b + self.side * theta)
     }
-}
 
-/// Heading rate of eq. 13 toward the desired heading `desired_rad` from `heading_rad` (rad) at
-/// airspeed `airspeed_m_s` (m/s), flight-path angle `gamma_rad` and distance `distance_m` (m) to
-/// the aim point, with path-shaping parameter `k`; rad/s. Beyond 90 deg the sine is held at +-1.
-#[inline]
-pub fn shaping_heading_rate(
-    desired_rad: f64,
-    heading_rad: f64,
-    airspeed_m_s: f64,
-    gamma_rad: f64,
-    distance_m: f64,
-    k: f64,
-) -> f64 {
-    let e = wrap_pi(desired_rad - heading_rad);
-    let s = if e.abs() <= FRAC_PI_2 {
-        e.sin()
-    } else {
-        e.signum()
-    };
-    2.0 * airspeed_m_s * gamma_rad.cos() * s / (k * distance_m)
+    /// Desired ground course, rad, of the terminal weave law for a vehicle at (`north_m`,
+    /// `east_m`) (m) and altitude `altitude_m` (m): [`Weave::offset`] then [`Weave::steer`].
+    pub fn course_rad(
+        &mut self,
+        model: &PlanningModel<'_>,
+        north_m: f64,
+        east_m: f64,
+        altitude_m: f64,
+    ) -> f64 {
+        let off = Self::offset(model, north_m, east_m, altitude_m);
+        self.steer(model.config, north_m, east_m, &off)
+    }
 }
 
 /// Bank angle, rad, for heading rate `heading_rate_rad_s` (rad/s) at airspeed `airspeed_m_s`

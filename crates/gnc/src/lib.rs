@@ -60,6 +60,7 @@ pub mod error;
 pub mod guidance;
 pub mod navigation;
 pub mod planner;
+pub mod quasi_steady;
 pub mod sensors;
 pub mod system;
 pub mod wind_estimator;
@@ -68,9 +69,13 @@ pub use calibration::{GlideCalibration, GlideCalibrationConfig};
 pub use controller::{ControllerConfig, HeadingController};
 pub use density_estimator::{DensityEstimator, DensityEstimatorConfig, DensityModel};
 pub use error::GncError;
-pub use guidance::{GuidanceConfig, Loiter, Phase, PlanningModel, PlanningWind, Weave, WindPrior};
+pub use guidance::{
+    GlideSpeeds, GuidanceConfig, Loiter, Phase, PlanningModel, PlanningWind, Weave, WeaveOffset,
+    WindPrior,
+};
 pub use navigation::{NavConfig, NavFilter};
-pub use planner::{EnergyPattern, Plan, PlanStart, Planner, Waypoint};
+pub use planner::{EnergyPattern, Plan, PlanStart, Planner, Waypoint, choose_pattern};
+pub use quasi_steady::QuasiSteadyState;
 pub use sensors::{
     AltimeterConfig, Measurements, NavFixConfig, SensorConfig, SensorRngs, Sensors, TruthSample,
 };

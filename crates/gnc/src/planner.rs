@@ -1,25 +1,24 @@
-//! Motion planner (paper section 10): simulates the 3-DOF point mass on spherical Titan, with
-//! the planning wind and the bank-angle limit, flying the guidance laws of [`crate::guidance`]
-//! from the current estimated state to the ground, and samples the simulated path into
-//! waypoints (north, east, altitude) that end at the predicted landing point.
+//! Motion planner (paper section 10): simulates the point mass on spherical Titan, with the
+//! planning wind and the bank-angle limit, flying the guidance laws of [`crate::guidance`] from
+//! the current estimated state to the ground, and samples the simulated path into waypoints
+//! (north, east, altitude) that end at the predicted landing point.
 //!
-//! Every loop is bounded: one simulation takes at most `max_plan_duration_s / plan_step_s`
-//! steps, and a plan is at most two simulations (the shaped path, then a direct retry when the
-//! shaped path falls short of the target). A target that even the direct path cannot reach is
+//! The simulated point mass is quasi-steady ([`crate::quasi_steady`]): the steady glide or turn
+//! of the point-mass model at every step, positions and heading integrated with a step of
+//! seconds. A plan from 40 km costs ~1300 cheap steps instead of ~5000 RK4 steps of the six-state
+//! dynamic model, whose airspeed and flight-path transients decay in tens of seconds.
+//!
+//! Every loop is bounded: one simulation covers at most `max_plan_duration_s` (and takes at most
+//! that over `terminal_plan_step_s` steps), and a plan is at most two simulations (with energy management, then a direct retry
+//! when that falls short of the target). A target that even the direct path cannot reach is
 //! reported `reachable = false`; the direct path, which flies toward the target as far as the
 //! glide allows, then serves as the path to the closest reachable point.
 
 use std::mem;
 
-use nalgebra::Vector3;
-use parafoil_dyn::point_mass::{PointMassState, rk4_step};
-use titan_env::EnvSample;
-use titan_env::constants::MEAN_RADIUS_M;
-
-use crate::angles::{bearing_rad, wind_corrected_heading, wrap_pi};
-use crate::guidance::{
-    Loiter, Phase, PlanningModel, Weave, bank_for_heading_rate, shaping_heading_rate,
-};
+use crate::angles::{bearing_rad, wind_corrected_heading};
+use crate::guidance::{Loiter, Phase, PlanningModel, Weave};
+use crate::quasi_steady::QuasiSteadyState;
 
 /// One waypoint of a plan.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -92,8 +91,9 @@ pub struct Plan {
     pub pattern: EnergyPattern,
     /// The loiter of the plan, if any.
     pub loiter: Option<Loiter>,
-    /// Path-shaping parameter k used for homing.
-    pub path_shaping_k: f64,
+    /// Whether this plan is the direct retry (homing on the target without energy
+    /// management).
+    pub direct: bool,
     /// Largest |bank| commanded along the plan, rad.
     pub max_abs_bank_rad: f64,
     /// Time the plan was made, s.
@@ -106,35 +106,28 @@ pub struct Planner {
     scratch: Plan,
 }
 
-fn planning_env(model: &PlanningModel<'_>, p: &Vector3<f64>, v: &Vector3<f64>) -> EnvSample {
-    let to_centre = Vector3::new(-p.x, -p.y, MEAN_RADIUS_M - p.z);
-    let r = to_centre.norm();
-    let down = to_centre / r;
-    let h = r - MEAN_RADIUS_M;
-    let w = model.wind.wind_ne(h);
-    let dw = model.wind.wind_gradient_ne(h);
-    let climb = -down.dot(v);
-    EnvSample {
-        density_kg_m3: model.density.density_kg_m3(h),
-        gravity_ned_m_s2: down * model.gravity_m_s2(h),
-        wind_ned_m_s: Vector3::new(w[0], w[1], 0.0),
-        wind_rate_ned_m_s2: Vector3::new(dw[0] * climb, dw[1] * climb, 0.0),
+/// The energy-management pattern for a vehicle at distance `distance_m` (m) from the target
+/// with excess glide distance `excess_m` (m): a loiter (when allowed) if the excess exceeds the
+/// terminal margin plus what the S-turns can burn from the terminal entry in; S-turns if it
+/// exceeds the margin and the vehicle is within the terminal-entry distance; none otherwise
+/// (far out with a modest excess: home on the target and decide on arrival). Shared by the
+/// planner and the real-time loop.
+pub fn choose_pattern(
+    model: &PlanningModel<'_>,
+    distance_m: f64,
+    excess_m: f64,
+    allow_loiter: bool,
+) -> EnergyPattern {
+    let cfg = model.config;
+    let margin = cfg.terminal_margin(distance_m);
+    let capacity = cfg.weave_capacity(distance_m.min(cfg.terminal_entry_distance_m));
+    if allow_loiter && excess_m > margin + capacity {
+        EnergyPattern::Loiter
+    } else if excess_m > margin && distance_m <= cfg.terminal_entry_distance_m {
+        EnergyPattern::STurns
+    } else {
+        EnergyPattern::None
     }
-}
-
-fn ground_course(model: &PlanningModel<'_>, s: &PointMassState) -> f64 {
-    let v = s.air_velocity_local();
-    let w = model.wind.wind_ne(s.altitude_m());
-    (v.y + w[1]).atan2(v.x + w[0])
-}
-
-fn finite(s: &PointMassState) -> bool {
-    s.airspeed_m_s.is_finite()
-        && s.flight_path_angle_rad.is_finite()
-        && s.heading_rad.is_finite()
-        && s.radius_m.is_finite()
-        && s.latitude_rad.is_finite()
-        && s.longitude_rad.is_finite()
 }
 
 impl Planner {
@@ -143,15 +136,15 @@ impl Planner {
         Self::default()
     }
 
-    /// Plans from `start` with `model` into `out` (its waypoint buffer is reused). Tries the
-    /// shaped path (k = `path_shaping_k`) with energy management; if it lands farther than
-    /// `unreachable_miss_m` from the target while still homing, retries a direct path
-    /// (k = `direct_k`, no loiter) and keeps the better of the two.
+    /// Plans from `start` with `model` into `out` (its waypoint buffer is reused). Simulates
+    /// the guidance with energy management; if that lands farther than `unreachable_miss_m`
+    /// from the target while still homing, retries a direct path (no loiter) and keeps the
+    /// better of the two.
     pub fn plan(&mut self, model: &PlanningModel<'_>, start: &PlanStart, out: &mut Plan) {
         let cfg = model.config;
-        simulate(model, start, cfg.path_shaping_k, true, out);
+        simulate(model, start, true, out);
         if !(out.complete && out.miss_m <= cfg.unreachable_miss_m) && start.phase <= Phase::Homing {
-            simulate(model, start, cfg.direct_k, false, &mut self.scratch);
+            simulate(model, start, false, &mut self.scratch);
             if self.scratch.complete && (!out.complete || self.scratch.miss_m < out.miss_m) {
                 mem::swap(out, &mut self.scratch);
             }
@@ -161,54 +154,40 @@ impl Planner {
 }
 
 #[allow(clippy::too_many_lines)]
-fn simulate(
-    model: &PlanningModel<'_>,
-    start: &PlanStart,
-    k: f64,
-    allow_loiter: bool,
-    out: &mut Plan,
-) {
+fn simulate(model: &PlanningModel<'_>, start: &PlanStart, allow_loiter: bool, out: &mut Plan) {
     let cfg = model.config;
-    let params = model.params;
     out.waypoints.clear();
     out.complete = false;
     out.reachable = false;
-    out.path_shaping_k = k;
-    out.max_abs_bank_rad = 0.0;
+    out.direct = !allow_loiter;
     out.planned_at_s = start.time_s;
 
     let h0 = start.altitude_m.max(0.0);
-    let sg = model.steady(h0);
-    let mut s = PointMassState::from_north_east_altitude(
-        start.north_m,
-        start.east_m,
-        h0,
-        sg.airspeed_m_s,
-        sg.flight_path_angle_rad,
-        start.heading_rad,
-    );
+    let mut s = QuasiSteadyState {
+        north_m: start.north_m,
+        east_m: start.east_m,
+        altitude_m: h0,
+        heading_rad: start.heading_rad,
+    };
+    let ground_course = |s: &QuasiSteadyState| s.ground_course_rad(model);
     let mut phase = start.phase.max(Phase::Homing);
     let mut loiter = start.loiter;
     let mut weave = start.weave;
-    let course0 = ground_course(model, &s);
+    let course0 = ground_course(&s);
     let d0 = start.north_m.hypot(start.east_m);
     let e0 = model.energy_excess_m(start.north_m, start.east_m, h0, course0);
     out.initial_excess_m = e0;
     out.pattern = EnergyPattern::None;
     if phase == Phase::Homing {
-        let margin = cfg.terminal_margin(d0);
-        if allow_loiter && e0 > margin + cfg.weave_capacity(d0) {
-            loiter =
-                Some(loiter.unwrap_or_else(|| {
-                    Loiter::choose(model, start.north_m, start.east_m, course0)
-                }));
-            out.pattern = EnergyPattern::Loiter;
+        out.pattern = choose_pattern(model, d0, e0, allow_loiter);
+        loiter = if out.pattern == EnergyPattern::Loiter {
+            Some(
+                loiter
+                    .unwrap_or_else(|| Loiter::choose(model, start.north_m, start.east_m, course0)),
+            )
         } else {
-            loiter = None;
-            if e0 > margin {
-                out.pattern = EnergyPattern::STurns;
-            }
-        }
+            None
+        };
     } else if phase == Phase::EnergyManagement {
         if loiter.is_none() {
             loiter = Some(Loiter::choose(model, start.north_m, start.east_m, course0));
@@ -226,131 +205,135 @@ fn simulate(
         bank_rad: 0.0,
     });
 
-    let dt = cfg.plan_step_s;
-    let max_steps = (cfg.max_plan_duration_s / dt).ceil() as usize;
+    let dt_terminal = cfg.terminal_plan_step_s.min(cfg.plan_step_s);
+    let max_steps = (cfg.max_plan_duration_s / dt_terminal).ceil() as usize;
+    let t_end = start.time_s + cfg.max_plan_duration_s;
     let mut t = start.time_s;
     let mut next_waypoint_t = t + cfg.waypoint_interval_s;
+    let mut next_energy_check_t = t;
     let mut flare_course = course0;
     let mut landed_at = None;
-    let env = |_t: f64, p: &Vector3<f64>, v: &Vector3<f64>| planning_env(model, p, v);
+    let mut max_abs_tan_bank: f64 = 0.0;
 
     for _ in 0..max_steps {
-        let p = s.position_ned();
-        let (n, e, h) = (p.x, p.y, s.altitude_m());
-        let course = ground_course(model, &s);
+        if t >= t_end {
+            break;
+        }
+        let (n, e, h) = (s.north_m, s.east_m, s.altitude_m);
         let d = n.hypot(e);
 
         // Phase transitions (the same rules as the real-time loop).
         if h <= cfg.flare_altitude_m && phase < Phase::Flare {
             phase = Phase::Flare;
-            flare_course = course;
+            flare_course = ground_course(&s);
         }
+        // The excess is needed only to leave a loiter (or skip it): on the same schedule as
+        // the real-time loop.
+        let mut excess_below_margin = || {
+            if t + 1e-9 < next_energy_check_t {
+                return false;
+            }
+            let course = ground_course(&s);
+            let excess = model.energy_excess_m(n, e, h, course);
+            let margin = cfg.terminal_margin(d);
+            next_energy_check_t =
+                t + cfg.energy_recheck_s(excess, margin, model.ground_speed_bound_m_s(h));
+            excess <= margin
+        };
         match phase {
-            Phase::Homing | Phase::Unguided => {
-                let to_terminal = match loiter {
-                    Some(l) => {
-                        if model.energy_excess_m(n, e, h, course) <= cfg.terminal_margin(d) {
-                            true
+            Phase::Homing | Phase::Unguided => match loiter {
+                Some(l) => {
+                    if excess_below_margin() {
+                        phase = Phase::TerminalApproach;
+                        weave =
+                            Some(weave.unwrap_or_else(|| Weave::start(n, e, ground_course(&s))));
+                    } else if l.distance_m(n, e)
+                        <= cfg.loiter_capture_factor * model.loiter_radius_m(h)
+                    {
+                        phase = Phase::EnergyManagement;
+                    }
+                }
+                None => {
+                    if out.pattern == EnergyPattern::STurns || d <= cfg.terminal_entry_distance_m {
+                        // On arrival the real-time loop re-plans: the same pattern choice here.
+                        let course = ground_course(&s);
+                        let excess = model.energy_excess_m(n, e, h, course);
+                        if out.pattern == EnergyPattern::None
+                            && choose_pattern(model, d, excess, allow_loiter)
+                                == EnergyPattern::Loiter
+                        {
+                            loiter = Some(Loiter::choose(model, n, e, course));
+                            out.loiter = loiter;
+                            out.pattern = EnergyPattern::Loiter;
                         } else {
-                            if l.distance_m(n, e)
-                                <= cfg.loiter_capture_factor * model.loiter_radius_m(h)
-                            {
-                                phase = Phase::EnergyManagement;
-                            }
-                            false
+                            phase = Phase::TerminalApproach;
+                            weave = Some(weave.unwrap_or_else(|| Weave::start(n, e, course)));
                         }
                     }
-                    None => {
-                        d <= cfg.terminal_entry_distance_m || out.pattern == EnergyPattern::STurns
-                    }
-                };
-                if to_terminal {
-                    phase = Phase::TerminalApproach;
-                    weave = Some(weave.unwrap_or_else(|| Weave::start(n, e, course)));
                 }
-            }
-            Phase::EnergyManagement => {
-                if model.energy_excess_m(n, e, h, course) <= cfg.terminal_margin(d) {
-                    phase = Phase::TerminalApproach;
-                    weave = Some(Weave::start(n, e, course));
-                }
-            }
-            Phase::TerminalApproach => {
-                if h <= cfg.flare_altitude_m {
-                    phase = Phase::Flare;
-                    flare_course = course;
-                }
-            }
-            Phase::Flare => {}
-        }
-
-        // Desired ground course and the distance that scales eq. 13.
-        let (aim_course, aim_distance) = match phase {
-            Phase::Homing | Phase::Unguided => match loiter {
-                Some(l) => (
-                    bearing_rad(n, e, l.centre_north_m, l.centre_east_m),
-                    l.distance_m(n, e),
-                ),
-                None => (bearing_rad(n, e, 0.0, 0.0), d),
             },
             Phase::EnergyManagement => {
-                let l = *loiter.get_or_insert_with(|| Loiter::choose(model, n, e, course));
-                (l.course_rad(n, e, model.loiter_radius_m(h)), d)
+                if excess_below_margin() {
+                    phase = Phase::TerminalApproach;
+                    weave = Some(Weave::start(n, e, ground_course(&s)));
+                }
+            }
+            Phase::TerminalApproach | Phase::Flare => {}
+        }
+
+        // Desired ground course.
+        let aim_course = match phase {
+            Phase::Homing | Phase::Unguided => match loiter {
+                Some(l) => bearing_rad(n, e, l.centre_north_m, l.centre_east_m),
+                None => bearing_rad(n, e, 0.0, 0.0),
+            },
+            Phase::EnergyManagement => {
+                let l =
+                    *loiter.get_or_insert_with(|| Loiter::choose(model, n, e, ground_course(&s)));
+                l.course_rad(n, e, model.loiter_radius_m(h))
             }
             Phase::TerminalApproach => {
-                let w = weave.get_or_insert_with(|| Weave::start(n, e, course));
-                (w.course_rad(model, n, e, h), d)
+                let w = weave.get_or_insert_with(|| Weave::start(n, e, ground_course(&s)));
+                w.course_rad(model, n, e, h)
             }
-            Phase::Flare => (flare_course, d),
+            Phase::Flare => flare_course,
         };
         let w = model.wind.wind_ne(h);
-        let vh = s.airspeed_m_s * s.flight_path_angle_rad.cos();
+        let vh = model.glide_speeds(h).horizontal_m_s;
         let chi_des = wind_corrected_heading(aim_course, vh, w[0], w[1]);
-        let chi_dot = if phase == Phase::Homing {
-            shaping_heading_rate(
-                chi_des,
-                s.heading_rad,
-                s.airspeed_m_s,
-                s.flight_path_angle_rad,
-                aim_distance.max(cfg.min_shaping_distance_m),
-                k,
-            )
+        let dt = if phase >= Phase::TerminalApproach {
+            dt_terminal
         } else {
-            wrap_pi(chi_des - s.heading_rad) / cfg.heading_time_constant_s
+            cfg.plan_step_s
         };
-        let rho = model.density.density_kg_m3(h);
-        let g_eff = params.effective_gravity_m_s2(rho, model.gravity_m_s2(h));
-        let bank = bank_for_heading_rate(chi_dot, s.airspeed_m_s, g_eff, cfg.max_bank_rad);
-        out.max_abs_bank_rad = out.max_abs_bank_rad.max(bank.abs());
-
-        let next = rk4_step(params, &s, bank, t, dt, env);
+        let (next, tan_bank) = s.step(model, chi_des, dt);
+        max_abs_tan_bank = max_abs_tan_bank.max(tan_bank.abs());
         t += dt;
-        if !finite(&next) {
+        if !(next.north_m.is_finite() && next.east_m.is_finite() && next.altitude_m.is_finite()) {
             break;
         }
-        let h_next = next.altitude_m();
+        let h_next = next.altitude_m;
         if h_next <= 0.0 {
             let f = h / (h - h_next);
-            let pn = next.position_ned();
-            let landing = p + (pn - p) * f;
-            landed_at = Some((landing.x, landing.y, t - dt + f * dt, phase, bank));
+            let (ln, le) = (n + f * (next.north_m - n), e + f * (next.east_m - e));
+            landed_at = Some((ln, le, t - dt + f * dt, phase, tan_bank.atan()));
             break;
         }
         s = next;
         if t >= next_waypoint_t {
-            let p = s.position_ned();
             out.waypoints.push(Waypoint {
-                north_m: p.x,
-                east_m: p.y,
-                altitude_m: h_next,
+                north_m: s.north_m,
+                east_m: s.east_m,
+                altitude_m: s.altitude_m,
                 time_s: t,
                 phase,
-                bank_rad: bank,
+                bank_rad: tan_bank.atan(),
             });
             next_waypoint_t += cfg.waypoint_interval_s;
         }
     }
 
+    out.max_abs_bank_rad = max_abs_tan_bank.atan();
     match landed_at {
         Some((ln, le, lt, ph, bank)) => {
             out.waypoints.push(Waypoint {
@@ -367,9 +350,8 @@ fn simulate(
             out.miss_m = ln.hypot(le);
         }
         None => {
-            let p = s.position_ned();
-            out.landing_north_m = p.x;
-            out.landing_east_m = p.y;
+            out.landing_north_m = s.north_m;
+            out.landing_east_m = s.east_m;
             out.miss_m = f64::INFINITY;
         }
     }

@@ -16,7 +16,9 @@ use crate::calibration::{GlideCalibration, GlideCalibrationConfig};
 use crate::controller::{ControllerConfig, HeadingController};
 use crate::density_estimator::{DensityEstimator, DensityEstimatorConfig};
 use crate::error::{GncError, in_range};
-use crate::guidance::{GuidanceConfig, Loiter, Phase, PlanningModel, PlanningWind, Weave};
+use crate::guidance::{
+    GuidanceConfig, Loiter, Phase, PlanningModel, PlanningWind, Weave, WeaveOffset,
+};
 use crate::navigation::{NavConfig, NavFilter};
 use crate::planner::{EnergyPattern, Plan, PlanStart, Planner, Waypoint};
 use crate::sensors::{Measurements, SensorConfig, SensorRngs, Sensors, TruthSample};
@@ -122,6 +124,12 @@ pub enum ReplanReason {
     CrossTrack,
     /// Altitude error against the plan exceeded its threshold.
     AltitudeError,
+    /// The wind estimate departed from the plan's wind at the current altitude by more than
+    /// its threshold.
+    WindMismatch,
+    /// Homing without a loiter reached the terminal-entry distance: choose the energy
+    /// management on arrival.
+    TerminalEntry,
 }
 
 /// What happened.
@@ -228,7 +236,8 @@ pub struct Telemetry {
     pub distance_true_m: f64,
     /// Excess glide distance from the estimates, m.
     pub energy_excess_m: f64,
-    /// The waypoint the controller aims at (Homing and energy management).
+    /// The point the controller homes on while homing (loiter centre or target; altitude: the
+    /// current one), else None.
     pub carrot: Option<Waypoint>,
     /// Whether the altimeter had lock this tick.
     pub altimeter_locked: bool,
@@ -304,7 +313,13 @@ pub struct Gnc {
     last_time_s: Option<f64>,
     last_plan_time_s: f64,
     planned: bool,
-    carrot_index: usize,
+    plan_wind: Option<PlanningWind>,
+    plan_distance_m: f64,
+    next_energy_check_s: f64,
+    excess_m: f64,
+    weave_offset: Option<WeaveOffset>,
+    next_weave_update_s: f64,
+    carrot: Option<Waypoint>,
     track_index: usize,
     unreachable: bool,
     altimeter_locked: bool,
@@ -357,7 +372,13 @@ impl Gnc {
             last_time_s: None,
             last_plan_time_s: f64::NEG_INFINITY,
             planned: false,
-            carrot_index: 0,
+            plan_wind: None,
+            plan_distance_m: f64::INFINITY,
+            next_energy_check_s: f64::NEG_INFINITY,
+            excess_m: f64::NAN,
+            weave_offset: None,
+            next_weave_update_s: f64::NEG_INFINITY,
+            carrot: None,
             track_index: 0,
             unreachable: false,
             altimeter_locked: false,
@@ -511,14 +532,38 @@ impl Gnc {
         if !self.planned {
             return Some(ReplanReason::Initial);
         }
-        if self.phase >= Phase::Flare {
+        // Plans decide the energy-management pattern and reachability; once the vehicle is
+        // over the target area the real-time laws take the current estimates directly.
+        if self.phase != Phase::Homing {
             return None;
+        }
+        let d = n.hypot(e);
+        if self.loiter.is_none()
+            && d <= g.terminal_entry_distance_m
+            && self.plan_distance_m > g.terminal_entry_distance_m
+        {
+            return Some(ReplanReason::TerminalEntry);
         }
         let since = t - self.last_plan_time_s;
         if since >= g.replan_interval_s {
             return Some(ReplanReason::Interval);
         }
-        if self.phase <= Phase::EnergyManagement && since >= g.min_replan_interval_s {
+        let p = &self.plan;
+        let d0 = self.plan_distance_m;
+        let settled = p.reachable
+            && p.pattern == EnergyPattern::Loiter
+            && p.initial_excess_m
+                - g.terminal_margin(d0)
+                - g.weave_capacity(d0.min(g.terminal_entry_distance_m))
+                > g.replan_excess_band_m;
+        if since >= g.min_replan_interval_s && !settled {
+            if let Some(pw) = &self.plan_wind {
+                let planned = pw.wind_ne(h);
+                let w = self.wind.estimate();
+                if (w.x - planned[0]).hypot(w.y - planned[1]) > g.replan_wind_error_m_s {
+                    return Some(ReplanReason::WindMismatch);
+                }
+            }
             let (xt_thr, alt_thr) = (g.replan_cross_track_m, g.replan_altitude_error_m);
             if let Some((xt, dh)) = self.tracking_errors(n, e, h) {
                 if xt > xt_thr {
@@ -532,6 +577,67 @@ impl Gnc {
         None
     }
 
+    fn replan(&mut self, reason: ReplanReason, m: &Measurements, n: f64, e: f64, h: f64) {
+        let t = m.time_s;
+        let g = &self.config.guidance;
+        let w = self.wind.estimate();
+        let wind = PlanningWind::new(g.wind_prior, [w.x, w.y], h, g.wind_correlation_length_m);
+        let model = PlanningModel {
+            params: &self.planning_params,
+            density: self.density.model(),
+            wind,
+            config: g,
+        };
+        let start = PlanStart {
+            time_s: t,
+            north_m: n,
+            east_m: e,
+            altitude_m: h,
+            heading_rad: m.heading_rad,
+            phase: self.phase,
+            loiter: self.loiter,
+            weave: self.weave,
+        };
+        self.planner.plan(&model, &start, &mut self.plan);
+        if self.phase <= Phase::Homing {
+            self.loiter = self.plan.loiter;
+            self.pattern = self.plan.pattern;
+        }
+        self.plan_wind = Some(wind);
+        self.plan_distance_m = n.hypot(e);
+        self.planned = true;
+        self.last_plan_time_s = t;
+        self.track_index = 0;
+        // A new loiter (or none) changes what the excess is compared with: check it now.
+        self.next_energy_check_s = t;
+        self.telemetry.plan_count += 1;
+        let miss = self.plan.miss_m;
+        self.push(
+            t,
+            GncEventKind::Replan {
+                reason,
+                predicted_miss_m: miss,
+            },
+        );
+        if !self.plan.reachable && !self.unreachable {
+            self.unreachable = true;
+            self.push(
+                t,
+                GncEventKind::Unreachable {
+                    predicted_miss_m: miss,
+                },
+            );
+        } else if self.plan.reachable && self.unreachable {
+            self.unreachable = false;
+            self.push(
+                t,
+                GncEventKind::Reachable {
+                    predicted_miss_m: miss,
+                },
+            );
+        }
+    }
+
     /// Guidance and control; returns (delta_a, delta_s, course, heading command, excess).
     fn guide(&mut self, m: &Measurements, dt: f64) -> (f64, f64, f64, f64, f64) {
         let t = m.time_s;
@@ -542,77 +648,7 @@ impl Gnc {
         let d = n.hypot(e);
 
         if let Some(reason) = self.replan_reason(t, n, e, h) {
-            let g = &self.config.guidance;
-            let model = PlanningModel {
-                params: &self.planning_params,
-                density: self.density.model(),
-                wind: PlanningWind::new(g.wind_prior, [w.x, w.y], h, g.wind_correlation_length_m),
-                config: g,
-            };
-            // An approach begun far out (S-turns chosen on an earlier wind estimate) is
-            // reconsidered as homing: the new plan may prefer a loiter.
-            let early_terminal =
-                self.phase == Phase::TerminalApproach && d > g.terminal_entry_distance_m;
-            let start = PlanStart {
-                time_s: t,
-                north_m: n,
-                east_m: e,
-                altitude_m: h,
-                heading_rad: m.heading_rad,
-                phase: if early_terminal {
-                    Phase::Homing
-                } else {
-                    self.phase
-                },
-                loiter: self.loiter,
-                weave: self.weave,
-            };
-            self.planner.plan(&model, &start, &mut self.plan);
-            if start.phase <= Phase::Homing {
-                self.loiter = self.plan.loiter;
-                self.pattern = self.plan.pattern;
-                if early_terminal && self.plan.pattern == EnergyPattern::Loiter {
-                    self.phase = Phase::Homing;
-                    self.weave = None;
-                    self.events.push(GncEvent {
-                        time_s: t,
-                        kind: GncEventKind::PhaseChange {
-                            from: Phase::TerminalApproach,
-                            to: Phase::Homing,
-                        },
-                    });
-                }
-            }
-            self.planned = true;
-            self.last_plan_time_s = t;
-            self.carrot_index = 0;
-            self.track_index = 0;
-            self.telemetry.plan_count += 1;
-            let miss = self.plan.miss_m;
-            self.push(
-                t,
-                GncEventKind::Replan {
-                    reason,
-                    predicted_miss_m: miss,
-                },
-            );
-            if !self.plan.reachable && !self.unreachable {
-                self.unreachable = true;
-                self.push(
-                    t,
-                    GncEventKind::Unreachable {
-                        predicted_miss_m: miss,
-                    },
-                );
-            } else if self.plan.reachable && self.unreachable {
-                self.unreachable = false;
-                self.push(
-                    t,
-                    GncEventKind::Reachable {
-                        predicted_miss_m: miss,
-                    },
-                );
-            }
+            self.replan(reason, m, n, e, h);
         }
 
         let g = &self.config.guidance;
@@ -623,55 +659,52 @@ impl Gnc {
             config: g,
         };
 
-        // Phase logic: the planner's rules, on the estimates.
-        let mut excess = f64::NAN;
+        // Phase logic: the planner's rules, on the estimates. The excess glide distance is
+        // evaluated on its schedule (see `GuidanceConfig::energy_recheck_s`).
+        let excess_below_margin = |excess: &mut f64, next: &mut f64| {
+            if t + 1e-9 < *next {
+                return false;
+            }
+            *excess = model.energy_excess_m(n, e, h, course);
+            let margin = g.terminal_margin(d);
+            *next = t + g.energy_recheck_s(*excess, margin, model.ground_speed_bound_m_s(h));
+            *excess <= margin
+        };
         let mut next_phase = self.phase;
         if h <= g.flare_altitude_m && self.phase < Phase::Flare {
             // Flare near the ground whatever the phase (also short of an unreachable target).
-            excess = model.energy_excess_m(n, e, h, course);
             next_phase = Phase::Flare;
             self.flare_course_rad = course;
         } else {
             match self.phase {
-                Phase::Homing | Phase::Unguided => {
-                    excess = model.energy_excess_m(n, e, h, course);
-                    match self.loiter {
-                        Some(l) => {
-                            if excess <= g.terminal_margin(d) {
-                                next_phase = Phase::TerminalApproach;
-                            } else if l.distance_m(n, e)
-                                <= g.loiter_capture_factor * model.loiter_radius_m(h)
-                            {
-                                next_phase = Phase::EnergyManagement;
-                            }
-                        }
-                        None => {
-                            if d <= g.terminal_entry_distance_m
-                                || self.pattern == EnergyPattern::STurns
-                            {
-                                next_phase = Phase::TerminalApproach;
-                            }
+                Phase::Homing | Phase::Unguided => match self.loiter {
+                    Some(l) => {
+                        if excess_below_margin(&mut self.excess_m, &mut self.next_energy_check_s) {
+                            next_phase = Phase::TerminalApproach;
+                        } else if l.distance_m(n, e)
+                            <= g.loiter_capture_factor * model.loiter_radius_m(h)
+                        {
+                            next_phase = Phase::EnergyManagement;
                         }
                     }
-                }
+                    None => {
+                        if d <= g.terminal_entry_distance_m || self.pattern == EnergyPattern::STurns
+                        {
+                            next_phase = Phase::TerminalApproach;
+                        }
+                    }
+                },
                 Phase::EnergyManagement => {
-                    excess = model.energy_excess_m(n, e, h, course);
-                    if excess <= g.terminal_margin(d) {
+                    if excess_below_margin(&mut self.excess_m, &mut self.next_energy_check_s) {
                         next_phase = Phase::TerminalApproach;
                     }
                 }
-                Phase::TerminalApproach => {
-                    excess = model.energy_excess_m(n, e, h, course);
-                    if h <= g.flare_altitude_m {
-                        next_phase = Phase::Flare;
-                        self.flare_course_rad = course;
-                    }
-                }
-                Phase::Flare => {}
+                Phase::TerminalApproach | Phase::Flare => {}
             }
         }
         if next_phase == Phase::TerminalApproach && self.phase < Phase::TerminalApproach {
             self.weave = Some(Weave::start(n, e, course));
+            self.next_weave_update_s = t;
         }
         if next_phase != self.phase {
             let from = self.phase;
@@ -685,38 +718,52 @@ impl Gnc {
             });
         }
 
+        self.carrot = None;
         let course_cmd = match self.phase {
-            Phase::Homing | Phase::Unguided | Phase::EnergyManagement => {
-                let sink =
-                    (-titan_env::frame::climb_rate_m_s(&self.nav.position_ned(), &v)).max(0.1);
-                let floor = h - sink * g.lookahead_s;
-                let wps = &self.plan.waypoints;
-                if wps.is_empty() {
-                    bearing_rad(n, e, 0.0, 0.0)
-                } else {
-                    let mut i = self.carrot_index.min(wps.len() - 1);
-                    while i + 1 < wps.len() && wps[i].altitude_m >= floor {
-                        i += 1;
-                    }
-                    self.carrot_index = i;
-                    bearing_rad(n, e, wps[i].north_m, wps[i].east_m)
-                }
+            Phase::Homing | Phase::Unguided => {
+                let (an, ae) = self
+                    .loiter
+                    .map_or((0.0, 0.0), |l| (l.centre_north_m, l.centre_east_m));
+                self.carrot = Some(Waypoint {
+                    north_m: an,
+                    east_m: ae,
+                    altitude_m: h,
+                    time_s: t,
+                    phase: self.phase,
+                    bank_rad: 0.0,
+                });
+                bearing_rad(n, e, an, ae)
+            }
+            Phase::EnergyManagement => {
+                let l = *self
+                    .loiter
+                    .get_or_insert_with(|| Loiter::choose(&model, n, e, course));
+                l.course_rad(n, e, model.loiter_radius_m(h))
             }
             Phase::TerminalApproach => {
+                if t + 1e-9 >= self.next_weave_update_s || self.weave_offset.is_none() {
+                    let off = Weave::offset(&model, n, e, h);
+                    // The excess the weave works on, for the telemetry.
+                    self.weave_offset = Some(off);
+                    self.next_weave_update_s = t + g.weave_update_interval_s;
+                }
+                let off = self.weave_offset.expect("set above");
                 let weave = self.weave.get_or_insert_with(|| Weave::start(n, e, course));
-                weave.course_rad(&model, n, e, h)
+                weave.steer(g, n, e, &off)
             }
             Phase::Flare => self.flare_course_rad,
         };
         let vh = m.airspeed_m_s * m.flight_path_angle_rad.cos();
         let heading_cmd = wind_corrected_heading(course_cmd, vh, w.x, w.y);
-        let delta_a = self.controller.command(heading_cmd, m.heading_rad, dt);
+        let delta_a = self
+            .controller
+            .command_at(heading_cmd, m.heading_rad, m.airspeed_m_s, dt);
         let delta_s = if self.phase == Phase::Flare {
             g.flare_delta_s
         } else {
             0.0
         };
-        (delta_a, delta_s, course_cmd, heading_cmd, excess)
+        (delta_a, delta_s, course_cmd, heading_cmd, self.excess_m)
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -730,12 +777,7 @@ impl Gnc {
         heading_cmd: f64,
         excess: f64,
     ) {
-        let carrot = match self.phase {
-            Phase::Homing | Phase::EnergyManagement => {
-                self.plan.waypoints.get(self.carrot_index).copied()
-            }
-            _ => None,
-        };
+        let carrot = self.carrot;
         let pe = self.nav.position_ned();
         let (glide_ratio, samples) = (
             self.planning_params.cl / self.planning_params.cd,

@@ -260,16 +260,17 @@ fn gnc_off_holds_fixed_controls() {
         o.delta_a_sum,
         ticks
     );
-    // A steady right turn at bank 0.15 rad: circling, it lands near where it started
-    // (radius V^2 / (g tan 0.15) ~ 290 m at these densities).
+    // A steady right turn at 0.25 V / 47 m ~ 0.04 rad/s: circling, it lands near where it
+    // started (radius ~ V / 0.04 ~ 150 m at these densities).
     assert!(o.miss_m < 700.0, "{}", o.miss_m);
 }
 
 #[test]
 fn controller_turns_toward_a_waypoint_on_either_side() {
     // Point-mass plant heading north at 1 km; the waypoint lies 60 deg to the right (or left).
-    // The controller's delta_a maps to bank as in the harness; the heading must turn the right
-    // way at once and settle within 5 deg of the bearing inside 60 s.
+    // The controller's delta_a drives the harness' turn plant (6-DOF-like heading-rate response);
+    // the heading must turn the right way at once and settle within 5 deg of the bearing inside
+    // 60 s (a 60 deg turn at the ~2.9 deg/s the scheduled authority allows takes ~25 s).
     let params = PointMassParams::default();
     let env = |_t: f64, _p: &Vector3<f64>, _v: &Vector3<f64>| EnvSample {
         density_kg_m3: 5.1,
@@ -292,16 +293,17 @@ fn controller_turns_toward_a_waypoint_on_either_side() {
             side * 5000.0 * 60f64.to_radians().sin(),
         );
         let mut c = HeadingController::new(ControllerConfig::default()).unwrap();
-        let mut bank = 0.0;
+        let mut plant = common::TurnPlant::default();
+        let g_eff = params.effective_gravity_m_s2(5.1, 1.353);
         for k in 0..600 {
             let p = s.position_ned();
             let bearing = (wp.1 - p.y).atan2(wp.0 - p.x);
-            let da = c.command(bearing, s.heading_rad, if k == 0 { 0.0 } else { 0.1 });
+            let dt = if k == 0 { 0.0 } else { 0.1 };
+            let da = c.command_at(bearing, s.heading_rad, s.airspeed_m_s, dt);
             if k == 0 {
                 assert_eq!(da.signum(), side, "first command turns toward the waypoint");
             }
-            bank +=
-                (common::BANK_PER_DELTA_A * da - bank) * (1.0 - (-0.1 / common::BANK_TAU_S).exp());
+            let bank = plant.bank(da, s.airspeed_m_s, g_eff, 0.1);
             s = rk4_step(&params, &s, bank, k as f64 * 0.1, 0.1, env);
         }
         let p = s.position_ned();

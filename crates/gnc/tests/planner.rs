@@ -138,7 +138,11 @@ fn windy_40_km_plan_loiters_downwind_and_ends_at_the_target() {
 
 #[test]
 fn target_150_km_away_is_unreachable_and_the_plan_flies_toward_it() {
-    let cfg = GuidanceConfig::default();
+    // Still air: no wind prior either, so the hand calculation below holds.
+    let cfg = GuidanceConfig {
+        wind_prior: WindPrior::Constant,
+        ..GuidanceConfig::default()
+    };
     let plan = plan_with(&cfg, [0.0, 0.0], &start(-150_000.0, 0.0, 40_000.0, 1.0));
     eprintln!(
         "far: miss {:.0} m, complete {}, {} waypoints",

@@ -1,5 +1,5 @@
 //! Closed-loop harness shared by the GNC integration tests: the parafoil-dyn point mass as the
-//! plant, a first-order bank response to delta_a, Huygens densities as the true atmosphere (the
+//! plant, a first-order turn-rate response to delta_a fitted to the 6-DOF (see [`TurnPlant`]), Huygens densities as the true atmosphere (the
 //! GNC's onboard model is the corrected exponential, ~10% off), spherical gravity and a wind
 //! function written in each test.
 #![allow(dead_code)]
@@ -45,10 +45,32 @@ pub fn logistic_wind(alt_m: f64) -> Vector3<f64> {
     )
 }
 
-/// Bank reached at full delta_a, rad, and the bank time constant, s, of the test plant.
-pub const BANK_PER_DELTA_A: f64 = 0.6;
-/// First-order time constant of the bank response, s.
-pub const BANK_TAU_S: f64 = 1.0;
+/// Steady heading rate per unit delta_a is `V delta_a / TURN_LENGTH_M` (rad/s): the 6-DOF
+/// trims of the paper's vehicle (parafoil-dyn, Snowflake coefficients) turn at 0.86 deg/s at
+/// delta_a = 0.1 and 7.06 m/s near the ground, 2.44 deg/s at 20.4 m/s at 40 km:
+/// 7.06 / 0.0150 = 47 m and 20.4 / 0.0426 = 48 m.
+pub const TURN_LENGTH_M: f64 = 47.0;
+/// Time constant of the heading-rate response, s (6-DOF step response near the ground: 63% of
+/// the steady rate ~6 s after the step, ~1 s of it actuator and roll lag).
+pub const TURN_TAU_S: f64 = 5.0;
+
+/// The test plant's turn response: a first-order heading rate toward `V delta_a / 47 m`, flown
+/// by the point mass at the bank `tan(phi) = V r / g'` that gives that rate.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct TurnPlant {
+    /// Heading rate, rad/s.
+    pub rate_rad_s: f64,
+}
+
+impl TurnPlant {
+    /// Advances the rate over `dt_s` (exact first-order response) for command `delta_a` at
+    /// airspeed `airspeed_m_s` and returns the bank to fly, rad.
+    pub fn bank(&mut self, delta_a: f64, airspeed_m_s: f64, g_eff_m_s2: f64, dt_s: f64) -> f64 {
+        let target = airspeed_m_s * delta_a / TURN_LENGTH_M;
+        self.rate_rad_s += (target - self.rate_rad_s) * (1.0 - (-dt_s / TURN_TAU_S).exp());
+        (airspeed_m_s * self.rate_rad_s / g_eff_m_s2).atan()
+    }
+}
 
 /// Outcome of one closed-loop run.
 #[derive(Debug, Clone)]
@@ -129,7 +151,7 @@ pub fn fly(
         sg.flight_path_angle_rad,
         heading,
     );
-    let mut bank = 0.0;
+    let mut plant = TurnPlant::default();
     let mut t = 0.0;
     let mut events = Vec::new();
     let mut delta_a_sum = 0.0;
@@ -165,9 +187,13 @@ pub fn fly(
             }
         }
         k += 1;
-        let bank_cmd = BANK_PER_DELTA_A * out.delta_a;
-        // Exact first-order response over the tick, held constant through the RK4 step.
-        bank += (bank_cmd - bank) * (1.0 - (-dt / BANK_TAU_S).exp());
+        let h = s.altitude_m();
+        let g_eff = params.effective_gravity_m_s2(
+            huygens_density(h),
+            spherical_gravity_m_s2(MEAN_RADIUS_M + h),
+        );
+        // Held constant through the RK4 step.
+        let bank = plant.bank(out.delta_a, s.airspeed_m_s, g_eff, dt);
         max_bank = max_bank.max(bank.abs());
         let next = rk4_step(&params, &s, bank, t, dt, env);
         let (h, hn) = (s.altitude_m(), next.altitude_m());
@@ -192,3 +218,5 @@ pub fn fly(
         t += dt;
     }
 }
+
+pub mod perturbed;
