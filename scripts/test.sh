@@ -21,7 +21,7 @@ if [ ! -x .venv/bin/python ]; then
   "$PY" -m venv .venv
 fi
 .venv/bin/python -m pip install --quiet --upgrade pip
-.venv/bin/python -m pip install --quiet numpy pytest mypy
+.venv/bin/python -m pip install --quiet numpy pytest mypy pandas matplotlib "dask[distributed]"
 .venv/bin/python -m pip install --quiet --force-reinstall --no-deps ./crates/py
 .venv/bin/python -m pytest -q tests/python
 .venv/bin/python -m mypy.stubtest titan_sim --concise

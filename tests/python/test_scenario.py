@@ -5,16 +5,13 @@ Expected values come from PHYSICS.md (corrections 1-2, section 3) and match the 
 
 import json
 import math
-import shutil
 import subprocess
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 import titan_sim
-
-ROOT = Path(__file__).resolve().parents[2]
+from conftest import cli_binary
 
 
 def test_default_scenario_round_trips_through_yaml():
@@ -75,10 +72,47 @@ def test_non_finite_altitude_is_a_value_error():
 
 
 def _cli():
-    for candidate in (ROOT / "target" / "debug" / "titan-sim", ROOT / "target" / "release" / "titan-sim"):
-        if candidate.exists():
-            return str(candidate)
-    return shutil.which("titan-sim")
+    return cli_binary()
+
+
+def test_dotted_path_get_and_set():
+    sc = titan_sim.Scenario.default()
+    assert sc["vehicle.payload.mass_kg"] == 200.0
+    sc["vehicle.payload.mass_kg"] = 150
+    assert sc["vehicle.payload.mass_kg"] == 150.0
+    sc["dispersions.deploy_position.radius_m"] = 2000
+    assert sc["dispersions.deploy_position"] == {"model": "disk", "radius_m": 2000.0}
+    assert "mass_kg: 150" in sc.to_yaml()
+
+
+@pytest.mark.parametrize(
+    "path, value, needle",
+    [
+        ("vehicle.payload.mass_kg", -1, "vehicle.payload.mass_kg"),
+        ("vehicle.payload.colour", "red", "colour"),
+        ("vehicle.nothing.mass_kg", 1, "vehicle.nothing"),
+        ("mission.initial.altitude_m", "high", "mission.initial.altitude_m"),
+        ("dispersions.density_scale", {"model": "normal", "mean": 1, "sigma": -1, "min": 0.5}, "dispersions.density_scale"),
+    ],
+)
+def test_bad_set_is_a_value_error_naming_the_field(path, value, needle):
+    sc = titan_sim.Scenario.default()
+    before = sc.to_yaml()
+    with pytest.raises(ValueError, match=needle.replace(".", r"\.")):
+        sc[path] = value
+    assert sc.to_yaml() == before, "a rejected value leaves the scenario unchanged"
+
+
+def test_unknown_path_is_a_value_error():
+    with pytest.raises(ValueError, match="no such field"):
+        titan_sim.Scenario.default()["vehicle.wings"]
+
+
+def test_embedded_full_descent():
+    sc = titan_sim.Scenario.embedded("titan-full-descent")
+    assert sc["mission.drogue.enabled"] is True
+    with pytest.raises(ValueError):
+        titan_sim.Scenario.embedded("nope")
 
 
 @pytest.mark.skipif(_cli() is None, reason="titan-sim binary not built")

@@ -1,13 +1,20 @@
 //! Python bindings of titan-sim (`import titan_sim`).
 //!
-//! This private `_ext` module is re-exported by `python/titan_sim/__init__.py`; its typed
-//! interface is `python/titan_sim/_ext.pyi`. Front-end only: every computation is a call into
-//! the `titan_sim` engine, so Python and the CLI give the same numbers.
+//! This private `_ext` module is re-exported by `python/titan_sim/__init__.py`, which wraps
+//! its results in small dataclasses; its typed interface is `python/titan_sim/_ext.pyi`.
+//! Front-end only: every computation is a call into the `titan_sim` engine, so Python and the
+//! CLI give the same numbers, bit for bit. Long computations release the GIL.
 
-use numpy::{PyArray1, ToPyArray};
-use pyo3::exceptions::{PyOSError, PyValueError};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, ToPyArray};
+use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyDict, PyList};
+
+use titan_sim::mc::{CampaignOptions, Outcome, run_campaign, summarize, timing};
+use titan_sim::output::{run_columns, run_fields};
+use titan_sim::record::TrajectoryBuffer;
+use titan_sim::runner::RunStatus;
+use titan_sim::scenario::path;
 
 /// Maps an engine error to the Python exception a user expects: bad input is a `ValueError`
 /// naming the field (and line/column for files); an unreadable file is an `OSError`.
@@ -18,8 +25,23 @@ fn to_py_err(err: titan_sim::ScenarioError) -> PyErr {
     }
 }
 
-/// A validated titan-sim scenario.
-#[pyclass(module = "titan_sim._ext", frozen)]
+fn json_to_py<'py>(py: Python<'py>, value: &serde_json::Value) -> PyResult<Bound<'py, PyAny>> {
+    let text = serde_json::to_string(value).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    py.import("json")?.call_method1("loads", (text,))
+}
+
+fn py_to_json(py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<serde_json::Value> {
+    let text: String = py
+        .import("json")?
+        .call_method1("dumps", (value,))
+        .map_err(|_| PyValueError::new_err("value must be JSON-like (numbers, strings, lists, dicts)"))?
+        .extract()?;
+    serde_json::from_str(&text).map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
+/// A validated titan-sim scenario. Values can be read and set by dotted path,
+/// `sc["vehicle.payload.mass_kg"] = 150`, with the same validation as a file.
+#[pyclass(module = "titan_sim._ext")]
 struct Scenario {
     inner: titan_sim::Scenario,
 }
@@ -34,8 +56,17 @@ impl Scenario {
         })
     }
 
+    /// An embedded scenario by name (`titan-default`, `titan-full-descent`).
+    #[staticmethod]
+    fn embedded(name: &str) -> PyResult<Self> {
+        let inner = titan_sim::Scenario::embedded(name)
+            .ok_or_else(|| PyValueError::new_err(format!("no embedded scenario `{name}`")))?
+            .map_err(to_py_err)?;
+        Ok(Self { inner })
+    }
+
     /// A scenario from a YAML file path, or from YAML text when `path_or_text` is not an
-    /// existing file (text containing a newline or a `:` is always treated as YAML).
+    /// existing file (text containing a newline or `: ` is always treated as YAML).
     #[staticmethod]
     fn from_yaml(path_or_text: &str) -> PyResult<Self> {
         let looks_like_yaml = path_or_text.contains('\n') || path_or_text.contains(": ");
@@ -54,6 +85,32 @@ impl Scenario {
         self.inner.to_yaml()
     }
 
+    /// A copy with the value at dotted `path` replaced (validated like a file).
+    fn with_value(&self, path: &str, value: &Bound<'_, PyAny>) -> PyResult<Self> {
+        let v = py_to_json(value.py(), value)?;
+        Ok(Self {
+            inner: path::set(&self.inner, path, v).map_err(to_py_err)?,
+        })
+    }
+
+    /// The value at dotted `path`, e.g. `"vehicle.payload.mass_kg"`.
+    fn __getitem__<'py>(&self, py: Python<'py>, path: &str) -> PyResult<Bound<'py, PyAny>> {
+        json_to_py(py, &path::get(&self.inner, path).map_err(to_py_err)?)
+    }
+
+    /// Sets the value at dotted `path`; a `ValueError` names the field if it is invalid.
+    fn __setitem__(&mut self, path: &str, value: &Bound<'_, PyAny>) -> PyResult<()> {
+        let v = py_to_json(value.py(), value)?;
+        self.inner = path::set(&self.inner, path, v).map_err(to_py_err)?;
+        Ok(())
+    }
+
+    /// Pickles as its YAML (for multiprocessing and Dask).
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (String,))> {
+        let from_yaml = slf.get_type().getattr("from_yaml")?;
+        Ok((from_yaml, (slf.borrow().inner.to_yaml(),)))
+    }
+
     /// The scenario's name.
     #[getter]
     fn name(&self) -> String {
@@ -66,9 +123,8 @@ impl Scenario {
 }
 
 /// The scenario's environment at the given altitudes (m above the reference sphere): a dict of
-/// float64 numpy arrays keyed like `titan-sim env --json` (`alt_m`, `density_kg_m3`,
-/// `temperature_k`, `pressure_pa`, `gravity_m_s2`, `wind_north_m_s`, `wind_east_m_s`,
-/// `wind_down_m_s`); temperature and pressure are NaN where the model has none.
+/// float64 numpy arrays keyed like `titan-sim env --json`; temperature and pressure are NaN
+/// where the model has none.
 #[pyfunction]
 fn env_profile<'py>(
     py: Python<'py>,
@@ -87,14 +143,8 @@ fn env_profile<'py>(
     let columns: [(&str, Vec<f64>); 8] = [
         ("alt_m", column(&|r| r.alt_m)),
         ("density_kg_m3", column(&|r| r.density_kg_m3)),
-        (
-            "temperature_k",
-            column(&|r| r.temperature_k.unwrap_or(f64::NAN)),
-        ),
-        (
-            "pressure_pa",
-            column(&|r| r.pressure_pa.unwrap_or(f64::NAN)),
-        ),
+        ("temperature_k", column(&|r| r.temperature_k.unwrap_or(f64::NAN))),
+        ("pressure_pa", column(&|r| r.pressure_pa.unwrap_or(f64::NAN))),
         ("gravity_m_s2", column(&|r| r.gravity_m_s2)),
         ("wind_north_m_s", column(&|r| r.wind_north_m_s)),
         ("wind_east_m_s", column(&|r| r.wind_east_m_s)),
@@ -107,10 +157,183 @@ fn env_profile<'py>(
     Ok(out)
 }
 
+fn matrix<'py, const N: usize>(py: Python<'py>, rows: &[[f64; N]]) -> Bound<'py, PyArray2<f64>> {
+    let flat: Vec<f64> = rows.iter().flatten().copied().collect();
+    // The shape always matches the data, so the reshape cannot fail.
+    flat.to_pyarray(py)
+        .reshape([rows.len(), N])
+        .expect("shape matches the data")
+}
+
+/// Flies one case (GIL released) and returns `(arrays, summary)`: a dict of numpy arrays of
+/// the trajectory at every GNC tick and the landing summary (the keys of `titan-sim run --json`).
+#[pyfunction]
+#[pyo3(signature = (scenario, seed=0))]
+fn _run<'py>(
+    py: Python<'py>,
+    scenario: &Scenario,
+    seed: u64,
+) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyAny>)> {
+    let inner = &scenario.inner;
+    let (result, buf) = py.detach(|| {
+        let mut buf = TrajectoryBuffer::default();
+        titan_sim::fly(inner, seed, 0, &mut buf).map(|r| (r, buf))
+    })
+    .map_err(to_py_err)?;
+    let d = PyDict::new(py);
+    d.set_item("time_s", buf.time_s.to_pyarray(py))?;
+    d.set_item("position_ned_m", matrix(py, &buf.position_ned_m))?;
+    d.set_item("altitude_m", buf.altitude_m.to_pyarray(py))?;
+    d.set_item("velocity_ned_m_s", matrix(py, &buf.velocity_ned_m_s))?;
+    d.set_item("euler_rad", matrix(py, &buf.euler_rad))?;
+    d.set_item("rates_body_rad_s", matrix(py, &buf.rates_body_rad_s))?;
+    d.set_item("airspeed_m_s", buf.airspeed_m_s.to_pyarray(py))?;
+    d.set_item("alpha_rad", buf.alpha_rad.to_pyarray(py))?;
+    d.set_item("beta_rad", buf.beta_rad.to_pyarray(py))?;
+    d.set_item("command", matrix(py, &buf.command))?;
+    d.set_item("deflection", matrix(py, &buf.deflection))?;
+    d.set_item("phase", PyList::new(py, &buf.phase)?)?;
+    d.set_item("density_kg_m3", buf.density_kg_m3.to_pyarray(py))?;
+    d.set_item("density_est_kg_m3", buf.density_est_kg_m3.to_pyarray(py))?;
+    d.set_item("wind_ned_m_s", matrix(py, &buf.wind_ned_m_s))?;
+    d.set_item("wind_est_ned_m_s", matrix(py, &buf.wind_est_ned_m_s))?;
+    d.set_item("position_est_ned_m", matrix(py, &buf.position_est_ned_m))?;
+    d.set_item("heading_cmd_rad", buf.heading_cmd_rad.to_pyarray(py))?;
+    let summary = serde_json::to_value(&result).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    Ok((d, json_to_py(py, &summary)?))
+}
+
+/// Runs a Monte Carlo campaign (GIL released) and returns `(columns, summary)`: the columns of
+/// `runs.csv` (`run` int64, `status`/`reason` lists of str, the rest float64) and the
+/// `summary.json` dict. Same seed, same numbers as `titan-sim mc`.
+#[pyfunction]
+#[pyo3(signature = (scenario, runs, seed=0, threads=None, run_range=None, baseline=false))]
+fn _monte_carlo<'py>(
+    py: Python<'py>,
+    scenario: &Scenario,
+    runs: u64,
+    seed: u64,
+    threads: Option<usize>,
+    run_range: Option<(u64, u64)>,
+    baseline: bool,
+) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyAny>)> {
+    if runs == 0 {
+        return Err(PyValueError::new_err("runs: must be at least 1"));
+    }
+    if threads == Some(0) {
+        return Err(PyValueError::new_err("threads: must be at least 1"));
+    }
+    let (a, b) = run_range.unwrap_or((0, runs));
+    if a >= b {
+        return Err(PyValueError::new_err(format!("run_range: ({a}, {b}) is empty")));
+    }
+    let options = CampaignOptions {
+        seed,
+        runs: a..b,
+        baseline,
+        threads,
+    };
+    let inner = &scenario.inner;
+    let (rows, wall) = py
+        .detach(|| {
+            let t0 = std::time::Instant::now();
+            run_campaign(inner, &options, &|| {}).map(|r| (r, t0.elapsed().as_secs_f64()))
+        })
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let names = run_columns(inner, baseline);
+    let fields: Vec<Vec<String>> = rows.iter().map(|r| run_fields(r, baseline)).collect();
+    let out = PyDict::new(py);
+    for (j, name) in names.iter().enumerate() {
+        match name.as_str() {
+            "run" => {
+                let v: Vec<i64> = rows.iter().map(|r| r.run as i64).collect();
+                out.set_item(name, v.to_pyarray(py))?;
+            }
+            "status" | "reason" => {
+                let v: Vec<&str> = fields.iter().map(|f| f[j].as_str()).collect();
+                out.set_item(name, PyList::new(py, v)?)?;
+            }
+            _ => {
+                // runs.csv prints the shortest representation that reads back to the same
+                // f64, so parsing it gives the CLI's numbers exactly; empty means "none".
+                let v: Vec<f64> = fields
+                    .iter()
+                    .map(|f| f[j].parse().unwrap_or(f64::NAN))
+                    .collect();
+                out.set_item(name, v.to_pyarray(py))?;
+            }
+        }
+    }
+    let outcomes: Vec<Outcome> = rows.iter().map(Outcome::from).collect();
+    let used = threads.unwrap_or_else(rayon_threads);
+    let summary = summarize(&inner.file.name, seed, &outcomes, Some(timing(&rows, wall, used)));
+    let summary = serde_json::to_value(&summary).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    Ok((out, json_to_py(py, &summary)?))
+}
+
+fn rayon_threads() -> usize {
+    std::thread::available_parallelism().map_or(1, |n| n.get())
+}
+
+/// The `summary.json` dict of already-flown runs given as columns (`run`, `status`,
+/// `landing_north_m`, `landing_east_m`, optionally `baseline_north_m`, `baseline_east_m`), in
+/// run order: how a campaign split across machines is reduced.
+#[pyfunction]
+#[pyo3(signature = (scenario, seed, run, status, landing_north_m, landing_east_m, baseline_north_m=None, baseline_east_m=None))]
+#[allow(clippy::too_many_arguments)]
+fn _summarize<'py>(
+    py: Python<'py>,
+    scenario: &Scenario,
+    seed: u64,
+    run: Vec<u64>,
+    status: Vec<String>,
+    landing_north_m: Vec<f64>,
+    landing_east_m: Vec<f64>,
+    baseline_north_m: Option<Vec<f64>>,
+    baseline_east_m: Option<Vec<f64>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let n = run.len();
+    if [status.len(), landing_north_m.len(), landing_east_m.len()]
+        .iter()
+        .any(|&l| l != n)
+    {
+        return Err(PyValueError::new_err("columns must have the same length"));
+    }
+    let mut outcomes = Vec::with_capacity(n);
+    for i in 0..n {
+        let status = match status[i].as_str() {
+            "landed" => RunStatus::Landed,
+            "unreachable" => RunStatus::Unreachable,
+            "diverged" => RunStatus::Diverged,
+            "timeout" => RunStatus::Timeout,
+            "error" => RunStatus::Error,
+            other => return Err(PyValueError::new_err(format!("status: unknown `{other}`"))),
+        };
+        let baseline = match (&baseline_north_m, &baseline_east_m) {
+            (Some(bn), Some(be)) if bn.len() == n && be.len() == n && !bn[i].is_nan() => {
+                Some((bn[i], be[i]))
+            }
+            _ => None,
+        };
+        outcomes.push(Outcome {
+            run: run[i],
+            status,
+            landing: (landing_north_m[i], landing_east_m[i]),
+            baseline,
+        });
+    }
+    let summary = summarize(&scenario.inner.file.name, seed, &outcomes, None);
+    let summary = serde_json::to_value(&summary).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    json_to_py(py, &summary)
+}
+
 #[pymodule]
 fn _ext(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Scenario>()?;
     m.add_function(wrap_pyfunction!(env_profile, m)?)?;
+    m.add_function(wrap_pyfunction!(_run, m)?)?;
+    m.add_function(wrap_pyfunction!(_monte_carlo, m)?)?;
+    m.add_function(wrap_pyfunction!(_summarize, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

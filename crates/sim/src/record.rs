@@ -196,3 +196,72 @@ impl Observer for CsvTrajectory {
         }
     }
 }
+
+/// The trajectory kept in memory, one entry per GNC tick (for the Python bindings and tests).
+/// Vectors are NED at the target (m, m/s); angles in radians.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct TrajectoryBuffer {
+    /// Simulation time, s.
+    pub time_s: Vec<f64>,
+    /// Position, m, NED.
+    pub position_ned_m: Vec<[f64; 3]>,
+    /// Altitude above the reference sphere, m.
+    pub altitude_m: Vec<f64>,
+    /// Ground velocity, m/s, NED.
+    pub velocity_ned_m_s: Vec<[f64; 3]>,
+    /// Euler angles (roll, pitch, yaw), rad.
+    pub euler_rad: Vec<[f64; 3]>,
+    /// Body rates (p, q, r), rad/s.
+    pub rates_body_rad_s: Vec<[f64; 3]>,
+    /// Airspeed, m/s.
+    pub airspeed_m_s: Vec<f64>,
+    /// Canopy angle of attack, rad.
+    pub alpha_rad: Vec<f64>,
+    /// Canopy sideslip, rad.
+    pub beta_rad: Vec<f64>,
+    /// Commanded (delta_a, delta_s), fractions of full deflection.
+    pub command: Vec<[f64; 2]>,
+    /// Actual (delta_a, delta_s), fractions of full deflection.
+    pub deflection: Vec<[f64; 2]>,
+    /// Guidance phase name.
+    pub phase: Vec<&'static str>,
+    /// True density, kg/m^3.
+    pub density_kg_m3: Vec<f64>,
+    /// Estimated density, kg/m^3.
+    pub density_est_kg_m3: Vec<f64>,
+    /// True wind, m/s, NED.
+    pub wind_ned_m_s: Vec<[f64; 3]>,
+    /// Estimated wind, m/s, NED.
+    pub wind_est_ned_m_s: Vec<[f64; 3]>,
+    /// Navigation position estimate, m, NED.
+    pub position_est_ned_m: Vec<[f64; 3]>,
+    /// Commanded heading, rad.
+    pub heading_cmd_rad: Vec<f64>,
+}
+
+impl Observer for TrajectoryBuffer {
+    fn sample(&mut self, s: &Sample<'_>) {
+        let v3 = |v: &nalgebra::Vector3<f64>| [v.x, v.y, v.z];
+        let (roll, pitch, yaw) = s.state.euler_angles();
+        let tel = s.telemetry;
+        self.time_s.push(s.time_s);
+        self.position_ned_m.push(v3(&s.state.position_ned_m));
+        self.altitude_m.push(s.altitude_m);
+        self.velocity_ned_m_s.push(v3(&s.state.velocity_ned_m_s()));
+        self.euler_rad.push([roll, pitch, yaw]);
+        self.rates_body_rad_s.push(v3(&s.state.rates_body_rad_s));
+        self.airspeed_m_s.push(s.aero.airspeed_m_s);
+        self.alpha_rad.push(s.aero.alpha_rad);
+        self.beta_rad.push(s.aero.beta_rad);
+        self.command.push([s.command.delta_a, s.command.delta_s]);
+        self.deflection
+            .push([s.state.deflection.delta_a, s.state.deflection.delta_s]);
+        self.phase.push(phase_name(s.phase));
+        self.density_kg_m3.push(s.env.density_kg_m3);
+        self.density_est_kg_m3.push(tel.density_est_kg_m3);
+        self.wind_ned_m_s.push(v3(&s.env.wind_ned_m_s));
+        self.wind_est_ned_m_s.push(v3(&tel.wind_est_ned_m_s));
+        self.position_est_ned_m.push(v3(&tel.position_est_ned_m));
+        self.heading_cmd_rad.push(tel.heading_cmd_rad);
+    }
+}

@@ -1,9 +1,97 @@
 """titan-sim: guided parafoil descent and precision landing on Titan.
 
-The engine is Rust; this package re-exports its private extension module ``titan_sim._ext``.
-Units are SI (angles in radians) and positions are North-East-Down at the target.
+The engine is Rust; this package re-exports its private extension module ``titan_sim._ext``
+and wraps results in small dataclasses of numpy arrays. Units are SI (angles in radians) and
+positions are North-East-Down at the target (x north, y east, z down).
+
+>>> import titan_sim
+>>> sc = titan_sim.Scenario.default()
+>>> sc["dispersions.deploy_position.radius_m"] = 2000
+>>> mc = titan_sim.monte_carlo(sc, runs=100, seed=1)
+>>> mc.summary["cep50_target_m"]  # doctest: +SKIP
 """
 
-from titan_sim._ext import Scenario, __version__, env_profile
+from __future__ import annotations
 
-__all__ = ["Scenario", "__version__", "env_profile"]
+import importlib
+from dataclasses import dataclass
+from typing import Any
+
+from titan_sim._ext import Scenario, __version__, env_profile
+from titan_sim import _ext
+
+__all__ = [
+    "MonteCarloResult",
+    "Scenario",
+    "Trajectory",
+    "__version__",
+    "env_profile",
+    "monte_carlo",
+    "run",
+]
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """One descent: arrays sampled at every GNC tick, and the landing summary.
+
+    ``arrays`` holds ``time_s`` (N,), ``position_ned_m`` (N, 3), ``altitude_m``,
+    ``velocity_ned_m_s`` (N, 3), ``euler_rad`` (N, 3: roll, pitch, yaw), ``rates_body_rad_s``
+    (N, 3), ``airspeed_m_s``, ``alpha_rad``, ``beta_rad``, ``command`` and ``deflection``
+    (N, 2: delta_a, delta_s), ``phase`` (list of str), ``density_kg_m3``,
+    ``density_est_kg_m3``, ``wind_ned_m_s`` and ``wind_est_ned_m_s`` (N, 3),
+    ``position_est_ned_m`` (N, 3) and ``heading_cmd_rad``. ``summary`` has the keys of
+    ``titan-sim run --json`` (``status``, ``landing_north_m``, ``miss_m``, ...).
+    """
+
+    arrays: dict[str, Any]
+    summary: dict[str, Any]
+
+    def __getattr__(self, name: str) -> Any:
+        try:
+            return self.arrays[name]
+        except KeyError:
+            raise AttributeError(name) from None
+
+
+@dataclass(frozen=True)
+class MonteCarloResult:
+    """A campaign: the columns of ``runs.csv`` and the ``summary.json`` dict."""
+
+    columns: dict[str, Any]
+    summary: dict[str, Any]
+
+    def __getitem__(self, name: str) -> Any:
+        return self.columns[name]
+
+    def __len__(self) -> int:
+        return len(self.columns["run"])
+
+    def to_pandas(self) -> Any:
+        """The runs as a pandas DataFrame (needs pandas)."""
+        # Imported by name: pandas is optional, and so are its type stubs.
+        pandas = importlib.import_module("pandas")
+        return pandas.DataFrame(self.columns)
+
+
+def run(scenario: Scenario, seed: int = 0) -> Trajectory:
+    """Flies one case from deployment to touchdown (the GIL is released meanwhile)."""
+    arrays, summary = _ext._run(scenario, seed)
+    return Trajectory(arrays=arrays, summary=summary)
+
+
+def monte_carlo(
+    scenario: Scenario,
+    runs: int,
+    seed: int = 0,
+    threads: int | None = None,
+    run_range: tuple[int, int] | None = None,
+    baseline: bool = False,
+) -> MonteCarloResult:
+    """Runs ``runs`` dispersed descents (or the slice ``run_range``) in parallel.
+
+    The GIL is released while it runs. The same seed gives the same numbers as
+    ``titan-sim mc``, bit for bit, whatever ``threads`` or the split into ranges.
+    """
+    columns, summary = _ext._monte_carlo(scenario, runs, seed, threads, run_range, baseline)
+    return MonteCarloResult(columns=columns, summary=summary)

@@ -5,6 +5,7 @@
 //! ready for the physics crates).
 
 pub mod file;
+pub mod path;
 mod raw;
 pub mod tables;
 pub mod units;

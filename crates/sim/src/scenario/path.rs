@@ -1,0 +1,90 @@
+//! Reading and writing scenario values by dotted path (`vehicle.payload.mass_kg`), with the
+//! same validation and error messages as files.
+
+use serde_json::Value;
+
+use super::{Scenario, ScenarioFile, resolve};
+use crate::error::ScenarioError;
+
+fn invalid(field: &str, message: impl Into<String>) -> ScenarioError {
+    ScenarioError::Invalid {
+        field: field.to_owned(),
+        message: message.into(),
+    }
+}
+
+fn to_value(file: &ScenarioFile) -> Value {
+    // Plain data of numbers, strings and paths always serialise.
+    serde_json::to_value(file).unwrap_or(Value::Null)
+}
+
+/// The value at `path` in the resolved scenario, as JSON.
+pub fn get(scenario: &Scenario, path: &str) -> Result<Value, ScenarioError> {
+    let mut v = to_value(&scenario.file);
+    let keys: Vec<&str> = path.split('.').collect();
+    for (i, key) in keys.iter().enumerate() {
+        let here = keys[..=i].join(".");
+        v = match v {
+            Value::Object(mut map) => map
+                .remove(*key)
+                .ok_or_else(|| invalid(&here, format!("no such field (in `{path}`)")))?,
+            Value::Array(mut items) => {
+                let k = key
+                    .parse::<usize>()
+                    .ok()
+                    .filter(|&k| k < items.len())
+                    .ok_or_else(|| invalid(&here, "no such list index"))?;
+                items.swap_remove(k)
+            }
+            _ => return Err(invalid(&here, "is not a section")),
+        };
+    }
+    Ok(v)
+}
+
+/// The scenario with the value at `path` replaced by `value`, validated like a file
+/// (unknown fields, wrong types and out-of-range numbers are errors naming the field).
+pub fn set(scenario: &Scenario, path: &str, value: Value) -> Result<Scenario, ScenarioError> {
+    let mut root = to_value(&scenario.file);
+    let keys: Vec<&str> = path.split('.').collect();
+    let mut node = &mut root;
+    for (i, key) in keys.iter().enumerate() {
+        let here = keys[..=i].join(".");
+        let last = i + 1 == keys.len();
+        node = match node {
+            Value::Object(map) => {
+                if last {
+                    map.insert((*key).to_owned(), value);
+                    break;
+                }
+                map.get_mut(*key)
+                    .ok_or_else(|| invalid(&here, format!("no such field (in `{path}`)")))?
+            }
+            Value::Array(items) => {
+                let k: usize = key
+                    .parse()
+                    .map_err(|_| invalid(&here, "expected a list index"))?;
+                let slot = items
+                    .get_mut(k)
+                    .ok_or_else(|| invalid(&here, "no such list index"))?;
+                if last {
+                    *slot = value;
+                    break;
+                }
+                slot
+            }
+            Value::Null if !last => {
+                return Err(invalid(&here, "is not set; set the whole section instead"));
+            }
+            _ => return Err(invalid(&here, "is not a section")),
+        };
+    }
+    let file: ScenarioFile = serde_path_to_error::deserialize(root).map_err(|e| {
+        let field = e.path().to_string();
+        invalid(
+            if field.is_empty() || field == "." { path } else { &field },
+            e.into_inner().to_string(),
+        )
+    })?;
+    resolve(file, None)
+}

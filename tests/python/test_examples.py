@@ -1,0 +1,32 @@
+"""The examples run on a few runs and write non-trivial PNG files."""
+
+import subprocess
+import sys
+
+import pytest
+
+from conftest import ROOT, SHORT_YAML
+
+pytest.importorskip("matplotlib")
+
+
+@pytest.mark.parametrize(
+    "script, extra",
+    [
+        ("dispersion_plot.py", []),
+        ("deploy_altitude_sweep.py", ["--altitudes-m", "1500,2500"]),
+        ("guided_vs_unguided.py", []),
+    ],
+)
+def test_example_writes_a_png(tmp_path, script, extra):
+    scen = tmp_path / "short.yaml"
+    scen.write_text(SHORT_YAML)
+    out = tmp_path / "out.png"
+    subprocess.run(
+        [sys.executable, str(ROOT / "examples" / script), "--runs", "4", "--scenario", str(scen),
+         "--out", str(out), *extra],
+        check=True, capture_output=True, text=True,
+    )
+    data = out.read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    assert len(data) > 10_000
