@@ -14,11 +14,11 @@
 //! by d^2 / (2 R_Titan) (340 m at 42 km), so only the end of the descent sits on it.
 //!
 //! # Channels
-//! Scene (`foxglove.SceneUpdate`): `/scene/environment` (ground, target, deployment point;
-//! once), `/scene/vehicle` (canopy cells, lines and payload in `body`, frame-locked; once),
+//! Scene (`foxglove.SceneUpdate`): `/scene/environment` (ground sized to the flight, and the
+//! target; one message at time 0, written when the run ends), `/scene/vehicle` (canopy cells, lines and payload in `body`, frame-locked; once),
 //! `/scene/guidance` (current carrot waypoint and the carrots aimed at since the last replan;
-//! on change and at 1 Hz), `/scene/path` (the whole flown trajectory; one message at the start
-//! time, written when the run ends). Frames (`foxglove.FrameTransform`): `/tf_static`, `/tf`.
+//! on change and at 1 Hz), `/scene/path` (the whole flown trajectory with the deployment and
+//! end points; one message at the first sample's time, written when the run ends). Frames (`foxglove.FrameTransform`): `/tf_static`, `/tf`.
 //! Events (`foxglove.Log`): `/events`. Time series with `titan.*` JSON schemas: see
 //! [`TABLES`]. Time-series values are rounded to 7 significant digits; angles are in degrees
 //! where the field name says `_deg` (for reading plots), as in the CSV trajectory.
@@ -51,7 +51,7 @@ pub const TOPIC_TF: &str = "/tf";
 pub const TOPIC_TF_STATIC: &str = "/tf_static";
 /// Topic of the run events ([`RunEvent`]) as `foxglove.Log`.
 pub const TOPIC_EVENTS: &str = "/events";
-/// Topic of the ground, target and deployment point.
+/// Topic of the ground plane and the target.
 pub const TOPIC_SCENE_ENVIRONMENT: &str = "/scene/environment";
 /// Topic of the vehicle's shape in the body frame.
 pub const TOPIC_SCENE_VEHICLE: &str = "/scene/vehicle";
@@ -849,6 +849,24 @@ fn quat(q: &UnitQuaternion<f64>) -> Quat {
     }
 }
 
+/// `q` with components rounded to 1e-7 (a 1e-7 rad attitude error: invisible, and the
+/// noise digits would only cost file size).
+fn quat_rounded(q: &UnitQuaternion<f64>) -> Quat {
+    let c = q.coords;
+    Quat {
+        x: round_to(c[0], 1e-7),
+        y: round_to(c[1], 1e-7),
+        z: round_to(c[2], 1e-7),
+        w: round_to(c[3], 1e-7),
+    }
+}
+
+/// `x` rounded to a multiple of `step` (a power of ten below 1).
+fn round_to(x: f64, step: f64) -> f64 {
+    let inv = (1.0 / step).round();
+    (x * inv).round() / inv
+}
+
 const IDENTITY: Quat = Quat {
     x: 0.0,
     y: 0.0,
@@ -1211,6 +1229,7 @@ pub struct McapRecorder {
     buf: String,
     error: Option<String>,
     first_ns: Option<u64>,
+    first_altitude_m: f64,
     path_points: Vec<V3>,
     last_path_s: f64,
     carrots: Vec<V3>,
@@ -1222,7 +1241,7 @@ pub struct McapRecorder {
 
 impl McapRecorder {
     /// Opens `path` (under a temporary name until [`Self::finish`]) and writes the static
-    /// scene of `scenario`: frames, ground, target, deployment point and the vehicle's shape.
+    /// scene: the `world` -> `ned` frame and the shape of `scenario`'s vehicle.
     /// Samples are kept every `1 / rate_hz` s of simulation time (every GNC tick when
     /// `rate_hz` is at least the GNC rate), plus the touchdown sample.
     ///
@@ -1270,6 +1289,7 @@ impl McapRecorder {
             buf: String::with_capacity(1024),
             error: None,
             first_ns: None,
+            first_altitude_m: f64::NAN,
             path_points: Vec::new(),
             last_path_s: f64::NEG_INFINITY,
             carrots: Vec::new(),
@@ -1360,67 +1380,6 @@ impl McapRecorder {
             },
         )?;
 
-        // Ground, target and deployment point.
-        let p0 = scenario.mission.initial_position_ned_m;
-        let alt0 = scenario.mission.initial_altitude_m;
-        let reach = 2.5 * p0.x.hypot(p0.y).max(2000.0);
-        let mut ground = Entity::new(0, WORLD, "ground");
-        ground.cubes.push(Shape {
-            pose: at(&Vector3::new(0.0, 0.0, -0.5)),
-            size: V3 {
-                x: reach,
-                y: reach,
-                z: 1.0,
-            },
-            color: rgba(0.55, 0.42, 0.25, 0.6),
-        });
-        let red = rgba(0.9, 0.1, 0.1, 1.0);
-        let mut target = Entity::new(0, WORLD, "target");
-        target.cylinders.push(Cylinder {
-            pose: at(&Vector3::new(0.0, 0.0, 1.0)),
-            size: V3 {
-                x: 50.0,
-                y: 50.0,
-                z: 2.0,
-            },
-            bottom_scale: 1.0,
-            top_scale: 1.0,
-            color: red,
-        });
-        target.lines.push(line(
-            LINE_STRIP,
-            vec![v3(&Vector3::zeros()), v3(&Vector3::new(0.0, 0.0, alt0))],
-            1.0,
-            rgba(0.9, 0.1, 0.1, 0.5),
-        ));
-        target
-            .texts
-            .push(label(&Vector3::new(0.0, 0.0, 30.0), "target", red));
-        let green = rgba(0.1, 0.8, 0.2, 1.0);
-        let mut deploy = Entity::new(0, NED, "deployment");
-        deploy.spheres.push(Shape {
-            pose: at(&p0),
-            size: V3 {
-                x: 100.0,
-                y: 100.0,
-                z: 100.0,
-            },
-            color: green,
-        });
-        deploy.texts.push(label(
-            &(p0 - Vector3::new(0.0, 0.0, 150.0)),
-            &format!("deployment, {:.0} m", alt0),
-            green,
-        ));
-        self.put_json(
-            self.ids.scene_env,
-            0,
-            &SceneUpdate {
-                deletions: [],
-                entities: vec![ground, target, deploy],
-            },
-        )?;
-
         // The vehicle in the body frame: canopy cells along the arc of the lines, the lines,
         // the payload box, and markers at B (origin) and the canopy centroid K.
         let c = &scenario.vehicle.canopy;
@@ -1432,13 +1391,17 @@ impl McapRecorder {
         body.frame_locked = true;
         let mut rigging_lines = Vec::new();
         for i in 0..cells {
-            let theta = c.anhedral_rad * (2.0 * (i as f64 + 0.5) / cells as f64 - 1.0);
-            let centre = q_point
-                + Vector3::new(
-                    0.0,
-                    c.line_length_m * theta.sin(),
-                    -c.line_length_m * theta.cos(),
-                );
+            // The model's canopy: an arc of length b and radius b / (2 eps) whose apex is
+            // one line length above the confluence point (parafoil-dyn `CanopyShape`).
+            let along = c.span_m * ((i as f64 + 0.5) / cells as f64 - 0.5);
+            let (theta, y, sag) = if c.anhedral_rad > 1e-6 {
+                let radius = c.span_m / (2.0 * c.anhedral_rad);
+                let theta = along / radius;
+                (theta, radius * theta.sin(), radius * (1.0 - theta.cos()))
+            } else {
+                (0.0, along, 0.0)
+            };
+            let centre = q_point + Vector3::new(0.0, y, -c.line_length_m + sag);
             let roll = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), theta);
             body.cubes.push(Shape {
                 pose: Pose {
@@ -1501,6 +1464,57 @@ impl McapRecorder {
         )
     }
 
+    /// Ground plane (sized to the flown path) and target, at log time 0.
+    fn write_environment(&mut self, points: &[V3]) -> mcap::McapResult<()> {
+        let far = points
+            .iter()
+            .map(|p| p.x.hypot(p.y))
+            .fold(2000.0_f64, f64::max);
+        let reach = 2.4 * far;
+        let top = points.iter().map(|p| -p.z).fold(0.0_f64, f64::max);
+        let mut ground = Entity::new(0, WORLD, "ground");
+        ground.cubes.push(Shape {
+            pose: at(&Vector3::new(0.0, 0.0, -0.5)),
+            size: V3 {
+                x: reach,
+                y: reach,
+                z: 1.0,
+            },
+            color: rgba(0.55, 0.42, 0.25, 0.6),
+        });
+        let red = rgba(0.9, 0.1, 0.1, 1.0);
+        let mut target = Entity::new(0, WORLD, "target");
+        target.cylinders.push(Cylinder {
+            pose: at(&Vector3::new(0.0, 0.0, 1.0)),
+            size: V3 {
+                x: 50.0,
+                y: 50.0,
+                z: 2.0,
+            },
+            bottom_scale: 1.0,
+            top_scale: 1.0,
+            color: red,
+        });
+        // A vertical line above the target, to find it from afar.
+        target.lines.push(line(
+            LINE_STRIP,
+            vec![v3(&Vector3::zeros()), v3(&Vector3::new(0.0, 0.0, top))],
+            1.0,
+            rgba(0.9, 0.1, 0.1, 0.5),
+        ));
+        target
+            .texts
+            .push(label(&Vector3::new(0.0, 0.0, 30.0), "target", red));
+        self.put_json(
+            self.ids.scene_env,
+            0,
+            &SceneUpdate {
+                deletions: [],
+                entities: vec![ground, target],
+            },
+        )
+    }
+
     fn due(&self, t: f64) -> bool {
         self.force_next || t >= self.next_due as f64 * self.period_s - DUE_EPS_S
     }
@@ -1513,7 +1527,10 @@ impl McapRecorder {
             ));
         }
         let ns = time_ns(s.time_s);
-        self.first_ns.get_or_insert(ns);
+        if self.first_ns.is_none() {
+            self.first_ns = Some(ns);
+            self.first_altitude_m = s.altitude_m;
+        }
         self.samples += 1;
         let e = |e: mcap::McapError| e.to_string();
 
@@ -1524,8 +1541,8 @@ impl McapRecorder {
                 timestamp: Time::from_ns(ns),
                 parent_frame_id: NED,
                 child_frame_id: BODY,
-                translation: v3(&s.state.position_ned_m),
-                rotation: quat(&s.state.attitude),
+                translation: v3(&s.state.position_ned_m.map(|x| round_to(x, 1e-3))),
+                rotation: quat_rounded(&s.state.attitude),
             },
         )
         .map_err(e)?;
@@ -1546,7 +1563,7 @@ impl McapRecorder {
         }
         self.buf = buf;
 
-        if s.time_s >= self.last_path_s + PATH_SPACING_S || self.force_next {
+        if s.time_s >= self.last_path_s + PATH_SPACING_S - DUE_EPS_S || self.force_next {
             self.path_points.push(v3(&s.state.position_ned_m));
             self.last_path_s = s.time_s;
         }
@@ -1566,7 +1583,7 @@ impl McapRecorder {
         self.last_carrot = carrot;
         if changed
             || self.last_phase != Some(s.phase)
-            || s.time_s >= self.last_guidance_s + GUIDANCE_PERIOD_S
+            || s.time_s >= self.last_guidance_s + GUIDANCE_PERIOD_S - DUE_EPS_S
             || self.force_next
         {
             self.last_phase = Some(s.phase);
@@ -1677,31 +1694,12 @@ impl McapRecorder {
             return Err(fail(&self.path, message));
         }
         if let Some(first) = self.first_ns {
-            let mut path = Entity::new(first, NED, "flown_path");
             let points = std::mem::take(&mut self.path_points);
-            if let Some(last) = points.last().copied() {
-                path.spheres.push(Shape {
-                    pose: Pose {
-                        position: last,
-                        orientation: IDENTITY,
-                    },
-                    size: V3 {
-                        x: 40.0,
-                        y: 40.0,
-                        z: 40.0,
-                    },
-                    color: rgba(0.2, 0.8, 1.0, 1.0),
-                });
-            }
-            path.lines
-                .push(line(LINE_STRIP, points, 2.0, rgba(0.2, 0.8, 1.0, 1.0)));
-            path.metadata.push(KeyValue {
-                key: "note".to_owned(),
-                value: "the whole flight, shown from the start".to_owned(),
-            });
+            self.write_environment(&points)
+                .map_err(|e| fail(&self.path, e.to_string()))?;
             let update = SceneUpdate {
                 deletions: [],
-                entities: vec![path],
+                entities: vec![path_entity(first, points, self.first_altitude_m)],
             };
             self.put_json(self.ids.scene_path, first, &update)
                 .map_err(|e| fail(&self.path, e.to_string()))?;
@@ -1722,6 +1720,36 @@ impl McapRecorder {
         self.temp = PathBuf::new();
         Ok(())
     }
+}
+
+/// The flown path in `ned`, with markers at parafoil deployment and at the end.
+fn path_entity(first_ns: u64, points: Vec<V3>, deploy_altitude_m: f64) -> Entity {
+    let mut path = Entity::new(first_ns, NED, "flown_path");
+    let green = rgba(0.1, 0.8, 0.2, 1.0);
+    let cyan = rgba(0.2, 0.8, 1.0, 1.0);
+    let ball = |p: V3, d: f64, color: Color| Shape {
+        pose: Pose {
+            position: p,
+            orientation: IDENTITY,
+        },
+        size: V3 { x: d, y: d, z: d },
+        color,
+    };
+    if let (Some(first), Some(last)) = (points.first().copied(), points.last().copied()) {
+        path.spheres.push(ball(first, 100.0, green));
+        path.texts.push(label(
+            &Vector3::new(first.x, first.y, first.z - 150.0),
+            &format!("parafoil deployment, {deploy_altitude_m:.0} m"),
+            green,
+        ));
+        path.spheres.push(ball(last, 40.0, cyan));
+    }
+    path.lines.push(line(LINE_STRIP, points, 2.0, cyan));
+    path.metadata.push(KeyValue {
+        key: "note".to_owned(),
+        value: "the whole flight, shown from the first sample on".to_owned(),
+    });
+    path
 }
 
 /// A waypoint (north, east, spherical altitude) as a point in `ned`: the local down at a

@@ -1,0 +1,610 @@
+//! MCAP recording read back with the `mcap` crate itself: channels, schemas, counts, clocks,
+//! agreement with the CSV trajectory, scene geometry and the temporary-file behaviour.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use serde_json::Value;
+use titan_sim::record::CsvTrajectory;
+use titan_sim::record_mcap::{self, McapRecorder, TABLES};
+use titan_sim::{Observer, RunEvent, RunResult, Scenario, fly};
+
+/// A short descent (2.5 km, about 520 s) so each test flies in well under a second.
+const SHORT: &str = "name: short
+mission:
+  initial: {north_m: -1500, east_m: -1000, altitude_m: 2500, airspeed_m_s: 9, heading_deg: 30}
+";
+
+fn short() -> Scenario {
+    Scenario::from_yaml_str(SHORT, "short", None).expect("short scenario")
+}
+
+struct Flight {
+    _dir: tempfile::TempDir,
+    result: RunResult,
+    csv: PathBuf,
+    /// (rate in Hz, path) of each recording.
+    mcaps: Vec<(f64, PathBuf)>,
+}
+
+/// Flies the short scenario once with a CSV recorder and one MCAP recorder per rate.
+fn fly_recorded(rates: &[f64]) -> Flight {
+    let scenario = short();
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("case.csv");
+    let mut recs: Vec<McapRecorder> = Vec::new();
+    let mut mcaps = Vec::new();
+    for (i, &r) in rates.iter().enumerate() {
+        let p = dir.path().join(format!("case{i}.mcap"));
+        recs.push(McapRecorder::create(&p, &scenario, r).unwrap());
+        mcaps.push((r, p));
+    }
+    struct Many(Vec<McapRecorder>);
+    impl Observer for Many {
+        fn sample(&mut self, s: &titan_sim::Sample<'_>) {
+            self.0.iter_mut().for_each(|r| r.sample(s));
+        }
+        fn event(&mut self, e: &RunEvent) {
+            self.0.iter_mut().for_each(|r| r.event(e));
+        }
+    }
+    // The tuple observer feeds the CSV and the MCAP recorders from the same run.
+    let mut obs = (CsvTrajectory::create(&csv).unwrap(), Many(recs));
+    let result = fly(&scenario, 1, 0, &mut obs).unwrap();
+    let (c, Many(recs)) = obs;
+    c.finish().unwrap();
+    for r in recs {
+        r.finish().unwrap();
+    }
+    Flight {
+        _dir: dir,
+        result,
+        csv,
+        mcaps,
+    }
+}
+
+struct Msg {
+    topic: String,
+    log_time: u64,
+    publish_time: u64,
+    json: Value,
+}
+
+fn read_all(path: &Path) -> Vec<Msg> {
+    let data = std::fs::read(path).unwrap();
+    mcap::MessageStream::new(&data)
+        .unwrap()
+        .map(|m| {
+            let m = m.unwrap();
+            Msg {
+                topic: m.channel.topic.clone(),
+                log_time: m.log_time,
+                publish_time: m.publish_time,
+                json: serde_json::from_slice(&m.data).expect("JSON message"),
+            }
+        })
+        .collect()
+}
+
+fn on<'a>(msgs: &'a [Msg], topic: &str) -> Vec<&'a Msg> {
+    msgs.iter().filter(|m| m.topic == topic).collect()
+}
+
+fn num(v: &Value, key: &str) -> f64 {
+    v[key]
+        .as_f64()
+        .unwrap_or_else(|| panic!("{key} missing or not a number in {v}"))
+}
+
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_owned)
+        .collect();
+    let rows = lines
+        .map(|l| l.split(',').map(str::to_owned).collect())
+        .collect();
+    (header, rows)
+}
+
+#[test]
+fn channels_have_the_expected_schemas_and_encodings_and_messages_match_them() {
+    let f = fly_recorded(&[10.0]);
+    let path = &f.mcaps[0].1;
+    let data = std::fs::read(path).unwrap();
+    let summary = mcap::Summary::read(&data).unwrap().expect("summary");
+    let mut found: BTreeMap<String, (String, String, String, Value)> = BTreeMap::new();
+    for ch in summary.channels.values() {
+        let schema = ch.schema.as_ref().expect("every channel has a schema");
+        let schema_json: Value = serde_json::from_slice(&schema.data).expect("schema is JSON");
+        found.insert(
+            ch.topic.clone(),
+            (
+                schema.name.clone(),
+                schema.encoding.clone(),
+                ch.message_encoding.clone(),
+                schema_json,
+            ),
+        );
+    }
+    let mut expected: BTreeMap<&str, &str> = [
+        ("/tf", "foxglove.FrameTransform"),
+        ("/tf_static", "foxglove.FrameTransform"),
+        ("/events", "foxglove.Log"),
+        ("/scene/environment", "foxglove.SceneUpdate"),
+        ("/scene/vehicle", "foxglove.SceneUpdate"),
+        ("/scene/guidance", "foxglove.SceneUpdate"),
+        ("/scene/path", "foxglove.SceneUpdate"),
+        ("/truth/state", "titan.TruthState"),
+        ("/truth/aero", "titan.AeroLoads"),
+        ("/truth/environment", "titan.Environment"),
+        ("/gnc/guidance", "titan.Guidance"),
+        ("/gnc/estimates", "titan.Estimates"),
+        ("/gnc/sensors", "titan.Sensors"),
+    ]
+    .into_iter()
+    .collect();
+    let topics: Vec<&String> = found.keys().collect();
+    assert_eq!(
+        topics,
+        expected.keys().collect::<Vec<_>>(),
+        "the recorded topics"
+    );
+    for (topic, (name, schema_enc, msg_enc, schema)) in &found {
+        assert_eq!(name, expected.remove(topic.as_str()).unwrap(), "{topic}");
+        assert_eq!(schema_enc, "jsonschema", "{topic}");
+        assert_eq!(msg_enc, "json", "{topic}");
+        assert_eq!(schema["title"], Value::from(name.as_str()), "{topic}");
+    }
+
+    // Every time-series message has exactly the schema's fields, of the schema's types.
+    let msgs = read_all(path);
+    for table in TABLES {
+        let schema = &found[table.topic].3;
+        let required: Vec<&str> = schema["required"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_str().unwrap())
+            .collect();
+        let ms = on(&msgs, table.topic);
+        assert!(!ms.is_empty(), "{}", table.topic);
+        for m in ms {
+            let obj = m.json.as_object().unwrap();
+            let keys: Vec<&str> = obj.keys().map(String::as_str).collect();
+            let mut want = required.clone();
+            want.sort_unstable();
+            let mut got = keys.clone();
+            got.sort_unstable();
+            assert_eq!(got, want, "{}", table.topic);
+            for (k, v) in obj {
+                let ty = &schema["properties"][k]["type"];
+                let ok = match v {
+                    Value::Null => ty.as_array().is_some_and(|a| a.contains(&"null".into())),
+                    Value::Bool(_) => *ty == "boolean",
+                    Value::String(_) => *ty == "string",
+                    Value::Number(n) if n.is_u64() => {
+                        *ty == "integer"
+                            || ty.as_array().is_some_and(|a| a.contains(&"number".into()))
+                    }
+                    Value::Number(_) => ty.as_array().is_some_and(|a| a.contains(&"number".into())),
+                    _ => false,
+                };
+                assert!(ok, "{}: {k} = {v} does not fit {ty}", table.topic);
+            }
+        }
+    }
+    // The Foxglove messages carry the fields their schemas require.
+    for (topic, (_, _, _, schema)) in &found {
+        let required = schema["required"].as_array().unwrap();
+        for m in on(&msgs, topic) {
+            for k in required {
+                assert!(
+                    m.json.get(k.as_str().unwrap()).is_some(),
+                    "{topic}: {k} missing"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn message_counts_are_flight_time_times_rate() {
+    // 10 Hz is the GNC rate (every tick); 2 Hz and 0.7 Hz decimate.
+    let f = fly_recorded(&[10.0, 2.0, 0.7]);
+    let t = f.result.flight_time_s;
+    assert!(t > 300.0, "a real descent: {t} s");
+    let (_, csv_rows) = read_csv(&f.csv);
+    for (rate, path) in &f.mcaps {
+        let msgs = read_all(path);
+        // Samples at 0, 1/rate, ... up to t, plus the touchdown sample: t * rate + 1 (+-1).
+        let expected = t * rate + 1.0;
+        for topic in TABLES.iter().map(|t| t.topic).chain(["/tf"]) {
+            let n = on(&msgs, topic).len() as f64;
+            assert!(
+                (n - expected).abs() <= 1.0,
+                "{topic} at {rate} Hz: {n} messages, expected {expected:.1} +- 1"
+            );
+        }
+        if *rate == 10.0 {
+            // Every GNC tick and the touchdown row, like the CSV.
+            assert_eq!(on(&msgs, "/truth/state").len(), csv_rows.len());
+        }
+        for topic in [
+            "/tf_static",
+            "/scene/vehicle",
+            "/scene/environment",
+            "/scene/path",
+        ] {
+            assert_eq!(on(&msgs, topic).len(), 1, "{topic}");
+        }
+    }
+}
+
+#[test]
+fn log_times_are_simulation_time_and_monotonic_on_every_channel() {
+    let f = fly_recorded(&[10.0]);
+    let msgs = read_all(&f.mcaps[0].1);
+    let end_ns = (f.result.flight_time_s * 1e9).round() as u64;
+    let mut last: BTreeMap<&str, u64> = BTreeMap::new();
+    let mut max_seen = 0;
+    for m in &msgs {
+        let prev = last.entry(m.topic.as_str()).or_insert(0);
+        assert!(
+            m.log_time >= *prev,
+            "{} goes back in time: {} after {}",
+            m.topic,
+            m.log_time,
+            prev
+        );
+        *prev = m.log_time;
+        assert_eq!(m.publish_time, m.log_time, "{}", m.topic);
+        max_seen = max_seen.max(m.log_time);
+        // Header stamps, where the schema has one, are the log time.
+        let stamp = match m.json.get("timestamp") {
+            Some(ts) => Some(ts),
+            None => m
+                .json
+                .get("entities")
+                .and_then(|e| e.get(0))
+                .map(|e| &e["timestamp"]),
+        };
+        if let Some(ts) = stamp {
+            let ns = ts["sec"].as_u64().unwrap() * 1_000_000_000 + ts["nsec"].as_u64().unwrap();
+            assert_eq!(ns, m.log_time, "{}", m.topic);
+        }
+    }
+    // The touchdown sample is the last one, at the flight time (same clock as the result).
+    assert_eq!(max_seen, end_ns);
+    let state = on(&msgs, "/truth/state");
+    assert_eq!(state.last().unwrap().log_time, end_ns);
+    assert!(num(&state.last().unwrap().json, "altitude_m").abs() < 1e-6);
+    assert_eq!(state[0].log_time, 0);
+}
+
+#[test]
+fn decoded_state_agrees_with_the_csv_trajectory() {
+    let f = fly_recorded(&[10.0]);
+    let msgs = read_all(&f.mcaps[0].1);
+    let (header, rows) = read_csv(&f.csv);
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let state = on(&msgs, "/truth/state");
+    let tf = on(&msgs, "/tf");
+    let env = on(&msgs, "/truth/environment");
+    let gnc = on(&msgs, "/gnc/guidance");
+    assert_eq!(state.len(), rows.len());
+    // Row i of the CSV and message i of each channel are the same tick; the CSV rounds times
+    // to 10 ms, positions to 1 mm, angles to 1e-3 deg, velocities to 1e-4 m/s.
+    for (i, row) in rows
+        .iter()
+        .enumerate()
+        .step_by(97)
+        .chain(rows.iter().enumerate().next_back())
+    {
+        let c = |name: &str| row[col(name)].parse::<f64>().unwrap();
+        let s = &state[i].json;
+        assert!((state[i].log_time as f64 * 1e-9 - c("time_s")).abs() <= 0.005 + 1e-9);
+        for (key, tol) in [
+            ("north_m", 1.1e-3),
+            ("east_m", 1.1e-3),
+            ("down_m", 1.1e-3),
+            ("altitude_m", 1.1e-3),
+            ("vel_north_m_s", 1.1e-4),
+            ("vel_east_m_s", 1.1e-4),
+            ("vel_down_m_s", 1.1e-4),
+            ("roll_deg", 6e-4),
+            ("pitch_deg", 6e-4),
+            ("yaw_deg", 6e-4),
+            ("p_deg_s", 6e-4),
+            ("r_deg_s", 6e-4),
+            ("airspeed_m_s", 1.1e-4),
+            ("alpha_deg", 6e-4),
+            ("beta_deg", 6e-4),
+            ("delta_a", 1.1e-4),
+        ] {
+            assert!(
+                (num(s, key) - c(key)).abs() <= tol,
+                "row {i} {key}: mcap {} vs csv {}",
+                num(s, key),
+                c(key)
+            );
+        }
+        assert!((num(&env[i].json, "density_kg_m3") - c("density_kg_m3")).abs() <= 1.1e-6);
+        assert_eq!(
+            gnc[i].json["phase"],
+            Value::from(row[col("phase")].as_str())
+        );
+        assert!((num(&gnc[i].json, "delta_a_cmd") - c("delta_a_cmd")).abs() <= 1.1e-4);
+
+        // The body transform: translation = NED position; rotation = attitude, whose ZYX
+        // Euler angles (decoded here independently of nalgebra) are the CSV's.
+        let t = &tf[i].json;
+        assert_eq!(t["parent_frame_id"], "ned");
+        assert_eq!(t["child_frame_id"], "body");
+        assert!((num(&t["translation"], "x") - c("north_m")).abs() <= 1.1e-3);
+        assert!((num(&t["translation"], "y") - c("east_m")).abs() <= 1.1e-3);
+        assert!((num(&t["translation"], "z") - c("down_m")).abs() <= 1.1e-3);
+        let r = &t["rotation"];
+        let (x, y, z, w) = (num(r, "x"), num(r, "y"), num(r, "z"), num(r, "w"));
+        let yaw = (2.0 * (w * z + x * y)).atan2(1.0 - 2.0 * (y * y + z * z));
+        let pitch = (2.0 * (w * y - z * x)).clamp(-1.0, 1.0).asin();
+        let roll = (2.0 * (w * x + y * z)).atan2(1.0 - 2.0 * (x * x + y * y));
+        for (got, key) in [(yaw, "yaw_deg"), (pitch, "pitch_deg"), (roll, "roll_deg")] {
+            let d = (got.to_degrees() - c(key) + 540.0).rem_euclid(360.0) - 180.0;
+            assert!(
+                d.abs() < 1e-3,
+                "row {i} {key}: tf {} vs csv {}",
+                got.to_degrees(),
+                c(key)
+            );
+        }
+    }
+}
+
+#[test]
+fn events_are_foxglove_logs_at_their_times() {
+    let f = fly_recorded(&[10.0]);
+    let msgs = read_all(&f.mcaps[0].1);
+    let logs = on(&msgs, "/events");
+    let mut events = f.result.events.clone();
+    events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+    assert_eq!(logs.len(), events.len());
+    assert!(events.iter().any(|e| e.kind == "replan"));
+    for (log, e) in logs.iter().zip(&events) {
+        assert_eq!(log.json["name"], Value::from(e.kind));
+        assert_eq!(log.json["message"], Value::from(e.detail.as_str()));
+        assert_eq!(log.log_time, (e.time_s * 1e9).round() as u64);
+        // foxglove.LogLevel: replans are DEBUG (1), the rest of a landed run INFO (2).
+        let level = if e.kind == "replan" { 1 } else { 2 };
+        assert_eq!(log.json["level"], Value::from(level), "{}", e.kind);
+    }
+    assert_eq!(logs.last().unwrap().json["name"], "touchdown");
+}
+
+fn entity<'a>(msgs: &'a [Msg], topic: &str) -> &'a Value {
+    &on(msgs, topic)[0].json["entities"][0]
+}
+
+fn pos(v: &Value) -> Vector3<f64> {
+    let p = &v["pose"]["position"];
+    Vector3::new(num(p, "x"), num(p, "y"), num(p, "z"))
+}
+
+#[test]
+fn scene_places_vehicle_path_and_frames_where_the_model_has_them() {
+    let f = fly_recorded(&[10.0]);
+    let msgs = read_all(&f.mcaps[0].1);
+    let scenario = short();
+    let vehicle = parafoil_dyn::Vehicle::new(&scenario.vehicle).unwrap();
+
+    // Vehicle: seven canopy cells and the payload box, frame-locked to the body frame.
+    let v = entity(&msgs, "/scene/vehicle");
+    assert_eq!(v["frame_id"], "body");
+    assert_eq!(v["frame_locked"], true);
+    let cubes = v["cubes"].as_array().unwrap();
+    assert_eq!(cubes.len(), 8);
+    let payload = cubes.last().unwrap();
+    assert!((pos(payload) - vehicle.r_payload_m()).norm() < 1e-9);
+    assert!((num(&payload["size"], "z") - scenario.vehicle.payload.height_m).abs() < 1e-12);
+    // The cells sample the canopy arc uniformly: their mean is the arc centroid K to within
+    // the midpoint rule's error (a few mm for 7 cells over +-48 deg).
+    let mean: Vector3<f64> = cubes[..7].iter().map(pos).sum::<Vector3<f64>>() / 7.0;
+    assert!(
+        (mean - vehicle.r_canopy_m()).norm() < 0.01,
+        "cells' mean {mean:?} vs K {:?}",
+        vehicle.r_canopy_m()
+    );
+    // The cells span the canopy: the outermost lie at about +-b/2 along the arc.
+    let ys: Vec<f64> = cubes[..7].iter().map(|c| pos(c).y).collect();
+    assert!(ys[0] < -0.8 && ys[6] > 0.8 && (ys[0] + ys[6]).abs() < 1e-9);
+
+    // The fixed world <- ned transform maps north to +y, east to +x and down to -z.
+    let st = &on(&msgs, "/tf_static")[0].json;
+    assert_eq!(st["parent_frame_id"], "world");
+    assert_eq!(st["child_frame_id"], "ned");
+    let r = &st["rotation"];
+    let q = UnitQuaternion::from_quaternion(Quaternion::new(
+        num(r, "w"),
+        num(r, "x"),
+        num(r, "y"),
+        num(r, "z"),
+    ));
+    assert!((q * Vector3::x() - Vector3::y()).norm() < 1e-12);
+    assert!((q * Vector3::y() - Vector3::x()).norm() < 1e-12);
+    assert!((q * Vector3::z() + Vector3::z()).norm() < 1e-12);
+
+    // The path starts at deployment and ends at the landing point.
+    let path = entity(&msgs, "/scene/path");
+    assert_eq!(path["frame_id"], "ned");
+    let pts = path["lines"][0]["points"].as_array().unwrap();
+    let first = Vector3::new(num(&pts[0], "x"), num(&pts[0], "y"), num(&pts[0], "z"));
+    let last = pts.last().unwrap();
+    assert!((first.x - f.result.deploy_north_m).abs() < 1e-9);
+    assert!((first.y - f.result.deploy_east_m).abs() < 1e-9);
+    assert!((num(last, "x") - f.result.landing_north_m).abs() < 1e-6);
+    assert!((num(last, "y") - f.result.landing_east_m).abs() < 1e-6);
+    // One point every 0.5 s of flight (the touchdown point added).
+    let n = pts.len() as f64;
+    assert!(
+        (n - (f.result.flight_time_s / 0.5 + 1.0)).abs() <= 2.0,
+        "{n} path points"
+    );
+
+    // The ground lies in `world` at z = 0 and covers the flight.
+    let ground = entity(&msgs, "/scene/environment");
+    assert_eq!(ground["frame_id"], "world");
+    let cube = &ground["cubes"][0];
+    assert!(num(&cube["size"], "x") > 2.0 * f.result.deploy_north_m.hypot(f.result.deploy_east_m));
+    assert!(pos(cube).z <= 0.0 && pos(cube).z + 0.5 * num(&cube["size"], "z") <= 1e-9);
+
+    // Guidance: while homing the carrot is drawn where the guidance channel says it is.
+    let gnc = on(&msgs, "/gnc/guidance");
+    let scenes = on(&msgs, "/scene/guidance");
+    let scene = scenes
+        .iter()
+        .find(|m| {
+            m.log_time > 0
+                && gnc
+                    .iter()
+                    .any(|g| g.log_time == m.log_time && g.json["phase"] == "homing")
+        })
+        .expect("a guidance scene while homing");
+    let g = gnc.iter().find(|g| g.log_time == scene.log_time).unwrap();
+    let spheres = scene.json["entities"][0]["spheres"].as_array().unwrap();
+    let carrot = pos(spheres.last().unwrap());
+    assert!((carrot.x - num(&g.json, "carrot_north_m")).abs() < 1e-2);
+    assert!((carrot.y - num(&g.json, "carrot_east_m")).abs() < 1e-2);
+    let alt = titan_env::frame::altitude_m(&carrot);
+    assert!((alt - num(&g.json, "carrot_altitude_m")).abs() < 1e-2);
+}
+
+#[test]
+fn size_extrapolated_to_a_40_km_descent_stays_under_50_mb() {
+    // Bytes per recorded tick of the short run times the ticks of a 5300 s descent at 10 Hz
+    // (the full default scenario measured 33 MB; the bound leaves room for its entropy).
+    let f = fly_recorded(&[10.0]);
+    let bytes = std::fs::metadata(&f.mcaps[0].1).unwrap().len() as f64;
+    let ticks = f.result.flight_time_s * 10.0;
+    let extrapolated = bytes / ticks * 5300.0 * 10.0;
+    assert!(
+        extrapolated < 45.0e6,
+        "{:.1} MB extrapolated to 5300 s",
+        extrapolated / 1e6
+    );
+}
+
+fn leftovers(dir: &Path) -> Vec<String> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect()
+}
+
+#[test]
+fn a_path_in_a_missing_folder_fails_before_flying_and_creates_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("missing").join("case.mcap");
+    let err = McapRecorder::create(&path, &short(), 10.0)
+        .err()
+        .expect("no folder, no recorder");
+    assert!(err.to_string().contains("case.mcap"), "{err}");
+    assert!(leftovers(dir.path()).is_empty());
+}
+
+#[test]
+fn a_bad_rate_is_refused_and_leaves_nothing() {
+    let dir = tempfile::tempdir().unwrap();
+    for rate in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        let err = McapRecorder::create(&dir.path().join("c.mcap"), &short(), rate)
+            .err()
+            .expect("bad rate");
+        assert!(err.to_string().contains("rate"), "{err}");
+    }
+    assert!(leftovers(dir.path()).is_empty());
+}
+
+#[test]
+fn an_observer_error_fails_finish_and_leaves_no_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("case.mcap");
+    let mut rec = McapRecorder::create(&path, &short(), 10.0).unwrap();
+    // The temporary file exists while recording, under another name.
+    assert_eq!(leftovers(dir.path()).len(), 1);
+    assert!(!path.exists());
+    rec.event(&RunEvent {
+        time_s: f64::NAN,
+        kind: "deploy",
+        detail: String::new(),
+    });
+    let err = rec.finish().expect_err("a non-finite time is an error");
+    assert!(err.to_string().contains("not finite"), "{err}");
+    assert!(
+        leftovers(dir.path()).is_empty(),
+        "{:?}",
+        leftovers(dir.path())
+    );
+}
+
+#[test]
+fn an_unfinished_recording_is_removed_when_dropped() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("case.mcap");
+    let mut rec = McapRecorder::create(&path, &short(), 10.0).unwrap();
+    fly(&short(), 1, 0, &mut rec).unwrap();
+    assert!(rec.samples() > 1000);
+    drop(rec);
+    assert!(leftovers(dir.path()).is_empty());
+}
+
+#[test]
+fn a_folder_removed_during_the_run_fails_finish_without_a_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let sub = dir.path().join("out");
+    std::fs::create_dir(&sub).unwrap();
+    let path = sub.join("case.mcap");
+    let mut rec = McapRecorder::create(&path, &short(), 10.0).unwrap();
+    fly(&short(), 1, 0, &mut rec).unwrap();
+    std::fs::remove_dir_all(&sub).unwrap();
+    assert!(rec.finish().is_err());
+    assert!(!path.exists());
+}
+
+#[test]
+fn inspect_reports_counts_and_times_from_the_index() {
+    let f = fly_recorded(&[10.0]);
+    let path = &f.mcaps[0].1;
+    let info = record_mcap::inspect(path).unwrap();
+    assert!(info.indexed);
+    let msgs = read_all(path);
+    assert_eq!(info.message_count, msgs.len() as u64);
+    assert_eq!(info.channels.len(), 13);
+    for c in &info.channels {
+        let ms = on(&msgs, &c.topic);
+        assert_eq!(c.message_count, ms.len() as u64, "{}", c.topic);
+        assert_eq!(
+            c.start_ns,
+            ms.iter().map(|m| m.log_time).min(),
+            "{}",
+            c.topic
+        );
+        assert_eq!(c.end_ns, ms.iter().map(|m| m.log_time).max(), "{}", c.topic);
+        assert_eq!(c.message_encoding, "json");
+    }
+    assert_eq!(
+        info.end_ns,
+        Some((f.result.flight_time_s * 1e9).round() as u64)
+    );
+    // The reader helper decodes the same messages.
+    let state = record_mcap::read_json_messages(path, "/truth/state").unwrap();
+    assert_eq!(state.len(), on(&msgs, "/truth/state").len());
+    // Not an MCAP file: an error naming the file.
+    std::fs::write(&f.csv, b"not mcap").unwrap();
+    let err = record_mcap::inspect(&f.csv).expect_err("not MCAP");
+    assert!(err.to_string().contains("case.csv"), "{err}");
+}
