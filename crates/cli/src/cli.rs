@@ -37,6 +37,8 @@ pub enum Command {
     Rerun(RerunArgs),
     /// List the channels of an MCAP recording (`run --mcap`): schemas, message counts, times.
     Inspect(InspectArgs),
+    /// Compare the simulator with flight data.
+    Validate(ValidateArgs),
 }
 
 /// `titan-sim scenario ...`
@@ -205,4 +207,39 @@ pub struct RerunArgs {
     /// MCAP recording for Foxglove.
     #[command(flatten)]
     pub mcap: McapArgs,
+}
+
+/// `titan-sim validate ...`
+#[derive(Debug, Args)]
+pub struct ValidateArgs {
+    /// Which validation case.
+    #[command(subcommand)]
+    pub case: ValidateCase,
+}
+
+/// The validation cases.
+#[derive(Debug, Subcommand)]
+pub enum ValidateCase {
+    /// Replay Huygens' parachute descent (2005-01-14) through the measured HASI atmosphere and
+    /// DWE winds and compare time, drift and descent rates with the probe's.
+    /// Exit code 0 when it passes, 1 when it fails, 2 for bad input.
+    Huygens(HuygensArgs),
+}
+
+/// `titan-sim validate huygens`
+#[derive(Debug, Args)]
+pub struct HuygensArgs {
+    /// Folder holding HASI_L4_ATMO_PROFILE_DESCEN.TAB and ZONALWIND.TAB (PDS products);
+    /// default `../shared/data/huygens` if that exists.
+    #[arg(long, value_name = "DIR")]
+    pub data: Option<PathBuf>,
+    /// RK4 step, s.
+    #[arg(long, default_value_t = 0.2)]
+    pub step: f64,
+    /// Use the DWE profile directly as the wind, without removing the probe's parachute lag.
+    #[arg(long)]
+    pub raw_wind: bool,
+    /// Print the result as JSON instead of a table.
+    #[arg(long)]
+    pub json: bool,
 }

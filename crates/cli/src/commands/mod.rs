@@ -6,6 +6,7 @@ mod mc;
 mod run;
 mod scenario;
 mod trim;
+mod validate;
 
 use anyhow::Result;
 
@@ -23,5 +24,6 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Merge(args) => mc::merge(&args),
         Command::Rerun(args) => mc::rerun(&args),
         Command::Inspect(args) => inspect::run(&args),
+        Command::Validate(args) => validate::run(&args),
     }
 }
