@@ -14,17 +14,23 @@
 //! by d^2 / (2 R_Titan) (340 m at 42 km), so only the end of the descent sits on it.
 //!
 //! # Channels
-//! Scene (`foxglove.SceneUpdate`): `/scene/environment` (ground sized to the flight, and the
-//! target; one message at time 0, written when the run ends), `/scene/vehicle` (canopy cells, lines and payload in `body`, frame-locked; once),
-//! `/scene/guidance` (current carrot waypoint and the carrots aimed at since the last replan;
-//! on change and at 1 Hz), `/scene/path` (the whole flown trajectory with the deployment and
-//! end points; one message at the first sample's time, written when the run ends). Frames (`foxglove.FrameTransform`): `/tf_static`, `/tf`.
-//! Events (`foxglove.Log`): `/events`. Time series with `titan.*` JSON schemas: see
-//! [`TABLES`]. Time-series values are rounded to 7 significant digits; angles are in degrees
-//! where the field name says `_deg` (for reading plots), as in the CSV trajectory.
+//! Scene (`foxglove.SceneUpdate`):
+//! - `/scene/environment`: ground plane sized to the flight and the target; one message at
+//!   time 0, written when the run ends.
+//! - `/scene/vehicle`: canopy cells, lines and payload in `body`, frame-locked; once.
+//! - `/scene/guidance`: the carrot waypoint aimed at and the latest 60 carrots aimed at since
+//!   the last replan; at 1 Hz and at phase changes.
+//! - `/scene/path`: the whole flown trajectory with the deployment and end points; one message
+//!   at the first sample's time, written when the run ends.
 //!
-//! Log and publish times are simulation time in nanoseconds since deployment on every channel,
-//! non-decreasing per channel. Messages are JSON with JSON Schemas, in zstd-compressed chunks.
+//! Frames (`foxglove.FrameTransform`): `/tf_static`, `/tf`. Events (`foxglove.Log`):
+//! `/events`. Time series with `titan.*` JSON schemas: see [`TABLES`]. Time-series values are
+//! rounded to 7 significant digits; angles are in degrees where the field name says `_deg`
+//! (for reading plots), as in the CSV trajectory.
+//!
+//! Log and publish times are simulation time in nanoseconds since the start of the run on every
+//! channel, non-decreasing per channel. Messages are JSON with JSON Schemas, in zstd-compressed
+//! chunks.
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -79,6 +85,9 @@ const SIG_DIGITS: i32 = 7;
 const PATH_SPACING_S: f64 = 0.5;
 /// Longest interval between two guidance-scene messages, s.
 const GUIDANCE_PERIOD_S: f64 = 1.0;
+/// Most carrots kept in the guidance scene (the latest), so its messages stay small when a
+/// plan runs for the whole descent.
+const MAX_CARROTS: usize = 60;
 /// Tolerance on tick times when deciding whether a tick is due, s (tick times accumulate
 /// integration steps and are not exact multiples of the period).
 const DUE_EPS_S: f64 = 1e-6;
@@ -756,7 +765,13 @@ fn round_sig(x: f64, digits: i32) -> f64 {
 
 fn push_json_number(out: &mut String, x: f64) {
     if x.is_finite() {
-        let _ = write!(out, "{}", round_sig(x, SIG_DIGITS));
+        let r = round_sig(x, SIG_DIGITS);
+        // `{}` never uses an exponent: 1e-20 would take 24 characters.
+        if r != 0.0 && !(1e-4..1e15).contains(&r.abs()) {
+            let _ = write!(out, "{r:e}");
+        } else {
+            let _ = write!(out, "{r}");
+        }
     } else {
         out.push_str("null");
     }
@@ -858,6 +873,16 @@ fn quat_rounded(q: &UnitQuaternion<f64>) -> Quat {
         y: round_to(c[1], 1e-7),
         z: round_to(c[2], 1e-7),
         w: round_to(c[3], 1e-7),
+    }
+}
+
+/// `p` rounded to centimetres: scene positions need no more, and size counts (a 60-point
+/// guidance scene at 1 Hz).
+fn to_cm(p: V3) -> V3 {
+    V3 {
+        x: round_to(p.x, 1e-2),
+        y: round_to(p.y, 1e-2),
+        z: round_to(p.z, 1e-2),
     }
 }
 
@@ -1564,25 +1589,28 @@ impl McapRecorder {
         self.buf = buf;
 
         if s.time_s >= self.last_path_s + PATH_SPACING_S - DUE_EPS_S || self.force_next {
-            self.path_points.push(v3(&s.state.position_ned_m));
+            self.path_points.push(to_cm(v3(&s.state.position_ned_m)));
             self.last_path_s = s.time_s;
         }
 
         let carrot = s
             .telemetry
             .carrot
-            .map(|w| guidance_point(w.north_m, w.east_m, w.altitude_m));
+            .map(|w| to_cm(guidance_point(w.north_m, w.east_m, w.altitude_m)));
         let changed = match (carrot, self.last_carrot) {
             (Some(a), Some(b)) => (a.x - b.x).hypot(a.y - b.y) > 1.0 || (a.z - b.z).abs() > 1.0,
             (None, None) => false,
             _ => true,
         };
         if let (true, Some(c)) = (changed, carrot) {
+            if self.carrots.len() == MAX_CARROTS {
+                self.carrots.remove(0);
+            }
             self.carrots.push(c);
         }
         self.last_carrot = carrot;
-        if changed
-            || self.last_phase != Some(s.phase)
+        // At most once a second (a pursuit carrot moves every few ticks), and at phase changes.
+        if self.last_phase != Some(s.phase)
             || s.time_s >= self.last_guidance_s + GUIDANCE_PERIOD_S - DUE_EPS_S
             || self.force_next
         {
@@ -2012,6 +2040,19 @@ mod tests {
         let mut s = String::new();
         push_json_number(&mut s, 1.0 / 3.0);
         assert_eq!(s, "0.3333333");
+        // Tiny and huge values use an exponent; every form is valid JSON for the same value.
+        for (x, text) in [
+            (1.234_567_891e-20, "1.234568e-20"),
+            (-2.5e17, "-2.5e17"),
+            (0.0, "0"),
+            (1e-4, "0.0001"),
+        ] {
+            s.clear();
+            push_json_number(&mut s, x);
+            assert_eq!(s, text);
+            let back: f64 = serde_json::from_str(&s).unwrap();
+            assert_eq!(back, round_sig(x, 7));
+        }
     }
 
     #[test]

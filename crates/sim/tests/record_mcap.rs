@@ -445,10 +445,11 @@ fn scene_places_vehicle_path_and_frames_where_the_model_has_them() {
     let pts = path["lines"][0]["points"].as_array().unwrap();
     let first = Vector3::new(num(&pts[0], "x"), num(&pts[0], "y"), num(&pts[0], "z"));
     let last = pts.last().unwrap();
-    assert!((first.x - f.result.deploy_north_m).abs() < 1e-9);
-    assert!((first.y - f.result.deploy_east_m).abs() < 1e-9);
-    assert!((num(last, "x") - f.result.landing_north_m).abs() < 1e-6);
-    assert!((num(last, "y") - f.result.landing_east_m).abs() < 1e-6);
+    // (Scene positions are rounded to 1 cm.)
+    assert!((first.x - f.result.deploy_north_m).abs() <= 0.005);
+    assert!((first.y - f.result.deploy_east_m).abs() <= 0.005);
+    assert!((num(last, "x") - f.result.landing_north_m).abs() <= 0.005);
+    assert!((num(last, "y") - f.result.landing_east_m).abs() <= 0.005);
     // One point every 0.5 s of flight (the touchdown point added).
     let n = pts.len() as f64;
     assert!(
