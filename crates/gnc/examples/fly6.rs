@@ -61,12 +61,17 @@ fn main() {
             writeln!(f, "t,n,e,h,phase,da,ds,hdg_cmd,hdg,course_cmd,roll,w_n,w_e,west_n,west_e,excess,dist,glide_ratio").unwrap();
             f
         });
+        let replay = std::env::var("REPLAY").is_ok();
+        let mut truths: Vec<gnc::TruthSample> = Vec::new();
         let d = perturbed::fly_traced(
             &cfg,
             &pc,
             seed,
             &perturbed::Deployment::default(),
-            |s, tel, out| {
+            |s, truth, tel, out| {
+                if replay {
+                    truths.push(*truth);
+                }
                 if let Some(f) = csv.as_mut() {
                     use std::io::Write;
                     let (roll, _, _) = s.euler_angles();
@@ -100,6 +105,38 @@ fn main() {
                 .map(|(t, p)| (t.round() as i64, *p))
                 .collect::<Vec<_>>()
         );
+        if replay {
+            // Open-loop replay of the recorded truth: GNC CPU alone, best of 5.
+            let c = perturbed::trimmed_config(&cfg, &perturbed::Deployment::default());
+            let mut best = f64::INFINITY;
+            let mut plans = 0;
+            let reps: usize = std::env::var("REPLAY")
+                .ok()
+                .and_then(|s| s.parse().ok())
+                .unwrap_or(5);
+            for _ in 0..reps {
+                let mut g = gnc::Gnc::new(c.clone()).unwrap();
+                let mut rngs = gnc::SensorRngs {
+                    velocity: <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(1),
+                    air_data: <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(2),
+                    altimeter: <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(3),
+                    nav_fix: <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(4),
+                };
+                let t0 = std::time::Instant::now();
+                for tr in &truths {
+                    std::hint::black_box(g.tick(tr, &mut rngs));
+                }
+                best = best.min(t0.elapsed().as_secs_f64());
+                plans = g.telemetry().plan_count;
+            }
+            println!(
+                "   replay: {} ticks, {} plans, best {:.2} ms ({:.0} ns/tick)",
+                truths.len(),
+                plans,
+                best * 1e3,
+                best / truths.len() as f64 * 1e9
+            );
+        }
         if std::env::var("REPLANS").is_ok() {
             println!(
                 "   replans: {:?}",

@@ -6,8 +6,29 @@ use std::f64::consts::{PI, TAU};
 /// `angle_rad` wrapped into (-pi, pi], rad.
 #[inline]
 pub fn wrap_pi(angle_rad: f64) -> f64 {
-    let a = (angle_rad + PI).rem_euclid(TAU) - PI;
-    if a <= -PI { a + TAU } else { a }
+    // Most angles handed in are within a turn of the interval: no division for them.
+    if angle_rad > -PI && angle_rad <= PI {
+        return angle_rad;
+    }
+    let a = if angle_rad.abs() <= 3.0 * PI {
+        angle_rad - TAU * angle_rad.signum()
+    } else {
+        (angle_rad + PI).rem_euclid(TAU) - PI
+    };
+    if a <= -PI {
+        a + TAU
+    } else if a > PI {
+        a - TAU
+    } else {
+        a
+    }
+}
+
+/// `sqrt(a^2 + b^2)` of two planar components (m or m/s): `hypot` without its overflow and
+/// underflow guards, which planar distances and speeds never need, at a fraction of the cost.
+#[inline]
+pub fn norm2(a: f64, b: f64) -> f64 {
+    (a * a + b * b).sqrt()
 }
 
 /// Bearing, rad from north toward east, of the point (`to_north_m`, `to_east_m`) seen from
@@ -64,10 +85,22 @@ mod tests {
 
     #[test]
     fn wrap_is_in_half_open_interval() {
-        for a in [-7.0, -PI, 0.0, PI, 3.5, 10.0] {
+        for a in [
+            -7.0,
+            -3.0 * PI,
+            -PI,
+            0.0,
+            PI,
+            3.5,
+            3.0 * PI,
+            3.0 * PI + 1e-9,
+            10.0,
+            -1e6,
+            1e6,
+        ] {
             let w = wrap_pi(a);
             assert!(w > -PI && w <= PI, "{a} -> {w}");
-            assert!(((a - w) / TAU - ((a - w) / TAU).round()).abs() < 1e-12);
+            assert!(((a - w) / TAU - ((a - w) / TAU).round()).abs() < 1e-12 * a.abs().max(1.0));
         }
     }
 

@@ -142,16 +142,13 @@ impl GlideCalibration {
         let density = &self.density;
         let gravity_m_s2 = spherical_gravity_m_s2(MEAN_RADIUS_M + altitude_m);
         let rho = density.density_kg_m3(altitude_m);
-        // 1/H from the model's local log-slope.
-        let inv_h = (density.density_kg_m3(altitude_m - 50.0)
-            / density.density_kg_m3(altitude_m + 50.0))
-        .ln()
-            / 100.0;
+        let inv_h = density.inverse_scale_height(altitude_m);
         let v_dot = 0.5 * v * inv_h * climb_rate_m_s;
         let a = dt_s / (c.time_constant_s + dt_s);
         let p = &self.nominal;
         let g_eff = p.effective_gravity_m_s2(rho, gravity_m_s2);
-        let ratio = (-g_eff * gamma.sin() - v_dot) / (g_eff * gamma.cos());
+        let (sin_g, cos_g) = gamma.sin_cos();
+        let ratio = (-g_eff * sin_g - v_dot) / (g_eff * cos_g);
         let cr = 2.0 * p.mass_kg * g_eff / (rho * p.area_m2 * v * v);
         let (r0, c0) = (p.cd / p.cl, p.cl.hypot(p.cd));
         let k = c.max_correction;

@@ -65,6 +65,25 @@ impl DensityModel {
         }
     }
 
+    /// Inverse of the local density scale height, `-d ln(rho) / dh`, 1/m, at altitude
+    /// `altitude_m` (m): `1 / H` of the exponential model, the log-slope of the table segment.
+    pub fn inverse_scale_height(&self, altitude_m: f64) -> f64 {
+        match self {
+            Self::Exponential { scale_height_m, .. } => 1.0 / scale_height_m,
+            Self::Table {
+                altitudes_m,
+                densities_kg_m3,
+            } => {
+                let n = altitudes_m.len();
+                let i = altitudes_m
+                    .partition_point(|&a| a <= altitude_m)
+                    .clamp(1, n - 1);
+                let (h0, h1) = (altitudes_m[i - 1], altitudes_m[i]);
+                (densities_kg_m3[i - 1] / densities_kg_m3[i]).ln() / (h1 - h0)
+            }
+        }
+    }
+
     /// Checks the parameters; `field` paths are under `density.model`.
     pub fn validate(&self) -> Result<(), GncError> {
         match self {
@@ -215,6 +234,10 @@ mod tests {
         assert!(m.validate().is_ok());
         assert!((m.density_kg_m3(5000.0) - 2.0).abs() < 1e-12);
         assert!((m.density_kg_m3(20_000.0) - 0.25).abs() < 1e-12);
+        // A factor 4 over 10 km: ln(4) / 10 km; the default exponential: 0.0512 per km.
+        assert!((m.inverse_scale_height(3000.0) - 4f64.ln() / 10_000.0).abs() < 1e-15);
+        let e = DensityModel::default();
+        assert!((e.inverse_scale_height(3000.0) - 0.0512e-3).abs() < 1e-15);
     }
 
     #[test]

@@ -42,7 +42,7 @@ use std::f64::consts::FRAC_PI_2;
 use parafoil_dyn::point_mass::{PointMassParams, SteadyGlide, spherical_gravity_m_s2};
 use titan_env::constants::MEAN_RADIUS_M;
 
-use crate::angles::{bearing_rad, wind_corrected_heading, wrap_pi};
+use crate::angles::{bearing_rad, norm2, wind_corrected_heading, wrap_pi};
 use crate::density_estimator::DensityModel;
 use crate::error::{GncError, in_range, non_negative, positive};
 use crate::quasi_steady::QuasiSteadyState;
@@ -95,23 +95,34 @@ impl Default for WindPrior {
 }
 
 impl WindPrior {
-    /// Prior wind (north, east), m/s, and its altitude derivative (north, east), 1/s, at
-    /// altitude `altitude_m` (m). Zero for [`WindPrior::Constant`].
+    /// Prior wind speed along its direction, m/s, and its altitude derivative, 1/s, at altitude
+    /// `altitude_m` (m): one exponential.
     #[inline]
-    fn eval(&self, altitude_m: f64) -> ([f64; 2], [f64; 2]) {
+    fn speed(&self, altitude_m: f64) -> (f64, f64) {
         match *self {
-            Self::Constant => ([0.0; 2], [0.0; 2]),
+            Self::Constant => (0.0, 0.0),
             Self::Logistic {
                 w300_m_s,
                 z0_m,
                 scale_m,
-                toward_azimuth_rad,
+                ..
             } => {
                 let x = ((z0_m - altitude_m) / scale_m).exp();
                 let w = w300_m_s / (1.0 + x);
-                let dw = w300_m_s * x / (scale_m * (1.0 + x) * (1.0 + x));
+                (w, w * x / (scale_m * (1.0 + x)))
+            }
+        }
+    }
+
+    /// Unit vector (north, east) the prior wind blows toward.
+    fn direction(&self) -> [f64; 2] {
+        match *self {
+            Self::Constant => [0.0, 0.0],
+            Self::Logistic {
+                toward_azimuth_rad, ..
+            } => {
                 let (s, c) = toward_azimuth_rad.sin_cos();
-                ([w * c, w * s], [dw * c, dw * s])
+                [c, s]
             }
         }
     }
@@ -125,9 +136,10 @@ impl WindPrior {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlanningWind {
     prior: WindPrior,
+    direction: [f64; 2],
     offset: [f64; 2],
     reference_altitude_m: f64,
-    correlation_length_m: f64,
+    inverse_correlation_length: f64,
 }
 
 impl PlanningWind {
@@ -139,39 +151,64 @@ impl PlanningWind {
         altitude_m: f64,
         correlation_length_m: f64,
     ) -> Self {
-        let (w, _) = prior.eval(altitude_m);
+        let direction = prior.direction();
+        let (w, _) = prior.speed(altitude_m);
         Self {
             prior,
-            offset: [estimate_ne_m_s[0] - w[0], estimate_ne_m_s[1] - w[1]],
+            direction,
+            offset: [
+                estimate_ne_m_s[0] - w * direction[0],
+                estimate_ne_m_s[1] - w * direction[1],
+            ],
             reference_altitude_m: altitude_m,
-            correlation_length_m,
+            inverse_correlation_length: 1.0 / correlation_length_m,
         }
     }
 
+    /// The same prior and correlation length with a new estimate `estimate_ne_m_s` (m/s) at
+    /// altitude `altitude_m` (m): [`PlanningWind::new`] without re-deriving the prior's direction.
     #[inline]
-    fn fade(&self, altitude_m: f64) -> (f64, f64) {
-        if matches!(self.prior, WindPrior::Constant) {
-            return (1.0, 0.0);
+    pub fn rebased(&self, estimate_ne_m_s: [f64; 2], altitude_m: f64) -> Self {
+        let (w, _) = self.prior.speed(altitude_m);
+        let d = self.direction;
+        Self {
+            offset: [estimate_ne_m_s[0] - w * d[0], estimate_ne_m_s[1] - w * d[1]],
+            reference_altitude_m: altitude_m,
+            ..*self
         }
+    }
+
+    /// Planned wind (north, east), m/s, and its altitude derivative (north, east), 1/s, at
+    /// altitude `altitude_m` (m).
+    #[inline]
+    pub fn wind_and_gradient_ne(&self, altitude_m: f64) -> ([f64; 2], [f64; 2]) {
+        if matches!(self.prior, WindPrior::Constant) {
+            return (self.offset, [0.0; 2]);
+        }
+        let (w, dw) = self.prior.speed(altitude_m);
         let dz = altitude_m - self.reference_altitude_m;
-        let f = (-dz.abs() / self.correlation_length_m).exp();
-        (f, -dz.signum() * f / self.correlation_length_m)
+        let f = (-dz.abs() * self.inverse_correlation_length).exp();
+        let df = -dz.signum() * f * self.inverse_correlation_length;
+        let d = self.direction;
+        (
+            [w * d[0] + f * self.offset[0], w * d[1] + f * self.offset[1]],
+            [
+                dw * d[0] + df * self.offset[0],
+                dw * d[1] + df * self.offset[1],
+            ],
+        )
     }
 
     /// Planned wind (north, east), m/s, at altitude `altitude_m` (m).
     #[inline]
     pub fn wind_ne(&self, altitude_m: f64) -> [f64; 2] {
-        let (w, _) = self.prior.eval(altitude_m);
-        let (f, _) = self.fade(altitude_m);
-        [w[0] + f * self.offset[0], w[1] + f * self.offset[1]]
+        self.wind_and_gradient_ne(altitude_m).0
     }
 
     /// Altitude derivative of the planned wind (north, east), 1/s, at `altitude_m` (m).
     #[inline]
     pub fn wind_gradient_ne(&self, altitude_m: f64) -> [f64; 2] {
-        let (_, dw) = self.prior.eval(altitude_m);
-        let (_, df) = self.fade(altitude_m);
-        [dw[0] + df * self.offset[0], dw[1] + df * self.offset[1]]
+        self.wind_and_gradient_ne(altitude_m).1
     }
 }
 
@@ -238,6 +275,10 @@ pub struct GuidanceConfig {
     pub final_straight_m: f64,
     /// Interval at which the real-time loop re-evaluates the weave offset, s (default 0.5).
     pub weave_update_interval_s: f64,
+    /// Interval at which the real-time loop recomputes the course and heading commands, s
+    /// (default 0.5); in between they are extrapolated at their last rate of change. The
+    /// heading controller still runs at every tick.
+    pub guidance_update_interval_s: f64,
     /// Shortest interval between two evaluations of the excess glide distance for the phase
     /// logic, s (default 1).
     pub energy_check_min_interval_s: f64,
@@ -304,6 +345,7 @@ impl Default for GuidanceConfig {
             weave_burn_horizon_m: 1000.0,
             final_straight_m: 150.0,
             weave_update_interval_s: 0.5,
+            guidance_update_interval_s: 0.5,
             energy_check_min_interval_s: 1.0,
             energy_check_max_interval_s: 120.0,
             into_wind_min_m_s: 0.5,
@@ -422,6 +464,13 @@ impl GuidanceConfig {
             0.0,
             60.0,
             "must be in [0, 60] s",
+        )?;
+        in_range(
+            "guidance.guidance_update_interval_s",
+            self.guidance_update_interval_s,
+            0.0,
+            10.0,
+            "must be in [0, 10] s",
         )?;
         in_range(
             "guidance.energy_check_min_interval_s",
@@ -570,7 +619,53 @@ pub struct GlideSpeeds {
     pub g_eff_m_s2: f64,
 }
 
+/// What the planning model says about one altitude: the straight glide and the planned wind.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AirSample {
+    /// Altitude, m.
+    pub altitude_m: f64,
+    /// Steady straight glide.
+    pub speeds: GlideSpeeds,
+    /// Planned wind (north, east), m/s.
+    pub wind_ne_m_s: [f64; 2],
+    /// Its altitude derivative (north, east), 1/s.
+    pub wind_gradient_ne: [f64; 2],
+}
+
+impl GlideSpeeds {
+    /// The steady turn of the vehicle `params` at the altitude of this straight glide, at a bank
+    /// of cosine `cos_bank`: `V^2` scales with `cos(gamma_turn) / (cos(gamma) cos(phi))`
+    /// ([`PlanningModel::turn_speeds`] without re-evaluating the density).
+    #[inline]
+    pub fn banked(&self, params: &PointMassParams, cos_bank: f64) -> GlideSpeeds {
+        let k = params.cd / params.cl;
+        let cos_g0 = 1.0 / (1.0 + k * k).sqrt();
+        let tan_g = k / cos_bank;
+        let cos_g = 1.0 / (1.0 + tan_g * tan_g).sqrt();
+        let v = self.airspeed_m_s * (cos_g / (cos_g0 * cos_bank)).sqrt();
+        GlideSpeeds {
+            airspeed_m_s: v,
+            horizontal_m_s: v * cos_g,
+            sink_m_s: v * cos_g * tan_g,
+            g_eff_m_s2: self.g_eff_m_s2,
+        }
+    }
+}
+
 impl PlanningModel<'_> {
+    /// The straight glide and the planned wind at altitude `altitude_m` (m), evaluated once for
+    /// the several laws that need them.
+    #[inline]
+    pub fn air(&self, altitude_m: f64) -> AirSample {
+        let (w, dw) = self.wind.wind_and_gradient_ne(altitude_m);
+        AirSample {
+            altitude_m,
+            speeds: self.glide_speeds(altitude_m),
+            wind_ne_m_s: w,
+            wind_gradient_ne: dw,
+        }
+    }
+
     /// Gravity at altitude `altitude_m` (m), m/s^2 (spherical Titan).
     #[inline]
     pub fn gravity_m_s2(&self, altitude_m: f64) -> f64 {
@@ -644,10 +739,16 @@ impl PlanningModel<'_> {
     /// the downwind side at the highest heading rate, `(V_h + |W|)^2 / (V_h omega_max)`, and at
     /// least the minimum radius.
     pub fn loiter_radius_m(&self, altitude_m: f64) -> f64 {
-        let s = self.glide_speeds(altitude_m);
-        let w = self.wind.wind_ne(altitude_m);
-        let vg = s.horizontal_m_s + w[0].hypot(w[1]);
-        let r = vg * vg / (s.horizontal_m_s * self.max_turn_rate_from(&s));
+        self.loiter_radius_from(&self.air(altitude_m))
+    }
+
+    /// [`PlanningModel::loiter_radius_m`] from an [`AirSample`].
+    #[inline]
+    pub fn loiter_radius_from(&self, air: &AirSample) -> f64 {
+        let s = &air.speeds;
+        let w = air.wind_ne_m_s;
+        let vg = s.horizontal_m_s + norm2(w[0], w[1]);
+        let r = vg * vg / (s.horizontal_m_s * self.max_turn_rate_from(s));
         (self.config.loiter_radius_factor * r).max(self.config.loiter_min_radius_m)
     }
 
@@ -698,7 +799,7 @@ impl PlanningModel<'_> {
         altitude_m: f64,
         course_rad: f64,
     ) -> f64 {
-        let d = north_m.hypot(east_m);
+        let d = norm2(north_m, east_m);
         let b = bearing_rad(north_m, east_m, 0.0, 0.0);
         let dpsi = wrap_pi(b - course_rad).abs();
         if dpsi <= TURN_SIMULATION_MIN_RAD || d < 1.0 || !(altitude_m > 0.0) {
@@ -726,11 +827,11 @@ impl PlanningModel<'_> {
             let (next, _) = s.step(self, chi, dt);
             if !(next.altitude_m > 0.0) {
                 // Still turning at the ground: what is left is the distance.
-                return -next.north_m.hypot(next.east_m);
+                return -norm2(next.north_m, next.east_m);
             }
             s = next;
         }
-        let d = s.north_m.hypot(s.east_m);
+        let d = norm2(s.north_m, s.east_m);
         let b = bearing_rad(s.north_m, s.east_m, 0.0, 0.0);
         let dpsi = wrap_pi(b - s.ground_course_rad(self)).abs();
         self.glide_distance_m(s.altitude_m, b)
@@ -738,12 +839,53 @@ impl PlanningModel<'_> {
             - self.turn_radius_m(s.altitude_m) * (dpsi - dpsi.sin())
     }
 
+    /// A lower bound of [`PlanningModel::energy_excess_m`], m, without simulating the turn: the
+    /// glide distance less the distance, less a turn of `dpsi` at the highest heading rate
+    /// charged in full (its air path `R dpsi`, the wind drift while turning `|W| dpsi / omega`,
+    /// twice over, and one turn diameter). When this already clears a threshold the exact
+    /// value is not needed.
+    pub fn energy_excess_lower_bound_m(
+        &self,
+        north_m: f64,
+        east_m: f64,
+        altitude_m: f64,
+        course_rad: f64,
+    ) -> f64 {
+        let d = norm2(north_m, east_m);
+        let b = bearing_rad(north_m, east_m, 0.0, 0.0);
+        let dpsi = wrap_pi(b - course_rad).abs();
+        let air = self.air(altitude_m);
+        let omega = self.max_turn_rate_from(&air.speeds);
+        let r = air.speeds.horizontal_m_s / omega;
+        let drift = norm2(air.wind_ne_m_s[0], air.wind_ne_m_s[1]) / omega;
+        self.glide_distance_m(altitude_m, b) - d - 2.0 * (r + drift) * dpsi - 2.0 * r
+    }
+
+    /// The excess glide distance where it matters for a comparison with `threshold_m` (m):
+    /// [`PlanningModel::energy_excess_lower_bound_m`] when that exceeds the threshold (the
+    /// exact value is then larger still), else [`PlanningModel::energy_excess_m`].
+    pub fn energy_excess_against_m(
+        &self,
+        north_m: f64,
+        east_m: f64,
+        altitude_m: f64,
+        course_rad: f64,
+        threshold_m: f64,
+    ) -> f64 {
+        let lb = self.energy_excess_lower_bound_m(north_m, east_m, altitude_m, course_rad);
+        if lb > threshold_m {
+            lb
+        } else {
+            self.energy_excess_m(north_m, east_m, altitude_m, course_rad)
+        }
+    }
+
     /// An upper bound of the ground speed at altitude `altitude_m` (m), m/s: horizontal airspeed
     /// plus the planned wind speed (for [`GuidanceConfig::energy_recheck_s`]).
     #[inline]
     pub fn ground_speed_bound_m_s(&self, altitude_m: f64) -> f64 {
         let w = self.wind.wind_ne(altitude_m);
-        self.glide_speeds(altitude_m).horizontal_m_s + w[0].hypot(w[1])
+        self.glide_speeds(altitude_m).horizontal_m_s + norm2(w[0], w[1])
     }
 }
 
@@ -767,11 +909,11 @@ impl Loiter {
     pub fn choose(model: &PlanningModel<'_>, north_m: f64, east_m: f64, course_rad: f64) -> Self {
         let cfg = model.config;
         let w = model.wind.wind_ne(0.0);
-        let wn = w[0].hypot(w[1]);
+        let wn = norm2(w[0], w[1]);
         let (un, ue) = if wn >= cfg.into_wind_min_m_s {
             (w[0] / wn, w[1] / wn)
         } else {
-            let d = north_m.hypot(east_m);
+            let d = norm2(north_m, east_m);
             if d > 1.0 {
                 (north_m / d, east_m / d)
             } else {
@@ -794,7 +936,7 @@ impl Loiter {
     /// Distance from (`north_m`, `east_m`) (m) to the centre, m.
     #[inline]
     pub fn distance_m(&self, north_m: f64, east_m: f64) -> f64 {
-        (north_m - self.centre_north_m).hypot(east_m - self.centre_east_m)
+        norm2(north_m - self.centre_north_m, east_m - self.centre_east_m)
     }
 
     /// Desired ground course, rad, on the circle of radius `radius_m` (m) for a vehicle at
@@ -802,7 +944,7 @@ impl Loiter {
     /// `atan((rho - R) / R)` (a vector field converging on the circle from inside and outside).
     pub fn course_rad(&self, north_m: f64, east_m: f64, radius_m: f64) -> f64 {
         let (dn, de) = (north_m - self.centre_north_m, east_m - self.centre_east_m);
-        let rho = dn.hypot(de);
+        let rho = norm2(dn, de);
         let theta = de.atan2(dn);
         let s = if self.clockwise { 1.0 } else { -1.0 };
         let alpha = ((rho - radius_m) / radius_m).atan();
@@ -828,6 +970,9 @@ pub struct WeaveOffset {
     pub theta_rad: f64,
     /// Distance from the target at which the weave ends, m (final straight plus two turn radii).
     pub end_distance_m: f64,
+    /// Excess glide distance `G - d` straight along the bearing, m (NaN within the end
+    /// distance, where it is not evaluated).
+    pub excess_m: f64,
 }
 
 impl Weave {
@@ -855,14 +1000,16 @@ impl Weave {
         altitude_m: f64,
     ) -> WeaveOffset {
         let cfg = model.config;
-        let d = north_m.hypot(east_m);
+        let d = norm2(north_m, east_m);
         // The weave ends two turn radii before the final straight: room to roll out of the
         // last reversal and line up on the target.
         let ds = cfg.final_straight_m + 2.0 * model.turn_radius_m(altitude_m);
         let mut theta = 0.0;
+        let mut excess = f64::NAN;
         if d > ds {
             let b = bearing_rad(north_m, east_m, 0.0, 0.0);
             let g = model.glide_distance_m(altitude_m, b);
+            excess = g - d;
             if g > d {
                 // Burning the excess E = G - d over the distance D' needs
                 // cos(theta) = D' / (D' + E). Far out D' ~ D = d - d_s (the burn is spread, so
@@ -876,7 +1023,7 @@ impl Weave {
                 // Holding the offset turns the line of sight at v sin(theta) / d: keep that
                 // within half the turn capability so the law stays flyable near the target.
                 let w = model.wind.wind_ne(altitude_m);
-                let vg = model.glide_speeds(altitude_m).horizontal_m_s + w[0].hypot(w[1]);
+                let vg = model.glide_speeds(altitude_m).horizontal_m_s + norm2(w[0], w[1]);
                 let sin_max = 0.5 * model.max_turn_rate_rad_s(altitude_m) * d / vg;
                 if sin_max < 1.0 {
                     theta = theta.min(sin_max.asin());
@@ -886,6 +1033,7 @@ impl Weave {
         WeaveOffset {
             theta_rad: theta,
             end_distance_m: ds,
+            excess_m: excess,
         }
     }
 
@@ -899,7 +1047,7 @@ impl Weave {
         east_m: f64,
         offset: &WeaveOffset,
     ) -> f64 {
-        let d = north_m.hypot(east_m);
+        let d = norm2(north_m, east_m);
         if d < 1.0 {
             return self.approach_course_rad;
         }
@@ -912,12 +1060,15 @@ impl Weave {
         if theta > 0.0 {
             let (sa, ca) = self.approach_course_rad.sin_cos();
             let y = -north_m * sa + east_m * ca;
-            // The corridor narrows toward the final straight so the vehicle arrives there on
-            // the approach line instead of turning hard onto the target at the end.
+            // The corridor narrows toward the final straight so the vehicle arrives there near
+            // the approach line, but never below one turn diameter (two turn radii): a reversal
+            // of 2 theta takes tens of seconds, and a corridor it cannot complete turns the
+            // weave into continuous turning that burns little.
+            let diameter = (offset.end_distance_m - config.final_straight_m).max(5.0);
             let corridor = config
                 .weave_corridor_m
                 .min(0.3 * (d - offset.end_distance_m))
-                .max(5.0);
+                .max(diameter);
             if self.side > 0.0 && y > corridor {
                 self.side = -1.0;
             } else if self.side < 0.0 && y < -corridor {

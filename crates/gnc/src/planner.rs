@@ -16,7 +16,7 @@
 
 use std::mem;
 
-use crate::angles::{bearing_rad, wind_corrected_heading};
+use crate::angles::{bearing_rad, norm2, wind_corrected_heading};
 use crate::guidance::{Loiter, Phase, PlanningModel, Weave};
 use crate::quasi_steady::QuasiSteadyState;
 
@@ -169,12 +169,11 @@ fn simulate(model: &PlanningModel<'_>, start: &PlanStart, allow_loiter: bool, ou
         altitude_m: h0,
         heading_rad: start.heading_rad,
     };
-    let ground_course = |s: &QuasiSteadyState| s.ground_course_rad(model);
     let mut phase = start.phase.max(Phase::Homing);
     let mut loiter = start.loiter;
     let mut weave = start.weave;
-    let course0 = ground_course(&s);
-    let d0 = start.north_m.hypot(start.east_m);
+    let course0 = s.ground_course_rad(model);
+    let d0 = norm2(start.north_m, start.east_m);
     let e0 = model.energy_excess_m(start.north_m, start.east_m, h0, course0);
     out.initial_excess_m = e0;
     out.pattern = EnergyPattern::None;
@@ -220,7 +219,9 @@ fn simulate(model: &PlanningModel<'_>, start: &PlanStart, allow_loiter: bool, ou
             break;
         }
         let (n, e, h) = (s.north_m, s.east_m, s.altitude_m);
-        let d = n.hypot(e);
+        let d = norm2(n, e);
+        let air = model.air(h);
+        let ground_course = |s: &QuasiSteadyState| s.ground_course_in(&air);
 
         // Phase transitions (the same rules as the real-time loop).
         if h <= cfg.flare_altitude_m && phase < Phase::Flare {
@@ -234,10 +235,11 @@ fn simulate(model: &PlanningModel<'_>, start: &PlanStart, allow_loiter: bool, ou
                 return false;
             }
             let course = ground_course(&s);
-            let excess = model.energy_excess_m(n, e, h, course);
             let margin = cfg.terminal_margin(d);
-            next_energy_check_t =
-                t + cfg.energy_recheck_s(excess, margin, model.ground_speed_bound_m_s(h));
+            let excess = model.energy_excess_against_m(n, e, h, course, margin);
+            let w = air.wind_ne_m_s;
+            let vg = air.speeds.horizontal_m_s + norm2(w[0], w[1]);
+            next_energy_check_t = t + cfg.energy_recheck_s(excess, margin, vg);
             excess <= margin
         };
         match phase {
@@ -248,7 +250,7 @@ fn simulate(model: &PlanningModel<'_>, start: &PlanStart, allow_loiter: bool, ou
                         weave =
                             Some(weave.unwrap_or_else(|| Weave::start(n, e, ground_course(&s))));
                     } else if l.distance_m(n, e)
-                        <= cfg.loiter_capture_factor * model.loiter_radius_m(h)
+                        <= cfg.loiter_capture_factor * model.loiter_radius_from(&air)
                     {
                         phase = Phase::EnergyManagement;
                     }
@@ -290,7 +292,7 @@ fn simulate(model: &PlanningModel<'_>, start: &PlanStart, allow_loiter: bool, ou
             Phase::EnergyManagement => {
                 let l =
                     *loiter.get_or_insert_with(|| Loiter::choose(model, n, e, ground_course(&s)));
-                l.course_rad(n, e, model.loiter_radius_m(h))
+                l.course_rad(n, e, model.loiter_radius_from(&air))
             }
             Phase::TerminalApproach => {
                 let w = weave.get_or_insert_with(|| Weave::start(n, e, ground_course(&s)));
@@ -298,15 +300,15 @@ fn simulate(model: &PlanningModel<'_>, start: &PlanStart, allow_loiter: bool, ou
             }
             Phase::Flare => flare_course,
         };
-        let w = model.wind.wind_ne(h);
-        let vh = model.glide_speeds(h).horizontal_m_s;
+        let w = air.wind_ne_m_s;
+        let vh = air.speeds.horizontal_m_s;
         let chi_des = wind_corrected_heading(aim_course, vh, w[0], w[1]);
         let dt = if phase >= Phase::TerminalApproach {
             dt_terminal
         } else {
             cfg.plan_step_s
         };
-        let (next, tan_bank) = s.step(model, chi_des, dt);
+        let (next, tan_bank) = s.step_in(model, &air, chi_des, dt);
         max_abs_tan_bank = max_abs_tan_bank.max(tan_bank.abs());
         t += dt;
         if !(next.north_m.is_finite() && next.east_m.is_finite() && next.altitude_m.is_finite()) {
@@ -347,7 +349,7 @@ fn simulate(model: &PlanningModel<'_>, start: &PlanStart, allow_loiter: bool, ou
             out.complete = true;
             out.landing_north_m = ln;
             out.landing_east_m = le;
-            out.miss_m = ln.hypot(le);
+            out.miss_m = norm2(ln, le);
         }
         None => {
             out.landing_north_m = s.north_m;

@@ -15,7 +15,7 @@
 use titan_env::constants::MEAN_RADIUS_M;
 
 use crate::angles::wrap_pi;
-use crate::guidance::PlanningModel;
+use crate::guidance::{AirSample, PlanningModel};
 
 /// State of the quasi-steady point mass.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,8 +33,15 @@ pub struct QuasiSteadyState {
 impl QuasiSteadyState {
     /// Ground course, rad, of the steady straight glide at this state in the planned wind.
     pub fn ground_course_rad(&self, model: &PlanningModel<'_>) -> f64 {
-        let vh = model.glide_speeds(self.altitude_m).horizontal_m_s;
-        let w = model.wind.wind_ne(self.altitude_m);
+        self.ground_course_in(&model.air(self.altitude_m))
+    }
+
+    /// [`QuasiSteadyState::ground_course_rad`] with the glide and wind at this altitude already
+    /// evaluated.
+    #[inline]
+    pub fn ground_course_in(&self, air: &AirSample) -> f64 {
+        let vh = air.speeds.horizontal_m_s;
+        let w = air.wind_ne_m_s;
         let (s, c) = self.heading_rad.sin_cos();
         (vh * s + w[1]).atan2(vh * c + w[0])
     }
@@ -51,9 +58,28 @@ impl QuasiSteadyState {
         desired_heading_rad: f64,
         dt_s: f64,
     ) -> (Self, f64) {
+        self.step_in(
+            model,
+            &model.air(self.altitude_m),
+            desired_heading_rad,
+            dt_s,
+        )
+    }
+
+    /// [`QuasiSteadyState::step`] with the glide and wind at the current altitude already
+    /// evaluated (`air`, from [`PlanningModel::air`] at this state's altitude); the mid-step wind
+    /// comes from its gradient.
+    #[inline]
+    pub fn step_in(
+        &self,
+        model: &PlanningModel<'_>,
+        air: &AirSample,
+        desired_heading_rad: f64,
+        dt_s: f64,
+    ) -> (Self, f64) {
         let cfg = model.config;
         let h = self.altitude_m;
-        let straight = model.glide_speeds(h);
+        let straight = air.speeds;
         let max_rate = model.max_turn_rate_from(&straight);
         let rate_des = (wrap_pi(desired_heading_rad - self.heading_rad)
             / cfg.heading_time_constant_s)
@@ -62,12 +88,14 @@ impl QuasiSteadyState {
         let sp = if tan_phi == 0.0 {
             straight
         } else {
-            model.turn_speeds(h, 1.0 / (1.0 + tan_phi * tan_phi).sqrt())
+            straight.banked(model.params, 1.0 / (1.0 + tan_phi * tan_phi).sqrt())
         };
         let rate = sp.g_eff_m_s2 * tan_phi / sp.airspeed_m_s;
         let chi_mid = self.heading_rad + 0.5 * rate * dt_s;
-        let h_mid = h - 0.5 * sp.sink_m_s * dt_s;
-        let w = model.wind.wind_ne(h_mid);
+        let dh_mid = -0.5 * sp.sink_m_s * dt_s;
+        let h_mid = h + dh_mid;
+        let (w0, dw) = (air.wind_ne_m_s, air.wind_gradient_ne);
+        let w = [w0[0] + dw[0] * dh_mid, w0[1] + dw[1] * dh_mid];
         let (sc, cc) = chi_mid.sin_cos();
         let vn = sp.horizontal_m_s * cc + w[0];
         let ve = sp.horizontal_m_s * sc + w[1];

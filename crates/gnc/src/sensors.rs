@@ -31,6 +31,9 @@ pub struct TruthSample {
     pub altitude_m: f64,
     /// True air density at the vehicle, kg/m^3, for telemetry only (NaN if unknown).
     pub density_kg_m3: f64,
+    /// True air-relative velocity, m/s, target NED (the vector airspeed, flight-path angle and
+    /// heading were derived from).
+    pub air_velocity_ned_m_s: Vector3<f64>,
 }
 
 impl TruthSample {
@@ -61,17 +64,13 @@ impl TruthSample {
             heading_rad: air_velocity_ned_m_s.y.atan2(air_velocity_ned_m_s.x),
             altitude_m: titan_env::frame::altitude_m(&position_ned_m),
             density_kg_m3,
+            air_velocity_ned_m_s,
         }
     }
 
-    /// True air-relative velocity in the target NED frame, m/s, rebuilt from airspeed,
-    /// flight-path angle and heading.
+    /// True air-relative velocity in the target NED frame, m/s.
     pub fn air_velocity_ned(&self) -> Vector3<f64> {
-        air_velocity(
-            self.airspeed_m_s,
-            self.flight_path_angle_rad,
-            self.heading_rad,
-        )
+        self.air_velocity_ned_m_s
     }
 
     /// True wind, m/s NED: ground velocity minus air-relative velocity.

@@ -11,7 +11,7 @@ use parafoil_dyn::point_mass::{PointMassParams, spherical_gravity_m_s2};
 use rand::Rng;
 use titan_env::constants::MEAN_RADIUS_M;
 
-use crate::angles::{bearing_rad, wind_corrected_heading};
+use crate::angles::{bearing_rad, norm2, wind_corrected_heading, wrap_pi};
 use crate::calibration::{GlideCalibration, GlideCalibrationConfig};
 use crate::controller::{ControllerConfig, HeadingController};
 use crate::density_estimator::{DensityEstimator, DensityEstimatorConfig};
@@ -314,12 +314,20 @@ pub struct Gnc {
     last_plan_time_s: f64,
     planned: bool,
     plan_wind: Option<PlanningWind>,
+    base_wind: PlanningWind,
+    loiter_radius_m: f64,
+    next_loiter_radius_s: f64,
     plan_distance_m: f64,
     next_energy_check_s: f64,
     excess_m: f64,
     weave_offset: Option<WeaveOffset>,
     next_weave_update_s: f64,
     carrot: Option<Waypoint>,
+    next_guidance_s: f64,
+    last_guidance_s: Option<f64>,
+    held_course_cmd_rad: f64,
+    held_heading_cmd_rad: f64,
+    guidance_rate_rad_s: f64,
     track_index: usize,
     unreachable: bool,
     altimeter_locked: bool,
@@ -348,6 +356,12 @@ impl Gnc {
             config.density.model.clone(),
         )?;
         let planning_params = calibration.params();
+        let base_wind = PlanningWind::new(
+            config.guidance.wind_prior,
+            [0.0; 2],
+            0.0,
+            config.guidance.wind_correlation_length_m,
+        );
         let phase = match config.mode {
             GncMode::Guided => Phase::Homing,
             GncMode::Off { .. } => Phase::Unguided,
@@ -373,12 +387,20 @@ impl Gnc {
             last_plan_time_s: f64::NEG_INFINITY,
             planned: false,
             plan_wind: None,
+            base_wind,
+            loiter_radius_m: f64::NAN,
+            next_loiter_radius_s: f64::NEG_INFINITY,
             plan_distance_m: f64::INFINITY,
             next_energy_check_s: f64::NEG_INFINITY,
             excess_m: f64::NAN,
             weave_offset: None,
             next_weave_update_s: f64::NEG_INFINITY,
             carrot: None,
+            next_guidance_s: f64::NEG_INFINITY,
+            last_guidance_s: None,
+            held_course_cmd_rad: 0.0,
+            held_heading_cmd_rad: 0.0,
+            guidance_rate_rad_s: 0.0,
             track_index: 0,
             unreachable: false,
             altimeter_locked: false,
@@ -515,10 +537,10 @@ impl Gnc {
             a.east_m + f * (b.east_m - a.east_m),
         );
         let (sn, se) = (b.north_m - a.north_m, b.east_m - a.east_m);
-        let len = sn.hypot(se);
+        let len = norm2(sn, se);
         let (en, ee) = (n - pn, e - pe);
         if len < 1e-6 {
-            return Some((en.hypot(ee), 0.0));
+            return Some((norm2(en, ee), 0.0));
         }
         let (un, ue) = (sn / len, se / len);
         let along = en * un + ee * ue;
@@ -537,7 +559,7 @@ impl Gnc {
         if self.phase != Phase::Homing {
             return None;
         }
-        let d = n.hypot(e);
+        let d = norm2(n, e);
         if self.loiter.is_none()
             && d <= g.terminal_entry_distance_m
             && self.plan_distance_m > g.terminal_entry_distance_m
@@ -560,7 +582,7 @@ impl Gnc {
             if let Some(pw) = &self.plan_wind {
                 let planned = pw.wind_ne(h);
                 let w = self.wind.estimate();
-                if (w.x - planned[0]).hypot(w.y - planned[1]) > g.replan_wind_error_m_s {
+                if norm2(w.x - planned[0], w.y - planned[1]) > g.replan_wind_error_m_s {
                     return Some(ReplanReason::WindMismatch);
                 }
             }
@@ -581,7 +603,7 @@ impl Gnc {
         let t = m.time_s;
         let g = &self.config.guidance;
         let w = self.wind.estimate();
-        let wind = PlanningWind::new(g.wind_prior, [w.x, w.y], h, g.wind_correlation_length_m);
+        let wind = self.base_wind.rebased([w.x, w.y], h);
         let model = PlanningModel {
             params: &self.planning_params,
             density: self.density.model(),
@@ -604,7 +626,7 @@ impl Gnc {
             self.pattern = self.plan.pattern;
         }
         self.plan_wind = Some(wind);
-        self.plan_distance_m = n.hypot(e);
+        self.plan_distance_m = norm2(n, e);
         self.planned = true;
         self.last_plan_time_s = t;
         self.track_index = 0;
@@ -645,7 +667,7 @@ impl Gnc {
         let w = self.wind.estimate();
         let v = m.velocity_ned_m_s;
         let course = v.y.atan2(v.x);
-        let d = n.hypot(e);
+        let d = norm2(n, e);
 
         if let Some(reason) = self.replan_reason(t, n, e, h) {
             self.replan(reason, m, n, e, h);
@@ -655,9 +677,15 @@ impl Gnc {
         let model = PlanningModel {
             params: &self.planning_params,
             density: self.density.model(),
-            wind: PlanningWind::new(g.wind_prior, [w.x, w.y], h, g.wind_correlation_length_m),
+            wind: self.base_wind.rebased([w.x, w.y], h),
             config: g,
         };
+        // The loiter radius follows the altitude slowly: refreshed once a second.
+        if t + 1e-9 >= self.next_loiter_radius_s {
+            self.loiter_radius_m = model.loiter_radius_m(h);
+            self.next_loiter_radius_s = t + 1.0;
+        }
+        let loiter_radius = self.loiter_radius_m;
 
         // Phase logic: the planner's rules, on the estimates. The excess glide distance is
         // evaluated on its schedule (see `GuidanceConfig::energy_recheck_s`).
@@ -665,8 +693,8 @@ impl Gnc {
             if t + 1e-9 < *next {
                 return false;
             }
-            *excess = model.energy_excess_m(n, e, h, course);
             let margin = g.terminal_margin(d);
+            *excess = model.energy_excess_against_m(n, e, h, course, margin);
             *next = t + g.energy_recheck_s(*excess, margin, model.ground_speed_bound_m_s(h));
             *excess <= margin
         };
@@ -681,9 +709,7 @@ impl Gnc {
                     Some(l) => {
                         if excess_below_margin(&mut self.excess_m, &mut self.next_energy_check_s) {
                             next_phase = Phase::TerminalApproach;
-                        } else if l.distance_m(n, e)
-                            <= g.loiter_capture_factor * model.loiter_radius_m(h)
-                        {
+                        } else if l.distance_m(n, e) <= g.loiter_capture_factor * loiter_radius {
                             next_phase = Phase::EnergyManagement;
                         }
                     }
@@ -706,7 +732,8 @@ impl Gnc {
             self.weave = Some(Weave::start(n, e, course));
             self.next_weave_update_s = t;
         }
-        if next_phase != self.phase {
+        let phase_changed = next_phase != self.phase;
+        if phase_changed {
             let from = self.phase;
             self.phase = next_phase;
             self.events.push(GncEvent {
@@ -718,43 +745,70 @@ impl Gnc {
             });
         }
 
-        self.carrot = None;
-        let course_cmd = match self.phase {
-            Phase::Homing | Phase::Unguided => {
-                let (an, ae) = self
-                    .loiter
-                    .map_or((0.0, 0.0), |l| (l.centre_north_m, l.centre_east_m));
-                self.carrot = Some(Waypoint {
-                    north_m: an,
-                    east_m: ae,
-                    altitude_m: h,
-                    time_s: t,
-                    phase: self.phase,
-                    bank_rad: 0.0,
-                });
-                bearing_rad(n, e, an, ae)
-            }
-            Phase::EnergyManagement => {
-                let l = *self
-                    .loiter
-                    .get_or_insert_with(|| Loiter::choose(&model, n, e, course));
-                l.course_rad(n, e, model.loiter_radius_m(h))
-            }
-            Phase::TerminalApproach => {
-                if t + 1e-9 >= self.next_weave_update_s || self.weave_offset.is_none() {
-                    let off = Weave::offset(&model, n, e, h);
-                    // The excess the weave works on, for the telemetry.
-                    self.weave_offset = Some(off);
-                    self.next_weave_update_s = t + g.weave_update_interval_s;
+        // The course command is recomputed at the guidance rate and extrapolated at its last
+        // rate in between (a loiter turns the command steadily; the controller sees a ramp).
+        let (course_cmd, heading_cmd) = if phase_changed
+            || !(t + 1e-9 < self.next_guidance_s)
+            || self.last_guidance_s.is_none()
+        {
+            self.carrot = None;
+            let course_cmd = match self.phase {
+                Phase::Homing | Phase::Unguided => {
+                    let (an, ae) = self
+                        .loiter
+                        .map_or((0.0, 0.0), |l| (l.centre_north_m, l.centre_east_m));
+                    self.carrot = Some(Waypoint {
+                        north_m: an,
+                        east_m: ae,
+                        altitude_m: h,
+                        time_s: t,
+                        phase: self.phase,
+                        bank_rad: 0.0,
+                    });
+                    bearing_rad(n, e, an, ae)
                 }
-                let off = self.weave_offset.expect("set above");
-                let weave = self.weave.get_or_insert_with(|| Weave::start(n, e, course));
-                weave.steer(g, n, e, &off)
-            }
-            Phase::Flare => self.flare_course_rad,
+                Phase::EnergyManagement => {
+                    let l = *self
+                        .loiter
+                        .get_or_insert_with(|| Loiter::choose(&model, n, e, course));
+                    l.course_rad(n, e, loiter_radius)
+                }
+                Phase::TerminalApproach => {
+                    if t + 1e-9 >= self.next_weave_update_s || self.weave_offset.is_none() {
+                        let off = Weave::offset(&model, n, e, h);
+                        // The excess the weave works on, for the telemetry.
+                        self.excess_m = off.excess_m;
+                        self.weave_offset = Some(off);
+                        self.next_weave_update_s = t + g.weave_update_interval_s;
+                    }
+                    let off = self.weave_offset.expect("set above");
+                    let weave = self.weave.get_or_insert_with(|| Weave::start(n, e, course));
+                    weave.steer(g, n, e, &off)
+                }
+                Phase::Flare => self.flare_course_rad,
+            };
+            let vh = m.airspeed_m_s * m.flight_path_angle_rad.cos();
+            let heading_cmd = wind_corrected_heading(course_cmd, vh, w.x, w.y);
+            let max_rate = self.config.control.max_desired_rate_rad_s;
+            self.guidance_rate_rad_s = match self.last_guidance_s {
+                Some(t0) if !phase_changed && t > t0 => {
+                    (wrap_pi(heading_cmd - self.held_heading_cmd_rad) / (t - t0))
+                        .clamp(-max_rate, max_rate)
+                }
+                _ => 0.0,
+            };
+            self.held_course_cmd_rad = course_cmd;
+            self.held_heading_cmd_rad = heading_cmd;
+            self.last_guidance_s = Some(t);
+            self.next_guidance_s = t + g.guidance_update_interval_s;
+            (course_cmd, heading_cmd)
+        } else {
+            let ahead = self.guidance_rate_rad_s * (t - self.last_guidance_s.unwrap_or(t));
+            (
+                wrap_pi(self.held_course_cmd_rad + ahead),
+                wrap_pi(self.held_heading_cmd_rad + ahead),
+            )
         };
-        let vh = m.airspeed_m_s * m.flight_path_angle_rad.cos();
-        let heading_cmd = wind_corrected_heading(course_cmd, vh, w.x, w.y);
         let delta_a = self
             .controller
             .command_at(heading_cmd, m.heading_rad, m.airspeed_m_s, dt);
@@ -801,8 +855,8 @@ impl Gnc {
         tel.heading_meas_rad = m.heading_rad;
         tel.heading_true_rad = truth.heading_rad;
         tel.course_cmd_rad = course_cmd;
-        tel.distance_est_m = pe.x.hypot(pe.y);
-        tel.distance_true_m = truth.position_ned_m.x.hypot(truth.position_ned_m.y);
+        tel.distance_est_m = norm2(pe.x, pe.y);
+        tel.distance_true_m = norm2(truth.position_ned_m.x, truth.position_ned_m.y);
         tel.energy_excess_m = excess;
         tel.carrot = carrot;
         tel.altimeter_locked = m.altimeter_m.is_some();

@@ -105,6 +105,17 @@ fn seeded(seed: u64, k: u64) -> ChaCha8Rng {
     ChaCha8Rng::seed_from_u64(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) ^ k)
 }
 
+/// The GNC configuration the descents of [`fly`] use: `cfg` with the planning point mass of the
+/// 6-DOF trim at the deployment of `dep` in the nominal environment.
+pub fn trimmed_config(cfg: &GncConfig, dep: &Deployment) -> GncConfig {
+    let env = Environment::nominal();
+    let model = SixDof::new(&VehicleParams::default()).expect("default vehicle");
+    let rho0 = env.density_kg_m3(dep.altitude_m);
+    let g0 = env.gravity_m_s2(dep.altitude_m);
+    let trim0 = trim(&model, rho0, g0, &Controls::NEUTRAL).expect("trim");
+    config_from_trim(cfg.clone(), &model, &trim0)
+}
+
 /// Flies one descent from `dep` with the wind perturbation `perturbations` and random streams
 /// of `seed`; `cfg` is the GNC configuration before the trim's C_L, C_D are put in.
 pub fn fly(
@@ -113,16 +124,16 @@ pub fn fly(
     seed: u64,
     dep: &Deployment,
 ) -> Descent {
-    fly_traced(cfg, perturbations, seed, dep, |_, _, _| {})
+    fly_traced(cfg, perturbations, seed, dep, |_, _, _, _| {})
 }
 
-/// [`fly`], calling `trace(state, telemetry, output)` at every GNC tick.
+/// [`fly`], calling `trace(state, truth, telemetry, output)` at every GNC tick.
 pub fn fly_traced(
     cfg: &GncConfig,
     perturbations: &PerturbationConfig,
     seed: u64,
     dep: &Deployment,
-    mut trace: impl FnMut(&SixDofState, &Telemetry, &GncOutput),
+    mut trace: impl FnMut(&SixDofState, &TruthSample, &Telemetry, &GncOutput),
 ) -> Descent {
     let env = Environment::nominal();
     let model = SixDof::new(&VehicleParams::default()).expect("default vehicle");
@@ -191,7 +202,7 @@ pub fn fly_traced(
         let out = gnc.tick(&truth, &mut rngs);
         gnc_time += t0.elapsed();
         ticks += 1;
-        trace(&state, gnc.telemetry(), &out);
+        trace(&state, &truth, gnc.telemetry(), &out);
         delta_a_sum += out.delta_a;
         if out.delta_a.abs() >= 0.99 {
             saturated += 1;
