@@ -33,6 +33,7 @@ fn main() {
                 "burn_frac" => g.weave_burn_fraction = v,
                 "burn_horizon" => g.weave_burn_horizon_m = v,
                 "final" => g.final_straight_m = v,
+                "end_radii" => g.weave_end_turn_radii = v,
                 "bank_deg" => g.max_bank_rad = v.to_radians(),
                 "loiter_dist" => g.loiter_centre_distance_m = v,
                 "loiter_factor" => g.loiter_radius_factor = v,

@@ -270,9 +270,14 @@ pub struct GuidanceConfig {
     /// Distance before the end of the weave over which the burn fraction applies, m
     /// (default 1000).
     pub weave_burn_horizon_m: f64,
-    /// Final straight leg flown without S-turns, m (default 150); the weave stops two turn radii
-    /// before it.
+    /// Final straight leg flown without S-turns, m (default 0); the weave stops
+    /// [`GuidanceConfig::weave_end_turn_radii`] turn radii before it. Every metre flown without
+    /// S-turns is flown without correction: in the perturbed 6-DOF descents a 150 m straight
+    /// doubled the 90th-percentile miss.
     pub final_straight_m: f64,
+    /// Turn radii between the end of the weave and the final straight (default 1.5): room to
+    /// roll out of the last reversal and line up on the target.
+    pub weave_end_turn_radii: f64,
     /// Interval at which the real-time loop re-evaluates the weave offset, s (default 0.5).
     pub weave_update_interval_s: f64,
     /// Interval at which the real-time loop recomputes the course and heading commands, s
@@ -287,7 +292,8 @@ pub struct GuidanceConfig {
     /// Below this ground wind the loiter is placed on the vehicle's side of the target rather
     /// than downwind, m/s (default 0.5).
     pub into_wind_min_m_s: f64,
-    /// Flare altitude, m (default 10).
+    /// Flare altitude, m (default 25: the brakes take ~1.5 s to come on and the sink ~4 s to
+    /// settle at the flared 3.9 m/s; at 10 m the vehicle touched down at 4.1 m/s, at 25 m at 3.8).
     pub flare_altitude_m: f64,
     /// Symmetric brake commanded in the flare, fraction of full deflection (default 1).
     pub flare_delta_s: f64,
@@ -343,13 +349,14 @@ impl Default for GuidanceConfig {
             weave_capacity_fraction: 0.5,
             weave_burn_fraction: 0.6,
             weave_burn_horizon_m: 1000.0,
-            final_straight_m: 150.0,
+            final_straight_m: 0.0,
+            weave_end_turn_radii: 1.5,
             weave_update_interval_s: 0.5,
             guidance_update_interval_s: 0.5,
             energy_check_min_interval_s: 1.0,
             energy_check_max_interval_s: 120.0,
             into_wind_min_m_s: 0.5,
-            flare_altitude_m: 10.0,
+            flare_altitude_m: 25.0,
             flare_delta_s: 1.0,
             replan_interval_s: 300.0,
             replan_excess_band_m: 2000.0,
@@ -458,6 +465,13 @@ impl GuidanceConfig {
         )?;
         non_negative("guidance.weave_burn_horizon_m", self.weave_burn_horizon_m)?;
         non_negative("guidance.final_straight_m", self.final_straight_m)?;
+        in_range(
+            "guidance.weave_end_turn_radii",
+            self.weave_end_turn_radii,
+            0.0,
+            10.0,
+            "must be in [0, 10]",
+        )?;
         in_range(
             "guidance.weave_update_interval_s",
             self.weave_update_interval_s,
@@ -1003,7 +1017,7 @@ impl Weave {
         let d = norm2(north_m, east_m);
         // The weave ends two turn radii before the final straight: room to roll out of the
         // last reversal and line up on the target.
-        let ds = cfg.final_straight_m + 2.0 * model.turn_radius_m(altitude_m);
+        let ds = cfg.final_straight_m + cfg.weave_end_turn_radii * model.turn_radius_m(altitude_m);
         let mut theta = 0.0;
         let mut excess = f64::NAN;
         if d > ds {
