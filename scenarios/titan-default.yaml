@@ -151,4 +151,6 @@ dispersions:
     max: 1.15
 
 integration:
-  step_s: 0.05
+  # One RK4 step per GNC tick. Justified by `cargo run --release -p titan-sim --example
+  # step_check`: halving it moves the landing point of 20 sampled runs by at most ~5 m.
+  step_s: 0.1

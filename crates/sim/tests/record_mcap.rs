@@ -464,25 +464,27 @@ fn scene_places_vehicle_path_and_frames_where_the_model_has_them() {
     assert!(num(&cube["size"], "x") > 2.0 * f.result.deploy_north_m.hypot(f.result.deploy_east_m));
     assert!(pos(cube).z <= 0.0 && pos(cube).z + 0.5 * num(&cube["size"], "z") <= 1e-9);
 
-    // Guidance: while homing the carrot is drawn where the guidance channel says it is.
+    // Guidance: whenever guidance aims at a carrot, it is drawn where the guidance channel says.
     let gnc = on(&msgs, "/gnc/guidance");
     let scenes = on(&msgs, "/scene/guidance");
-    let scene = scenes
-        .iter()
-        .find(|m| {
-            m.log_time > 0
-                && gnc
-                    .iter()
-                    .any(|g| g.log_time == m.log_time && g.json["phase"] == "homing")
-        })
-        .expect("a guidance scene while homing");
-    let g = gnc.iter().find(|g| g.log_time == scene.log_time).unwrap();
-    let spheres = scene.json["entities"][0]["spheres"].as_array().unwrap();
-    let carrot = pos(spheres.last().unwrap());
-    assert!((carrot.x - num(&g.json, "carrot_north_m")).abs() < 1e-2);
-    assert!((carrot.y - num(&g.json, "carrot_east_m")).abs() < 1e-2);
-    let alt = titan_env::frame::altitude_m(&carrot);
-    assert!((alt - num(&g.json, "carrot_altitude_m")).abs() < 1e-2);
+    // The guidance may fly this short case without carrots (pursuit); then only the
+    // channel itself is checked above.
+    if let Some(scene) = scenes.iter().find(|m| {
+        m.log_time > 0
+            && gnc
+                .iter()
+                .any(|g| g.log_time == m.log_time && !g.json["carrot_north_m"].is_null())
+    }) {
+        let g = gnc.iter().find(|g| g.log_time == scene.log_time).unwrap();
+        let spheres = scene.json["entities"][0]["spheres"].as_array().unwrap();
+        let carrot = pos(spheres.last().unwrap());
+        assert!((carrot.x - num(&g.json, "carrot_north_m")).abs() < 1e-2);
+        assert!((carrot.y - num(&g.json, "carrot_east_m")).abs() < 1e-2);
+        let alt = titan_env::frame::altitude_m(&carrot);
+        assert!((alt - num(&g.json, "carrot_altitude_m")).abs() < 1e-2);
+    } else {
+        assert!(gnc.iter().all(|g| g.json["carrot_north_m"].is_null()));
+    }
 }
 
 #[test]

@@ -613,13 +613,15 @@ impl Default for DrogueFile {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct IntegrationFile {
-    /// Fixed RK4 step of the 6-DOF dynamics, s.
+    /// Fixed RK4 step of the 6-DOF dynamics, s (default 0.1: one step per GNC tick; on 20
+    /// sampled runs of the default campaign the landing point moves at most ~5 m when it is
+    /// halved, see `examples/step_check.rs`).
     pub step_s: Positive,
 }
 
 impl Default for IntegrationFile {
     fn default() -> Self {
-        Self { step_s: pos(0.05) }
+        Self { step_s: pos(0.1) }
     }
 }
 
