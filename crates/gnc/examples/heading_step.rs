@@ -70,7 +70,7 @@ fn main() {
                     da_sq += cmd * cmd;
                     n_da += 1;
                 }
-                travel += (cmd - last_da as f64).abs();
+                travel += (cmd - last_da).abs();
                 last_da = cmd;
             }
             s = model.step(&s, &Controls::new(cmd, 0.0), t, dt, &env);

@@ -297,7 +297,7 @@ pub struct GuidanceConfig {
     pub flare_altitude_m: f64,
     /// Symmetric brake commanded in the flare, fraction of full deflection (default 1).
     pub flare_delta_s: f64,
-    /// Replanning interval while homing, s (default 300). Plans are made only while homing: later
+    /// Replanning interval while homing, s (default 600). Plans are made only while homing: later
     /// phases fly real-time laws on the current estimates.
     pub replan_interval_s: f64,
     /// Threshold-triggered replans (wind, cross-track, altitude) are skipped while the current
@@ -358,7 +358,7 @@ impl Default for GuidanceConfig {
             into_wind_min_m_s: 0.5,
             flare_altitude_m: 25.0,
             flare_delta_s: 1.0,
-            replan_interval_s: 300.0,
+            replan_interval_s: 600.0,
             replan_excess_band_m: 2000.0,
             min_replan_interval_s: 10.0,
             replan_cross_track_m: 500.0,
@@ -772,7 +772,7 @@ impl PlanningModel<'_> {
     /// with intervals of about `glide_integration_spacing_m`, at most
     /// `glide_integration_steps`.
     pub fn glide_distance_m(&self, altitude_m: f64, course_rad: f64) -> f64 {
-        if !(altitude_m > 0.0) {
+        if altitude_m.is_nan() || altitude_m <= 0.0 {
             return 0.0;
         }
         let cfg = self.config;
@@ -804,8 +804,9 @@ impl PlanningModel<'_> {
     /// distance toward the target less the distance, once the vehicle has turned onto the
     /// bearing. A turn of more than [`TURN_SIMULATION_MIN_RAD`] is flown with the planner's
     /// quasi-steady point mass (heading law, turn-rate limit, the sink of the turn and the wind
-    /// drift while turning: turning back from a loiter costs ~400 m of glide distance, twice the
-    /// geometric `R (dpsi - sin dpsi)`); a smaller one is charged that geometric allowance.
+    /// drift while turning: a half turn back toward the target at 1.2 km costs ~450 m of glide
+    /// distance, against the 280 m of the geometric `R (dpsi - sin dpsi)` at the bank-limited
+    /// radius); a smaller one is charged the geometric allowance at the turn-rate limit.
     pub fn energy_excess_m(
         &self,
         north_m: f64,
@@ -816,7 +817,7 @@ impl PlanningModel<'_> {
         let d = norm2(north_m, east_m);
         let b = bearing_rad(north_m, east_m, 0.0, 0.0);
         let dpsi = wrap_pi(b - course_rad).abs();
-        if dpsi <= TURN_SIMULATION_MIN_RAD || d < 1.0 || !(altitude_m > 0.0) {
+        if dpsi <= TURN_SIMULATION_MIN_RAD || d < 1.0 || altitude_m.is_nan() || altitude_m <= 0.0 {
             return self.glide_distance_m(altitude_m, b)
                 - d
                 - self.turn_radius_m(altitude_m) * (dpsi - dpsi.sin());
@@ -839,7 +840,7 @@ impl PlanningModel<'_> {
                 break;
             }
             let (next, _) = s.step(self, chi, dt);
-            if !(next.altitude_m > 0.0) {
+            if next.altitude_m.is_nan() || next.altitude_m <= 0.0 {
                 // Still turning at the ground: what is left is the distance.
                 return -norm2(next.north_m, next.east_m);
             }

@@ -4,9 +4,9 @@
 //! truth ─► sensors (eq. 8, one random stream each) ─► navigation filter (velocity + TRN + altimeter)
 //!                                                  ├► wind estimator (eqs. 9-11)
 //!                                                  └► density estimator (eq. 12)
-//! estimates ─► planner (3-DOF point mass on spherical Titan, eq. 13) ─► waypoints
+//! estimates ─► planner (quasi-steady point mass on spherical Titan) ─► pattern, reachability
 //!           ─► phase logic (homing, energy management, terminal S-turns, flare)
-//!           ─► heading controller (eq. 14) ─► delta_a, delta_s
+//!           ─► real-time guidance laws (2 Hz) ─► heading controller (eq. 14, 10 Hz) ─► delta_a, delta_s
 //! ```
 //!
 //! The runner builds a [`Gnc`] from a [`GncConfig`] (plain structs with documented defaults)
@@ -18,15 +18,26 @@
 //! Headings and courses are measured from north toward east; positive `delta_a` turns right.
 //!
 //! Choices worth knowing (each configurable, see the config structs):
-//! * The controller steers toward the first waypoint at least `lookahead_s` of sink below the
-//!   vehicle (the paper's "nearest waypoint below the current altitude" is `lookahead_s = 0`),
-//!   with the air heading corrected for the estimated wind so the *ground track* points there.
-//! * The terminal approach is flown by a real-time law (S-turns sized by the glide distance left,
-//!   [`guidance`]) rather than by waypoints, so the last kilometres follow the current estimates.
+//! * Every phase is flown by a real-time law on the current estimates ([`guidance`]): homing
+//!   pursues the loiter centre (or the target) on a wind-corrected bearing, energy management
+//!   follows a ground-fixed loiter circle, the terminal approach weaves S-turns sized by the
+//!   glide distance left. Plans are made only while homing (on an interval, and on wind or
+//!   tracking errors when the decision is close) to choose the energy-management pattern and to
+//!   find an unreachable target; the planner simulates the same laws ([`planner`],
+//!   [`quasi_steady`]).
+//! * The excess altitude is burnt over the target, low down, where the winds are weakest and
+//!   best known: far out only a loiter is chosen (or nothing), never S-turns, and the loiter is
+//!   left with a margin that grows with the distance to go, because S-turns can burn excess
+//!   but never make up a deficit.
+//! * The heading controller's gains and authority scale with `V_ref / V` and it damps the
+//!   heading rate ([`controller`]): a parafoil's turn rate per unit `delta_a` grows with
+//!   airspeed, and turning at 40 km costs the 6-DOF half its glide ratio.
 //! * The planner's point-mass C_L and C_D are recalibrated in flight from the measured glide
 //!   angle and airspeed in straight flight ([`calibration`]), absorbing trim and model errors.
 //! * The planning wind is the current estimate blended into an a-priori profile (default the
 //!   logistic Huygens fit) with an altitude correlation length ([`PlanningWind`]).
+//! * Cost: a 5500 s descent at 10 Hz takes ~10-15 ms of GNC CPU (about 10 plans of ~0.4 ms; the
+//!   glide-distance integral of the excess is evaluated on a schedule, not every tick).
 //!
 //! ```
 //! use gnc::{Gnc, GncConfig, Phase, SensorRngs, TruthSample};

@@ -748,7 +748,7 @@ impl Gnc {
         // The course command is recomputed at the guidance rate and extrapolated at its last
         // rate in between (a loiter turns the command steadily; the controller sees a ramp).
         let (course_cmd, heading_cmd) = if phase_changed
-            || !(t + 1e-9 < self.next_guidance_s)
+            || t + 1e-9 >= self.next_guidance_s
             || self.last_guidance_s.is_none()
         {
             self.carrot = None;

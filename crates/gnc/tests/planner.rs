@@ -40,9 +40,10 @@ fn plan_with(cfg: &GuidanceConfig, wind_est: [f64; 2], s: &PlanStart) -> Plan {
     out
 }
 
-/// Largest ratio of the waypoints' ground-course rate to the bank-limited turn rate
-/// g' tan(phi_max) / V (steady-glide V at the waypoint's altitude). In calm air the ground course
-/// is the air heading, so this checks the bank limit from the path geometry alone.
+/// Largest ratio of the waypoints' ground-course rate to the planner's turn limit: the lower of
+/// the bank-limited g' tan(phi_max) / V (steady-glide V at the waypoint's altitude) and the
+/// turn-rate limit. In calm air the ground course is the air heading, so this checks the limits
+/// from the path geometry alone.
 fn worst_turn_ratio(plan: &Plan, cfg: &GuidanceConfig) -> f64 {
     let p = PointMassParams::default();
     let d = DensityModel::default();
@@ -58,7 +59,8 @@ fn worst_turn_ratio(plan: &Plan, cfg: &GuidanceConfig) -> f64 {
         let rho = d.density_kg_m3(h);
         let g = spherical_gravity_m_s2(MEAN_RADIUS_M + h);
         let v = p.steady_glide(rho, g).unwrap().airspeed_m_s;
-        let max_rate = p.effective_gravity_m_s2(rho, g) * cfg.max_bank_rad.tan() / v;
+        let max_rate = (p.effective_gravity_m_s2(rho, g) * cfg.max_bank_rad.tan() / v)
+            .min(cfg.max_turn_rate_rad_s);
         worst = worst.max(rate / max_rate);
     }
     worst
@@ -88,7 +90,7 @@ fn calm_plans_respect_the_bank_limit_and_end_at_the_target() {
         );
         assert!(plan.complete && plan.reachable);
         assert!(plan.max_abs_bank_rad <= cfg.max_bank_rad + 1e-12);
-        // Chords of 5 s average the rate; 5% covers the unsteady lift at bank onset.
+        // Chords between waypoints average the rate; 5% covers the midpoint rule's rounding.
         assert!(
             ratio <= 1.05,
             "path turns faster than the bank limit allows: {ratio}"
@@ -165,4 +167,101 @@ fn target_150_km_away_is_unreachable_and_the_plan_flies_toward_it() {
     assert!(plan.landing_north_m > -100_000.0, "flew toward the target");
     // Bounded: one waypoint per 5 s of a ~6000 s descent, two simulations at most.
     assert!(plan.waypoints.len() < 2000);
+}
+
+#[test]
+fn excess_after_a_u_turn_matches_the_dynamic_point_mass() {
+    // A vehicle 1.5 km east of the target at 1.2 km, flying east (away), in calm air: the
+    // excess glide distance must include the turn back. Independent check: parafoil-dyn's
+    // dynamic point mass (RK4, 0.1 s, the phugoid included) flies the same turn law (heading
+    // rate (bearing - heading) / tau within the turn-rate and bank limits) to the ground; the
+    // distance it lands past the target along its final course is the excess it had.
+    use gnc::angles::wrap_pi;
+    use nalgebra::Vector3;
+    use parafoil_dyn::point_mass::{PointMassState, rk4_step};
+    use titan_env::EnvSample;
+
+    let cfg = GuidanceConfig {
+        wind_prior: WindPrior::Constant,
+        ..GuidanceConfig::default()
+    };
+    let params = PointMassParams::default();
+    let density = DensityModel::default();
+    let (e0, h0) = (1500.0, 1200.0);
+    let model = PlanningModel {
+        params: &params,
+        density: &density,
+        wind: PlanningWind::new(
+            cfg.wind_prior,
+            [0.0, 0.0],
+            h0,
+            cfg.wind_correlation_length_m,
+        ),
+        config: &cfg,
+    };
+    let predicted = model.energy_excess_m(0.0, e0, h0, std::f64::consts::FRAC_PI_2);
+
+    let env = |_t: f64, p: &Vector3<f64>, _v: &Vector3<f64>| {
+        let h = titan_env::frame::altitude_m(p);
+        EnvSample {
+            density_kg_m3: density.density_kg_m3(h),
+            gravity_ned_m_s2: titan_env::frame::local_down_ned(p)
+                * spherical_gravity_m_s2(MEAN_RADIUS_M + h),
+            wind_ned_m_s: Vector3::zeros(),
+            wind_rate_ned_m_s2: Vector3::zeros(),
+        }
+    };
+    let sg = model.steady(h0);
+    let mut s = PointMassState::from_north_east_altitude(
+        0.0,
+        e0,
+        h0,
+        sg.airspeed_m_s,
+        sg.flight_path_angle_rad,
+        std::f64::consts::FRAC_PI_2,
+    );
+    let dt = 0.1;
+    let mut t = 0.0;
+    let landing = loop {
+        let p = s.position_ned();
+        let h = s.altitude_m();
+        let b = (-p.y).atan2(-p.x);
+        let rho = density.density_kg_m3(h);
+        let g_eff = params.effective_gravity_m_s2(rho, spherical_gravity_m_s2(MEAN_RADIUS_M + h));
+        let max_rate = model.max_turn_rate_rad_s(h);
+        let rate =
+            (wrap_pi(b - s.heading_rad) / cfg.heading_time_constant_s).clamp(-max_rate, max_rate);
+        let bank = (s.airspeed_m_s * rate / g_eff).atan();
+        let next = rk4_step(&params, &s, bank, t, dt, env);
+        if next.altitude_m() <= 0.0 {
+            let f = h / (h - next.altitude_m());
+            break (p + (next.position_ned() - p) * f, s.heading_rad);
+        }
+        s = next;
+        t += dt;
+    };
+    let (lp, heading) = landing;
+    let past = lp.x * heading.cos() + lp.y * heading.sin();
+    // Without the turn the vehicle would glide straight at the target.
+    let straight = model.glide_distance_m(h0, -std::f64::consts::FRAC_PI_2) - e0;
+    // The former allowance: R (dpsi - sin dpsi) at the bank-limited radius.
+    let s0 = model.steady(h0);
+    let g0 = params.effective_gravity_m_s2(
+        density.density_kg_m3(h0),
+        spherical_gravity_m_s2(MEAN_RADIUS_M + h0),
+    );
+    let r_bank = s0.horizontal_speed_m_s * s0.airspeed_m_s / (g0 * cfg.max_bank_rad.tan());
+    eprintln!(
+        "U-turn: predicted excess {predicted:.1} m, dynamic point mass {past:.1} m, straight \
+         {straight:.1} m, bank-radius allowance {:.1} m",
+        straight - r_bank * std::f64::consts::PI
+    );
+    // A half turn at 0.045 rad/s takes ~70 s (~330 m of height): the turn costs ~380 m of
+    // glide distance here. The quasi-steady prediction is within 20 m of the dynamic model.
+    assert!(
+        straight - past > 250.0,
+        "the turn costs {} m",
+        straight - past
+    );
+    assert!((predicted - past).abs() < 20.0, "{predicted} vs {past}");
 }

@@ -1,5 +1,9 @@
-//! Exploration: the perturbed 6-DOF descent of the tests, over seeds, with GNC CPU time.
-//! `cargo run --release -p gnc --example fly6 -- [N] [first_seed] [ls 0/1] [turb 0/1]`
+//! The perturbed 6-DOF descents of the tests (`tests/common/perturbed.rs`: the runner's loop in
+//! miniature) over seeds, with the GNC's CPU time. Environment variables: `CFG=key=value,...`
+//! overrides guidance settings (see the match below), `TRACE=prefix` writes a CSV per seed,
+//! `REPLANS=1` lists the replans, `REPLAY=n` replays the recorded truth n times through a fresh
+//! GNC and reports the best CPU time (the GNC alone, open loop).
+//! `cargo run --release -p gnc --example perturbed_descents -- [N] [first_seed] [large-scale 0/1] [turbulence 0/1]`
 #[path = "../tests/common/perturbed.rs"]
 mod perturbed;
 
