@@ -82,7 +82,11 @@ pub fn set(scenario: &Scenario, path: &str, value: Value) -> Result<Scenario, Sc
     let file: ScenarioFile = serde_path_to_error::deserialize(root).map_err(|e| {
         let field = e.path().to_string();
         invalid(
-            if field.is_empty() || field == "." { path } else { &field },
+            if field.is_empty() || field == "." {
+                path
+            } else {
+                &field
+            },
             e.into_inner().to_string(),
         )
     })?;
