@@ -249,16 +249,18 @@ pub struct GuidanceConfig {
     /// terminal approach starts there, m (default 5000).
     pub terminal_entry_distance_m: f64,
     /// Terminal margin: excess glide distance left to the S-turns when leaving the loiter,
-    /// fraction of the distance to go (default 0.15) ...
+    /// fraction of the distance to go (default 0.2) ...
     pub terminal_margin_fraction: f64,
-    /// ... plus this constant, m (default 100). The margin covers the error of the predicted
-    /// glide over the approach (wind below the vehicle, turns), since S-turns can burn excess
-    /// but never make up a deficit.
+    /// ... plus this constant, m (default 150). The margin covers the error of the predicted
+    /// glide over the approach (the wind below the vehicle, turbulence, turns), since S-turns
+    /// can burn excess but never make up a deficit. In the perturbed 6-DOF descents the excess
+    /// predicted at the loiter exit (~1 km out) is off by ~100 m (1 sigma; up to ~300 m when the
+    /// low-level wind shifts by 1-2 m/s during the approach).
     pub terminal_margin_m: f64,
-    /// Largest S-turn offset from the bearing to the target, rad (default 60 deg).
+    /// Largest S-turn offset from the bearing to the target, rad (default 70 deg).
     pub weave_max_angle_rad: f64,
-    /// Half-width of the S-turn corridor around the approach line, m (default 300; narrowed
-    /// to 0.3 times the distance to the final straight, at least 5 m).
+    /// Half-width of the S-turn corridor around the approach line, m (default 400; narrowed
+    /// to 0.3 times the distance to the end of the weave, but never below one turn diameter).
     pub weave_corridor_m: f64,
     /// Fraction of the weave's theoretical capacity `d (1/cos(theta_max) - 1)` the planner
     /// counts on when choosing S-turns over a loiter (default 0.5: turns cost height too).
@@ -342,10 +344,10 @@ impl Default for GuidanceConfig {
             loiter_capture_factor: 1.3,
             loiter_centre_distance_m: 1000.0,
             terminal_entry_distance_m: 5000.0,
-            terminal_margin_fraction: 0.15,
-            terminal_margin_m: 100.0,
-            weave_max_angle_rad: 60f64.to_radians(),
-            weave_corridor_m: 300.0,
+            terminal_margin_fraction: 0.2,
+            terminal_margin_m: 150.0,
+            weave_max_angle_rad: 70f64.to_radians(),
+            weave_corridor_m: 400.0,
             weave_capacity_fraction: 0.5,
             weave_burn_fraction: 0.6,
             weave_burn_horizon_m: 1000.0,
@@ -1105,19 +1107,4 @@ impl Weave {
         let off = Self::offset(model, north_m, east_m, altitude_m);
         self.steer(model.config, north_m, east_m, &off)
     }
-}
-
-/// Bank angle, rad, for heading rate `heading_rate_rad_s` (rad/s) at airspeed `airspeed_m_s`
-/// (m/s) and effective gravity `g_eff_m_s2` (m/s^2): `tan(phi) = V dchi/dt / g'` (the paper's
-/// eq. 13 without the negligible V^2/r term), clamped to +-`max_bank_rad`.
-#[inline]
-pub fn bank_for_heading_rate(
-    heading_rate_rad_s: f64,
-    airspeed_m_s: f64,
-    g_eff_m_s2: f64,
-    max_bank_rad: f64,
-) -> f64 {
-    (airspeed_m_s * heading_rate_rad_s / g_eff_m_s2)
-        .atan()
-        .clamp(-max_bank_rad, max_bank_rad)
 }

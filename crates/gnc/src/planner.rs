@@ -246,9 +246,16 @@ fn simulate(model: &PlanningModel<'_>, start: &PlanStart, allow_loiter: bool, ou
             Phase::Homing | Phase::Unguided => match loiter {
                 Some(l) => {
                     if excess_below_margin() {
-                        phase = Phase::TerminalApproach;
-                        weave =
-                            Some(weave.unwrap_or_else(|| Weave::start(n, e, ground_course(&s))));
+                        // As in the real-time loop: far out the loiter is dropped for homing
+                        // on the target, close in the approach begins.
+                        if d > cfg.terminal_entry_distance_m {
+                            loiter = None;
+                        } else {
+                            phase = Phase::TerminalApproach;
+                            weave = Some(
+                                weave.unwrap_or_else(|| Weave::start(n, e, ground_course(&s))),
+                            );
+                        }
                     } else if l.distance_m(n, e)
                         <= cfg.loiter_capture_factor * model.loiter_radius_from(&air)
                     {

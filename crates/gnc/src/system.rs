@@ -1,7 +1,10 @@
 //! The top-level GNC loop the runner calls at the GNC rate: sensors -> navigation, wind and
-//! density estimators -> planner (replanning on a clock and on tracking errors) -> phase logic
-//! -> heading controller. Guidance sees only estimates; the truth handed in feeds the sensors
-//! and the telemetry's "true" columns, nothing else.
+//! density estimators -> planner (only while homing: on a clock, on arrival at the terminal
+//! entry distance, and on wind-estimate or tracking errors while the loiter decision is close)
+//! -> phase logic (the excess glide distance on its schedule) -> guidance laws (at the
+//! guidance rate, extrapolated in between) -> heading controller (every tick). Guidance sees
+//! only estimates; the truth handed in feeds the sensors and the telemetry's "true" columns,
+//! nothing else.
 //!
 //! Per tick the loop does not allocate, except when it replans (and then only while the plan's
 //! waypoint buffer grows beyond its largest size so far).
@@ -708,7 +711,15 @@ impl Gnc {
                 Phase::Homing | Phase::Unguided => match self.loiter {
                     Some(l) => {
                         if excess_below_margin(&mut self.excess_m, &mut self.next_energy_check_s) {
-                            next_phase = Phase::TerminalApproach;
+                            // Not enough energy left for the loiter: far out, home on the
+                            // target (and choose again at the terminal entry); close in, begin
+                            // the approach.
+                            if d > g.terminal_entry_distance_m {
+                                self.loiter = None;
+                                self.pattern = EnergyPattern::None;
+                            } else {
+                                next_phase = Phase::TerminalApproach;
+                            }
                         } else if l.distance_m(n, e) <= g.loiter_capture_factor * loiter_radius {
                             next_phase = Phase::EnergyManagement;
                         }

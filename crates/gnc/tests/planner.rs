@@ -265,3 +265,40 @@ fn excess_after_a_u_turn_matches_the_dynamic_point_mass() {
     );
     assert!((predicted - past).abs() < 20.0, "{predicted} vs {past}");
 }
+
+#[test]
+fn modest_excess_far_out_homes_first_and_weaves_only_near_the_target() {
+    // 25 km south of the target at 20.7 km in calm air: still-air glide 1.35 x 20.7 = 27.9 km,
+    // an excess of ~3 km, below the terminal margin at that distance (150 m + 0.2 x 25 km): no
+    // loiter, and no S-turns this far out, where the excess is not known well enough to burn.
+    // At the terminal entry (5 km) the ~3 km left are within what S-turns can burn.
+    let cfg = GuidanceConfig {
+        wind_prior: WindPrior::Constant,
+        ..GuidanceConfig::default()
+    };
+    let plan = plan_with(&cfg, [0.0, 0.0], &start(-25_000.0, 0.0, 20_700.0, 0.0));
+    let first_terminal = plan
+        .waypoints
+        .iter()
+        .find(|w| w.phase >= Phase::TerminalApproach)
+        .expect("a terminal approach");
+    let d_first = first_terminal.north_m.hypot(first_terminal.east_m);
+    eprintln!(
+        "modest excess: {:?}, excess {:.0} m, terminal from {d_first:.0} m, miss {:.1} m",
+        plan.pattern, plan.initial_excess_m, plan.miss_m
+    );
+    assert_eq!(plan.pattern, EnergyPattern::None);
+    assert!(plan.initial_excess_m > 2000.0 && plan.initial_excess_m < 4000.0);
+    assert!(plan.loiter.is_none());
+    // Waypoints are 8 s apart (~70 m at these speeds): the first terminal one within 5.1 km.
+    assert!(
+        d_first <= cfg.terminal_entry_distance_m + 100.0,
+        "{d_first}"
+    );
+    assert!(plan.complete && plan.reachable);
+    assert!(
+        plan.miss_m < 50.0,
+        "plan ends {} m from the target",
+        plan.miss_m
+    );
+}
