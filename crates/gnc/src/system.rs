@@ -237,7 +237,9 @@ pub struct Telemetry {
     pub distance_est_m: f64,
     /// True distance to the target, m.
     pub distance_true_m: f64,
-    /// Excess glide distance from the estimates, m.
+    /// Excess glide distance from the estimates, m: the latest evaluation, made on its schedule
+    /// (while homing or loitering a lower bound as long as that clears the loiter-exit margin;
+    /// in the terminal approach the weave's straight-line excess, NaN where the weave has ended).
     pub energy_excess_m: f64,
     /// The point the controller homes on while homing (loiter centre or target; altitude: the
     /// current one), else None.
