@@ -34,7 +34,9 @@ fn py_to_json(py: Python<'_>, value: &Bound<'_, PyAny>) -> PyResult<serde_json::
     let text: String = py
         .import("json")?
         .call_method1("dumps", (value,))
-        .map_err(|_| PyValueError::new_err("value must be JSON-like (numbers, strings, lists, dicts)"))?
+        .map_err(|_| {
+            PyValueError::new_err("value must be JSON-like (numbers, strings, lists, dicts)")
+        })?
         .extract()?;
     serde_json::from_str(&text).map_err(|e| PyValueError::new_err(e.to_string()))
 }
@@ -143,8 +145,14 @@ fn env_profile<'py>(
     let columns: [(&str, Vec<f64>); 8] = [
         ("alt_m", column(&|r| r.alt_m)),
         ("density_kg_m3", column(&|r| r.density_kg_m3)),
-        ("temperature_k", column(&|r| r.temperature_k.unwrap_or(f64::NAN))),
-        ("pressure_pa", column(&|r| r.pressure_pa.unwrap_or(f64::NAN))),
+        (
+            "temperature_k",
+            column(&|r| r.temperature_k.unwrap_or(f64::NAN)),
+        ),
+        (
+            "pressure_pa",
+            column(&|r| r.pressure_pa.unwrap_or(f64::NAN)),
+        ),
         ("gravity_m_s2", column(&|r| r.gravity_m_s2)),
         ("wind_north_m_s", column(&|r| r.wind_north_m_s)),
         ("wind_east_m_s", column(&|r| r.wind_east_m_s)),
@@ -175,11 +183,12 @@ fn _run<'py>(
     seed: u64,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyAny>)> {
     let inner = &scenario.inner;
-    let (result, buf) = py.detach(|| {
-        let mut buf = TrajectoryBuffer::default();
-        titan_sim::fly(inner, seed, 0, &mut buf).map(|r| (r, buf))
-    })
-    .map_err(to_py_err)?;
+    let (result, buf) = py
+        .detach(|| {
+            let mut buf = TrajectoryBuffer::default();
+            titan_sim::fly(inner, seed, 0, &mut buf).map(|r| (r, buf))
+        })
+        .map_err(to_py_err)?;
     let d = PyDict::new(py);
     d.set_item("time_s", buf.time_s.to_pyarray(py))?;
     d.set_item("position_ned_m", matrix(py, &buf.position_ned_m))?;
@@ -199,7 +208,8 @@ fn _run<'py>(
     d.set_item("wind_est_ned_m_s", matrix(py, &buf.wind_est_ned_m_s))?;
     d.set_item("position_est_ned_m", matrix(py, &buf.position_est_ned_m))?;
     d.set_item("heading_cmd_rad", buf.heading_cmd_rad.to_pyarray(py))?;
-    let summary = serde_json::to_value(&result).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    let summary =
+        serde_json::to_value(&result).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     Ok((d, json_to_py(py, &summary)?))
 }
 
@@ -225,7 +235,9 @@ fn _monte_carlo<'py>(
     }
     let (a, b) = run_range.unwrap_or((0, runs));
     if a >= b {
-        return Err(PyValueError::new_err(format!("run_range: ({a}, {b}) is empty")));
+        return Err(PyValueError::new_err(format!(
+            "run_range: ({a}, {b}) is empty"
+        )));
     }
     let options = CampaignOptions {
         seed,
@@ -266,8 +278,14 @@ fn _monte_carlo<'py>(
     }
     let outcomes: Vec<Outcome> = rows.iter().map(Outcome::from).collect();
     let used = threads.unwrap_or_else(rayon_threads);
-    let summary = summarize(&inner.file.name, seed, &outcomes, Some(timing(&rows, wall, used)));
-    let summary = serde_json::to_value(&summary).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    let summary = summarize(
+        &inner.file.name,
+        seed,
+        &outcomes,
+        Some(timing(&rows, wall, used)),
+    );
+    let summary =
+        serde_json::to_value(&summary).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     Ok((out, json_to_py(py, &summary)?))
 }
 
@@ -323,7 +341,8 @@ fn _summarize<'py>(
         });
     }
     let summary = summarize(&scenario.inner.file.name, seed, &outcomes, None);
-    let summary = serde_json::to_value(&summary).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
+    let summary =
+        serde_json::to_value(&summary).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     json_to_py(py, &summary)
 }
 
