@@ -132,9 +132,11 @@ pub struct DrogueDerivative {
     pub acceleration_ned_m_s2: Vector3<f64>,
 }
 
-impl DrogueState {
+impl crate::rk4::Integrable for DrogueState {
+    type Derivative = DrogueDerivative;
+
     #[inline]
-    fn advanced(&self, d: &DrogueDerivative, h_s: f64) -> Self {
+    fn advance(&self, d: &DrogueDerivative, h_s: f64) -> Self {
         Self {
             position_ned_m: self.position_ned_m + d.velocity_ned_m_s * h_s,
             velocity_ned_m_s: self.velocity_ned_m_s + d.acceleration_ned_m_s2 * h_s,
@@ -168,20 +170,10 @@ pub fn rk4_step<F>(
 where
     F: FnMut(f64, &Vector3<f64>, &Vector3<f64>) -> EnvSample,
 {
-    let mut f = |t: f64, s: &DrogueState| {
+    crate::rk4::rk4_step(state, t_s, dt_s, |t: f64, s: &DrogueState| {
         let e = env(t, &s.position_ned_m, &s.velocity_ned_m_s);
         derivative(params, s, &e)
-    };
-    let half = 0.5 * dt_s;
-    let k1 = f(t_s, state);
-    let k2 = f(t_s + half, &state.advanced(&k1, half));
-    let k3 = f(t_s + half, &state.advanced(&k2, half));
-    let k4 = f(t_s + dt_s, &state.advanced(&k3, dt_s));
-    state
-        .advanced(&k1, dt_s / 6.0)
-        .advanced(&k2, dt_s / 3.0)
-        .advanced(&k3, dt_s / 3.0)
-        .advanced(&k4, dt_s / 6.0)
+    })
 }
 
 #[cfg(test)]
