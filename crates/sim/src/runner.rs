@@ -139,10 +139,18 @@ pub trait Observer {
     fn sample(&mut self, sample: &Sample<'_>);
     /// Called for every event, in time order.
     fn event(&mut self, _event: &RunEvent) {}
+    /// Whether the observer uses samples at all; when not, the runner skips building them
+    /// (the aerodynamic breakdown of every tick) in the Monte Carlo hot loop.
+    fn wants_samples(&self) -> bool {
+        true
+    }
 }
 
 impl Observer for () {
     fn sample(&mut self, _sample: &Sample<'_>) {}
+    fn wants_samples(&self) -> bool {
+        false
+    }
 }
 
 /// Builds the GNC configuration of a scenario: its `gnc` settings, with the planning model's
@@ -408,17 +416,19 @@ pub fn fly<O: Observer + ?Sized>(
             saturated_ticks += 1;
         }
         last_cmd = command;
-        let aero = model.aero(&state, &here);
-        observer.sample(&Sample {
-            time_s: t,
-            altitude_m: truth.altitude_m,
-            state: &state,
-            env: &here,
-            aero: &aero,
-            command,
-            phase: out.phase,
-            telemetry: gnc.telemetry(),
-        });
+        if observer.wants_samples() {
+            let aero = model.aero(&state, &here);
+            observer.sample(&Sample {
+                time_s: t,
+                altitude_m: truth.altitude_m,
+                state: &state,
+                env: &here,
+                aero: &aero,
+                command,
+                phase: out.phase,
+                telemetry: gnc.telemetry(),
+            });
+        }
         let before = events.len();
         push_gnc_events(&gnc, &mut events);
         for e in &events[before..] {
