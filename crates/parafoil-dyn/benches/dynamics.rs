@@ -1,10 +1,11 @@
 //! Cost of the 6-DOF model: one derivative evaluation and one RK4 step.
 //!
-//! The sampler is a realistic stand-in for titan-env's `Environment`, written inline so the bench
-//! does not depend on code still in progress: the corrected exponential density of PHYSICS.md
-//! note 1 (5.43 exp(-h / 19.5 km)), inverse-square gravity toward Titan's centre, and the
-//! corrected logistic zonal wind of note 2 (W300 = 46.5 m/s, z0 = 45.2 km, L = 10.7 km) with its
-//! rate dW/dz * dz/dt seen by the moving vehicle.
+//! Environments, cheapest first: `UniformEnv` (constant density, gravity and wind: the cost of
+//! the dynamics alone); `BenchEnv`, an inline stand-in with the corrected exponential density
+//! of PHYSICS.md note 1, inverse-square gravity and the logistic zonal wind of note 2; and
+//! titan-env's own `Environment` (the same models, as the simulator samples them), bare and
+//! with the default scenario's wind perturbations (large-scale profile and turbulence). The
+//! last, `rk4_step_titan_env_perturbed`, is the step a Monte Carlo run pays.
 
 use divan::black_box;
 use nalgebra::Vector3;
@@ -113,6 +114,54 @@ fn rk4_step_uniform_env(bencher: divan::Bencher) {
         )
     });
 }
+
+/// One step in titan-env's nominal environment (exponential atmosphere, inverse-square gravity,
+/// logistic wind), at the scenario's default step of 0.1 s.
+#[divan::bench(sample_count = 200, sample_size = 500)]
+fn rk4_step_titan_env(bencher: divan::Bencher) {
+    let (model, s) = setup();
+    let env = titan_env::Environment::nominal();
+    let cmd = Controls::new(0.3, 0.1);
+    let model = model.with_step_s(SCENARIO_STEP_S);
+    bencher.bench_local(|| {
+        model.step(
+            black_box(&s),
+            black_box(&cmd),
+            12.34,
+            SCENARIO_STEP_S,
+            &env.sampler(None),
+        )
+    });
+}
+
+/// The same with the default scenario's perturbations: large-scale wind profile and Dryden
+/// turbulence (advanced past the step, as the runner does), at 0.1 s.
+#[divan::bench(sample_count = 200, sample_size = 500)]
+fn rk4_step_titan_env_perturbed(bencher: divan::Bencher) {
+    use rand::SeedableRng;
+    let (model, s) = setup();
+    let env = titan_env::Environment::nominal();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let mut pert =
+        titan_env::WindPerturbation::new(&titan_env::PerturbationConfig::default(), &mut rng)
+            .unwrap();
+    pert.advance(0.0, 6.0, 10_000.0, &mut rng);
+    pert.advance(12.5, 6.0, 10_000.0, &mut rng);
+    let cmd = Controls::new(0.3, 0.1);
+    let model = model.with_step_s(SCENARIO_STEP_S);
+    bencher.bench_local(|| {
+        model.step(
+            black_box(&s),
+            black_box(&cmd),
+            12.34,
+            SCENARIO_STEP_S,
+            &env.sampler(Some(&pert)),
+        )
+    });
+}
+
+/// The scenario files' default integration step, s (`integration.step_s`).
+const SCENARIO_STEP_S: f64 = 0.1;
 
 fn main() {
     divan::main();

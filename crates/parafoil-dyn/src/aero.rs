@@ -108,7 +108,8 @@ pub(crate) fn aerodynamics_at(
         } else {
             vc.z.atan2(vc.x)
         };
-        let beta = (vc.y * inv_v).clamp(-1.0, 1.0).asin();
+        // beta = atan(v_c / sqrt(u_c^2 + w_c^2)) (= asin(v_c / V), without the libm call).
+        let beta = atan(vc.y / (vc.x * vc.x + vc.z * vc.z).sqrt());
         let qbar = 0.5 * density_kg_m3 * v2;
         let qs = qbar * vehicle.area_m2();
         let b = canopy.span_m;

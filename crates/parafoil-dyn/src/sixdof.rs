@@ -325,18 +325,32 @@ fn stack(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector6<f64> {
 #[derive(Debug, Clone, PartialEq)]
 pub struct SixDof {
     vehicle: Vehicle,
-    /// Actuator lag factor exp(-DEFAULT_STEP_S / tau), cached: the common step needs no exp.
-    default_step_decay: f64,
+    /// The step the actuator lag factor is cached for, s ([`DEFAULT_STEP_S`] unless set with
+    /// [`SixDof::with_step_s`]).
+    cached_step_s: f64,
+    /// Actuator lag factor exp(-cached_step_s / tau): the common step needs no exp.
+    cached_step_decay: f64,
 }
 
 impl SixDof {
     /// Model of an already validated vehicle.
     pub fn from_vehicle(vehicle: Vehicle) -> Self {
-        let default_step_decay = vehicle.params().actuator.decay(DEFAULT_STEP_S);
+        Self::with_cached_step(vehicle, DEFAULT_STEP_S)
+    }
+
+    fn with_cached_step(vehicle: Vehicle, step_s: f64) -> Self {
+        let cached_step_decay = vehicle.params().actuator.decay(step_s);
         Self {
             vehicle,
-            default_step_decay,
+            cached_step_s: step_s,
+            cached_step_decay,
         }
+    }
+
+    /// The same model, with per-step constants cached for steps of `step_s` (s): a pure
+    /// speed-up for a loop that calls [`SixDof::step`] with that step (any step still works).
+    pub fn with_step_s(self, step_s: f64) -> Self {
+        Self::with_cached_step(self.vehicle, step_s)
     }
 
     /// Validates `params` and builds the model.
@@ -530,8 +544,8 @@ impl SixDof {
         };
         let d_start = state.deflection;
         let actuator = &self.vehicle.params().actuator;
-        let decay = if dt_s == DEFAULT_STEP_S {
-            self.default_step_decay
+        let decay = if dt_s == self.cached_step_s {
+            self.cached_step_decay
         } else {
             actuator.decay(dt_s)
         };

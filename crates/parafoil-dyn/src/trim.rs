@@ -173,6 +173,17 @@ fn newton(
     Ok((x, norm, iterations))
 }
 
+/// `a` (rad) wrapped to (-pi, pi].
+fn wrap_pi(a: f64) -> f64 {
+    let tau = std::f64::consts::TAU;
+    let w = a - tau * (a / tau).round();
+    if w <= -std::f64::consts::PI {
+        w + tau
+    } else {
+        w
+    }
+}
+
 fn inf_norm(x: &X) -> f64 {
     x.iter().fold(
         0.0,
@@ -221,8 +232,27 @@ pub fn trim(
     let uniform = UniformEnv::new(density_kg_m3, gravity_m_s2, Vector3::zeros());
     let env = uniform.0;
 
-    // Settle by integration.
     let guess = initial_guess(model, density_kg_m3, gravity_m_s2, &controls);
+    // Newton straight from the point-mass guess converges to the same fixed point for gliding
+    // conditions (test `newton_alone_reaches_the_same_trim`) at ~1% of the cost of settling
+    // first, which matters for the trim every Monte Carlo run computes at its deployment.
+    if let Ok((x, norm, iterations)) = newton(model, &env, guess, &controls)
+        && norm < TRIM_TOLERANCE
+        && x[0] > 0.0
+    {
+        return Ok(report(
+            model,
+            &env,
+            &x,
+            norm,
+            iterations,
+            density_kg_m3,
+            gravity_m_s2,
+            controls,
+        ));
+    }
+
+    // Otherwise settle by integration, then polish.
     let mut s = state_from_unknowns(&guess, &controls);
     let dt = crate::sixdof::DEFAULT_STEP_S;
     let n = (SETTLE_TIME_S / dt) as usize;
@@ -257,13 +287,42 @@ pub fn trim(
         });
     }
 
+    Ok(report(
+        model,
+        &env,
+        &x,
+        norm,
+        iterations,
+        density_kg_m3,
+        gravity_m_s2,
+        controls,
+    ))
+}
+
+/// The [`Trim`] of a converged fixed point `x`.
+#[allow(clippy::too_many_arguments)]
+fn report(
+    model: &SixDof,
+    env: &EnvSample,
+    x: &X,
+    norm: f64,
+    iterations: usize,
+    density_kg_m3: f64,
+    gravity_m_s2: f64,
+    controls: Controls,
+) -> Trim {
+    // Newton may wander a whole turn in roll or pitch on its way: report the same attitude
+    // with angles in (-pi, pi].
+    let mut x = *x;
+    x[3] = wrap_pi(x[3]);
+    x[4] = wrap_pi(x[4]);
     let state = state_from_unknowns(&x, &controls);
-    let aero = model.aero(&state, &env);
+    let aero = model.aero(&state, env);
     let v_ned = state.velocity_ned_m_s();
     let horizontal = v_ned.x.hypot(v_ned.y);
     let sink = v_ned.z;
     let turn_rate = x[5];
-    Ok(Trim {
+    Trim {
         density_kg_m3,
         gravity_m_s2,
         controls,
@@ -286,7 +345,7 @@ pub fn trim(
         },
         residual: norm,
         newton_iterations: iterations,
-    })
+    }
 }
 
 #[cfg(test)]
@@ -298,16 +357,41 @@ mod tests {
     fn newton_alone_reaches_the_same_trim() {
         // The Newton polish started from the crude point-mass guess (no settling) must land on
         // the same fixed point as the full solver: both solve the same six equations.
+        // `trim` tries that first, so the reference here is the settled start polished by the
+        // same Newton iteration, and `trim` must agree with it whichever path it took.
+        // Densities from 40 km (0.07 kg/m^3) to the surface; straight, turning and braked.
         let model = SixDof::new(&VehicleParams::default()).unwrap();
-        for controls in [Controls::NEUTRAL, Controls::new(0.5, 0.2)] {
-            let full = trim(&model, 5.43, 1.354, &controls).unwrap();
-            let env = UniformEnv::new(5.43, 1.354, Vector3::zeros()).0;
-            let guess = initial_guess(&model, 5.43, 1.354, &controls);
-            let (x, norm, iterations) = newton(&model, &env, guess, &controls).unwrap();
-            assert!(norm < TRIM_TOLERANCE, "residual {norm}");
-            assert!(iterations > 0);
-            let xf = unknowns_from_state(&full.state);
-            assert!((x - xf).amax() < 1e-7, "{x} vs {xf}");
+        for rho in [0.07, 0.3, 1.2, 5.43] {
+            for controls in [
+                Controls::NEUTRAL,
+                Controls::new(0.5, 0.2),
+                Controls::new(-0.3, 0.0),
+            ] {
+                let (g, env) = (1.354, UniformEnv::new(rho, 1.354, Vector3::zeros()));
+                let guess = initial_guess(&model, rho, g, &controls);
+                let (mut x, norm, iterations) = newton(&model, &env.0, guess, &controls).unwrap();
+                x[3] = wrap_pi(x[3]);
+                let straight = controls.delta_a == 0.0;
+                // The straight glide (what every run trims at deployment) must converge
+                // directly; from the zero-turn-rate guess a turn may not (the -0.3 turn at
+                // 0.07 kg/m^3 stalls at 0.54), and `trim` then falls back to settling.
+                assert!(!straight || norm < TRIM_TOLERANCE, "residual {norm}");
+                assert!(iterations > 0);
+                let mut s = state_from_unknowns(&guess, &controls);
+                let dt = crate::sixdof::DEFAULT_STEP_S;
+                for i in 0..(SETTLE_TIME_S / dt) as usize {
+                    s = model.step(&s, &controls, i as f64 * dt, dt, &env);
+                }
+                let (mut xs, ns, _) =
+                    newton(&model, &env.0, unknowns_from_state(&s), &controls).unwrap();
+                xs[3] = wrap_pi(xs[3]);
+                assert!(ns < TRIM_TOLERANCE, "settled residual {ns}");
+                if norm < TRIM_TOLERANCE {
+                    assert!((x - xs).amax() < 1e-7, "rho {rho}: {x} vs {xs}");
+                }
+                let t = trim(&model, rho, g, &controls).unwrap();
+                assert!((unknowns_from_state(&t.state) - xs).amax() < 1e-7);
+            }
         }
     }
 

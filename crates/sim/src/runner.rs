@@ -334,6 +334,7 @@ pub fn fly<O: Observer + ?Sized>(
     let substeps = (period / scenario.integration.step_s).ceil().max(1.0);
     let h = period / substeps;
     let substeps = substeps as usize;
+    let model = model.with_step_s(h);
     let max_time = mission.max_flight_time_s;
     let actuator_limit = scenario.vehicle.actuator.max_deflection;
 

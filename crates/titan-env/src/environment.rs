@@ -123,11 +123,12 @@ impl EnvSampler for EnvView<'_> {
         let (alt, down) = frame::altitude_and_down_ned(position_ned_m);
         let climb = -down.dot(velocity_ned_m_s);
         let env = self.env;
-        let mut wind = env.wind.wind_ned_m_s(alt);
-        let mut wind_rate = env.wind.wind_gradient_ned(alt) * climb;
+        let (mut wind, gradient) = env.wind.wind_and_gradient_ned(alt);
+        let mut wind_rate = gradient * climb;
         if let Some(p) = self.perturbation {
-            wind += p.offset_ned_m_s(t_s, alt);
-            wind_rate += p.offset_rate_ned_m_s2(t_s, alt, climb);
+            let (offset, rate) = p.offset_and_rate_ned(t_s, alt, climb);
+            wind += offset;
+            wind_rate += rate;
         }
         EnvSample {
             density_kg_m3: env.density_scale * env.atmosphere.density_kg_m3(alt),
@@ -232,6 +233,12 @@ mod tests {
             // Central-difference truncation ~ h^2 (smooth parts) and rounding ~ 1e-16 / h.
             assert!(err < 1e-6, "t {t}: fd {fd} vs {}", s.wind_rate_ned_m_s2);
             assert!(s.wind_rate_ned_m_s2.norm() > 1e-3);
+        }
+        // The one-pass offset and rate are the separate calls' values.
+        for t in [0.0, 1.234, 3.9, 4.0, 7.5] {
+            let (o, r) = pert.offset_and_rate_ned(t, 8_100.0, -6.0);
+            assert_eq!(o, pert.offset_ned_m_s(t, 8_100.0));
+            assert_eq!(r, pert.offset_rate_ned_m_s2(t, 8_100.0, -6.0));
         }
         // The perturbed wind is the mean plus the offset at the sampled altitude.
         let t = 2.0;

@@ -41,7 +41,7 @@ pub fn climb_rate_m_s(position_ned_m: &Vector3<f64>, velocity_ned_m_s: &Vector3<
 pub fn altitude_and_down_ned(position_ned_m: &Vector3<f64>) -> (f64, Vector3<f64>) {
     let to_centre = centre_ned_m() - position_ned_m;
     let r = to_centre.norm();
-    (r - MEAN_RADIUS_M, to_centre / r)
+    (r - MEAN_RADIUS_M, to_centre * (1.0 / r))
 }
 
 #[cfg(test)]

@@ -343,6 +343,10 @@ struct LargeScaleProfile {
     config: LargeScaleConfig,
     /// Unit-variance (north, east) values at nodes `i * grid_spacing_m`.
     nodes: Vec<[f64; 2]>,
+    /// 1 / grid_spacing_m, 1/m.
+    inv_spacing: f64,
+    /// Index of the last node, as a float (the lookup compares against it per sample).
+    last_node: f64,
 }
 
 impl LargeScaleProfile {
@@ -360,27 +364,34 @@ impl LargeScaleProfile {
             }
             nodes.push(x);
         }
-        Self { config, nodes }
+        Self {
+            config,
+            inv_spacing: 1.0 / config.grid_spacing_m,
+            last_node: (nodes.len() - 1) as f64,
+            nodes,
+        }
     }
 
     /// Unit-variance (north, east) value at `alt_m` and its altitude derivative, 1/m.
     #[inline]
     fn unit(&self, alt_m: f64) -> ([f64; 2], [f64; 2]) {
-        let dz = self.config.grid_spacing_m;
+        let inv_dz = self.inv_spacing;
         let last = self.nodes.len() - 1;
-        let s = alt_m / dz;
+        let s = alt_m * inv_dz;
         if s <= 0.0 {
             (self.nodes[0], [0.0; 2])
-        } else if s >= last as f64 {
+        } else if s >= self.last_node {
             (self.nodes[last], [0.0; 2])
         } else if s > 0.0 {
-            // 0 <= i < last because 0 < s < last.
-            let i = (s.floor() as usize).min(last - 1);
-            let f = s - i as f64;
+            // 0 <= i < last because 0 < s < last. Truncation is the floor of a positive s; the
+            // signed conversion is one instruction (unsigned ones and libm's floor are not, on
+            // baseline x86-64), and this runs several times per integration step.
+            let i = (s as i64 as usize).min(last - 1);
+            let f = s - i as i64 as f64;
             let (a, b) = (self.nodes[i], self.nodes[i + 1]);
             (
                 [a[0] + f * (b[0] - a[0]), a[1] + f * (b[1] - a[1])],
-                [(b[0] - a[0]) / dz, (b[1] - a[1]) / dz],
+                [(b[0] - a[0]) * inv_dz, (b[1] - a[1]) * inv_dz],
             )
         } else {
             ([f64::NAN; 2], [f64::NAN; 2])
@@ -413,6 +424,8 @@ struct TurbulenceState {
     newest: u64,
     /// Unit-variance samples `[north, east, down]`, sample k at `k % TURBULENCE_HISTORY`.
     ring: [[f64; 3]; TURBULENCE_HISTORY],
+    /// 1 / sample_interval_s, 1/s.
+    inv_interval: f64,
 }
 
 impl TurbulenceState {
@@ -422,6 +435,7 @@ impl TurbulenceState {
             origin_s: None,
             newest: 0,
             ring: [[0.0; 3]; TURBULENCE_HISTORY],
+            inv_interval: 1.0 / config.sample_interval_s,
         }
     }
 
@@ -486,33 +500,38 @@ impl TurbulenceState {
         let Some(origin) = self.origin_s else {
             return ([0.0; 3], [0.0; 3]);
         };
-        let dt = self.config.sample_interval_s;
+        let inv_dt = self.inv_interval;
         let oldest = self.newest.saturating_sub(TURBULENCE_HISTORY as u64 - 1);
-        let s = (t_s - origin) / dt;
+        let s = (t_s - origin) * inv_dt;
         if s.is_nan() {
             return ([f64::NAN; 3], [f64::NAN; 3]);
         }
+        // Sample indices stay far below 2^53, so the signed conversions are exact (and one
+        // instruction each on baseline x86-64, unlike the unsigned ones).
+        let (newest, oldest_i) = (self.newest as i64, oldest as i64);
         // A time that lands on the newest (oldest) sample up to rounding, e.g. the last RK4
         // stage at exactly the time just advanced to, still belongs to the last (first)
         // interval, so it gets that interval's slope rather than a held value and zero rate.
-        if self.newest == 0 || s > self.newest as f64 + SAMPLE_EDGE_TOLERANCE {
+        if newest == 0 || s > newest as f64 + SAMPLE_EDGE_TOLERANCE {
             // Not advanced this far: hold the newest sample.
             return (self.ring[Self::slot(self.newest)], [0.0; 3]);
         }
-        if s < oldest as f64 - SAMPLE_EDGE_TOLERANCE {
+        if s < oldest_i as f64 - SAMPLE_EDGE_TOLERANCE {
             // Older than the retained history: hold the oldest sample.
             return (self.ring[Self::slot(oldest)], [0.0; 3]);
         }
         // oldest <= k < newest; f may exceed [0, 1] by the tolerance (negligible
-        // extrapolation, keeps the value continuous).
-        let k = (s.floor().max(0.0) as u64).clamp(oldest, self.newest - 1);
+        // extrapolation, keeps the value continuous). Truncation toward zero is the floor here
+        // up to that tolerance, which the clamp absorbs.
+        let k = (s as i64).clamp(oldest_i, newest - 1);
         let f = s - k as f64;
+        let k = k as u64;
         let (x0, x1) = (self.ring[Self::slot(k)], self.ring[Self::slot(k + 1)]);
         let mut x = [0.0; 3];
         let mut dx = [0.0; 3];
         for j in 0..3 {
             x[j] = x0[j] + f * (x1[j] - x0[j]);
-            dx[j] = (x1[j] - x0[j]) / dt;
+            dx[j] = (x1[j] - x0[j]) * inv_dt;
         }
         (x, dx)
     }
@@ -619,6 +638,39 @@ impl WindPerturbation {
             r += g.rate_ned_m_s2(t_s);
         }
         r
+    }
+
+    /// Both [`offset_ned_m_s`](Self::offset_ned_m_s) and
+    /// [`offset_rate_ned_m_s2`](Self::offset_rate_ned_m_s2) (m/s and m/s^2, NED) in one pass
+    /// over the layers: the same values, each layer located once.
+    #[inline]
+    pub fn offset_and_rate_ned(
+        &self,
+        t_s: f64,
+        alt_m: f64,
+        climb_rate_m_s: f64,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let mut w = Vector3::zeros();
+        let mut r = Vector3::zeros();
+        if let Some(ls) = &self.large_scale {
+            let (offset, gradient) = ls.offset_and_gradient(alt_m);
+            w += offset;
+            r += gradient * climb_rate_m_s;
+        }
+        if let Some(tb) = &self.turbulence {
+            let (x, dx) = tb.unit(t_s);
+            let (sigma, dsigma) = tb.config.sigma_m_s(alt_m);
+            let x = Vector3::from(x);
+            w += x * sigma;
+            r += Vector3::from(dx) * sigma + x * (dsigma * climb_rate_m_s);
+        }
+        for g in &self.gusts {
+            let (shape, rate) = g.shape(t_s);
+            let a = Vector3::from(g.amplitude_ned_m_s);
+            w += a * shape;
+            r += a * rate;
+        }
+        (w, r)
     }
 
     /// Large-scale offset alone, m/s, NED, at altitude `alt_m` (m); zero if the layer is off.

@@ -15,6 +15,13 @@ pub trait WindField {
     /// Derivative of [`WindField::wind_ned_m_s`] with respect to altitude, (m/s)/m, NED.
     /// Multiply by the climb rate to get the wind rate seen by a moving vehicle.
     fn wind_gradient_ned(&self, alt_m: f64) -> Vector3<f64>;
+    /// Both [`WindField::wind_ned_m_s`] and [`WindField::wind_gradient_ned`] at `alt_m` (m),
+    /// m/s and (m/s)/m, NED: the same values, sharing the work (one exponential or one table
+    /// search) on the sampling hot path.
+    #[inline]
+    fn wind_and_gradient_ned(&self, alt_m: f64) -> (Vector3<f64>, Vector3<f64>) {
+        (self.wind_ned_m_s(alt_m), self.wind_gradient_ned(alt_m))
+    }
 }
 
 /// Eastward logistic zonal wind `W = W300 / (1 + exp((z0 - z) / L))` (Lorenz et al. form with
@@ -93,6 +100,18 @@ impl WindField for LogisticZonal {
     #[inline]
     fn wind_gradient_ned(&self, alt_m: f64) -> Vector3<f64> {
         Vector3::new(0.0, self.eastward_gradient(alt_m), 0.0)
+    }
+    #[inline]
+    fn wind_and_gradient_ned(&self, alt_m: f64) -> (Vector3<f64>, Vector3<f64>) {
+        let s = self.sigmoid(alt_m);
+        (
+            Vector3::new(0.0, self.w300_m_s * s, 0.0),
+            Vector3::new(
+                0.0,
+                self.w300_m_s * s * (1.0 - s) / self.scale_length_m,
+                0.0,
+            ),
+        )
     }
 }
 
@@ -260,6 +279,23 @@ impl WindField for TabulatedWind {
             Err(_) => Vector3::zeros(),
         }
     }
+    #[inline]
+    fn wind_and_gradient_ned(&self, alt_m: f64) -> (Vector3<f64>, Vector3<f64>) {
+        match self.locate(alt_m) {
+            Ok((i, dz)) => {
+                let r = &self.rows[i];
+                let (sn, se) = self.slopes[i];
+                (
+                    Vector3::new(r.north_m_s + sn * dz, r.east_m_s + se * dz, 0.0),
+                    Vector3::new(sn + dz * 0.0, se + dz * 0.0, 0.0),
+                )
+            }
+            Err(i) => (
+                Vector3::new(self.rows[i].north_m_s, self.rows[i].east_m_s, 0.0),
+                Vector3::zeros(),
+            ),
+        }
+    }
 }
 
 /// The altitude profile of the mean wind, dispatched statically.
@@ -324,11 +360,42 @@ impl WindField for WindModel {
             WindProfile::Table(m) => m.wind_gradient_ned(alt_m),
         }
     }
+    #[inline]
+    fn wind_and_gradient_ned(&self, alt_m: f64) -> (Vector3<f64>, Vector3<f64>) {
+        let (base, gradient) = match &self.profile {
+            WindProfile::Calm => (Vector3::zeros(), Vector3::zeros()),
+            WindProfile::Logistic(m) => m.wind_and_gradient_ned(alt_m),
+            WindProfile::Table(m) => m.wind_and_gradient_ned(alt_m),
+        };
+        (base + Vector3::new(self.meridional_m_s, 0.0, 0.0), gradient)
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn combined_value_and_gradient_equal_the_separate_calls() {
+        // The hot-path form must return exactly what the two single calls return, for every
+        // profile, on both sides of the logistic midpoint, inside, below and above a table.
+        let profiles = [
+            WindProfile::Calm,
+            WindProfile::Logistic(LogisticZonal::default()),
+            WindProfile::Table(TabulatedWind::huygens_zonal()),
+        ];
+        for profile in profiles {
+            let m = WindModel {
+                profile,
+                meridional_m_s: 0.7,
+            };
+            for z in [-50.0, 0.0, 3_210.5, 45_200.0, 61_000.0, 160_000.0, 1.0e6] {
+                let (w, g) = m.wind_and_gradient_ned(z);
+                assert_eq!(w, m.wind_ned_m_s(z), "{z}");
+                assert_eq!(g, m.wind_gradient_ned(z), "{z}");
+            }
+        }
+    }
 
     #[test]
     fn logistic_matches_physics_md_values() {
