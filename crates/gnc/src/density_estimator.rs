@@ -49,7 +49,7 @@ impl DensityModel {
             Self::Exponential {
                 surface_density_kg_m3,
                 scale_height_m,
-            } => surface_density_kg_m3 * (-altitude_m / scale_height_m).exp(),
+            } => surface_density_kg_m3 * titan_env::fastmath::exp(-altitude_m / scale_height_m),
             Self::Table {
                 altitudes_m,
                 densities_kg_m3,
@@ -60,7 +60,7 @@ impl DensityModel {
                     .clamp(1, n - 1);
                 let (h0, h1) = (altitudes_m[i - 1], altitudes_m[i]);
                 let (l0, l1) = (densities_kg_m3[i - 1].ln(), densities_kg_m3[i].ln());
-                (l0 + (altitude_m - h0) / (h1 - h0) * (l1 - l0)).exp()
+                titan_env::fastmath::exp(l0 + (altitude_m - h0) / (h1 - h0) * (l1 - l0))
             }
         }
     }

@@ -539,6 +539,37 @@ impl SixDof {
     ) -> SixDofState {
         let r0 = rotation_body_to_ned(state.attitude.quaternion());
         let first = env.sample(t_s, &state.position_ned_m, &(r0 * state.velocity_body_m_s));
+        self.step_inner(state, command, t_s, dt_s, env, first, r0)
+    }
+
+    /// [`SixDof::step`] with the first stage's environment sample supplied by the caller:
+    /// `first` must be `env.sample(t_s, &state.position_ned_m, &state.velocity_ned_m_s())`
+    /// (a loop that already sampled there, e.g. for its sensors, saves one sample per step).
+    pub fn step_from<E: EnvSampler + ?Sized>(
+        &self,
+        state: &SixDofState,
+        command: &Controls,
+        t_s: f64,
+        dt_s: f64,
+        env: &E,
+        first: &EnvSample,
+    ) -> SixDofState {
+        let r0 = rotation_body_to_ned(state.attitude.quaternion());
+        self.step_inner(state, command, t_s, dt_s, env, *first, r0)
+    }
+
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn step_inner<E: EnvSampler + ?Sized>(
+        &self,
+        state: &SixDofState,
+        command: &Controls,
+        t_s: f64,
+        dt_s: f64,
+        env: &E,
+        first: EnvSample,
+        r0: Matrix3<f64>,
+    ) -> SixDofState {
         let Ok(mass) = self.mass_matrix(first.density_kg_m3) else {
             return SixDofState::nan();
         };

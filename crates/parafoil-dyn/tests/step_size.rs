@@ -58,3 +58,33 @@ fn turning_descent_from_5_km_lands_within_1_m_at_half_step() {
     assert!(t1 > 900.0 && t1 < 1500.0, "descent time {t1}");
     assert!((t1 - t2).abs() < 0.05);
 }
+
+#[test]
+fn step_from_a_supplied_first_sample_equals_step() {
+    // A loop that samples the environment for its sensors hands that sample to `step_from`;
+    // the result must be the step that samples it itself (the sample differs from step's own
+    // only by the rounding of the body-to-NED velocity, quaternion vs matrix).
+    use titan_env::EnvSampler;
+    let model = SixDof::new(&VehicleParams::default()).unwrap();
+    let env = common::ExpEnv::still();
+    let t = trim(
+        &model,
+        common::exp_density(3000.0),
+        1.35,
+        &Controls::NEUTRAL,
+    )
+    .unwrap();
+    let mut s = t.state;
+    s.position_ned_m = Vector3::new(200.0, -100.0, -3000.0);
+    let cmd = Controls::new(0.4, 0.1);
+    for _ in 0..200 {
+        let first = env.sample(1.0, &s.position_ned_m, &s.velocity_ned_m_s());
+        let a = model.step(&s, &cmd, 1.0, 0.1, &env);
+        let b = model.step_from(&s, &cmd, 1.0, 0.1, &env, &first);
+        assert!((a.position_ned_m - b.position_ned_m).norm() < 1e-9);
+        assert!((a.velocity_body_m_s - b.velocity_body_m_s).norm() < 1e-9);
+        assert!((a.rates_body_rad_s - b.rates_body_rad_s).norm() < 1e-9);
+        assert!(a.attitude.angle_to(&b.attitude) < 1e-12);
+        s = b;
+    }
+}

@@ -393,11 +393,23 @@ pub fn fly<O: Observer + ?Sized>(
         }
     };
 
+    // Airspeed setting the AR(1) coefficient of the next turbulence draws: the latest sampled
+    // one (one step old when the clock is extended, before the new sample exists).
+    let mut turbulence_airspeed = airspeed0;
     loop {
+        // Extend the turbulence over this step first, so the tick's sample (the sensors' truth
+        // and the first RK4 stage) carries the rate of the interval being integrated.
+        perturbation.advance(
+            t + h,
+            turbulence_airspeed,
+            frame::altitude_m(&state.position_ned_m),
+            &mut turbulence_rng,
+        );
         // GNC tick on the current truth.
         let v_ned = state.velocity_ned_m_s();
         let sampler = env.sampler(Some(&perturbation));
         let here = sampler.sample(t, &state.position_ned_m, &v_ned);
+        turbulence_airspeed = (v_ned - here.wind_ned_m_s).norm();
         let truth = TruthSample::from_air_velocity(
             t,
             state.position_ned_m,
@@ -437,11 +449,27 @@ pub fn fly<O: Observer + ?Sized>(
         }
 
         // Dynamics until the next tick.
-        for _ in 0..substeps {
+        for substep in 0..substeps {
             let alt_before = frame::altitude_m(&state.position_ned_m);
-            let airspeed = (state.velocity_ned_m_s() - here.wind_ned_m_s).norm();
-            perturbation.advance(t + h, airspeed, alt_before, &mut turbulence_rng);
-            let next = model.step(&state, &command, t, h, &env.sampler(Some(&perturbation)));
+            let first = if substep == 0 {
+                here
+            } else {
+                perturbation.advance(t + h, turbulence_airspeed, alt_before, &mut turbulence_rng);
+                let v = state.velocity_ned_m_s();
+                let s = env
+                    .sampler(Some(&perturbation))
+                    .sample(t, &state.position_ned_m, &v);
+                turbulence_airspeed = (v - s.wind_ned_m_s).norm();
+                s
+            };
+            let next = model.step_from(
+                &state,
+                &command,
+                t,
+                h,
+                &env.sampler(Some(&perturbation)),
+                &first,
+            );
             let speed = next.velocity_body_m_s.norm();
             if !next.is_finite() || speed > 1.0e3 {
                 let reason = format!(

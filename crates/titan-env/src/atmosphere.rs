@@ -56,7 +56,7 @@ impl Default for Exponential {
 impl Atmosphere for Exponential {
     #[inline]
     fn density_kg_m3(&self, alt_m: f64) -> f64 {
-        self.rho0_kg_m3 * (-alt_m / self.scale_height_m).exp()
+        self.rho0_kg_m3 * crate::fastmath::exp(-alt_m / self.scale_height_m)
     }
     #[inline]
     fn temperature_k(&self, _alt_m: f64) -> Option<f64> {
@@ -388,7 +388,7 @@ impl Atmosphere for TabulatedAtmosphere {
                 .density_ends
                 .above(self.rows[self.rows.len() - 1].density_kg_m3, h),
             Locate::Inside(i, dz) => {
-                self.rows[i].density_kg_m3 * (self.density_log_slope[i] * dz).exp()
+                self.rows[i].density_kg_m3 * crate::fastmath::exp(self.density_log_slope[i] * dz)
             }
         }
     }

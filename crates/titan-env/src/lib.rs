@@ -22,6 +22,7 @@ pub mod atmosphere;
 pub mod constants;
 pub mod environment;
 pub mod error;
+pub mod fastmath;
 pub mod frame;
 pub mod gravity;
 pub mod perturbation;

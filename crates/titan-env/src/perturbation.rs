@@ -480,7 +480,12 @@ impl TurbulenceState {
         let mut a = [0.0; 3];
         let mut b = [0.0; 3];
         for j in 0..3 {
-            a[j] = (-v * dt / lengths[j]).exp();
+            // The two horizontal axes share a length scale: one exponential serves both.
+            a[j] = if j == 1 && lengths[1] == lengths[0] {
+                a[0]
+            } else {
+                crate::fastmath::exp(-v * dt / lengths[j])
+            };
             b[j] = (1.0 - a[j] * a[j]).max(0.0).sqrt();
         }
         while self.newest == 0 || self.sample_time(origin, self.newest) < t_s {

@@ -59,12 +59,10 @@ impl LogisticZonal {
     #[inline]
     fn sigmoid(&self, alt_m: f64) -> f64 {
         let x = (alt_m - self.z0_m) / self.scale_length_m;
-        if x >= 0.0 {
-            1.0 / (1.0 + (-x).exp())
-        } else {
-            let e = x.exp();
-            e / (1.0 + e)
-        }
+        // exp(-|x|) <= 1: one exponential serves both halves.
+        let e = crate::fastmath::exp(-x.abs());
+        let inv = 1.0 / (1.0 + e);
+        if x >= 0.0 { inv } else { e * inv }
     }
 
     /// Eastward wind speed, m/s, at altitude `alt_m` (m).
