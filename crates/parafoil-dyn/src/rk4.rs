@@ -47,8 +47,21 @@ where
     S: Integrable,
     F: FnMut(f64, &S) -> S::Derivative,
 {
-    let half = 0.5 * dt_s;
     let k1 = f(t_s, state);
+    rk4_step_from(state, t_s, dt_s, &k1, f)
+}
+
+/// [`rk4_step`] with the first stage's derivative `k1` = f(t_s, state) already evaluated by
+/// the caller (who may evaluate it differently, e.g. with data it has at hand); `f` is then
+/// evaluated at t + dt/2 (twice) and t + dt. Same result as [`rk4_step`] for the same `k1`.
+#[inline]
+pub fn rk4_step_from<S, F>(state: &S, t_s: f64, dt_s: f64, k1: &S::Derivative, mut f: F) -> S
+where
+    S: Integrable,
+    F: FnMut(f64, &S) -> S::Derivative,
+{
+    let half = 0.5 * dt_s;
+    let k1 = *k1;
     let k2 = f(t_s + half, &state.advance(&k1, half));
     let k3 = f(t_s + half, &state.advance(&k2, half));
     let k4 = f(t_s + dt_s, &state.advance(&k3, dt_s));

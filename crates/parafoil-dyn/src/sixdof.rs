@@ -68,7 +68,7 @@ use crate::actuator::Controls;
 use crate::aero::{AeroOutput, aerodynamics, aerodynamics_at};
 use crate::error::DynError;
 use crate::params::VehicleParams;
-use crate::rk4::{Integrable, rk4_step};
+use crate::rk4::{Integrable, rk4_step_from};
 use crate::spd6::MassFactor;
 use crate::symmetric::{XzTensor, cross_z, z_cross};
 use crate::vehicle::Vehicle;
@@ -588,16 +588,11 @@ impl SixDof {
             quat: *state.attitude.quaternion(),
             rates: state.rates_body_rad_s,
         };
-        let mut first = Some((first, r0));
-        let next = rk4_step(&kin, t_s, dt_s, |t, k| {
+        let k1 = self.eval(&kin, &r0, &d_start, &first, &mass);
+        let next = rk4_step_from(&kin, t_s, dt_s, &k1, |t, k| {
             let deflection = d_start.lerp(&d_end, (t - t_s) * inv_dt);
-            let (sample, r_nb) = match first.take() {
-                Some(s) => s,
-                None => {
-                    let r_nb = rotation_body_to_ned(&k.quat);
-                    (env.sample(t, &k.pos, &(r_nb * k.vel)), r_nb)
-                }
-            };
+            let r_nb = rotation_body_to_ned(&k.quat);
+            let sample = env.sample(t, &k.pos, &(r_nb * k.vel));
             self.eval(k, &r_nb, &deflection, &sample, &mass)
         });
         SixDofState {

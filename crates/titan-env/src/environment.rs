@@ -113,7 +113,9 @@ pub struct EnvView<'a> {
 }
 
 impl EnvSampler for EnvView<'_> {
-    #[inline]
+    // Always inlined: the integrator samples at every RK4 stage, on the critical path between
+    // one stage's derivative and the next stage's state.
+    #[inline(always)]
     fn sample(
         &self,
         t_s: f64,

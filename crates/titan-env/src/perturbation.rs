@@ -337,6 +337,43 @@ impl PerturbationConfig {
     }
 }
 
+/// A standard deviation that ramps linearly from `low` below `start_m` to `high` above
+/// `start_m + depth`, with its reciprocal depth and slope precomputed for the per-sample path
+/// (the public `sigma_m_s` methods compute the same values from the configuration).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Ramp {
+    start_m: f64,
+    inv_depth: f64,
+    low: f64,
+    high: f64,
+    slope: f64,
+}
+
+impl Ramp {
+    fn new(start_m: f64, depth_m: f64, low: f64, high: f64) -> Self {
+        Self {
+            start_m,
+            inv_depth: 1.0 / depth_m,
+            low,
+            high,
+            slope: (high - low) / depth_m,
+        }
+    }
+
+    /// Value (m/s) and altitude slope ((m/s)/m) at `alt_m` (m).
+    #[inline]
+    fn eval(&self, alt_m: f64) -> (f64, f64) {
+        let f = (alt_m - self.start_m) * self.inv_depth;
+        if f <= 0.0 {
+            (self.low, 0.0)
+        } else if f >= 1.0 {
+            (self.high, 0.0)
+        } else {
+            (self.low + f * (self.high - self.low), self.slope)
+        }
+    }
+}
+
 /// A large-scale profile drawn for one run.
 #[derive(Debug, Clone, PartialEq)]
 struct LargeScaleProfile {
@@ -347,6 +384,8 @@ struct LargeScaleProfile {
     inv_spacing: f64,
     /// Index of the last node, as a float (the lookup compares against it per sample).
     last_node: f64,
+    /// `config.sigma_m_s` in precomputed form.
+    sigma: Ramp,
 }
 
 impl LargeScaleProfile {
@@ -366,6 +405,12 @@ impl LargeScaleProfile {
         }
         Self {
             config,
+            sigma: Ramp::new(
+                config.low_layer_top_m,
+                config.transition_depth_m,
+                config.sigma_low_m_s,
+                config.sigma_aloft_m_s,
+            ),
             inv_spacing: 1.0 / config.grid_spacing_m,
             last_node: (nodes.len() - 1) as f64,
             nodes,
@@ -402,7 +447,7 @@ impl LargeScaleProfile {
     #[inline]
     fn offset_and_gradient(&self, alt_m: f64) -> (Vector3<f64>, Vector3<f64>) {
         let (x, dx) = self.unit(alt_m);
-        let (sigma, dsigma) = self.config.sigma_m_s(alt_m);
+        let (sigma, dsigma) = self.sigma.eval(alt_m);
         (
             Vector3::new(sigma * x[0], sigma * x[1], 0.0),
             Vector3::new(
@@ -426,6 +471,8 @@ struct TurbulenceState {
     ring: [[f64; 3]; TURBULENCE_HISTORY],
     /// 1 / sample_interval_s, 1/s.
     inv_interval: f64,
+    /// `config.sigma_m_s` in precomputed form.
+    sigma: Ramp,
 }
 
 impl TurbulenceState {
@@ -436,6 +483,12 @@ impl TurbulenceState {
             newest: 0,
             ring: [[0.0; 3]; TURBULENCE_HISTORY],
             inv_interval: 1.0 / config.sample_interval_s,
+            sigma: Ramp::new(
+                config.boundary_layer_depth_m,
+                config.boundary_layer_depth_m,
+                config.sigma_boundary_m_s,
+                config.sigma_aloft_m_s,
+            ),
         }
     }
 
@@ -616,7 +669,7 @@ impl WindPerturbation {
         }
         if let Some(tb) = &self.turbulence {
             let (x, _) = tb.unit(t_s);
-            let (sigma, _) = tb.config.sigma_m_s(alt_m);
+            let (sigma, _) = tb.sigma.eval(alt_m);
             w += Vector3::from(x) * sigma;
         }
         for g in &self.gusts {
@@ -636,7 +689,7 @@ impl WindPerturbation {
         }
         if let Some(tb) = &self.turbulence {
             let (x, dx) = tb.unit(t_s);
-            let (sigma, dsigma) = tb.config.sigma_m_s(alt_m);
+            let (sigma, dsigma) = tb.sigma.eval(alt_m);
             r += Vector3::from(dx) * sigma + Vector3::from(x) * (dsigma * climb_rate_m_s);
         }
         for g in &self.gusts {
@@ -664,7 +717,7 @@ impl WindPerturbation {
         }
         if let Some(tb) = &self.turbulence {
             let (x, dx) = tb.unit(t_s);
-            let (sigma, dsigma) = tb.config.sigma_m_s(alt_m);
+            let (sigma, dsigma) = tb.sigma.eval(alt_m);
             let x = Vector3::from(x);
             w += x * sigma;
             r += Vector3::from(dx) * sigma + x * (dsigma * climb_rate_m_s);
@@ -689,7 +742,7 @@ impl WindPerturbation {
     /// layer is off or not yet advanced.
     pub fn turbulence_ned_m_s(&self, t_s: f64, alt_m: f64) -> Vector3<f64> {
         self.turbulence.as_ref().map_or(Vector3::zeros(), |tb| {
-            Vector3::from(tb.unit(t_s).0) * tb.config.sigma_m_s(alt_m).0
+            Vector3::from(tb.unit(t_s).0) * tb.sigma.eval(alt_m).0
         })
     }
 
@@ -745,6 +798,38 @@ mod tests {
                 [w.x, w.y, w.z]
             })
             .collect()
+    }
+
+    #[test]
+    fn precomputed_sigma_ramps_match_the_configuration() {
+        // The per-sample ramps must give the configured sigma profiles (to rounding) on both
+        // plateaus, inside the ramps and at their ends.
+        let ls = LargeScaleConfig::default();
+        let tb = TurbulenceConfig::default();
+        let ls_ramp = Ramp::new(
+            ls.low_layer_top_m,
+            ls.transition_depth_m,
+            ls.sigma_low_m_s,
+            ls.sigma_aloft_m_s,
+        );
+        let tb_ramp = Ramp::new(
+            tb.boundary_layer_depth_m,
+            tb.boundary_layer_depth_m,
+            tb.sigma_boundary_m_s,
+            tb.sigma_aloft_m_s,
+        );
+        for z in [
+            -10.0, 0.0, 150.0, 300.0, 450.0, 600.0, 4_000.0, 5_000.0, 7_321.0, 10_000.0,
+        ] {
+            for (ramp, (v, dv)) in [(ls_ramp, ls.sigma_m_s(z)), (tb_ramp, tb.sigma_m_s(z))] {
+                let (rv, rdv) = ramp.eval(z);
+                assert!(
+                    (rv - v).abs() <= 1e-15 * v.abs().max(1.0),
+                    "{z}: {rv} vs {v}"
+                );
+                assert!((rdv - dv).abs() <= 1e-18, "{z}: {rdv} vs {dv}");
+            }
+        }
     }
 
     #[test]

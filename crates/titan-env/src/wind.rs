@@ -58,7 +58,13 @@ impl LogisticZonal {
     /// overflows: s and 1 - s stay in [0, 1] for any altitude.
     #[inline]
     fn sigmoid(&self, alt_m: f64) -> f64 {
-        let x = (alt_m - self.z0_m) / self.scale_length_m;
+        self.sigmoid_with(alt_m, 1.0 / self.scale_length_m)
+    }
+
+    /// [`Self::sigmoid`] given 1 / L (1/m): the combined value-and-gradient path divides once.
+    #[inline]
+    fn sigmoid_with(&self, alt_m: f64, inv_scale_length: f64) -> f64 {
+        let x = (alt_m - self.z0_m) * inv_scale_length;
         // exp(-|x|) <= 1: one exponential serves both halves.
         let e = crate::fastmath::exp(-x.abs());
         let inv = 1.0 / (1.0 + e);
@@ -74,8 +80,9 @@ impl LogisticZonal {
     /// d(eastward wind)/d(altitude), (m/s)/m: W300 s (1 - s) / L.
     #[inline]
     pub fn eastward_gradient(&self, alt_m: f64) -> f64 {
-        let s = self.sigmoid(alt_m);
-        self.w300_m_s * s * (1.0 - s) / self.scale_length_m
+        let inv_l = 1.0 / self.scale_length_m;
+        let s = self.sigmoid_with(alt_m, inv_l);
+        self.w300_m_s * s * (1.0 - s) * inv_l
     }
 }
 
@@ -101,14 +108,11 @@ impl WindField for LogisticZonal {
     }
     #[inline]
     fn wind_and_gradient_ned(&self, alt_m: f64) -> (Vector3<f64>, Vector3<f64>) {
-        let s = self.sigmoid(alt_m);
+        let inv_l = 1.0 / self.scale_length_m;
+        let s = self.sigmoid_with(alt_m, inv_l);
         (
             Vector3::new(0.0, self.w300_m_s * s, 0.0),
-            Vector3::new(
-                0.0,
-                self.w300_m_s * s * (1.0 - s) / self.scale_length_m,
-                0.0,
-            ),
+            Vector3::new(0.0, self.w300_m_s * s * (1.0 - s) * inv_l, 0.0),
         )
     }
 }
