@@ -82,7 +82,8 @@ def test_gil_is_released_during_monte_carlo(short):
     t = threading.Thread(target=count)
     t.start()
     start = time.perf_counter()
-    titan_sim.monte_carlo(short, runs=8, seed=1, threads=1)
+    # Enough runs to last well beyond the ticker's period (8 runs took 0.04 s by late 2026).
+    titan_sim.monte_carlo(short, runs=64, seed=1, threads=1)
     end = time.perf_counter()
     stop.set()
     t.join()
