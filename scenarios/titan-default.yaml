@@ -152,5 +152,5 @@ dispersions:
 
 integration:
   # One RK4 step per GNC tick. Justified by `cargo run --release -p titan-sim --example
-  # step_check`: halving it moves the landing point of 20 sampled runs by at most ~5 m.
+  # step_check`: halving it moves the landing point of 20 sampled runs by at most 6.4 m.
   step_s: 0.1

@@ -614,7 +614,7 @@ impl Default for DrogueFile {
 #[serde(deny_unknown_fields, default)]
 pub struct IntegrationFile {
     /// Fixed RK4 step of the 6-DOF dynamics, s (default 0.1: one step per GNC tick; on 20
-    /// sampled runs of the default campaign the landing point moves at most ~5 m when it is
+    /// sampled runs of the default campaign the landing point moves at most 6.4 m when it is
     /// halved, see `examples/step_check.rs`).
     pub step_s: Positive,
 }
