@@ -35,7 +35,7 @@ pub fn norm2(a: f64, b: f64) -> f64 {
 /// (`from_north_m`, `from_east_m`) (all m).
 #[inline]
 pub fn bearing_rad(from_north_m: f64, from_east_m: f64, to_north_m: f64, to_east_m: f64) -> f64 {
-    (to_east_m - from_east_m).atan2(to_north_m - from_north_m)
+    titan_env::fastmath::atan2(to_east_m - from_east_m, to_north_m - from_north_m)
 }
 
 /// Air heading (rad) that makes the ground track follow `course_rad` (rad) with horizontal
@@ -49,7 +49,7 @@ pub fn wind_corrected_heading(
     wind_north_m_s: f64,
     wind_east_m_s: f64,
 ) -> f64 {
-    let (sc, cc) = course_rad.sin_cos();
+    let (sc, cc) = titan_env::fastmath::sin_cos(course_rad);
     // Wind component to the right of the course.
     let w_cross = -wind_north_m_s * sc + wind_east_m_s * cc;
     let s = if air_speed_m_s > 0.0 {
@@ -57,7 +57,7 @@ pub fn wind_corrected_heading(
     } else {
         0.0
     };
-    wrap_pi(course_rad - s.asin())
+    wrap_pi(course_rad - titan_env::fastmath::asin(s))
 }
 
 /// Ground speed along `course_rad` (m/s) when flying the wind-corrected heading for that course
@@ -70,7 +70,7 @@ pub fn ground_speed_along(
     wind_north_m_s: f64,
     wind_east_m_s: f64,
 ) -> f64 {
-    let (sc, cc) = course_rad.sin_cos();
+    let (sc, cc) = titan_env::fastmath::sin_cos(course_rad);
     let w_cross = -wind_north_m_s * sc + wind_east_m_s * cc;
     let w_along = wind_north_m_s * cc + wind_east_m_s * sc;
     (air_speed_m_s * air_speed_m_s - w_cross * w_cross)

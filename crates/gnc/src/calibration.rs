@@ -147,7 +147,7 @@ impl GlideCalibration {
         let a = dt_s / (c.time_constant_s + dt_s);
         let p = &self.nominal;
         let g_eff = p.effective_gravity_m_s2(rho, gravity_m_s2);
-        let (sin_g, cos_g) = gamma.sin_cos();
+        let (sin_g, cos_g) = titan_env::fastmath::sin_cos(gamma);
         let ratio = (-g_eff * sin_g - v_dot) / (g_eff * cos_g);
         let cr = 2.0 * p.mass_kg * g_eff / (rho * p.area_m2 * v * v);
         let (r0, c0) = (p.cd / p.cl, p.cl.hypot(p.cd));

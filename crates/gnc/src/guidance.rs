@@ -121,7 +121,7 @@ impl WindPrior {
             Self::Logistic {
                 toward_azimuth_rad, ..
             } => {
-                let (s, c) = toward_azimuth_rad.sin_cos();
+                let (s, c) = titan_env::fastmath::sin_cos(toward_azimuth_rad);
                 [c, s]
             }
         }
@@ -781,7 +781,7 @@ impl PlanningModel<'_> {
         let want = (altitude_m / cfg.glide_integration_spacing_m).ceil() as usize;
         let n = (want + want % 2).clamp(2, cfg.glide_integration_steps);
         let dh = altitude_m / n as f64;
-        let (sc, cc) = course_rad.sin_cos();
+        let (sc, cc) = titan_env::fastmath::sin_cos(course_rad);
         let f = |h: f64| {
             let s = self.glide_speeds(h);
             let w = self.wind.wind_ne(h);
@@ -941,7 +941,7 @@ impl Loiter {
             un * cfg.loiter_centre_distance_m,
             ue * cfg.loiter_centre_distance_m,
         );
-        let (sc, cc) = course_rad.sin_cos();
+        let (sc, cc) = titan_env::fastmath::sin_cos(course_rad);
         let cross = cc * (ce - east_m) - sc * (cn - north_m);
         Self {
             centre_north_m: cn,
@@ -962,7 +962,7 @@ impl Loiter {
     pub fn course_rad(&self, north_m: f64, east_m: f64, radius_m: f64) -> f64 {
         let (dn, de) = (north_m - self.centre_north_m, east_m - self.centre_east_m);
         let rho = norm2(dn, de);
-        let theta = de.atan2(dn);
+        let theta = titan_env::fastmath::atan2(de, dn);
         let s = if self.clockwise { 1.0 } else { -1.0 };
         let alpha = ((rho - radius_m) / radius_m).atan();
         wrap_pi(theta + s * (FRAC_PI_2 + alpha))
@@ -1043,7 +1043,7 @@ impl Weave {
                 let vg = model.glide_speeds(altitude_m).horizontal_m_s + norm2(w[0], w[1]);
                 let sin_max = 0.5 * model.max_turn_rate_rad_s(altitude_m) * d / vg;
                 if sin_max < 1.0 {
-                    theta = theta.min(sin_max.asin());
+                    theta = theta.min(titan_env::fastmath::asin(sin_max));
                 }
             }
         }
@@ -1075,7 +1075,7 @@ impl Weave {
             0.0
         };
         if theta > 0.0 {
-            let (sa, ca) = self.approach_course_rad.sin_cos();
+            let (sa, ca) = titan_env::fastmath::sin_cos(self.approach_course_rad);
             let y = -north_m * sa + east_m * ca;
             // The corridor narrows toward the final straight so the vehicle arrives there near
             // the approach line, but never below one turn diameter (two turn radii): a reversal

@@ -42,8 +42,8 @@ impl QuasiSteadyState {
     pub fn ground_course_in(&self, air: &AirSample) -> f64 {
         let vh = air.speeds.horizontal_m_s;
         let w = air.wind_ne_m_s;
-        let (s, c) = self.heading_rad.sin_cos();
-        (vh * s + w[1]).atan2(vh * c + w[0])
+        let (s, c) = titan_env::fastmath::sin_cos(self.heading_rad);
+        titan_env::fastmath::atan2(vh * s + w[1], vh * c + w[0])
     }
 
     /// The state after `dt_s` (s) flying toward the desired air heading `desired_heading_rad`
@@ -96,7 +96,7 @@ impl QuasiSteadyState {
         let h_mid = h + dh_mid;
         let (w0, dw) = (air.wind_ne_m_s, air.wind_gradient_ne);
         let w = [w0[0] + dw[0] * dh_mid, w0[1] + dw[1] * dh_mid];
-        let (sc, cc) = chi_mid.sin_cos();
+        let (sc, cc) = titan_env::fastmath::sin_cos(chi_mid);
         let vn = sp.horizontal_m_s * cc + w[0];
         let ve = sp.horizontal_m_s * sc + w[1];
         let r = MEAN_RADIUS_M + h_mid;

@@ -51,7 +51,7 @@ impl TruthSample {
     ) -> Self {
         let v = air_velocity_ned_m_s.norm();
         let gamma = if v > 0.0 {
-            (-air_velocity_ned_m_s.z / v).clamp(-1.0, 1.0).asin()
+            titan_env::fastmath::asin((-air_velocity_ned_m_s.z / v).clamp(-1.0, 1.0))
         } else {
             0.0
         };
@@ -61,7 +61,7 @@ impl TruthSample {
             velocity_ned_m_s,
             airspeed_m_s: v,
             flight_path_angle_rad: gamma,
-            heading_rad: air_velocity_ned_m_s.y.atan2(air_velocity_ned_m_s.x),
+            heading_rad: titan_env::fastmath::atan2(air_velocity_ned_m_s.y, air_velocity_ned_m_s.x),
             altitude_m: titan_env::frame::altitude_m(&position_ned_m),
             density_kg_m3,
             air_velocity_ned_m_s,
@@ -83,8 +83,8 @@ impl TruthSample {
 /// `chi` (rad): `V (cos g cos chi, cos g sin chi, -sin g)`.
 #[inline]
 pub fn air_velocity(v: f64, gamma: f64, chi: f64) -> Vector3<f64> {
-    let (sg, cg) = gamma.sin_cos();
-    let (sc, cc) = chi.sin_cos();
+    let (sg, cg) = titan_env::fastmath::sin_cos(gamma);
+    let (sc, cc) = titan_env::fastmath::sin_cos(chi);
     Vector3::new(v * cg * cc, v * cg * sc, -v * sg)
 }
 

@@ -671,7 +671,7 @@ impl Gnc {
         let (n, e, h) = (self.nav.north_m(), self.nav.east_m(), self.nav.altitude_m());
         let w = self.wind.estimate();
         let v = m.velocity_ned_m_s;
-        let course = v.y.atan2(v.x);
+        let course = titan_env::fastmath::atan2(v.y, v.x);
         let d = norm2(n, e);
 
         if let Some(reason) = self.replan_reason(t, n, e, h) {

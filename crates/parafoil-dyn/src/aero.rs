@@ -162,45 +162,7 @@ pub(crate) fn aerodynamics_at(
     }
 }
 
-/// Arc tangent, rad, to within 2 ulp: Moshier's Cephes `atan` (range reduction at tan(3 pi/8)
-/// and 0.66, then a degree 4/5 rational approximation in x^2). Inlined because it sits on the
-/// derivative's critical path, where the libm call costs about twice as much.
-#[inline]
-pub(crate) fn atan(x: f64) -> f64 {
-    const T3P8: f64 = 2.414_213_562_373_095; // tan(3 pi / 8)
-    const MOREBITS: f64 = 6.123_233_995_736_766e-17;
-    const P: [f64; 5] = [
-        -8.750_608_600_031_904e-1,
-        -1.615_753_718_733_365e1,
-        -7.500_855_792_314_705e1,
-        -1.228_866_684_490_136_2e2,
-        -6.485_021_904_942_025e1,
-    ];
-    const Q: [f64; 5] = [
-        2.485_846_490_142_306_3e1,
-        1.650_270_098_316_988_6e2,
-        4.328_810_604_912_903e2,
-        4.853_903_996_359_137e2,
-        1.945_506_571_482_614e2,
-    ];
-    let a = x.abs();
-    let (base, t, extra) = if a > T3P8 {
-        (std::f64::consts::FRAC_PI_2, -1.0 / a, MOREBITS)
-    } else if a <= 0.66 {
-        (0.0, a, 0.0)
-    } else {
-        (
-            std::f64::consts::FRAC_PI_4,
-            (a - 1.0) / (a + 1.0),
-            0.5 * MOREBITS,
-        )
-    };
-    let z = t * t;
-    let p = (((P[0] * z + P[1]) * z + P[2]) * z + P[3]) * z + P[4];
-    let q = ((((z + Q[0]) * z + Q[1]) * z + Q[2]) * z + Q[3]) * z + Q[4];
-    let r = base + (t * (z * p / q) + t + extra);
-    r.copysign(x)
-}
+pub(crate) use titan_env::fastmath::atan;
 
 #[cfg(test)]
 mod tests {
