@@ -185,9 +185,10 @@ fn print_table(summary: &Summary, rows: &[RunRow], out: &Path) -> std::io::Resul
     if let Some(t) = &summary.timing {
         writeln!(
             o,
-            "  timing          {:.1} s wall on {} threads, {:.1} ms CPU per run (p95 {:.1} ms), parallel efficiency {:.0}%",
+            "  timing          {:.1} s wall on {} thread{}, {:.1} ms CPU per run (p95 {:.1} ms), parallel efficiency {:.0}%",
             t.wall_s,
             t.threads,
+            if t.threads == 1 { "" } else { "s" },
             t.cpu_per_run_mean_s * 1e3,
             t.cpu_per_run_p95_s * 1e3,
             t.parallel_efficiency * 100.0
