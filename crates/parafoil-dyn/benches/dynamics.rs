@@ -65,20 +65,22 @@ fn derivative(bencher: divan::Bencher) {
     });
 }
 
+/// Times one RK4 step of `dt_s` from the setup state, with a turning, braked command.
+fn bench_step<E: EnvSampler>(
+    bencher: divan::Bencher,
+    model: &SixDof,
+    dt_s: f64,
+    t_s: f64,
+    env: &E,
+) {
+    let (_, s) = setup();
+    let cmd = Controls::new(0.3, 0.1);
+    bencher.bench_local(|| model.step(black_box(&s), black_box(&cmd), t_s, dt_s, black_box(env)));
+}
+
 #[divan::bench(sample_count = 200, sample_size = 500)]
 fn rk4_step(bencher: divan::Bencher) {
-    let (model, s) = setup();
-    let env = BenchEnv;
-    let cmd = Controls::new(0.3, 0.1);
-    bencher.bench_local(|| {
-        model.step(
-            black_box(&s),
-            black_box(&cmd),
-            0.0,
-            DEFAULT_STEP_S,
-            black_box(&env),
-        )
-    });
+    bench_step(bencher, &setup().0, DEFAULT_STEP_S, 0.0, &BenchEnv);
 }
 
 /// One sample of the inline environment (two exponentials, a square root, two divisions).
@@ -101,37 +103,17 @@ fn mass_matrix_factor(bencher: divan::Bencher) {
 /// four realistic environment samples.
 #[divan::bench(sample_count = 200, sample_size = 500)]
 fn rk4_step_uniform_env(bencher: divan::Bencher) {
-    let (model, s) = setup();
     let env = titan_env::UniformEnv::new(3.5, 1.34, Vector3::new(0.0, 3.0, 0.0));
-    let cmd = Controls::new(0.3, 0.1);
-    bencher.bench_local(|| {
-        model.step(
-            black_box(&s),
-            black_box(&cmd),
-            0.0,
-            DEFAULT_STEP_S,
-            black_box(&env),
-        )
-    });
+    bench_step(bencher, &setup().0, DEFAULT_STEP_S, 0.0, &env);
 }
 
 /// One step in titan-env's nominal environment (exponential atmosphere, inverse-square gravity,
 /// logistic wind), at the scenario's default step of 0.1 s.
 #[divan::bench(sample_count = 200, sample_size = 500)]
 fn rk4_step_titan_env(bencher: divan::Bencher) {
-    let (model, s) = setup();
     let env = titan_env::Environment::nominal();
-    let cmd = Controls::new(0.3, 0.1);
-    let model = model.with_step_s(SCENARIO_STEP_S);
-    bencher.bench_local(|| {
-        model.step(
-            black_box(&s),
-            black_box(&cmd),
-            12.34,
-            SCENARIO_STEP_S,
-            &env.sampler(None),
-        )
-    });
+    let model = setup().0.with_step_s(SCENARIO_STEP_S);
+    bench_step(bencher, &model, SCENARIO_STEP_S, 12.34, &env.sampler(None));
 }
 
 /// The same with the default scenario's perturbations: large-scale wind profile and Dryden
@@ -139,7 +121,6 @@ fn rk4_step_titan_env(bencher: divan::Bencher) {
 #[divan::bench(sample_count = 200, sample_size = 500)]
 fn rk4_step_titan_env_perturbed(bencher: divan::Bencher) {
     use rand::SeedableRng;
-    let (model, s) = setup();
     let env = titan_env::Environment::nominal();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
     let mut pert =
@@ -147,17 +128,14 @@ fn rk4_step_titan_env_perturbed(bencher: divan::Bencher) {
             .unwrap();
     pert.advance(0.0, 6.0, 10_000.0, &mut rng);
     pert.advance(12.5, 6.0, 10_000.0, &mut rng);
-    let cmd = Controls::new(0.3, 0.1);
-    let model = model.with_step_s(SCENARIO_STEP_S);
-    bencher.bench_local(|| {
-        model.step(
-            black_box(&s),
-            black_box(&cmd),
-            12.34,
-            SCENARIO_STEP_S,
-            &env.sampler(Some(&pert)),
-        )
-    });
+    let model = setup().0.with_step_s(SCENARIO_STEP_S);
+    bench_step(
+        bencher,
+        &model,
+        SCENARIO_STEP_S,
+        12.34,
+        &env.sampler(Some(&pert)),
+    );
 }
 
 /// The scenario files' default integration step, s (`integration.step_s`).

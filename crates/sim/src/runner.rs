@@ -393,23 +393,21 @@ pub fn fly<O: Observer + ?Sized>(
         }
     };
 
-    // Airspeed setting the AR(1) coefficient of the next turbulence draws: the latest sampled
-    // one (one step old when the clock is extended, before the new sample exists).
+    // Airspeed setting the AR(1) coefficient of the next turbulence draws (extend_and_sample).
     let mut turbulence_airspeed = airspeed0;
     loop {
-        // Extend the turbulence over this step first, so the tick's sample (the sensors' truth
-        // and the first RK4 stage) carries the rate of the interval being integrated.
-        perturbation.advance(
-            t + h,
-            turbulence_airspeed,
-            frame::altitude_m(&state.position_ned_m),
-            &mut turbulence_rng,
-        );
         // GNC tick on the current truth.
         let v_ned = state.velocity_ned_m_s();
-        let sampler = env.sampler(Some(&perturbation));
-        let here = sampler.sample(t, &state.position_ned_m, &v_ned);
-        turbulence_airspeed = (v_ned - here.wind_ned_m_s).norm();
+        let here = extend_and_sample(
+            env,
+            &mut perturbation,
+            &mut turbulence_rng,
+            &mut turbulence_airspeed,
+            t,
+            h,
+            &state.position_ned_m,
+            &v_ned,
+        );
         let truth = TruthSample::from_air_velocity(
             t,
             state.position_ned_m,
@@ -454,13 +452,16 @@ pub fn fly<O: Observer + ?Sized>(
             let first = if substep == 0 {
                 here
             } else {
-                perturbation.advance(t + h, turbulence_airspeed, alt_before, &mut turbulence_rng);
-                let v = state.velocity_ned_m_s();
-                let s = env
-                    .sampler(Some(&perturbation))
-                    .sample(t, &state.position_ned_m, &v);
-                turbulence_airspeed = (v - s.wind_ned_m_s).norm();
-                s
+                extend_and_sample(
+                    env,
+                    &mut perturbation,
+                    &mut turbulence_rng,
+                    &mut turbulence_airspeed,
+                    t,
+                    h,
+                    &state.position_ned_m,
+                    &state.velocity_ned_m_s(),
+                )
             };
             let next = model.step_from(
                 &state,
@@ -573,6 +574,34 @@ pub fn fly<O: Observer + ?Sized>(
             ));
         }
     }
+}
+
+/// Extends the turbulence over the step [t, t + h] first, so the sample taken at t (the
+/// sensors' truth and the first RK4 stage) carries the rate of the interval being integrated;
+/// the AR(1) coefficient of new draws uses the latest sampled airspeed (`airspeed_m_s`, one
+/// step old), which this sample then updates.
+#[allow(clippy::too_many_arguments)]
+fn extend_and_sample(
+    env: &titan_env::Environment,
+    perturbation: &mut WindPerturbation,
+    turbulence_rng: &mut ChaCha8Rng,
+    airspeed_m_s: &mut f64,
+    t: f64,
+    h: f64,
+    position_ned_m: &Vector3<f64>,
+    velocity_ned_m_s: &Vector3<f64>,
+) -> EnvSample {
+    perturbation.advance(
+        t + h,
+        *airspeed_m_s,
+        frame::altitude_m(position_ned_m),
+        turbulence_rng,
+    );
+    let sample = env
+        .sampler(Some(perturbation))
+        .sample(t, position_ned_m, velocity_ned_m_s);
+    *airspeed_m_s = (velocity_ned_m_s - sample.wind_ned_m_s).norm();
+    sample
 }
 
 /// The result of a run whose drogue stage never reached parafoil deployment.

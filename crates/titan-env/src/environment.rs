@@ -236,12 +236,6 @@ mod tests {
             assert!(err < 1e-6, "t {t}: fd {fd} vs {}", s.wind_rate_ned_m_s2);
             assert!(s.wind_rate_ned_m_s2.norm() > 1e-3);
         }
-        // The one-pass offset and rate are the separate calls' values.
-        for t in [0.0, 1.234, 3.9, 4.0, 7.5] {
-            let (o, r) = pert.offset_and_rate_ned(t, 8_100.0, -6.0);
-            assert_eq!(o, pert.offset_ned_m_s(t, 8_100.0));
-            assert_eq!(r, pert.offset_rate_ned_m_s2(t, 8_100.0, -6.0));
-        }
         // The perturbed wind is the mean plus the offset at the sampled altitude.
         let t = 2.0;
         let p = p0 + v * t;

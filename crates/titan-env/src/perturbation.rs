@@ -117,15 +117,17 @@ impl LargeScaleConfig {
     /// derivative with respect to altitude, (m/s)/m.
     #[inline]
     pub fn sigma_m_s(&self, alt_m: f64) -> (f64, f64) {
-        let f = (alt_m - self.low_layer_top_m) / self.transition_depth_m;
-        if f <= 0.0 {
-            (self.sigma_low_m_s, 0.0)
-        } else if f >= 1.0 {
-            (self.sigma_aloft_m_s, 0.0)
-        } else {
-            let d = self.sigma_aloft_m_s - self.sigma_low_m_s;
-            (self.sigma_low_m_s + f * d, d / self.transition_depth_m)
-        }
+        self.sigma_ramp().eval(alt_m)
+    }
+
+    /// The sigma profile in the form the per-sample path evaluates.
+    fn sigma_ramp(&self) -> Ramp {
+        Ramp::new(
+            self.low_layer_top_m,
+            self.transition_depth_m,
+            self.sigma_low_m_s,
+            self.sigma_aloft_m_s,
+        )
     }
 }
 
@@ -212,14 +214,18 @@ impl TurbulenceConfig {
     /// respect to altitude, (m/s)/m.
     #[inline]
     pub fn sigma_m_s(&self, alt_m: f64) -> (f64, f64) {
-        let f = self.blend(alt_m);
-        let d = self.sigma_aloft_m_s - self.sigma_boundary_m_s;
-        let slope = if f > 0.0 && f < 1.0 {
-            d / self.boundary_layer_depth_m
-        } else {
-            0.0
-        };
-        (self.sigma_boundary_m_s + f * d, slope)
+        self.sigma_ramp().eval(alt_m)
+    }
+
+    /// The sigma profile (boundary-layer value up to h_bl, the aloft value from 2 h_bl) in the
+    /// form the per-sample path evaluates.
+    fn sigma_ramp(&self) -> Ramp {
+        Ramp::new(
+            self.boundary_layer_depth_m,
+            self.boundary_layer_depth_m,
+            self.sigma_boundary_m_s,
+            self.sigma_aloft_m_s,
+        )
     }
 
     /// Length scales `[north, east, down]`, m, at altitude `alt_m` (m).
@@ -338,8 +344,8 @@ impl PerturbationConfig {
 }
 
 /// A standard deviation that ramps linearly from `low` below `start_m` to `high` above
-/// `start_m + depth`, with its reciprocal depth and slope precomputed for the per-sample path
-/// (the public `sigma_m_s` methods compute the same values from the configuration).
+/// `start_m + depth`, with its reciprocal depth and slope precomputed: built once per run for
+/// the per-sample path, and behind the configurations' public `sigma_m_s`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Ramp {
     start_m: f64,
@@ -405,12 +411,7 @@ impl LargeScaleProfile {
         }
         Self {
             config,
-            sigma: Ramp::new(
-                config.low_layer_top_m,
-                config.transition_depth_m,
-                config.sigma_low_m_s,
-                config.sigma_aloft_m_s,
-            ),
+            sigma: config.sigma_ramp(),
             inv_spacing: 1.0 / config.grid_spacing_m,
             last_node: (nodes.len() - 1) as f64,
             nodes,
@@ -483,12 +484,7 @@ impl TurbulenceState {
             newest: 0,
             ring: [[0.0; 3]; TURBULENCE_HISTORY],
             inv_interval: 1.0 / config.sample_interval_s,
-            sigma: Ramp::new(
-                config.boundary_layer_depth_m,
-                config.boundary_layer_depth_m,
-                config.sigma_boundary_m_s,
-                config.sigma_aloft_m_s,
-            ),
+            sigma: config.sigma_ramp(),
         }
     }
 
@@ -663,19 +659,7 @@ impl WindPerturbation {
     /// Sum of all perturbation layers, m/s, NED, at time `t_s` (s) and altitude `alt_m` (m).
     #[inline]
     pub fn offset_ned_m_s(&self, t_s: f64, alt_m: f64) -> Vector3<f64> {
-        let mut w = Vector3::zeros();
-        if let Some(ls) = &self.large_scale {
-            w += ls.offset_and_gradient(alt_m).0;
-        }
-        if let Some(tb) = &self.turbulence {
-            let (x, _) = tb.unit(t_s);
-            let (sigma, _) = tb.sigma.eval(alt_m);
-            w += Vector3::from(x) * sigma;
-        }
-        for g in &self.gusts {
-            w += g.wind_ned_m_s(t_s);
-        }
-        w
+        self.offset_and_rate_ned(t_s, alt_m, 0.0).0
     }
 
     /// Total time derivative of [`offset_ned_m_s`](Self::offset_ned_m_s), m/s^2, NED, along a
@@ -683,24 +667,12 @@ impl WindPerturbation {
     /// time rate plus altitude gradient times climb rate.
     #[inline]
     pub fn offset_rate_ned_m_s2(&self, t_s: f64, alt_m: f64, climb_rate_m_s: f64) -> Vector3<f64> {
-        let mut r = Vector3::zeros();
-        if let Some(ls) = &self.large_scale {
-            r += ls.offset_and_gradient(alt_m).1 * climb_rate_m_s;
-        }
-        if let Some(tb) = &self.turbulence {
-            let (x, dx) = tb.unit(t_s);
-            let (sigma, dsigma) = tb.sigma.eval(alt_m);
-            r += Vector3::from(dx) * sigma + Vector3::from(x) * (dsigma * climb_rate_m_s);
-        }
-        for g in &self.gusts {
-            r += g.rate_ned_m_s2(t_s);
-        }
-        r
+        self.offset_and_rate_ned(t_s, alt_m, climb_rate_m_s).1
     }
 
     /// Both [`offset_ned_m_s`](Self::offset_ned_m_s) and
     /// [`offset_rate_ned_m_s2`](Self::offset_rate_ned_m_s2) (m/s and m/s^2, NED) in one pass
-    /// over the layers: the same values, each layer located once.
+    /// over the layers, each located once: what an environment sample evaluates.
     #[inline]
     pub fn offset_and_rate_ned(
         &self,
@@ -801,34 +773,28 @@ mod tests {
     }
 
     #[test]
-    fn precomputed_sigma_ramps_match_the_configuration() {
-        // The per-sample ramps must give the configured sigma profiles (to rounding) on both
-        // plateaus, inside the ramps and at their ends.
+    fn sigma_ramps_by_hand() {
+        // Large scale: 0.75 m/s up to 5 km, 2 m/s from 10 km, linear between: at 7.5 km
+        // 0.75 + 0.5 x 1.25 = 1.375 m/s, slope 1.25 / 5000 = 2.5e-4 (m/s)/m. Turbulence:
+        // 0.1 m/s up to h_bl = 300 m, 0.3 m/s from 600 m: at 450 m 0.2 m/s, slope 0.2 / 300.
         let ls = LargeScaleConfig::default();
         let tb = TurbulenceConfig::default();
-        let ls_ramp = Ramp::new(
-            ls.low_layer_top_m,
-            ls.transition_depth_m,
-            ls.sigma_low_m_s,
-            ls.sigma_aloft_m_s,
-        );
-        let tb_ramp = Ramp::new(
-            tb.boundary_layer_depth_m,
-            tb.boundary_layer_depth_m,
-            tb.sigma_boundary_m_s,
-            tb.sigma_aloft_m_s,
-        );
-        for z in [
-            -10.0, 0.0, 150.0, 300.0, 450.0, 600.0, 4_000.0, 5_000.0, 7_321.0, 10_000.0,
-        ] {
-            for (ramp, (v, dv)) in [(ls_ramp, ls.sigma_m_s(z)), (tb_ramp, tb.sigma_m_s(z))] {
-                let (rv, rdv) = ramp.eval(z);
-                assert!(
-                    (rv - v).abs() <= 1e-15 * v.abs().max(1.0),
-                    "{z}: {rv} vs {v}"
-                );
-                assert!((rdv - dv).abs() <= 1e-18, "{z}: {rdv} vs {dv}");
-            }
+        let cases = [
+            (ls.sigma_m_s(-10.0), (0.75, 0.0)),
+            (ls.sigma_m_s(5_000.0), (0.75, 0.0)),
+            (ls.sigma_m_s(7_500.0), (1.375, 2.5e-4)),
+            (ls.sigma_m_s(10_000.0), (2.0, 0.0)),
+            (ls.sigma_m_s(60_000.0), (2.0, 0.0)),
+            (tb.sigma_m_s(0.0), (0.1, 0.0)),
+            (tb.sigma_m_s(300.0), (0.1, 0.0)),
+            (tb.sigma_m_s(450.0), (0.2, 0.2 / 300.0)),
+            (tb.sigma_m_s(600.0), (0.3, 0.0)),
+        ];
+        for ((v, dv), (ev, edv)) in cases {
+            assert!(
+                (v - ev).abs() < 1e-14 && (dv - edv).abs() < 1e-18,
+                "{v} {dv} vs {ev} {edv}"
+            );
         }
     }
 

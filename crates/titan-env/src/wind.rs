@@ -9,18 +9,23 @@ use nalgebra::Vector3;
 use crate::error::{EnvError, check_finite, check_positive};
 
 /// A mean wind field that depends on altitude only.
+///
+/// Implementors provide the value and the gradient together (one exponential or one table
+/// search serves both on the sampling hot path); the single-quantity methods derive from it.
 pub trait WindField {
-    /// Mean wind velocity, m/s, NED, at altitude `alt_m` (m above the reference sphere).
-    fn wind_ned_m_s(&self, alt_m: f64) -> Vector3<f64>;
-    /// Derivative of [`WindField::wind_ned_m_s`] with respect to altitude, (m/s)/m, NED.
-    /// Multiply by the climb rate to get the wind rate seen by a moving vehicle.
-    fn wind_gradient_ned(&self, alt_m: f64) -> Vector3<f64>;
-    /// Both [`WindField::wind_ned_m_s`] and [`WindField::wind_gradient_ned`] at `alt_m` (m),
-    /// m/s and (m/s)/m, NED: the same values, sharing the work (one exponential or one table
-    /// search) on the sampling hot path.
+    /// Mean wind velocity, m/s, NED, and its derivative with respect to altitude, (m/s)/m,
+    /// NED, at altitude `alt_m` (m above the reference sphere). Multiply the gradient by the
+    /// climb rate to get the wind rate seen by a moving vehicle.
+    fn wind_and_gradient_ned(&self, alt_m: f64) -> (Vector3<f64>, Vector3<f64>);
+    /// Mean wind velocity, m/s, NED, at altitude `alt_m` (m).
     #[inline]
-    fn wind_and_gradient_ned(&self, alt_m: f64) -> (Vector3<f64>, Vector3<f64>) {
-        (self.wind_ned_m_s(alt_m), self.wind_gradient_ned(alt_m))
+    fn wind_ned_m_s(&self, alt_m: f64) -> Vector3<f64> {
+        self.wind_and_gradient_ned(alt_m).0
+    }
+    /// Derivative of [`WindField::wind_ned_m_s`] with respect to altitude, (m/s)/m, NED.
+    #[inline]
+    fn wind_gradient_ned(&self, alt_m: f64) -> Vector3<f64> {
+        self.wind_and_gradient_ned(alt_m).1
     }
 }
 
@@ -54,35 +59,30 @@ impl LogisticZonal {
         })
     }
 
-    /// The logistic sigmoid s = 1 / (1 + exp((z0 - z)/L)), computed so that exp never
-    /// overflows: s and 1 - s stay in [0, 1] for any altitude.
+    /// Eastward wind speed, m/s, and its altitude derivative, (m/s)/m, W300 s (1 - s) / L, at
+    /// altitude `alt_m` (m), with the sigmoid s = 1 / (1 + exp((z0 - z)/L)) computed so that
+    /// exp never overflows: s and 1 - s stay in [0, 1] for any altitude.
     #[inline]
-    fn sigmoid(&self, alt_m: f64) -> f64 {
-        self.sigmoid_with(alt_m, 1.0 / self.scale_length_m)
-    }
-
-    /// [`Self::sigmoid`] given 1 / L (1/m): the combined value-and-gradient path divides once.
-    #[inline]
-    fn sigmoid_with(&self, alt_m: f64, inv_scale_length: f64) -> f64 {
-        let x = (alt_m - self.z0_m) * inv_scale_length;
+    pub fn eastward_and_gradient(&self, alt_m: f64) -> (f64, f64) {
+        let inv_l = 1.0 / self.scale_length_m;
+        let x = (alt_m - self.z0_m) * inv_l;
         // exp(-|x|) <= 1: one exponential serves both halves.
         let e = crate::fastmath::exp(-x.abs());
         let inv = 1.0 / (1.0 + e);
-        if x >= 0.0 { inv } else { e * inv }
+        let s = if x >= 0.0 { inv } else { e * inv };
+        (self.w300_m_s * s, self.w300_m_s * s * (1.0 - s) * inv_l)
     }
 
     /// Eastward wind speed, m/s, at altitude `alt_m` (m).
     #[inline]
     pub fn eastward_m_s(&self, alt_m: f64) -> f64 {
-        self.w300_m_s * self.sigmoid(alt_m)
+        self.eastward_and_gradient(alt_m).0
     }
 
-    /// d(eastward wind)/d(altitude), (m/s)/m: W300 s (1 - s) / L.
+    /// d(eastward wind)/d(altitude), (m/s)/m.
     #[inline]
     pub fn eastward_gradient(&self, alt_m: f64) -> f64 {
-        let inv_l = 1.0 / self.scale_length_m;
-        let s = self.sigmoid_with(alt_m, inv_l);
-        self.w300_m_s * s * (1.0 - s) * inv_l
+        self.eastward_and_gradient(alt_m).1
     }
 }
 
@@ -99,21 +99,9 @@ impl Default for LogisticZonal {
 
 impl WindField for LogisticZonal {
     #[inline]
-    fn wind_ned_m_s(&self, alt_m: f64) -> Vector3<f64> {
-        Vector3::new(0.0, self.eastward_m_s(alt_m), 0.0)
-    }
-    #[inline]
-    fn wind_gradient_ned(&self, alt_m: f64) -> Vector3<f64> {
-        Vector3::new(0.0, self.eastward_gradient(alt_m), 0.0)
-    }
-    #[inline]
     fn wind_and_gradient_ned(&self, alt_m: f64) -> (Vector3<f64>, Vector3<f64>) {
-        let inv_l = 1.0 / self.scale_length_m;
-        let s = self.sigmoid_with(alt_m, inv_l);
-        (
-            Vector3::new(0.0, self.w300_m_s * s, 0.0),
-            Vector3::new(0.0, self.w300_m_s * s * (1.0 - s) * inv_l, 0.0),
-        )
+        let (w, g) = self.eastward_and_gradient(alt_m);
+        (Vector3::new(0.0, w, 0.0), Vector3::new(0.0, g, 0.0))
     }
 }
 
@@ -260,28 +248,6 @@ impl TabulatedWind {
 
 impl WindField for TabulatedWind {
     #[inline]
-    fn wind_ned_m_s(&self, alt_m: f64) -> Vector3<f64> {
-        match self.locate(alt_m) {
-            Ok((i, dz)) => {
-                let r = &self.rows[i];
-                let (sn, se) = self.slopes[i];
-                Vector3::new(r.north_m_s + sn * dz, r.east_m_s + se * dz, 0.0)
-            }
-            Err(i) => Vector3::new(self.rows[i].north_m_s, self.rows[i].east_m_s, 0.0),
-        }
-    }
-    #[inline]
-    fn wind_gradient_ned(&self, alt_m: f64) -> Vector3<f64> {
-        match self.locate(alt_m) {
-            Ok((i, dz)) => {
-                let (sn, se) = self.slopes[i];
-                // `dz * 0` keeps NaN altitudes NaN.
-                Vector3::new(sn + dz * 0.0, se + dz * 0.0, 0.0)
-            }
-            Err(_) => Vector3::zeros(),
-        }
-    }
-    #[inline]
     fn wind_and_gradient_ned(&self, alt_m: f64) -> (Vector3<f64>, Vector3<f64>) {
         match self.locate(alt_m) {
             Ok((i, dz)) => {
@@ -289,6 +255,7 @@ impl WindField for TabulatedWind {
                 let (sn, se) = self.slopes[i];
                 (
                     Vector3::new(r.north_m_s + sn * dz, r.east_m_s + se * dz, 0.0),
+                    // `dz * 0` keeps NaN altitudes NaN.
                     Vector3::new(sn + dz * 0.0, se + dz * 0.0, 0.0),
                 )
             }
@@ -346,23 +313,6 @@ impl WindModel {
 
 impl WindField for WindModel {
     #[inline]
-    fn wind_ned_m_s(&self, alt_m: f64) -> Vector3<f64> {
-        let base = match &self.profile {
-            WindProfile::Calm => Vector3::zeros(),
-            WindProfile::Logistic(m) => m.wind_ned_m_s(alt_m),
-            WindProfile::Table(m) => m.wind_ned_m_s(alt_m),
-        };
-        base + Vector3::new(self.meridional_m_s, 0.0, 0.0)
-    }
-    #[inline]
-    fn wind_gradient_ned(&self, alt_m: f64) -> Vector3<f64> {
-        match &self.profile {
-            WindProfile::Calm => Vector3::zeros(),
-            WindProfile::Logistic(m) => m.wind_gradient_ned(alt_m),
-            WindProfile::Table(m) => m.wind_gradient_ned(alt_m),
-        }
-    }
-    #[inline]
     fn wind_and_gradient_ned(&self, alt_m: f64) -> (Vector3<f64>, Vector3<f64>) {
         let (base, gradient) = match &self.profile {
             WindProfile::Calm => (Vector3::zeros(), Vector3::zeros()),
@@ -376,28 +326,6 @@ impl WindField for WindModel {
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn combined_value_and_gradient_equal_the_separate_calls() {
-        // The hot-path form must return exactly what the two single calls return, for every
-        // profile, on both sides of the logistic midpoint, inside, below and above a table.
-        let profiles = [
-            WindProfile::Calm,
-            WindProfile::Logistic(LogisticZonal::default()),
-            WindProfile::Table(TabulatedWind::huygens_zonal()),
-        ];
-        for profile in profiles {
-            let m = WindModel {
-                profile,
-                meridional_m_s: 0.7,
-            };
-            for z in [-50.0, 0.0, 3_210.5, 45_200.0, 61_000.0, 160_000.0, 1.0e6] {
-                let (w, g) = m.wind_and_gradient_ned(z);
-                assert_eq!(w, m.wind_ned_m_s(z), "{z}");
-                assert_eq!(g, m.wind_gradient_ned(z), "{z}");
-            }
-        }
-    }
 
     #[test]
     fn logistic_matches_physics_md_values() {
