@@ -102,6 +102,27 @@ pub struct PointMassParams {
     pub buoyancy_volume_m3: f64,
 }
 
+impl PointMassParams {
+    /// The point mass matching a 6-DOF straight-glide trim `trim` of `model`: the solid mass,
+    /// the canopy area, and C_L, C_D that reproduce the trim's airspeed and glide angle with
+    /// buoyancy of the displaced volume `buoyancy_volume_m3` (m^3): the net weight
+    /// (m - rho V_b) g balances the aerodynamic force q S C_R, split by the glide angle.
+    pub fn from_trim(model: &crate::SixDof, trim: &crate::Trim, buoyancy_volume_m3: f64) -> Self {
+        let v = trim.airspeed_m_s;
+        let area = model.vehicle().area_m2();
+        let q_s = 0.5 * trim.density_kg_m3 * v * v * area;
+        let mass = model.vehicle().solid_mass_kg();
+        let force = (mass - trim.density_kg_m3 * buoyancy_volume_m3) * trim.gravity_m_s2;
+        Self {
+            mass_kg: mass,
+            area_m2: area,
+            cl: force * trim.glide_angle_rad.cos() / q_s,
+            cd: force * trim.glide_angle_rad.sin() / q_s,
+            buoyancy_volume_m3,
+        }
+    }
+}
+
 impl Default for PointMassParams {
     fn default() -> Self {
         Self {

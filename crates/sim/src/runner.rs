@@ -157,18 +157,8 @@ impl Observer for () {
 /// lift and drag coefficients taken from the 6-DOF trim at deployment.
 fn gnc_config(scenario: &Scenario, model: &SixDof, trim_state: &parafoil_dyn::Trim) -> GncConfig {
     let mut config = scenario.gnc.clone();
-    let v = trim_state.airspeed_m_s;
-    let q_s = 0.5 * trim_state.density_kg_m3 * v * v * model.vehicle().area_m2();
-    let buoyancy_volume = config.vehicle.buoyancy_volume_m3;
-    let mass = model.vehicle().solid_mass_kg();
-    let force = (mass - trim_state.density_kg_m3 * buoyancy_volume) * trim_state.gravity_m_s2;
-    config.vehicle = PointMassParams {
-        mass_kg: mass,
-        area_m2: model.vehicle().area_m2(),
-        cl: force * trim_state.glide_angle_rad.cos() / q_s,
-        cd: force * trim_state.glide_angle_rad.sin() / q_s,
-        buoyancy_volume_m3: buoyancy_volume,
-    };
+    config.vehicle =
+        PointMassParams::from_trim(model, trim_state, config.vehicle.buoyancy_volume_m3);
     config
 }
 

@@ -86,18 +86,7 @@ pub struct Descent {
 /// The planning point mass of the runner's `gnc_config`: C_L and C_D from the 6-DOF trim
 /// `t` at deployment, with the configuration's buoyancy volume.
 pub fn config_from_trim(mut cfg: GncConfig, model: &SixDof, t: &Trim) -> GncConfig {
-    let v = t.airspeed_m_s;
-    let q_s = 0.5 * t.density_kg_m3 * v * v * model.vehicle().area_m2();
-    let vb = cfg.vehicle.buoyancy_volume_m3;
-    let mass = model.vehicle().solid_mass_kg();
-    let force = (mass - t.density_kg_m3 * vb) * t.gravity_m_s2;
-    cfg.vehicle = PointMassParams {
-        mass_kg: mass,
-        area_m2: model.vehicle().area_m2(),
-        cl: force * t.glide_angle_rad.cos() / q_s,
-        cd: force * t.glide_angle_rad.sin() / q_s,
-        buoyancy_volume_m3: vb,
-    };
+    cfg.vehicle = PointMassParams::from_trim(model, t, cfg.vehicle.buoyancy_volume_m3);
     cfg
 }
 
