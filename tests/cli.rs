@@ -3,13 +3,11 @@
 
 use std::path::PathBuf;
 
-use assert_cmd::Command;
 use predicates::prelude::*;
 use serde_json::Value;
 
-fn titan_sim() -> Command {
-    Command::cargo_bin("titan-sim").expect("binary built")
-}
+mod common;
+use common::{num, titan_sim};
 
 /// Writes `contents` to `name` in a fresh temporary directory (kept alive by the guard).
 fn write_temp(name: &str, contents: &str) -> (tempfile::TempDir, PathBuf) {
@@ -32,12 +30,6 @@ fn env_json(args: &[&str]) -> Vec<Value> {
         String::from_utf8_lossy(&out.stderr)
     );
     serde_json::from_slice::<Vec<Value>>(&out.stdout).expect("JSON array")
-}
-
-fn num(v: &Value, key: &str) -> f64 {
-    v[key]
-        .as_f64()
-        .unwrap_or_else(|| panic!("{key} missing in {v}"))
 }
 
 #[test]

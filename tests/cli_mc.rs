@@ -2,9 +2,11 @@
 
 use std::path::Path;
 
-use assert_cmd::Command;
 use predicates::prelude::*;
 use serde_json::Value;
+
+mod common;
+use common::{scenario, titan_sim};
 
 const SHORT: &str = "name: short
 mission:
@@ -13,16 +15,6 @@ dispersions:
   deploy_position: {model: disk, radius_m: 300}
   wind_meridional_m_s: {model: normal, mean: 0, sigma: 0.5}
 ";
-
-fn titan_sim() -> Command {
-    Command::cargo_bin("titan-sim").expect("binary built")
-}
-
-fn scenario(dir: &Path, text: &str) -> String {
-    let p = dir.join("s.yaml");
-    std::fs::write(&p, text).unwrap();
-    p.to_str().unwrap().to_owned()
-}
 
 fn mc(dir: &Path, scen: &str, out: &str, extra: &[&str]) {
     titan_sim()

@@ -2,11 +2,13 @@
 
 use std::path::Path;
 
-use assert_cmd::Command;
 use predicates::prelude::*;
 use serde_json::Value;
 use titan_sim::Scenario;
 use titan_sim::record_mcap::read_json_messages;
+
+mod common;
+use common::{scenario, titan_sim};
 
 const SHORT: &str = "name: short
 mission:
@@ -21,16 +23,6 @@ dispersions:
   deploy_position: {model: disk, radius_m: 300}
   payload_mass_scale: {model: uniform, min: 0.8, max: 1.2}
 ";
-
-fn titan_sim() -> Command {
-    Command::cargo_bin("titan-sim").expect("binary built")
-}
-
-fn scenario(dir: &Path, text: &str) -> String {
-    let p = dir.join("s.yaml");
-    std::fs::write(&p, text).unwrap();
-    p.to_str().unwrap().to_owned()
-}
 
 fn files_in(dir: &Path) -> Vec<String> {
     let mut v: Vec<String> = std::fs::read_dir(dir)

@@ -4,13 +4,11 @@
 
 use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
 use predicates::prelude::*;
 use serde_json::Value;
 
-fn titan_sim() -> Command {
-    Command::cargo_bin("titan-sim").expect("binary built")
-}
+mod common;
+use common::{num, titan_sim};
 
 /// The Huygens PDS folder, or `None` (with a message) when it is absent.
 fn huygens_dir() -> Option<PathBuf> {
@@ -24,12 +22,6 @@ fn huygens_dir() -> Option<PathBuf> {
         eprintln!("skipped: Huygens data folder {} is absent", dir.display());
         None
     }
-}
-
-fn num(v: &Value, key: &str) -> f64 {
-    v[key]
-        .as_f64()
-        .unwrap_or_else(|| panic!("{key} missing in {v}"))
 }
 
 /// A temporary copy of the two tables the command reads, with `edit` applied to the HASI text.
