@@ -179,10 +179,11 @@ impl GlideCalibration {
         if !self.config.enabled {
             return self.nominal;
         }
-        let phi = self.ratio.atan();
+        let (sin_phi, cos_phi) =
+            titan_env::fastmath::sin_cos(titan_env::fastmath::atan(self.ratio));
         PointMassParams {
-            cl: self.force_coefficient * phi.cos(),
-            cd: self.force_coefficient * phi.sin(),
+            cl: self.force_coefficient * cos_phi,
+            cd: self.force_coefficient * sin_phi,
             ..self.nominal
         }
     }

@@ -41,6 +41,7 @@ use std::f64::consts::FRAC_PI_2;
 
 use parafoil_dyn::point_mass::{PointMassParams, SteadyGlide, spherical_gravity_m_s2};
 use titan_env::constants::MEAN_RADIUS_M;
+use titan_env::fastmath as fm;
 
 use crate::angles::{bearing_rad, norm2, wind_corrected_heading, wrap_pi};
 use crate::density_estimator::DensityModel;
@@ -107,7 +108,7 @@ impl WindPrior {
                 scale_m,
                 ..
             } => {
-                let x = ((z0_m - altitude_m) / scale_m).exp();
+                let x = fm::exp((z0_m - altitude_m) / scale_m);
                 let w = w300_m_s / (1.0 + x);
                 (w, w * x / (scale_m * (1.0 + x)))
             }
@@ -187,7 +188,7 @@ impl PlanningWind {
         }
         let (w, dw) = self.prior.speed(altitude_m);
         let dz = altitude_m - self.reference_altitude_m;
-        let f = (-dz.abs() * self.inverse_correlation_length).exp();
+        let f = fm::exp(-dz.abs() * self.inverse_correlation_length);
         let df = -dz.signum() * f * self.inverse_correlation_length;
         let d = self.direction;
         (
@@ -722,7 +723,7 @@ impl PlanningModel<'_> {
         let s = self.glide_speeds(altitude_m);
         SteadyGlide {
             airspeed_m_s: s.airspeed_m_s,
-            flight_path_angle_rad: -(self.params.cd / self.params.cl).atan(),
+            flight_path_angle_rad: -fm::atan(self.params.cd / self.params.cl),
             sink_rate_m_s: s.sink_m_s,
             horizontal_speed_m_s: s.horizontal_m_s,
             glide_ratio: self.params.cl / self.params.cd,
@@ -734,7 +735,8 @@ impl PlanningModel<'_> {
     #[inline]
     pub fn max_turn_rate_from(&self, speeds: &GlideSpeeds) -> f64 {
         let c = self.config;
-        (speeds.g_eff_m_s2 * c.max_bank_rad.tan() / speeds.airspeed_m_s).min(c.max_turn_rate_rad_s)
+        let (sin_bank, cos_bank) = fm::sin_cos(c.max_bank_rad);
+        (speeds.g_eff_m_s2 * sin_bank / (cos_bank * speeds.airspeed_m_s)).min(c.max_turn_rate_rad_s)
     }
 
     /// Highest heading rate, rad/s, at altitude `altitude_m` (m)
@@ -822,7 +824,7 @@ impl PlanningModel<'_> {
         if dpsi <= TURN_SIMULATION_MIN_RAD || d < 1.0 || altitude_m.is_nan() || altitude_m <= 0.0 {
             return self.glide_distance_m(altitude_m, b)
                 - d
-                - self.turn_radius_m(altitude_m) * (dpsi - dpsi.sin());
+                - self.turn_radius_m(altitude_m) * (dpsi - fm::sin_cos(dpsi).0);
         }
         let w = self.wind.wind_ne(altitude_m);
         let vh = self.glide_speeds(altitude_m).horizontal_m_s;
@@ -853,7 +855,7 @@ impl PlanningModel<'_> {
         let dpsi = wrap_pi(b - s.ground_course_rad(self)).abs();
         self.glide_distance_m(s.altitude_m, b)
             - d
-            - self.turn_radius_m(s.altitude_m) * (dpsi - dpsi.sin())
+            - self.turn_radius_m(s.altitude_m) * (dpsi - fm::sin_cos(dpsi).0)
     }
 
     /// A lower bound of [`PlanningModel::energy_excess_m`], m, without simulating the turn: the
@@ -964,7 +966,7 @@ impl Loiter {
         let rho = norm2(dn, de);
         let theta = titan_env::fastmath::atan2(de, dn);
         let s = if self.clockwise { 1.0 } else { -1.0 };
-        let alpha = ((rho - radius_m) / radius_m).atan();
+        let alpha = fm::atan((rho - radius_m) / radius_m);
         wrap_pi(theta + s * (FRAC_PI_2 + alpha))
     }
 }

@@ -325,7 +325,13 @@ fn simulate(model: &PlanningModel<'_>, start: &PlanStart, allow_loiter: bool, ou
         if h_next <= 0.0 {
             let f = h / (h - h_next);
             let (ln, le) = (n + f * (next.north_m - n), e + f * (next.east_m - e));
-            landed_at = Some((ln, le, t - dt + f * dt, phase, tan_bank.atan()));
+            landed_at = Some((
+                ln,
+                le,
+                t - dt + f * dt,
+                phase,
+                titan_env::fastmath::atan(tan_bank),
+            ));
             break;
         }
         s = next;
@@ -336,13 +342,13 @@ fn simulate(model: &PlanningModel<'_>, start: &PlanStart, allow_loiter: bool, ou
                 altitude_m: s.altitude_m,
                 time_s: t,
                 phase,
-                bank_rad: tan_bank.atan(),
+                bank_rad: titan_env::fastmath::atan(tan_bank),
             });
             next_waypoint_t += cfg.waypoint_interval_s;
         }
     }
 
-    out.max_abs_bank_rad = max_abs_tan_bank.atan();
+    out.max_abs_bank_rad = titan_env::fastmath::atan(max_abs_tan_bank);
     match landed_at {
         Some((ln, le, lt, ph, bank)) => {
             out.waypoints.push(Waypoint {

@@ -800,7 +800,7 @@ impl Gnc {
                 }
                 Phase::Flare => self.flare_course_rad,
             };
-            let vh = m.airspeed_m_s * m.flight_path_angle_rad.cos();
+            let vh = m.airspeed_m_s * titan_env::fastmath::sin_cos(m.flight_path_angle_rad).1;
             let heading_cmd = wind_corrected_heading(course_cmd, vh, w.x, w.y);
             let max_rate = self.config.control.max_desired_rate_rad_s;
             self.guidance_rate_rad_s = match self.last_guidance_s {

@@ -3,9 +3,12 @@
 //! Environments, cheapest first: `UniformEnv` (constant density, gravity and wind: the cost of
 //! the dynamics alone); `BenchEnv`, an inline stand-in with the corrected exponential density
 //! of PHYSICS.md note 1, inverse-square gravity and the logistic zonal wind of note 2; and
-//! titan-env's own `Environment` (the same models, as the simulator samples them), bare and
-//! with the default scenario's wind perturbations (large-scale profile and turbulence). The
-//! last, `rk4_step_titan_env_perturbed`, is the step a Monte Carlo run pays.
+//! titan-env's own `Environment` (the same models), bare and with the default scenario's wind
+//! perturbations (large-scale profile and turbulence). The titan-env steps are timed the way
+//! the simulator's runner steps: the environment sampled in full at the step's start and
+//! expanded there (`EnvView::around`) for the later stages; `rk4_step_titan_env_perturbed` is
+//! the step a Monte Carlo run pays, and `rk4_step_titan_env_perturbed_full_sampling` samples
+//! the full models at every stage instead, for comparison.
 
 use divan::black_box;
 use nalgebra::Vector3;
@@ -78,6 +81,38 @@ fn bench_step<E: EnvSampler>(
     bencher.bench_local(|| model.step(black_box(&s), black_box(&cmd), t_s, dt_s, black_box(env)));
 }
 
+/// Times one RK4 step as the runner takes it: `view` sampled at the step's start (the sample
+/// the runner also hands its sensors) and expanded there for stages 2-4.
+fn bench_step_local(
+    bencher: divan::Bencher,
+    model: &SixDof,
+    dt_s: f64,
+    t_s: f64,
+    view: &titan_env::EnvView<'_>,
+) {
+    let (_, s) = setup();
+    let cmd = Controls::new(0.3, 0.1);
+    bencher.bench_local(|| {
+        let s = black_box(&s);
+        let around = black_box(view).around(t_s, &s.position_ned_m);
+        let first = around.sample(t_s, &s.position_ned_m, &s.velocity_ned_m_s());
+        model.step_from(s, black_box(&cmd), t_s, dt_s, &around, &first)
+    });
+}
+
+/// The default scenario's perturbations (large-scale wind profile and Dryden turbulence),
+/// advanced past the step at 12.34 s as the runner does.
+fn default_perturbation() -> titan_env::WindPerturbation {
+    use rand::SeedableRng;
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let mut pert =
+        titan_env::WindPerturbation::new(&titan_env::PerturbationConfig::default(), &mut rng)
+            .unwrap();
+    pert.advance(0.0, 6.0, 10_000.0, &mut rng);
+    pert.advance(12.5, 6.0, 10_000.0, &mut rng);
+    pert
+}
+
 #[divan::bench(sample_count = 200, sample_size = 500)]
 fn rk4_step(bencher: divan::Bencher) {
     bench_step(bencher, &setup().0, DEFAULT_STEP_S, 0.0, &BenchEnv);
@@ -113,21 +148,29 @@ fn rk4_step_uniform_env(bencher: divan::Bencher) {
 fn rk4_step_titan_env(bencher: divan::Bencher) {
     let env = titan_env::Environment::nominal();
     let model = setup().0.with_step_s(SCENARIO_STEP_S);
-    bench_step(bencher, &model, SCENARIO_STEP_S, 12.34, &env.sampler(None));
+    bench_step_local(bencher, &model, SCENARIO_STEP_S, 12.34, &env.sampler(None));
 }
 
-/// The same with the default scenario's perturbations: large-scale wind profile and Dryden
-/// turbulence (advanced past the step, as the runner does), at 0.1 s.
+/// The same with the default scenario's perturbations, at 0.1 s: a Monte Carlo run's step.
 #[divan::bench(sample_count = 200, sample_size = 500)]
 fn rk4_step_titan_env_perturbed(bencher: divan::Bencher) {
-    use rand::SeedableRng;
     let env = titan_env::Environment::nominal();
-    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
-    let mut pert =
-        titan_env::WindPerturbation::new(&titan_env::PerturbationConfig::default(), &mut rng)
-            .unwrap();
-    pert.advance(0.0, 6.0, 10_000.0, &mut rng);
-    pert.advance(12.5, 6.0, 10_000.0, &mut rng);
+    let pert = default_perturbation();
+    let model = setup().0.with_step_s(SCENARIO_STEP_S);
+    bench_step_local(
+        bencher,
+        &model,
+        SCENARIO_STEP_S,
+        12.34,
+        &env.sampler(Some(&pert)),
+    );
+}
+
+/// The perturbed step with the full models sampled at all four stages (no expansion).
+#[divan::bench(sample_count = 200, sample_size = 500)]
+fn rk4_step_titan_env_perturbed_full_sampling(bencher: divan::Bencher) {
+    let env = titan_env::Environment::nominal();
+    let pert = default_perturbation();
     let model = setup().0.with_step_s(SCENARIO_STEP_S);
     bench_step(
         bencher,

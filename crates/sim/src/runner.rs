@@ -13,7 +13,7 @@ use parafoil_dyn::point_mass::PointMassParams;
 use parafoil_dyn::{AeroOutput, Controls, SixDof, SixDofState, trim};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
-use titan_env::{Atmosphere, EnvSample, EnvSampler, Gravity, WindPerturbation, frame};
+use titan_env::{Atmosphere, EnvSample, EnvSampler, Gravity, LocalEnv, WindPerturbation, frame};
 
 use crate::descent::{Air, descend, drifting_start};
 
@@ -383,12 +383,12 @@ pub fn fly<O: Observer + ?Sized>(
         }
     };
 
-    // Airspeed setting the AR(1) coefficient of the next turbulence draws (extend_and_sample).
+    // Airspeed setting the AR(1) coefficient of the next turbulence draws (extend_and_expand).
     let mut turbulence_airspeed = airspeed0;
     loop {
         // GNC tick on the current truth.
         let v_ned = state.velocity_ned_m_s();
-        let here = extend_and_sample(
+        let (mut local, here) = extend_and_expand(
             env,
             &mut perturbation,
             &mut turbulence_rng,
@@ -442,7 +442,7 @@ pub fn fly<O: Observer + ?Sized>(
             let first = if substep == 0 {
                 here
             } else {
-                extend_and_sample(
+                let (l, first) = extend_and_expand(
                     env,
                     &mut perturbation,
                     &mut turbulence_rng,
@@ -451,16 +451,11 @@ pub fn fly<O: Observer + ?Sized>(
                     h,
                     &state.position_ned_m,
                     &state.velocity_ned_m_s(),
-                )
+                );
+                local = l;
+                first
             };
-            let next = model.step_from(
-                &state,
-                &command,
-                t,
-                h,
-                &env.sampler(Some(&perturbation)),
-                &first,
-            );
+            let next = model.step_from(&state, &command, t, h, &local, &first);
             let speed = next.velocity_body_m_s.norm();
             if !next.is_finite() || speed > 1.0e3 {
                 let reason = format!(
@@ -567,31 +562,32 @@ pub fn fly<O: Observer + ?Sized>(
 }
 
 /// Extends the turbulence over the step [t, t + h] first, so the sample taken at t (the
-/// sensors' truth and the first RK4 stage) carries the rate of the interval being integrated;
-/// the AR(1) coefficient of new draws uses the latest sampled airspeed (`airspeed_m_s`, one
-/// step old), which this sample then updates.
+/// sensors' truth and the first RK4 stage) carries the rate of the interval being integrated,
+/// then expands the environment about the step's start point ([`LocalEnv`]): the later RK4
+/// stages of the step sample that expansion, which is exact in time and first-order in the
+/// stage's displacement of a metre or two. The AR(1) coefficient of new draws uses the latest
+/// sampled airspeed (`airspeed_m_s`, one step old), which this sample then updates.
 #[allow(clippy::too_many_arguments)]
-fn extend_and_sample(
-    env: &titan_env::Environment,
-    perturbation: &mut WindPerturbation,
+fn extend_and_expand<'a>(
+    env: &'a titan_env::Environment,
+    perturbation: &'a mut WindPerturbation,
     turbulence_rng: &mut ChaCha8Rng,
     airspeed_m_s: &mut f64,
     t: f64,
     h: f64,
     position_ned_m: &Vector3<f64>,
     velocity_ned_m_s: &Vector3<f64>,
-) -> EnvSample {
+) -> (LocalEnv<'a>, EnvSample) {
     perturbation.advance(
         t + h,
         *airspeed_m_s,
         frame::altitude_m(position_ned_m),
         turbulence_rng,
     );
-    let sample = env
-        .sampler(Some(perturbation))
-        .sample(t, position_ned_m, velocity_ned_m_s);
+    let local = env.sampler(Some(&*perturbation)).around(t, position_ned_m);
+    let sample = local.sample(t, position_ned_m, velocity_ned_m_s);
     *airspeed_m_s = (velocity_ned_m_s - sample.wind_ned_m_s).norm();
-    sample
+    (local, sample)
 }
 
 /// The result of a run whose drogue stage never reached parafoil deployment.

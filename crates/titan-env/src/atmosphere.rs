@@ -10,6 +10,10 @@ use crate::error::{EnvError, check_positive};
 pub trait Atmosphere {
     /// Air density, kg/m^3, at altitude `alt_m` (m).
     fn density_kg_m3(&self, alt_m: f64) -> f64;
+    /// Air density, kg/m^3, and its logarithmic altitude derivative d ln(rho) / d alt, 1/m
+    /// (minus one over the local scale height), at altitude `alt_m` (m): what a first-order
+    /// expansion of the environment about a point needs ([`crate::LocalEnv`]).
+    fn density_and_log_slope(&self, alt_m: f64) -> (f64, f64);
     /// Air temperature, K, at altitude `alt_m` (m), if the model knows it.
     fn temperature_k(&self, alt_m: f64) -> Option<f64>;
     /// Air pressure, Pa, at altitude `alt_m` (m), if the model knows it.
@@ -57,6 +61,10 @@ impl Atmosphere for Exponential {
     #[inline]
     fn density_kg_m3(&self, alt_m: f64) -> f64 {
         self.rho0_kg_m3 * crate::fastmath::exp(-alt_m / self.scale_height_m)
+    }
+    #[inline]
+    fn density_and_log_slope(&self, alt_m: f64) -> (f64, f64) {
+        (self.density_kg_m3(alt_m), -1.0 / self.scale_height_m)
     }
     #[inline]
     fn temperature_k(&self, _alt_m: f64) -> Option<f64> {
@@ -118,6 +126,28 @@ impl EndExtrapolation {
             * (depth_below_m * self.inv_h_bottom)
                 .min(MAX_GROWTH_EXPONENT)
                 .exp()
+    }
+
+    /// d ln(value) / d alt, 1/m, below the table at `depth_below_m` (0 where the growth cap
+    /// holds the value).
+    #[inline]
+    fn log_slope_below(&self, depth_below_m: f64) -> f64 {
+        if depth_below_m * self.inv_h_bottom < MAX_GROWTH_EXPONENT {
+            -self.inv_h_bottom
+        } else {
+            0.0
+        }
+    }
+
+    /// d ln(value) / d alt, 1/m, above the table at `height_above_m` (0 where the decay cap
+    /// holds the value).
+    #[inline]
+    fn log_slope_above(&self, height_above_m: f64) -> f64 {
+        if height_above_m * self.inv_h_top < MAX_DECAY_EXPONENT {
+            -self.inv_h_top
+        } else {
+            0.0
+        }
     }
 
     #[inline]
@@ -394,6 +424,23 @@ impl Atmosphere for TabulatedAtmosphere {
     }
 
     #[inline]
+    fn density_and_log_slope(&self, alt_m: f64) -> (f64, f64) {
+        let rho = self.density_kg_m3(alt_m);
+        let slope = match self.locate(alt_m) {
+            Locate::Below(d) => self.density_ends.log_slope_below(d),
+            Locate::Above(h) => self.density_ends.log_slope_above(h),
+            Locate::Inside(i, dz) => {
+                if dz.is_nan() {
+                    f64::NAN
+                } else {
+                    self.density_log_slope[i]
+                }
+            }
+        };
+        (rho, slope)
+    }
+
+    #[inline]
     fn temperature_k(&self, alt_m: f64) -> Option<f64> {
         if self.temperature_slope.is_empty() {
             return None;
@@ -447,6 +494,13 @@ impl Atmosphere for AtmosphereModel {
         }
     }
     #[inline]
+    fn density_and_log_slope(&self, alt_m: f64) -> (f64, f64) {
+        match self {
+            Self::Exponential(m) => m.density_and_log_slope(alt_m),
+            Self::Table(m) => m.density_and_log_slope(alt_m),
+        }
+    }
+    #[inline]
     fn temperature_k(&self, alt_m: f64) -> Option<f64> {
         match self {
             Self::Exponential(m) => m.temperature_k(alt_m),
@@ -473,6 +527,36 @@ mod tests {
             temperature_k: None,
             pressure_pa: None,
         }
+    }
+
+    #[test]
+    fn log_slope_is_the_derivative_of_ln_density() {
+        // Central differences of ln(rho) over +-1 m, away from the table's rows (kinks) and
+        // the extrapolation caps; exact for the exponential (-1 / H) and for log-linear rows.
+        let table = AtmosphereModel::Table(TabulatedAtmosphere::huygens());
+        let exp = AtmosphereModel::default();
+        for (m, z) in [
+            (&exp, 12_345.0),
+            (&exp, -50.0),
+            (&table, 12_345.0),
+            (&table, 123_456.0),
+            (&table, -20.0),
+            (&table, 1.0e7),
+            (&table, 1.0e9),
+        ] {
+            let (rho, k) = m.density_and_log_slope(z);
+            assert_eq!(rho, m.density_kg_m3(z));
+            let fd = (m.density_kg_m3(z + 1.0).ln() - m.density_kg_m3(z - 1.0).ln()) / 2.0;
+            assert!(
+                (k - fd).abs() <= 1e-9 * k.abs().max(1e-6),
+                "z {z}: {k} vs {fd}"
+            );
+        }
+        assert_eq!(exp.density_and_log_slope(0.0).1, -1.0 / 19_500.0);
+        // Far above the table the decay cap holds the density: zero slope.
+        let (_, k) = table.density_and_log_slope(1.0e9);
+        assert_eq!(k, 0.0);
+        assert!(table.density_and_log_slope(20_000.0).1 < -1.0 / 60_000.0);
     }
 
     #[test]

@@ -7,7 +7,7 @@ use crate::atmosphere::{Atmosphere, AtmosphereModel, Exponential};
 use crate::error::{EnvError, check_positive};
 use crate::frame;
 use crate::gravity::{Gravity, GravityModel};
-use crate::perturbation::WindPerturbation;
+use crate::perturbation::{PerturbationNear, WindPerturbation};
 use crate::sample::{EnvSample, EnvSampler};
 use crate::wind::{WindField, WindModel};
 
@@ -112,6 +112,34 @@ pub struct EnvView<'a> {
     perturbation: Option<&'a WindPerturbation>,
 }
 
+impl<'a> EnvView<'a> {
+    /// The environment about `position_ned_m` (m, NED) at time `t_s` (s), to first order in
+    /// the displacement: exact there, and the sampler one integration step uses at its later
+    /// stages ([`LocalEnv`]).
+    #[inline(always)]
+    pub fn around(&self, t_s: f64, position_ned_m: &Vector3<f64>) -> LocalEnv<'a> {
+        let (alt, down) = frame::altitude_and_down_ned(position_ned_m);
+        let inv_radius_m = 1.0 / (alt + crate::constants::MEAN_RADIUS_M);
+        let env = self.env;
+        let (density, log_slope) = env.atmosphere.density_and_log_slope(alt);
+        let density_kg_m3 = env.density_scale * density;
+        let (gravity_m_s2, gravity_gradient) = env.gravity.gravity_and_gradient(alt);
+        let (wind, wind_gradient) = env.wind.wind_and_gradient_ned(alt);
+        LocalEnv {
+            origin_ned_m: *position_ned_m,
+            down_ned: down,
+            inv_radius_m,
+            density_kg_m3,
+            density_gradient: density_kg_m3 * log_slope,
+            gravity_m_s2,
+            gravity_gradient,
+            wind_ned_m_s: wind,
+            wind_gradient_ned: wind_gradient,
+            perturbation: self.perturbation.map(|p| p.near(t_s, alt)),
+        }
+    }
+}
+
 impl EnvSampler for EnvView<'_> {
     // Always inlined: the integrator samples at every RK4 stage, on the critical path between
     // one stage's derivative and the next stage's state.
@@ -122,19 +150,80 @@ impl EnvSampler for EnvView<'_> {
         position_ned_m: &Vector3<f64>,
         velocity_ned_m_s: &Vector3<f64>,
     ) -> EnvSample {
-        let (alt, down) = frame::altitude_and_down_ned(position_ned_m);
+        self.around(t_s, position_ned_m)
+            .sample(t_s, position_ned_m, velocity_ned_m_s)
+    }
+}
+
+/// The environment about one point (the origin), to first order in the displacement from it,
+/// for the stages of one integration step ([`EnvView::around`]).
+///
+/// At the origin it is [`EnvView`]'s sample, to the bit. Elsewhere, with the displacement
+/// `d = p - origin` and the altitude change `dalt = -down0 . d` along the origin's local down
+/// `down0`: density, gravity magnitude, mean wind, large-scale offset and turbulence intensity
+/// are their values at the origin plus their altitude derivatives times `dalt`; the local down
+/// (the direction of gravity and of the climb rate) is `down0 - (d - down0 (down0 . d)) / r0`
+/// at the distance r0 from Titan's centre; the time-dependent parts (the turbulence process
+/// and gusts) are evaluated exactly at the sample's time. Within one step (|d| of a metre or
+/// two) the neglected terms are of second order: ~1e-10 relative in density for a 19.5 km
+/// scale height, (|d| / r0)^2 in the direction of the vertical, (dalt)^2 W''/2 ~
+/// 4e-8 m/s per square metre of dalt in the default logistic wind (W300 / L^2 x 0.1). Where a stage crosses a node of a piecewise-linear profile
+/// (large-scale nodes every 500 m by default, the ends of the intensity ramps) the origin's slope is
+/// carried past the node: an error of at most the slope change times |dalt|.
+///
+/// Sampling it costs a few dozen flops instead of a full evaluation of the models (an
+/// exponential for the density, one for the logistic wind, the spherical altitude, table
+/// lookups), which is most of what an RK4 step spends on the environment.
+#[derive(Debug, Clone, Copy)]
+pub struct LocalEnv<'a> {
+    origin_ned_m: Vector3<f64>,
+    down_ned: Vector3<f64>,
+    /// 1 / distance from Titan's centre, 1/m.
+    inv_radius_m: f64,
+    density_kg_m3: f64,
+    /// kg/m^3 per m of altitude.
+    density_gradient: f64,
+    gravity_m_s2: f64,
+    /// m/s^2 per m of altitude.
+    gravity_gradient: f64,
+    wind_ned_m_s: Vector3<f64>,
+    /// (m/s)/m of altitude, NED.
+    wind_gradient_ned: Vector3<f64>,
+    perturbation: Option<PerturbationNear<'a>>,
+}
+
+impl LocalEnv<'_> {
+    /// The point the expansion is about, m, NED.
+    #[inline]
+    pub fn origin_ned_m(&self) -> Vector3<f64> {
+        self.origin_ned_m
+    }
+}
+
+impl EnvSampler for LocalEnv<'_> {
+    #[inline(always)]
+    fn sample(
+        &self,
+        t_s: f64,
+        position_ned_m: &Vector3<f64>,
+        velocity_ned_m_s: &Vector3<f64>,
+    ) -> EnvSample {
+        let d = position_ned_m - self.origin_ned_m;
+        let along = self.down_ned.dot(&d);
+        let dalt = -along;
+        // The local down turns by the horizontal displacement over the radius.
+        let down = self.down_ned - (d - self.down_ned * along) * self.inv_radius_m;
         let climb = -down.dot(velocity_ned_m_s);
-        let env = self.env;
-        let (mut wind, gradient) = env.wind.wind_and_gradient_ned(alt);
-        let mut wind_rate = gradient * climb;
-        if let Some(p) = self.perturbation {
-            let (offset, rate) = p.offset_and_rate_ned(t_s, alt, climb);
+        let mut wind = self.wind_ned_m_s + self.wind_gradient_ned * dalt;
+        let mut wind_rate = self.wind_gradient_ned * climb;
+        if let Some(p) = &self.perturbation {
+            let (offset, rate) = p.offset_and_rate_ned(t_s, dalt, climb);
             wind += offset;
             wind_rate += rate;
         }
         EnvSample {
-            density_kg_m3: env.density_scale * env.atmosphere.density_kg_m3(alt),
-            gravity_ned_m_s2: down * env.gravity.gravity_m_s2(alt),
+            density_kg_m3: self.density_kg_m3 + self.density_gradient * dalt,
+            gravity_ned_m_s2: down * (self.gravity_m_s2 + self.gravity_gradient * dalt),
             wind_ned_m_s: wind,
             wind_rate_ned_m_s2: wind_rate,
         }
@@ -243,5 +332,96 @@ mod tests {
         let s = view.sample(t, &p, &v);
         let expected = env.mean_wind_ned_m_s(alt) + pert.offset_ned_m_s(t, alt);
         assert!((s.wind_ned_m_s - expected).norm() < 1e-12);
+    }
+
+    #[test]
+    fn local_env_is_exact_at_its_origin() {
+        let env = huygens_env();
+        let cfg = PerturbationConfig {
+            gusts: vec![DiscreteGust {
+                start_time_s: 0.0,
+                duration_s: 8.0,
+                amplitude_ned_m_s: [0.5, 1.5, -0.3],
+            }],
+            ..PerturbationConfig::default()
+        };
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        let mut pert = WindPerturbation::new(&cfg, &mut rng).unwrap();
+        pert.advance(0.0, 10.0, 8_000.0, &mut rng);
+        pert.advance(3.0, 10.0, 8_000.0, &mut rng);
+        let view = env.sampler(Some(&pert));
+        let p = Vector3::new(-5_000.0, 12_000.0, -8_123.0);
+        let v = Vector3::new(2.0, 9.0, 6.0);
+        let local = view.around(1.234, &p);
+        assert_eq!(local.origin_ned_m(), p);
+        // Bit for bit: the exact sampler is the expansion evaluated at its origin, and the
+        // perturbation's own one-pass evaluation agrees with it.
+        let s = local.sample(1.234, &p, &v);
+        assert_eq!(s, view.sample(1.234, &p, &v));
+        let alt = frame::altitude_m(&p);
+        let climb = frame::climb_rate_m_s(&p, &v);
+        let (w, r) = pert.offset_and_rate_ned(1.234, alt, climb);
+        let (mw, mg) = env.wind.wind_and_gradient_ned(alt);
+        assert!((s.wind_ned_m_s - (mw + w)).norm() < 1e-13);
+        assert!((s.wind_rate_ned_m_s2 - (mg * climb + r)).norm() < 1e-13);
+    }
+
+    #[test]
+    fn local_env_matches_full_sample_to_second_order_over_a_step() {
+        // The displacements of one 0.1 s step's stages: up to 0.6 m of descent and 1.5 m of
+        // horizontal travel. Reference: the full model sample at the displaced point (the
+        // spherical altitude, the models' own exponentials and lookups).
+        for env in [Environment::default(), huygens_env()] {
+            let mut rng = ChaCha8Rng::seed_from_u64(9);
+            let mut pert = WindPerturbation::new(&PerturbationConfig::default(), &mut rng).unwrap();
+            pert.advance(0.0, 6.0, 10_000.0, &mut rng);
+            pert.advance(2.0, 6.0, 10_000.0, &mut rng);
+            let view = env.sampler(Some(&pert));
+            // 10 123 m: 123 m above a large-scale node (every 500 m), inside the sigma ramps'
+            // flat parts; the largest error is the second-order density and wind terms.
+            let p0 = Vector3::new(3_000.0, -8_000.0, -10_123.0);
+            let local = view.around(1.95, &p0);
+            assert_ne!(
+                view.sample(1.95, &p0, &Vector3::zeros()),
+                view.sample(2.0, &p0, &Vector3::zeros())
+            );
+            for d in [
+                Vector3::new(0.0, 0.0, 0.6),
+                Vector3::new(1.5, 0.3, 0.6),
+                Vector3::new(-1.0, 1.2, -0.4),
+            ] {
+                let p = p0 + d;
+                let v = Vector3::new(1.0, 12.0, 5.0);
+                // The step's stage times (the last on the newest turbulence sample) and one
+                // beyond the newest sample (held: the expansion's cached piece does not hold it).
+                for t in [1.95, 2.0, 1.975, 2.05] {
+                    let exact = view.sample(t, &p, &v);
+                    let approx = local.sample(t, &p, &v);
+                    // Density: (dalt / H)^2 / 2 ~ 5e-10 relative for H = 19.5 km; the Huygens
+                    // table is log-linear inside a row interval, exact up to the spherical
+                    // altitude's curvature term |d_h|^2 / 2R ~ 5e-7 m, times 1 / H.
+                    let rel = (approx.density_kg_m3 / exact.density_kg_m3 - 1.0).abs();
+                    assert!(rel < 2e-9, "density rel error {rel:e} at {d}");
+                    // Gravity: second order in |d| / r0 (8e-13 m/s^2 for 2 m); frozen at the
+                    // origin's down it would be off by |d_h| / r0 = 6e-7 rad of 1.3 m/s^2.
+                    let dg = (approx.gravity_ned_m_s2 - exact.gravity_ned_m_s2).norm();
+                    assert!(dg < 1e-11, "gravity error {dg:e} at {d}");
+                    // Wind: second-order terms of the logistic (4e-8 m/s per m^2 of dalt) and of
+                    // the large-scale layer between nodes (none: it is linear there). Wind rate:
+                    // the shear's own altitude change W'' dalt (4e-8 /s per m) times the climb rate
+                    // of 5 m/s.
+                    let dw = (approx.wind_ned_m_s - exact.wind_ned_m_s).norm();
+                    assert!(dw < 2e-8, "wind error {dw:e} at {d}");
+                    let dr = (approx.wind_rate_ned_m_s2 - exact.wind_rate_ned_m_s2).norm();
+                    assert!(dr < 2e-7, "wind-rate error {dr:e} at {d}");
+                    // The expansion does carry the altitude change: zeroth order would be off by
+                    // the wind shear times dalt and the density by dalt / H.
+                    let frozen = local.sample(t, &p0, &v);
+                    if d.z != 0.0 {
+                        assert!((frozen.density_kg_m3 / exact.density_kg_m3 - 1.0).abs() > 1e-5);
+                    }
+                }
+            }
+        }
     }
 }

@@ -12,6 +12,11 @@ pub trait Gravity {
     /// `alt_m` (m above the reference sphere).
     fn gravity_m_s2(&self, alt_m: f64) -> f64;
 
+    /// Gravitational acceleration magnitude, m/s^2, and its altitude derivative, 1/s^2, at
+    /// altitude `alt_m` (m): what a first-order expansion of the environment about a point
+    /// needs ([`crate::LocalEnv`]).
+    fn gravity_and_gradient(&self, alt_m: f64) -> (f64, f64);
+
     /// Gravitational acceleration vector, m/s^2, in the target NED frame, at the point
     /// `position_ned_m` (m, NED): magnitude at the point's spherical altitude, direction the
     /// local down toward Titan's centre.
@@ -60,6 +65,11 @@ impl Gravity for InverseSquare {
         let r = self.radius_m + alt_m;
         self.gm_m3_s2 / (r * r)
     }
+    #[inline]
+    fn gravity_and_gradient(&self, alt_m: f64) -> (f64, f64) {
+        let g = self.gravity_m_s2(alt_m);
+        (g, -2.0 * g / (self.radius_m + alt_m))
+    }
 }
 
 /// The gravity model chosen for a run, dispatched statically.
@@ -105,11 +115,36 @@ impl Gravity for GravityModel {
             Self::Constant { g_m_s2 } => *g_m_s2,
         }
     }
+    #[inline]
+    fn gravity_and_gradient(&self, alt_m: f64) -> (f64, f64) {
+        match self {
+            Self::InverseSquare(m) => m.gravity_and_gradient(alt_m),
+            Self::Constant { g_m_s2 } => (*g_m_s2, 0.0),
+        }
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn gradient_is_minus_two_g_over_r() {
+        // d/dh GM / (R + h)^2 = -2 g / (R + h): -2 x 1.3543 / 2 574 760 m = -1.052e-6 /s^2 at
+        // the surface; the central difference over +-10 m agrees to ~1e-14.
+        let g = GravityModel::default();
+        let (g0, dg) = g.gravity_and_gradient(0.0);
+        assert_eq!(g0, g.gravity_m_s2(0.0));
+        assert!((dg + 1.052e-6).abs() < 1e-9, "{dg}");
+        let fd = (g.gravity_m_s2(30_010.0) - g.gravity_m_s2(29_990.0)) / 20.0;
+        assert!((g.gravity_and_gradient(30_000.0).1 - fd).abs() < 1e-13);
+        assert_eq!(
+            GravityModel::constant(1.3)
+                .unwrap()
+                .gravity_and_gradient(5.0),
+            (1.3, 0.0)
+        );
+    }
 
     #[test]
     fn titan_gravity_matches_physics_md() {

@@ -27,7 +27,8 @@ const MAX_LARGE_SCALE_NODES: usize = 1_000_000;
 pub const TURBULENCE_HISTORY: usize = 64;
 
 /// Fraction of a turbulence sample interval by which a time may fall outside the retained
-/// samples and still be interpolated in the end interval (absorbs rounding of sample times).
+/// samples and still be interpolated in the end interval, and by which a time just below a
+/// sample still belongs to the interval starting there (absorbs rounding of sample times).
 const SAMPLE_EDGE_TOLERANCE: f64 = 1e-6;
 
 /// Altitude-correlated random offsets of the mean horizontal wind.
@@ -551,14 +552,33 @@ impl TurbulenceState {
     /// Unit-variance value at `t_s` and its time derivative, 1/s.
     #[inline]
     fn unit(&self, t_s: f64) -> ([f64; 3], [f64; 3]) {
-        let Some(origin) = self.origin_s else {
-            return ([0.0; 3], [0.0; 3]);
-        };
+        let segment = self.segment(t_s);
+        segment.eval(segment.position(t_s))
+    }
+
+    /// The piece of the piecewise-linear process that [`TurbulenceState::unit`] evaluates at
+    /// `t_s`: an interval between two samples, or a held value before the first, beyond the
+    /// newest or older than the retained history.
+    #[inline]
+    fn segment(&self, t_s: f64) -> TurbulenceSegment {
         let inv_dt = self.inv_interval;
+        let held = |origin_s: f64, x0: [f64; 3], lo: f64, hi: f64| TurbulenceSegment {
+            origin_s,
+            inv_interval: inv_dt,
+            lo,
+            hi,
+            k: 0.0,
+            x0,
+            step: [0.0; 3],
+            rate: [0.0; 3],
+        };
+        let Some(origin) = self.origin_s else {
+            return held(0.0, [0.0; 3], f64::NEG_INFINITY, f64::INFINITY);
+        };
         let oldest = self.newest.saturating_sub(TURBULENCE_HISTORY as u64 - 1);
         let s = (t_s - origin) * inv_dt;
         if s.is_nan() {
-            return ([f64::NAN; 3], [f64::NAN; 3]);
+            return held(origin, [f64::NAN; 3], f64::NAN, f64::NAN);
         }
         // Sample indices stay far below 2^53, so the signed conversions are exact (and one
         // instruction each on baseline x86-64, unlike the unsigned ones).
@@ -566,28 +586,95 @@ impl TurbulenceState {
         // A time that lands on the newest (oldest) sample up to rounding, e.g. the last RK4
         // stage at exactly the time just advanced to, still belongs to the last (first)
         // interval, so it gets that interval's slope rather than a held value and zero rate.
-        if newest == 0 || s > newest as f64 + SAMPLE_EDGE_TOLERANCE {
+        let top = newest as f64 + SAMPLE_EDGE_TOLERANCE;
+        let bottom = oldest_i as f64 - SAMPLE_EDGE_TOLERANCE;
+        if newest == 0 || s > top {
             // Not advanced this far: hold the newest sample.
-            return (self.ring[Self::slot(self.newest)], [0.0; 3]);
+            let lo = if newest == 0 { f64::NEG_INFINITY } else { top };
+            return held(
+                origin,
+                self.ring[Self::slot(self.newest)],
+                lo,
+                f64::INFINITY,
+            );
         }
-        if s < oldest_i as f64 - SAMPLE_EDGE_TOLERANCE {
+        if s < bottom {
             // Older than the retained history: hold the oldest sample.
-            return (self.ring[Self::slot(oldest)], [0.0; 3]);
+            return held(
+                origin,
+                self.ring[Self::slot(oldest)],
+                f64::NEG_INFINITY,
+                bottom,
+            );
         }
-        // oldest <= k < newest; f may exceed [0, 1] by the tolerance (negligible
-        // extrapolation, keeps the value continuous). Truncation toward zero is the floor here
-        // up to that tolerance, which the clamp absorbs.
-        let k = (s as i64).clamp(oldest_i, newest - 1);
-        let f = s - k as f64;
+        // oldest <= k < newest. A time within the tolerance below a sample belongs to the
+        // interval that starts there: a step that begins on a sample time up to rounding (the
+        // runner's steps start on the turbulence clock's ticks) gets the rate of the interval
+        // it integrates over. f may leave [0, 1] by the tolerance (negligible extrapolation,
+        // keeps the value continuous). s + tolerance >= 0 here, so truncation is the floor.
+        let k = ((s + SAMPLE_EDGE_TOLERANCE) as i64).clamp(oldest_i, newest - 1);
+        let kf = k as f64;
+        // The piece reaches the tolerance past its upper sample too: a step's last stage there,
+        // up to rounding, stays on the interval the step integrates over.
+        let (lo, hi) = (kf - SAMPLE_EDGE_TOLERANCE, kf + 1.0 + SAMPLE_EDGE_TOLERANCE);
         let k = k as u64;
         let (x0, x1) = (self.ring[Self::slot(k)], self.ring[Self::slot(k + 1)]);
-        let mut x = [0.0; 3];
-        let mut dx = [0.0; 3];
+        let mut step = [0.0; 3];
+        let mut rate = [0.0; 3];
         for j in 0..3 {
-            x[j] = x0[j] + f * (x1[j] - x0[j]);
-            dx[j] = (x1[j] - x0[j]) * inv_dt;
+            step[j] = x1[j] - x0[j];
+            rate[j] = step[j] * inv_dt;
         }
-        (x, dx)
+        TurbulenceSegment {
+            origin_s: origin,
+            inv_interval: inv_dt,
+            lo,
+            hi,
+            k: kf,
+            x0,
+            step,
+            rate,
+        }
+    }
+}
+
+/// One linear piece of the unit turbulence process: between samples `k` and `k + 1`, or a held
+/// value (zero step and rate). Valid for normalised times `s = (t - origin) / interval` in
+/// `[lo, hi]`, the interval widened by the edge tolerance on both sides; within the tolerance
+/// of its upper sample the lookup takes the next piece instead: the same value to 1e-6 of a
+/// step, that piece's slope.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct TurbulenceSegment {
+    origin_s: f64,
+    inv_interval: f64,
+    lo: f64,
+    hi: f64,
+    k: f64,
+    x0: [f64; 3],
+    step: [f64; 3],
+    rate: [f64; 3],
+}
+
+impl TurbulenceSegment {
+    /// Normalised time of `t_s` (s): sample index units since the origin.
+    #[inline(always)]
+    fn position(&self, t_s: f64) -> f64 {
+        (t_s - self.origin_s) * self.inv_interval
+    }
+
+    #[inline(always)]
+    fn contains(&self, s: f64) -> bool {
+        s >= self.lo && s <= self.hi
+    }
+
+    /// Unit value and its time derivative (1/s) at normalised time `s`.
+    #[inline(always)]
+    fn eval(&self, s: f64) -> ([f64; 3], [f64; 3]) {
+        let f = s - self.k;
+        (
+            std::array::from_fn(|j| self.x0[j] + f * self.step[j]),
+            self.rate,
+        )
     }
 }
 
@@ -680,27 +767,26 @@ impl WindPerturbation {
         alt_m: f64,
         climb_rate_m_s: f64,
     ) -> (Vector3<f64>, Vector3<f64>) {
-        let mut w = Vector3::zeros();
-        let mut r = Vector3::zeros();
-        if let Some(ls) = &self.large_scale {
-            let (offset, gradient) = ls.offset_and_gradient(alt_m);
-            w += offset;
-            r += gradient * climb_rate_m_s;
+        self.near(t_s, alt_m)
+            .offset_and_rate_ned(t_s, 0.0, climb_rate_m_s)
+    }
+
+    /// The layers about time `t_s` (s) and altitude `alt_m` (m): the altitude-dependent parts
+    /// to first order in the altitude, the turbulence piece that holds `t_s`; what
+    /// [`crate::LocalEnv`] carries across one integration step.
+    #[inline]
+    pub(crate) fn near(&self, t_s: f64, alt_m: f64) -> PerturbationNear<'_> {
+        PerturbationNear {
+            large_scale: self
+                .large_scale
+                .as_ref()
+                .map(|ls| ls.offset_and_gradient(alt_m)),
+            turbulence: self
+                .turbulence
+                .as_ref()
+                .map(|tb| (tb, tb.segment(t_s), tb.sigma.eval(alt_m))),
+            gusts: &self.gusts,
         }
-        if let Some(tb) = &self.turbulence {
-            let (x, dx) = tb.unit(t_s);
-            let (sigma, dsigma) = tb.sigma.eval(alt_m);
-            let x = Vector3::from(x);
-            w += x * sigma;
-            r += Vector3::from(dx) * sigma + x * (dsigma * climb_rate_m_s);
-        }
-        for g in &self.gusts {
-            let (shape, rate) = g.shape(t_s);
-            let a = Vector3::from(g.amplitude_ned_m_s);
-            w += a * shape;
-            r += a * rate;
-        }
-        (w, r)
     }
 
     /// Large-scale offset alone, m/s, NED, at altitude `alt_m` (m); zero if the layer is off.
@@ -725,6 +811,60 @@ impl WindPerturbation {
             .as_ref()
             .filter(|tb| tb.origin_s.is_some())
             .map_or(0, |tb| tb.newest + 1)
+    }
+}
+
+/// A [`WindPerturbation`] seen from a reference altitude: the large-scale offset and the
+/// turbulence intensity to first order in the altitude change `dalt` (the large-scale
+/// profile and the intensity ramps are piecewise linear, so this is exact while no node is
+/// crossed), the time-dependent parts (turbulence process, gusts) exact at any time (the
+/// turbulence piece holding the reference time is kept, so later times in it need no lookup).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PerturbationNear<'a> {
+    /// Large-scale offset (m/s, NED) and its altitude gradient ((m/s)/m) at the reference.
+    large_scale: Option<(Vector3<f64>, Vector3<f64>)>,
+    /// The turbulence process, its piece at the reference time, and its intensity (m/s) and
+    /// intensity slope ((m/s)/m) at the reference altitude.
+    turbulence: Option<(&'a TurbulenceState, TurbulenceSegment, (f64, f64))>,
+    gusts: &'a [DiscreteGust],
+}
+
+impl PerturbationNear<'_> {
+    /// Offset (m/s, NED) and its total rate (m/s^2, NED) at time `t_s` (s), `dalt_m` (m) above
+    /// the reference altitude, climbing at `climb_rate_m_s` (m/s). With `dalt_m` = 0 this is
+    /// [`WindPerturbation::offset_and_rate_ned`] at the reference, to the bit.
+    #[inline(always)]
+    pub(crate) fn offset_and_rate_ned(
+        &self,
+        t_s: f64,
+        dalt_m: f64,
+        climb_rate_m_s: f64,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let mut w = Vector3::zeros();
+        let mut r = Vector3::zeros();
+        if let Some((offset, gradient)) = &self.large_scale {
+            w += offset + gradient * dalt_m;
+            r += gradient * climb_rate_m_s;
+        }
+        if let Some((tb, segment, (sigma0, dsigma))) = &self.turbulence {
+            let s = segment.position(t_s);
+            let (x, dx) = if segment.contains(s) {
+                segment.eval(s)
+            } else {
+                tb.unit(t_s)
+            };
+            let sigma = sigma0 + dsigma * dalt_m;
+            let x = Vector3::from(x);
+            w += x * sigma;
+            r += Vector3::from(dx) * sigma + x * (dsigma * climb_rate_m_s);
+        }
+        for g in self.gusts {
+            let (shape, rate) = g.shape(t_s);
+            let a = Vector3::from(g.amplitude_ned_m_s);
+            w += a * shape;
+            r += a * rate;
+        }
+        (w, r)
     }
 }
 
@@ -950,6 +1090,49 @@ mod tests {
         // (At 2.0 s exactly the value is x19 + 1 * (x20 - x19): equal up to one rounding.)
         assert!((p.offset_ned_m_s(50.0, alt) - p.offset_ned_m_s(2.0, alt)).norm() < 1e-15);
         assert_eq!(p.offset_rate_ned_m_s2(50.0, alt, 0.0), Vector3::zeros());
+    }
+
+    #[test]
+    fn turbulence_piece_evaluates_like_the_lookup() {
+        // The piece found at one time gives the lookup's value and rate at every other time it
+        // holds (to rounding: the lookup interpolates from the same two samples), and refuses
+        // times outside it.
+        let cfg = TurbulenceConfig::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let mut tb = TurbulenceState::new(cfg);
+        tb.advance(0.0, 8.0, 2_000.0, &mut rng);
+        tb.advance(10.0, 8.0, 2_000.0, &mut rng);
+        let mut inside = 0;
+        for i in 0..400 {
+            let t_ref = -1.0 + i as f64 * 0.031;
+            let piece = tb.segment(t_ref);
+            for dt in [0.0, 0.013, 0.05, 0.0999, 0.1, 0.25] {
+                let t = t_ref + dt;
+                let s = piece.position(t);
+                if !piece.contains(s) {
+                    continue;
+                }
+                inside += 1;
+                let (x, dx) = piece.eval(s);
+                let (xu, dxu) = tb.unit(t);
+                let on_knot = (s - s.round()).abs() <= 2.0 * SAMPLE_EDGE_TOLERANCE;
+                for j in 0..3 {
+                    assert!((x[j] - xu[j]).abs() < 1e-12, "t {t}: {x:?} vs {xu:?}");
+                    if !on_knot {
+                        assert_eq!(dx[j], dxu[j], "t {t}");
+                    }
+                }
+            }
+            // Inside the retained history (the newest 64 samples: from 3.7 s) and the drawn
+            // range, a piece spans one 0.1 s interval.
+            if (3.7..9.9).contains(&t_ref) {
+                assert!(
+                    !piece.contains(piece.position(t_ref + 0.11)),
+                    "t_ref {t_ref}"
+                );
+            }
+        }
+        assert!(inside > 1000, "{inside}");
     }
 
     #[test]
