@@ -1,21 +1,24 @@
 //! A fixed loop of RK4 steps in titan-env's perturbed default environment, for instruction
 //! counting (`valgrind --tool=callgrind`, divided by the step count): a machine-independent
-//! companion to the timing benchmark `benches/dynamics.rs`.
+//! companion to the timing benchmark `benches/dynamics.rs`. Steps as the runner does (the
+//! environment sampled at the step's start and expanded there for the later stages); with
+//! `full` as the second argument, samples the full models at every stage instead.
 //!
 //! `cargo build --release -p parafoil-dyn --example step_instructions`, then
-//! `valgrind --tool=callgrind target/release/examples/step_instructions 100000`.
+//! `valgrind --tool=callgrind target/release/examples/step_instructions 100000 [full]`.
 
 use nalgebra::Vector3;
 use parafoil_dyn::{Controls, SixDof, VehicleParams, trim};
 use rand::SeedableRng;
 use std::hint::black_box;
-use titan_env::{Environment, PerturbationConfig, WindPerturbation};
+use titan_env::{EnvSampler, Environment, PerturbationConfig, WindPerturbation};
 
 fn main() {
     let steps: usize = std::env::args()
         .nth(1)
         .and_then(|s| s.parse().ok())
         .unwrap_or(100_000);
+    let full = std::env::args().nth(2).as_deref() == Some("full");
     let dt = 0.1;
     let model = SixDof::new(&VehicleParams::default())
         .expect("default vehicle")
@@ -33,13 +36,15 @@ fn main() {
     let mut last = s;
     for _ in 0..steps {
         // The same start every time: the cost of one step, not of a trajectory.
-        last = model.step(
-            black_box(&s),
-            black_box(&cmd),
-            12.34,
-            dt,
-            &env.sampler(Some(&pert)),
-        );
+        let s = black_box(&s);
+        let view = env.sampler(Some(&pert));
+        last = if full {
+            model.step(s, black_box(&cmd), 12.34, dt, &view)
+        } else {
+            let around = view.around(12.34, &s.position_ned_m);
+            let first = around.sample(12.34, &s.position_ned_m, &s.velocity_ned_m_s());
+            model.step_from(s, black_box(&cmd), 12.34, dt, &around, &first)
+        };
     }
     println!(
         "{steps} steps; last position {:?}",
