@@ -132,13 +132,27 @@ impl SixDofState {
     }
 
     /// True if every component is finite.
+    #[inline]
     pub fn is_finite(&self) -> bool {
-        self.position_ned_m.iter().all(|x| x.is_finite())
-            && self.velocity_body_m_s.iter().all(|x| x.is_finite())
-            && self.attitude.coords.iter().all(|x| x.is_finite())
-            && self.rates_body_rad_s.iter().all(|x| x.is_finite())
-            && self.deflection.delta_a.is_finite()
-            && self.deflection.delta_s.is_finite()
+        // Each component times zero is 0 when finite and NaN otherwise, and a sum with a NaN
+        // term is NaN: one test of the sum checks all 16 (a plain sum could overflow to
+        // infinity from finite terms).
+        let zeroed = |x: f64| x * 0.0;
+        let sum = self.position_ned_m.iter().map(|&x| zeroed(x)).sum::<f64>()
+            + self
+                .velocity_body_m_s
+                .iter()
+                .map(|&x| zeroed(x))
+                .sum::<f64>()
+            + self.attitude.coords.iter().map(|&x| zeroed(x)).sum::<f64>()
+            + self
+                .rates_body_rad_s
+                .iter()
+                .map(|&x| zeroed(x))
+                .sum::<f64>()
+            + zeroed(self.deflection.delta_a)
+            + zeroed(self.deflection.delta_s);
+        sum == 0.0
     }
 
     fn nan() -> Self {
@@ -645,6 +659,38 @@ impl SixDof {
 mod tests {
     use super::*;
     use titan_env::UniformEnv;
+
+    #[test]
+    fn is_finite_catches_any_bad_component() {
+        let good = SixDofState {
+            position_ned_m: Vector3::new(1e300, -2.0, -4.0e4),
+            velocity_body_m_s: Vector3::new(1e300, 1e300, 1e300),
+            attitude: UnitQuaternion::from_euler_angles(0.1, 0.2, 0.3),
+            rates_body_rad_s: Vector3::new(-0.0, 0.0, 1.0),
+            deflection: Controls::new(0.5, -0.0),
+        };
+        // Huge finite components (whose plain sum would overflow) are finite.
+        assert!(good.is_finite());
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for i in 0..16 {
+                let mut s = good;
+                match i {
+                    0..3 => s.position_ned_m[i] = bad,
+                    3..6 => s.velocity_body_m_s[i - 3] = bad,
+                    6..10 => {
+                        let mut q = *s.attitude.quaternion();
+                        q.coords[i - 6] = bad;
+                        s.attitude = UnitQuaternion::new_unchecked(q);
+                    }
+                    10..13 => s.rates_body_rad_s[i - 10] = bad,
+                    13 => s.deflection.delta_a = bad,
+                    14 => s.deflection.delta_s = bad,
+                    _ => s = SixDofState::nan(),
+                }
+                assert!(!s.is_finite(), "component {i} = {bad}");
+            }
+        }
+    }
 
     #[test]
     fn quaternion_rate_matches_product() {

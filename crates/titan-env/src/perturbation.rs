@@ -530,13 +530,14 @@ impl TurbulenceState {
         let mut a = [0.0; 3];
         let mut b = [0.0; 3];
         for j in 0..3 {
-            // The two horizontal axes share a length scale: one exponential serves both.
-            a[j] = if j == 1 && lengths[1] == lengths[0] {
-                a[0]
+            // Axes with the previous axis's length scale (the horizontal pair always, all three
+            // above the boundary layer) share its coefficients: one exponential serves them.
+            if j > 0 && lengths[j] == lengths[j - 1] {
+                (a[j], b[j]) = (a[j - 1], b[j - 1]);
             } else {
-                crate::fastmath::exp(-v * dt / lengths[j])
-            };
-            b[j] = (1.0 - a[j] * a[j]).max(0.0).sqrt();
+                a[j] = crate::fastmath::exp(-v * dt / lengths[j]);
+                b[j] = (1.0 - a[j] * a[j]).max(0.0).sqrt();
+            }
         }
         while self.newest == 0 || self.sample_time(origin, self.newest) < t_s {
             let prev = self.ring[Self::slot(self.newest)];
