@@ -179,8 +179,10 @@ impl GlideCalibration {
         if !self.config.enabled {
             return self.nominal;
         }
-        let (sin_phi, cos_phi) =
-            titan_env::fastmath::sin_cos(titan_env::fastmath::atan(self.ratio));
+        // C_D / C_L = tan(phi) with phi in (-pi/2, pi/2): cos(phi) = 1 / sqrt(1 + r^2) and
+        // sin(phi) = r cos(phi), without the trigonometry.
+        let cos_phi = 1.0 / (1.0 + self.ratio * self.ratio).sqrt();
+        let sin_phi = self.ratio * cos_phi;
         PointMassParams {
             cl: self.force_coefficient * cos_phi,
             cd: self.force_coefficient * sin_phi,

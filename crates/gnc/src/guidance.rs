@@ -577,7 +577,7 @@ impl GuidanceConfig {
     #[inline]
     pub fn weave_capacity(&self, distance_m: f64) -> f64 {
         let d = (distance_m - self.final_straight_m).max(0.0);
-        self.weave_capacity_fraction * d * (1.0 / self.weave_max_angle_rad.cos() - 1.0)
+        self.weave_capacity_fraction * d * (1.0 / fm::sin_cos(self.weave_max_angle_rad).1 - 1.0)
     }
 
     /// Time, s, after which the excess glide distance `excess_m` (m) must be evaluated again so

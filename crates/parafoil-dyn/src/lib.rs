@@ -21,7 +21,9 @@
 //! * [`point_mass`] and [`drogue`]: reduced models for planning and the drogue stage.
 //!
 //! Performance-relevant facts for the integrator: one RK4 step costs four derivative
-//! evaluations and four environment samples; the mass matrix is factored once per step. The
+//! evaluations and one environment sample per stage; the mass matrix is factored once per step.
+//! The simulator's runner samples the full environment models once per step and hands the
+//! stages their first-order expansion about the step's start ([`titan_env::LocalEnv`]). The
 //! canopy coefficients of Table 3 give a glide ratio of about 1.2 (canopy alpha 25.6 deg); the
 //! steady turn rate at a given deflection grows with airspeed (yaw-damping balance,
 //! r ~ 2 V C_nda delta_a / (b C_nr)), so large deflections at high altitude end in steep spiral

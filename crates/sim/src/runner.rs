@@ -568,6 +568,7 @@ pub fn fly<O: Observer + ?Sized>(
 /// stage's displacement of a metre or two. The AR(1) coefficient of new draws uses the latest
 /// sampled airspeed (`airspeed_m_s`, one step old), which this sample then updates.
 #[allow(clippy::too_many_arguments)]
+#[inline(always)]
 fn extend_and_expand<'a>(
     env: &'a titan_env::Environment,
     perturbation: &'a mut WindPerturbation,
