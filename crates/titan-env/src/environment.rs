@@ -251,6 +251,18 @@ mod tests {
         }
     }
 
+    /// The default perturbation layers plus an 8 s gust from t = 0.
+    fn default_layers_and_a_gust() -> PerturbationConfig {
+        PerturbationConfig {
+            gusts: vec![DiscreteGust {
+                start_time_s: 0.0,
+                duration_s: 8.0,
+                amplitude_ned_m_s: [0.5, 1.5, -0.3],
+            }],
+            ..PerturbationConfig::default()
+        }
+    }
+
     #[test]
     fn sample_matches_models_at_spherical_altitude() {
         let env = huygens_env();
@@ -297,14 +309,7 @@ mod tests {
     fn wind_rate_is_derivative_along_moving_point() {
         // Logistic mean wind + all perturbation layers (including a gust in progress).
         let env = Environment::default();
-        let cfg = PerturbationConfig {
-            gusts: vec![DiscreteGust {
-                start_time_s: 0.0,
-                duration_s: 8.0,
-                amplitude_ned_m_s: [0.5, 1.5, -0.3],
-            }],
-            ..PerturbationConfig::default()
-        };
+        let cfg = default_layers_and_a_gust();
         let mut rng = ChaCha8Rng::seed_from_u64(21);
         let mut pert = WindPerturbation::new(&cfg, &mut rng).unwrap();
         // A descending, drifting point off the target's vertical.
@@ -337,14 +342,7 @@ mod tests {
     #[test]
     fn local_env_is_exact_at_its_origin() {
         let env = huygens_env();
-        let cfg = PerturbationConfig {
-            gusts: vec![DiscreteGust {
-                start_time_s: 0.0,
-                duration_s: 8.0,
-                amplitude_ned_m_s: [0.5, 1.5, -0.3],
-            }],
-            ..PerturbationConfig::default()
-        };
+        let cfg = default_layers_and_a_gust();
         let mut rng = ChaCha8Rng::seed_from_u64(5);
         let mut pert = WindPerturbation::new(&cfg, &mut rng).unwrap();
         pert.advance(0.0, 10.0, 8_000.0, &mut rng);
