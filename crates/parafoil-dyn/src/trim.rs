@@ -236,20 +236,23 @@ pub fn trim(
     // Newton straight from the point-mass guess converges to the same fixed point for gliding
     // conditions (test `newton_alone_reaches_the_same_trim`) at ~1% of the cost of settling
     // first, which matters for the trim every Monte Carlo run computes at its deployment.
-    if let Ok((x, norm, iterations)) = newton(model, &env, guess, &controls)
-        && norm < TRIM_TOLERANCE
-        && x[0] > 0.0
-    {
-        return Ok(report(
+    let trimmed = |x: &X, norm: f64, iterations: usize| {
+        report(
             model,
             &env,
-            &x,
+            x,
             norm,
             iterations,
             density_kg_m3,
             gravity_m_s2,
             controls,
-        ));
+        )
+    };
+    if let Ok((x, norm, iterations)) = newton(model, &env, guess, &controls)
+        && norm < TRIM_TOLERANCE
+        && x[0] > 0.0
+    {
+        return Ok(trimmed(&x, norm, iterations));
     }
 
     // Otherwise settle by integration, then polish.
@@ -287,16 +290,7 @@ pub fn trim(
         });
     }
 
-    Ok(report(
-        model,
-        &env,
-        &x,
-        norm,
-        iterations,
-        density_kg_m3,
-        gravity_m_s2,
-        controls,
-    ))
+    Ok(trimmed(&x, norm, iterations))
 }
 
 /// The [`Trim`] of a converged fixed point `x`.
