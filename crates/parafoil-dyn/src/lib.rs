@@ -69,7 +69,7 @@ pub use error::DynError;
 pub use linearize::{Linearization, Mode, ModeKind, linearize};
 pub use params::{ActuatorParams, AeroCoefficients, CanopyParams, PayloadParams, VehicleParams};
 pub use rk4::{Integrable, rk4_step, rk4_step_from};
-pub use sixdof::{DEFAULT_STEP_S, MassMatrix, SixDof, SixDofDerivative, SixDofState};
+pub use sixdof::{AcrossTick, DEFAULT_STEP_S, MassMatrix, SixDof, SixDofDerivative, SixDofState};
 pub use trim::{Trim, trim};
 pub use vehicle::Vehicle;
 

@@ -155,7 +155,9 @@ impl SixDofState {
         sum == 0.0
     }
 
-    fn nan() -> Self {
+    /// Every component NaN: what a step returns when it cannot be taken (a step-start density
+    /// that is negative or not finite).
+    pub fn nan() -> Self {
         let n = Vector3::repeat(f64::NAN);
         Self {
             position_ned_m: n,
@@ -572,6 +574,105 @@ impl SixDof {
         self.step_inner(state, command, t_s, dt_s, env, *first, r0)
     }
 
+    /// One RK4 step of `dt_s` (s) from `state` at `t_s` (s) across a control tick at its
+    /// midpoint, in one call: [`SixDof::begin_across_tick`] with `first_half` (`first` must be
+    /// its sample at the step's start), `mid_tick` given the midpoint state
+    /// ([`AcrossTick::midpoint`]) returning the command for the second half, then
+    /// [`AcrossTick::finish`] with `second_half`. A loop whose second-half environment depends
+    /// on the midpoint (a random process drawn there) calls the two halves itself.
+    #[allow(clippy::too_many_arguments)]
+    pub fn step_across_tick<E1, E2, F>(
+        &self,
+        state: &SixDofState,
+        command: &Controls,
+        t_s: f64,
+        dt_s: f64,
+        first_half: &E1,
+        second_half: &E2,
+        first: &EnvSample,
+        mid_tick: F,
+    ) -> SixDofState
+    where
+        E1: EnvSampler + ?Sized,
+        E2: EnvSampler + ?Sized,
+        F: FnOnce(&SixDofState) -> Controls,
+    {
+        match self.begin_across_tick(state, command, t_s, dt_s, first_half, first) {
+            Some(half) => {
+                let second = mid_tick(&half.midpoint());
+                half.finish(self, second_half, &second)
+            }
+            None => SixDofState::nan(),
+        }
+    }
+
+    /// First half of an RK4 step of `dt_s` (s) from `state` at `t_s` (s) that spans two
+    /// control periods: `command` holds until the midpoint, where the caller ticks its GNC on
+    /// [`AcrossTick::midpoint`] and completes the step with [`AcrossTick::finish`]. `first`
+    /// must be `first_half.sample(t_s, ..)` at the step's start, as in [`SixDof::step_from`].
+    /// None if the step-start density is negative or not finite (the step's result is then
+    /// non-finite).
+    ///
+    /// This lets the step be twice a fixed-rate GNC period while the GNC still ticks at its
+    /// own rate. The two commands meet where RK4 already evaluates: its middle stages, at
+    /// t + dt/2, take the deflection there (the exact actuator response to `command`, the same
+    /// whatever comes next, since the deflection is continuous); the last stage takes the
+    /// deflection at t + dt after the second command's half-period. Stages 1-2 sample
+    /// `first_half` and stages 3-4 the second half's environment: for a piecewise-linear
+    /// forcing whose pieces meet at the midpoint (turbulence sampled at the GNC period), RK4's
+    /// weights then integrate each piece's slope over its own half exactly.
+    pub fn begin_across_tick<E: EnvSampler + ?Sized>(
+        &self,
+        state: &SixDofState,
+        command: &Controls,
+        t_s: f64,
+        dt_s: f64,
+        first_half: &E,
+        first: &EnvSample,
+    ) -> Option<AcrossTick> {
+        let mass = self.mass_matrix(first.density_kg_m3).ok()?;
+        let half = 0.5 * dt_s;
+        let decay = self.decay(half);
+        let d_start = state.deflection;
+        let d_mid = self
+            .vehicle
+            .params()
+            .actuator
+            .advance_with_decay(&d_start, command, half, decay);
+        let kin = Kin {
+            pos: state.position_ned_m,
+            vel: state.velocity_body_m_s,
+            quat: *state.attitude.quaternion(),
+            rates: state.rates_body_rad_s,
+        };
+        let r0 = rotation_body_to_ned(&kin.quat);
+        let k1 = self.eval(&kin, &r0, &d_start, first, &mass);
+        let y2 = kin.advance(&k1, half);
+        let r2 = rotation_body_to_ned(&y2.quat);
+        let e2 = first_half.sample(t_s + half, &y2.pos, &(r2 * y2.vel));
+        let k2 = self.eval(&y2, &r2, &d_mid, &e2, &mass);
+        Some(AcrossTick {
+            kin,
+            k1,
+            k2,
+            mass,
+            d_mid,
+            t_s,
+            dt_s,
+            decay,
+        })
+    }
+
+    /// Actuator lag factor over `dt_s` (s), from the cache for the cached step.
+    #[inline]
+    fn decay(&self, dt_s: f64) -> f64 {
+        if dt_s == self.cached_step_s {
+            self.cached_step_decay
+        } else {
+            self.vehicle.params().actuator.decay(dt_s)
+        }
+    }
+
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn step_inner<E: EnvSampler + ?Sized>(
@@ -589,11 +690,7 @@ impl SixDof {
         };
         let d_start = state.deflection;
         let actuator = &self.vehicle.params().actuator;
-        let decay = if dt_s == self.cached_step_s {
-            self.cached_step_decay
-        } else {
-            actuator.decay(dt_s)
-        };
+        let decay = self.decay(dt_s);
         let d_end = actuator.advance_with_decay(&d_start, command, dt_s, decay);
         let inv_dt = if dt_s != 0.0 { 1.0 / dt_s } else { 0.0 };
         let kin = Kin {
@@ -652,6 +749,90 @@ impl SixDof {
         let p_ned = state.attitude * p;
         let h_ned = state.attitude * h + state.position_ned_m.cross(&p_ned);
         (p_ned, h_ned)
+    }
+}
+
+/// The first half of an RK4 step across a control tick ([`SixDof::begin_across_tick`]):
+/// the first two stages, evaluated before the command for the second half is known.
+#[derive(Debug, Clone, Copy)]
+pub struct AcrossTick {
+    kin: Kin,
+    k1: SixDofDerivative,
+    k2: SixDofDerivative,
+    mass: MassMatrix,
+    d_mid: Controls,
+    t_s: f64,
+    dt_s: f64,
+    decay: f64,
+}
+
+impl AcrossTick {
+    /// Time of the midpoint, s.
+    #[inline]
+    pub fn midpoint_time_s(&self) -> f64 {
+        self.t_s + 0.5 * self.dt_s
+    }
+
+    /// The state at the midpoint from the two stages known there: y0 + dt/4 (k1 + k2)
+    /// (quaternion normalised, deflection at the midpoint), the trapezoid over the first half
+    /// with k2 standing for the midpoint's rate. Its local error is of order dt^3, like the
+    /// step's own order-dt^5 error it vanishes under step halving (`tests/step_across_tick.rs`:
+    /// 2e-5 m and 1.3e-2 m/s after a strongly disturbed start at dt = 0.2 s, against the
+    /// 0.1 m/s of the velocity sensor's noise).
+    pub fn midpoint(&self) -> SixDofState {
+        let q = 0.25 * self.dt_s;
+        let mid = self
+            .kin
+            .advance(&self.k1, q)
+            .advance(&self.k2, q)
+            .renormalize();
+        SixDofState {
+            position_ned_m: mid.pos,
+            velocity_body_m_s: mid.vel,
+            attitude: UnitQuaternion::new_unchecked(mid.quat),
+            rates_body_rad_s: mid.rates,
+            deflection: self.d_mid,
+        }
+    }
+
+    /// Completes the step of `model` (the one that began it) with `command` (fractions of full
+    /// deflection) held over the second half and the environment `second_half` for the last
+    /// two stages.
+    pub fn finish<E: EnvSampler + ?Sized>(
+        self,
+        model: &SixDof,
+        second_half: &E,
+        command: &Controls,
+    ) -> SixDofState {
+        let Self {
+            kin,
+            k1,
+            k2,
+            mass,
+            d_mid,
+            t_s,
+            dt_s,
+            decay,
+        } = self;
+        let half = 0.5 * dt_s;
+        let actuator = &model.vehicle.params().actuator;
+        let d_end = actuator.advance_with_decay(&d_mid, command, half, decay);
+        let y3 = kin.advance(&k2, half);
+        let r3 = rotation_body_to_ned(&y3.quat);
+        let e3 = second_half.sample(t_s + half, &y3.pos, &(r3 * y3.vel));
+        let k3 = model.eval(&y3, &r3, &d_mid, &e3, &mass);
+        let y4 = kin.advance(&k3, dt_s);
+        let r4 = rotation_body_to_ned(&y4.quat);
+        let e4 = second_half.sample(t_s + dt_s, &y4.pos, &(r4 * y4.vel));
+        let k4 = model.eval(&y4, &r4, &d_end, &e4, &mass);
+        let next = kin.rk4_combine(&k1, &k2, &k3, &k4, dt_s).renormalize();
+        SixDofState {
+            position_ned_m: next.pos,
+            velocity_body_m_s: next.vel,
+            attitude: UnitQuaternion::new_unchecked(next.quat),
+            rates_body_rad_s: next.rates,
+            deflection: d_end,
+        }
     }
 }
 

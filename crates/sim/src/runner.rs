@@ -2,18 +2,21 @@
 //!
 //! The GNC ticks at its own rate; between ticks the commanded deflections are held and the
 //! 6-DOF dynamics take whole RK4 steps (the step is shortened, if needed, so that a whole
-//! number of steps fits in a GNC period). Turbulence and sensor noise advance on their own
-//! clocks, never on the integration step. Touchdown is found by interpolating within the step
-//! that crosses zero altitude.
+//! number of steps fits in a GNC period), or one step spans two GNC periods with the second
+//! tick at its midpoint ([`StepPlan`], [`SixDof::begin_across_tick`]). Turbulence and sensor
+//! noise advance on their own clocks, never on the integration step. Touchdown is found by
+//! interpolating within the step that crosses zero altitude.
 
-use gnc::{Gnc, GncConfig, GncEventKind, Phase, SensorRngs, TruthSample};
+use gnc::{Gnc, GncConfig, GncEventKind, GncOutput, Phase, SensorRngs, TruthSample};
 use nalgebra::{UnitQuaternion, Vector3};
 use parafoil_dyn::drogue::DrogueParams;
 use parafoil_dyn::point_mass::PointMassParams;
 use parafoil_dyn::{AeroOutput, Controls, SixDof, SixDofState, trim};
 use rand_chacha::ChaCha8Rng;
 use serde::Serialize;
-use titan_env::{Atmosphere, EnvSample, EnvSampler, Gravity, LocalEnv, WindPerturbation, frame};
+use titan_env::{
+    Atmosphere, EnvSample, EnvSampler, Gravity, LocalExpansion, WindPerturbation, frame,
+};
 
 use crate::descent::{Air, descend, drifting_start};
 
@@ -231,7 +234,7 @@ pub fn fly<O: Observer + ?Sized>(
     let mut turbulence_rng = stream(seed, run, Purpose::Turbulence);
     let mut perturbation = WindPerturbation::new(&scenario.perturbations, &mut profile_rng)
         .map_err(|e| invalid("environment.wind.perturbations", e.to_string()))?;
-    let mut sensor_rngs: SensorRngs<ChaCha8Rng> = SensorRngs {
+    let sensor_rngs: SensorRngs<ChaCha8Rng> = SensorRngs {
         velocity: stream(seed, run, Purpose::VelocitySensor),
         air_data: stream(seed, run, Purpose::AirDataSensor),
         altimeter: stream(seed, run, Purpose::Altimeter),
@@ -295,7 +298,7 @@ pub fn fly<O: Observer + ?Sized>(
     let trim0 = trim(&model, rho0, g0, &Controls::NEUTRAL)
         .map_err(|e| invalid("vehicle", format!("no trimmed glide at deployment: {e}")))?;
     let gnc_cfg = gnc_config(scenario, &model, &trim0);
-    let mut gnc = Gnc::new(gnc_cfg).map_err(|e| invalid("gnc", e.to_string()))?;
+    let gnc = Gnc::new(gnc_cfg).map_err(|e| invalid("gnc", e.to_string()))?;
 
     // Deployment: the canopy opens in its trimmed glide attitude, at the initial heading (or,
     // after a drogue, pointing at the target) and at the initial airspeed (or the drogue's
@@ -321,12 +324,11 @@ pub fn fly<O: Observer + ?Sized>(
     };
 
     let period = gnc.period_s();
-    let substeps = (period / scenario.integration.step_s).ceil().max(1.0);
-    let h = period / substeps;
-    let substeps = substeps as usize;
-    let model = model.with_step_s(h);
+    let plan = StepPlan::new(period, scenario.integration.step_s);
+    let h = plan.step_s;
+    // The actuator lag is advanced over one GNC period or one sub-step.
+    let model = model.with_step_s(if plan.across_tick { period } else { h });
     let max_time = mission.max_flight_time_s;
-    let actuator_limit = scenario.vehicle.actuator.max_deflection;
 
     events.push(RunEvent {
         time_s: t_deploy,
@@ -339,25 +341,30 @@ pub fn fly<O: Observer + ?Sized>(
     for e in &events {
         observer.event(e);
     }
+    let mut ticker = Ticker {
+        gnc,
+        sensor_rngs,
+        observer,
+        events,
+        actuator_limit: scenario.vehicle.actuator.max_deflection,
+        ticks: 0,
+        sum_abs_da: 0.0,
+        travel_da: 0.0,
+        saturated_ticks: 0,
+        last_cmd: Controls::NEUTRAL,
+    };
     let mut t = t_deploy;
-    let mut ticks: u64 = 0;
-    let mut sum_abs_da = 0.0;
-    let mut travel_da = 0.0;
-    let mut saturated_ticks: u64 = 0;
-    let mut last_cmd = Controls::NEUTRAL;
 
     let finish = |status: RunStatus,
                   reason: Option<String>,
                   t_end: f64,
                   p: Vector3<f64>,
                   v: Vector3<f64>,
-                  gnc: &Gnc,
-                  mut events: Vec<RunEvent>,
-                  ticks: u64,
-                  sums: (f64, f64, u64)| {
-        let tel = gnc.telemetry();
+                  ticker: Ticker<'_, O>| {
+        let tel = ticker.gnc.telemetry();
         let wind_err = tel.wind_est_ned_m_s - tel.wind_true_ned_m_s;
-        let n = ticks.max(1) as f64;
+        let n = ticker.ticks.max(1) as f64;
+        let mut events = ticker.events;
         events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
         RunResult {
             status,
@@ -374,17 +381,18 @@ pub fn fly<O: Observer + ?Sized>(
             deploy_north_m: p0.x,
             deploy_east_m: p0.y,
             deploy_altitude_m: alt0,
-            mean_abs_delta_a: sums.0 / n,
-            delta_a_travel: sums.1,
-            delta_a_saturated_fraction: sums.2 as f64 / n,
+            mean_abs_delta_a: ticker.sum_abs_da / n,
+            delta_a_travel: ticker.travel_da,
+            delta_a_saturated_fraction: ticker.saturated_ticks as f64 / n,
             final_wind_error_m_s: wind_err.x.hypot(wind_err.y),
             final_density_error: tel.density_est_kg_m3 / tel.density_true_kg_m3 - 1.0,
             events,
         }
     };
 
-    // Airspeed setting the AR(1) coefficient of the next turbulence draws (extend_and_expand).
-    let mut turbulence_airspeed = airspeed0;
+    // A step across a tick draws the turbulence to its midpoint first, then to its end from
+    // the midpoint's airspeed.
+    let h_draw = if plan.across_tick { period } else { h };
     loop {
         // GNC tick on the current truth.
         let v_ned = state.velocity_ned_m_s();
@@ -392,52 +400,15 @@ pub fn fly<O: Observer + ?Sized>(
             env,
             &mut perturbation,
             &mut turbulence_rng,
-            &mut turbulence_airspeed,
             t,
-            h,
+            h_draw,
             &state.position_ned_m,
             &v_ned,
         );
-        let truth = TruthSample::from_air_velocity(
-            t,
-            state.position_ned_m,
-            v_ned,
-            v_ned - here.wind_ned_m_s,
-            here.density_kg_m3,
-        );
-        let out = gnc.tick(&truth, &mut sensor_rngs);
-        let command = Controls {
-            delta_a: out.delta_a,
-            delta_s: out.delta_s,
-        };
-        ticks += 1;
-        sum_abs_da += command.delta_a.abs();
-        travel_da += (command.delta_a - last_cmd.delta_a).abs();
-        if command.delta_a.abs() >= actuator_limit - 1e-9 {
-            saturated_ticks += 1;
-        }
-        last_cmd = command;
-        if observer.wants_samples() {
-            let aero = model.aero(&state, &here);
-            observer.sample(&Sample {
-                time_s: t,
-                altitude_m: truth.altitude_m,
-                state: &state,
-                env: &here,
-                aero: &aero,
-                command,
-                phase: out.phase,
-                telemetry: gnc.telemetry(),
-            });
-        }
-        let before = events.len();
-        push_gnc_events(&gnc, &mut events);
-        for e in &events[before..] {
-            observer.event(e);
-        }
+        let mut out = ticker.tick(t, &state, &here, &model);
 
-        // Dynamics until the next tick.
-        for substep in 0..substeps {
+        // Dynamics until the next tick (or, across a tick, the one after).
+        for substep in 0..plan.substeps {
             let alt_before = frame::altitude_m(&state.position_ned_m);
             let first = if substep == 0 {
                 here
@@ -446,16 +417,48 @@ pub fn fly<O: Observer + ?Sized>(
                     env,
                     &mut perturbation,
                     &mut turbulence_rng,
-                    &mut turbulence_airspeed,
                     t,
-                    h,
+                    h_draw,
                     &state.position_ned_m,
                     &state.velocity_ned_m_s(),
                 );
                 local = l;
                 first
             };
-            let next = model.step_from(&state, &command, t, h, &local, &first);
+            let next = if plan.across_tick {
+                let first_half = local.attach(&perturbation, t);
+                match model.begin_across_tick(&state, &command_of(&out), t, h, &first_half, &first)
+                {
+                    None => SixDofState::nan(),
+                    Some(half) => {
+                        let t_mid = half.midpoint_time_s();
+                        let mid = half.midpoint();
+                        let mid_v = mid.velocity_ned_m_s();
+                        // The turbulence to the step's end, from the airspeed at the midpoint.
+                        let mid_wind = first_half
+                            .sample(t_mid, &mid.position_ned_m, &mid_v)
+                            .wind_ned_m_s;
+                        perturbation.advance(
+                            t + h,
+                            (mid_v - mid_wind).norm(),
+                            frame::altitude_m(&mid.position_ned_m),
+                            &mut turbulence_rng,
+                        );
+                        let second_half = local.attach(&perturbation, t_mid);
+                        // No tick on a state that touched down (the step's end is then below
+                        // ground and the crossing is interpolated) or went non-finite (the
+                        // step's end is then reported as diverged).
+                        if mid.is_finite() && frame::altitude_m(&mid.position_ned_m) > 0.0 {
+                            let e = second_half.sample(t_mid, &mid.position_ned_m, &mid_v);
+                            out = ticker.tick(t_mid, &mid, &e, &model);
+                        }
+                        half.finish(&model, &second_half, &command_of(&out))
+                    }
+                }
+            } else {
+                let env_step = local.attach(&perturbation, t);
+                model.step_from(&state, &command_of(&out), t, h, &env_step, &first)
+            };
             let speed = next.velocity_body_m_s.norm();
             if !next.is_finite() || speed > 1.0e3 {
                 let reason = format!(
@@ -467,23 +470,18 @@ pub fn fly<O: Observer + ?Sized>(
                     },
                     t + h
                 );
-                let mut evs = events;
-                evs.push(RunEvent {
+                ticker.event(RunEvent {
                     time_s: t + h,
                     kind: "diverged",
                     detail: reason.clone(),
                 });
-                observer.event(evs.last().expect("just pushed"));
                 return Ok(finish(
                     RunStatus::Diverged,
                     Some(reason),
                     t,
                     state.position_ned_m,
                     state.velocity_ned_m_s(),
-                    &gnc,
-                    evs,
-                    ticks,
-                    (sum_abs_da, travel_da, saturated_ticks),
+                    ticker,
                 ));
             }
             let alt_after = frame::altitude_m(&next.position_ned_m);
@@ -498,97 +496,194 @@ pub fn fly<O: Observer + ?Sized>(
                 } else {
                     RunStatus::Landed
                 };
-                let mut evs = events;
                 let miss = p.x.hypot(p.y);
-                evs.push(RunEvent {
+                ticker.event(RunEvent {
                     time_s: t_td,
                     kind: "touchdown",
                     detail: format!("landed {miss:.1} m from the target"),
                 });
-                observer.event(evs.last().expect("just pushed"));
                 let td_state = SixDofState {
                     position_ned_m: p,
                     ..next
                 };
                 let td_env = env.sampler(Some(&perturbation)).sample(t_td, &p, &v);
                 let td_aero = model.aero(&td_state, &td_env);
-                observer.sample(&Sample {
+                ticker.observer.sample(&Sample {
                     time_s: t_td,
                     altitude_m: 0.0,
                     state: &td_state,
                     env: &td_env,
                     aero: &td_aero,
-                    command,
-                    phase: gnc.phase(),
-                    telemetry: gnc.telemetry(),
+                    command: command_of(&out),
+                    phase: ticker.gnc.phase(),
+                    telemetry: ticker.gnc.telemetry(),
                 });
-                return Ok(finish(
-                    status,
-                    None,
-                    t_td,
-                    p,
-                    v,
-                    &gnc,
-                    evs,
-                    ticks,
-                    (sum_abs_da, travel_da, saturated_ticks),
-                ));
+                return Ok(finish(status, None, t_td, p, v, ticker));
             }
             state = next;
             t += h;
         }
         if t >= max_time {
             let reason = format!("still flying after {max_time:.0} s");
-            let mut evs = events;
-            evs.push(RunEvent {
+            ticker.event(RunEvent {
                 time_s: t,
                 kind: "timeout",
                 detail: reason.clone(),
             });
-            observer.event(evs.last().expect("just pushed"));
             return Ok(finish(
                 RunStatus::Timeout,
                 Some(reason),
                 t,
                 state.position_ned_m,
                 state.velocity_ned_m_s(),
-                &gnc,
-                evs,
-                ticks,
-                (sum_abs_da, travel_da, saturated_ticks),
+                ticker,
             ));
         }
     }
 }
 
-/// Extends the turbulence over the step [t, t + h] first, so the sample taken at t (the
-/// sensors' truth and the first RK4 stage) carries the rate of the interval being integrated,
-/// then expands the environment about the step's start point ([`LocalEnv`]): the later RK4
-/// stages of the step sample that expansion, which is exact in time and first-order in the
-/// stage's displacement of a metre or two. The AR(1) coefficient of new draws uses the latest
-/// sampled airspeed (`airspeed_m_s`, one step old), which this sample then updates.
+/// How the run loop integrates between GNC ticks.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StepPlan {
+    /// The integration step actually taken, s.
+    pub step_s: f64,
+    /// Whole steps per GNC tick (1 when a step spans two ticks).
+    pub substeps: usize,
+    /// Whether each step spans two GNC periods, with the second tick at its midpoint
+    /// ([`SixDof::step_across_tick`]).
+    pub across_tick: bool,
+}
+
+impl StepPlan {
+    /// The plan for a GNC period `period_s` (s) and a requested step `step_s` (s): two
+    /// periods per step when `step_s` is (up to rounding) at least twice the period; otherwise
+    /// the largest whole fraction of the period not above `step_s` (the period itself for any
+    /// `step_s` between one and two periods).
+    pub fn new(period_s: f64, step_s: f64) -> Self {
+        if step_s >= 2.0 * period_s * (1.0 - 1e-9) {
+            return Self {
+                step_s: 2.0 * period_s,
+                substeps: 1,
+                across_tick: true,
+            };
+        }
+        let substeps = (period_s / step_s * (1.0 - 1e-9)).ceil().max(1.0);
+        Self {
+            step_s: period_s / substeps,
+            substeps: substeps as usize,
+            across_tick: false,
+        }
+    }
+}
+
+/// The GNC and what the run records of its ticks: counters, events, the observer.
+struct Ticker<'o, O: Observer + ?Sized> {
+    gnc: Gnc,
+    sensor_rngs: SensorRngs<ChaCha8Rng>,
+    observer: &'o mut O,
+    events: Vec<RunEvent>,
+    actuator_limit: f64,
+    ticks: u64,
+    sum_abs_da: f64,
+    travel_da: f64,
+    saturated_ticks: u64,
+    last_cmd: Controls,
+}
+
+impl<O: Observer + ?Sized> Ticker<'_, O> {
+    /// One GNC tick at `t` (s) on the truth `state` with the environment `here` there.
+    fn tick(&mut self, t: f64, state: &SixDofState, here: &EnvSample, model: &SixDof) -> GncOutput {
+        let v_ned = state.velocity_ned_m_s();
+        let truth = TruthSample::from_air_velocity(
+            t,
+            state.position_ned_m,
+            v_ned,
+            v_ned - here.wind_ned_m_s,
+            here.density_kg_m3,
+        );
+        let out = self.gnc.tick(&truth, &mut self.sensor_rngs);
+        let command = command_of(&out);
+        self.ticks += 1;
+        self.sum_abs_da += command.delta_a.abs();
+        self.travel_da += (command.delta_a - self.last_cmd.delta_a).abs();
+        if command.delta_a.abs() >= self.actuator_limit - 1e-9 {
+            self.saturated_ticks += 1;
+        }
+        self.last_cmd = command;
+        if self.observer.wants_samples() {
+            let aero = model.aero(state, here);
+            self.observer.sample(&Sample {
+                time_s: t,
+                altitude_m: truth.altitude_m,
+                state,
+                env: here,
+                aero: &aero,
+                command,
+                phase: out.phase,
+                telemetry: self.gnc.telemetry(),
+            });
+        }
+        let before = self.events.len();
+        push_gnc_events(&self.gnc, &mut self.events);
+        for e in &self.events[before..] {
+            self.observer.event(e);
+        }
+        out
+    }
+
+    /// Records a run event and shows it to the observer.
+    fn event(&mut self, event: RunEvent) {
+        self.observer.event(&event);
+        self.events.push(event);
+    }
+}
+
+/// The deflections a GNC tick commands.
+#[inline]
+fn command_of(out: &GncOutput) -> Controls {
+    Controls {
+        delta_a: out.delta_a,
+        delta_s: out.delta_s,
+    }
+}
+
+/// Extends the turbulence to `t + h_draw` and expands the environment about the step's start
+/// point ([`LocalEnv`]): the later RK4 stages of the step sample that expansion, which is
+/// exact in time and first-order in the stage's displacement of a metre or two. Returns the
+/// expansion, detached from the perturbation state, and the sample at the start (the sensors'
+/// truth and the first RK4 stage), which carries the rate of the interval being integrated.
+///
+/// A new turbulence sample takes the AR(1) coefficient of the airspeed at the sample before
+/// it, which is the current time here (the runner's steps start on the turbulence clock's
+/// ticks, or between them for steps shorter than its interval, which then draw nothing new):
+/// the draws do not depend on the integration step, so step halving compares like with like.
+/// The value at `t` needs only samples up to `t`, so the airspeed is known before the draw.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn extend_and_expand<'a>(
-    env: &'a titan_env::Environment,
-    perturbation: &'a mut WindPerturbation,
+fn extend_and_expand(
+    env: &titan_env::Environment,
+    perturbation: &mut WindPerturbation,
     turbulence_rng: &mut ChaCha8Rng,
-    airspeed_m_s: &mut f64,
     t: f64,
-    h: f64,
+    h_draw: f64,
     position_ned_m: &Vector3<f64>,
     velocity_ned_m_s: &Vector3<f64>,
-) -> (LocalEnv<'a>, EnvSample) {
+) -> (LocalExpansion, EnvSample) {
+    let before = env.sampler(Some(&*perturbation)).around(t, position_ned_m);
+    let wind = before
+        .sample(t, position_ned_m, velocity_ned_m_s)
+        .wind_ned_m_s;
+    let expansion = before.detach();
     perturbation.advance(
-        t + h,
-        *airspeed_m_s,
+        t + h_draw,
+        (velocity_ned_m_s - wind).norm(),
         frame::altitude_m(position_ned_m),
         turbulence_rng,
     );
-    let local = env.sampler(Some(&*perturbation)).around(t, position_ned_m);
-    let sample = local.sample(t, position_ned_m, velocity_ned_m_s);
-    *airspeed_m_s = (velocity_ned_m_s - sample.wind_ned_m_s).norm();
-    (local, sample)
+    let sample = expansion
+        .attach(perturbation, t)
+        .sample(t, position_ned_m, velocity_ned_m_s);
+    (expansion, sample)
 }
 
 /// The result of a run whose drogue stage never reached parafoil deployment.

@@ -198,6 +198,74 @@ impl LocalEnv<'_> {
     pub fn origin_ned_m(&self) -> Vector3<f64> {
         self.origin_ned_m
     }
+
+    /// The expansion without its borrow of the perturbation state: keep it across a
+    /// [`WindPerturbation::advance`] and [`LocalExpansion::attach`] it again afterwards (the
+    /// models are not evaluated twice).
+    #[inline]
+    pub fn detach(&self) -> LocalExpansion {
+        LocalExpansion {
+            origin_ned_m: self.origin_ned_m,
+            down_ned: self.down_ned,
+            inv_radius_m: self.inv_radius_m,
+            density_kg_m3: self.density_kg_m3,
+            density_gradient: self.density_gradient,
+            gravity_m_s2: self.gravity_m_s2,
+            gravity_gradient: self.gravity_gradient,
+            wind_ned_m_s: self.wind_ned_m_s,
+            wind_gradient_ned: self.wind_gradient_ned,
+            perturbation: self.perturbation.map(|p| p.detach()),
+        }
+    }
+
+    /// The same expansion (same origin, same altitude derivatives) keeping the turbulence
+    /// piece that holds `t_s` (s) instead of the one holding the origin's time: for the
+    /// stages of a step that crosses a turbulence sample time at `t_s`, so that they see the
+    /// slope of the interval they integrate over. A time on a sample (up to rounding) gets the
+    /// interval that starts there. Values are the same either way (the process is continuous);
+    /// only which slope a time on the boundary takes changes.
+    #[inline]
+    pub fn with_turbulence_piece_at(&self, t_s: f64) -> Self {
+        Self {
+            perturbation: self.perturbation.map(|p| p.with_turbulence_piece_at(t_s)),
+            ..*self
+        }
+    }
+}
+
+/// A [`LocalEnv`] without the perturbation state it reads ([`LocalEnv::detach`]).
+#[derive(Debug, Clone, Copy)]
+pub struct LocalExpansion {
+    origin_ned_m: Vector3<f64>,
+    down_ned: Vector3<f64>,
+    inv_radius_m: f64,
+    density_kg_m3: f64,
+    density_gradient: f64,
+    gravity_m_s2: f64,
+    gravity_gradient: f64,
+    wind_ned_m_s: Vector3<f64>,
+    wind_gradient_ned: Vector3<f64>,
+    perturbation: Option<crate::perturbation::NearParts>,
+}
+
+impl LocalExpansion {
+    /// The expansion reading `perturbation` (the state it was detached from, possibly advanced
+    /// since), with the turbulence piece that holds `t_s` (s).
+    #[inline]
+    pub fn attach<'a>(&self, perturbation: &'a WindPerturbation, t_s: f64) -> LocalEnv<'a> {
+        LocalEnv {
+            origin_ned_m: self.origin_ned_m,
+            down_ned: self.down_ned,
+            inv_radius_m: self.inv_radius_m,
+            density_kg_m3: self.density_kg_m3,
+            density_gradient: self.density_gradient,
+            gravity_m_s2: self.gravity_m_s2,
+            gravity_gradient: self.gravity_gradient,
+            wind_ned_m_s: self.wind_ned_m_s,
+            wind_gradient_ned: self.wind_gradient_ned,
+            perturbation: self.perturbation.map(|p| p.attach(perturbation, t_s)),
+        }
+    }
 }
 
 impl EnvSampler for LocalEnv<'_> {
@@ -421,5 +489,36 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn turbulence_piece_can_be_taken_at_a_later_sample() {
+        // A 0.2 s step from t = 1.8 s crosses the turbulence sample at 1.9 s (0.1 s clock).
+        // The expansion about the step start keeps the piece [1.8, 1.9]; re-anchored at 1.9 s
+        // it keeps [1.9, 2.0], the piece the full lookup gives at 1.9 s (a time on a sample
+        // belongs to the interval starting there).
+        let env = Environment::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(4);
+        let mut pert = WindPerturbation::new(&PerturbationConfig::default(), &mut rng).unwrap();
+        pert.advance(0.0, 6.0, 10_000.0, &mut rng);
+        pert.advance(2.0, 6.0, 10_000.0, &mut rng);
+        let view = env.sampler(Some(&pert));
+        let p0 = Vector3::new(3_000.0, -8_000.0, -10_123.0);
+        let v = Vector3::new(1.0, 12.0, 5.0);
+        let local = view.around(1.8, &p0);
+        let later = local.with_turbulence_piece_at(1.9);
+        // At the origin the re-anchored expansion is the full sample, to the bit, on the later
+        // piece (1.9 s and inside it) and off it (1.85 s: looked up).
+        for t in [1.9, 1.95, 2.0, 1.85] {
+            assert_eq!(later.sample(t, &p0, &v), view.sample(t, &p0, &v), "t = {t}");
+        }
+        // On the shared sample the two expansions agree in value (the process is continuous)
+        // and differ in rate: each has its own interval's slope.
+        let (a, b) = (local.sample(1.9, &p0, &v), later.sample(1.9, &p0, &v));
+        assert!((a.wind_ned_m_s - b.wind_ned_m_s).norm() < 1e-12);
+        let slope_change = (a.wind_rate_ned_m_s2 - b.wind_rate_ned_m_s2).norm();
+        assert!(slope_change > 1e-3, "slopes {slope_change:e}");
+        let before = view.sample(1.85, &p0, &v);
+        assert_eq!(a.wind_rate_ned_m_s2, before.wind_rate_ned_m_s2);
     }
 }

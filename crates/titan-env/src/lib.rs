@@ -32,7 +32,7 @@ pub mod wind;
 pub use atmosphere::{
     Atmosphere, AtmosphereModel, AtmosphereRow, Exponential, TabulatedAtmosphere,
 };
-pub use environment::{EnvView, Environment, LocalEnv};
+pub use environment::{EnvView, Environment, LocalEnv, LocalExpansion};
 pub use error::EnvError;
 pub use gravity::{Gravity, GravityModel, InverseSquare};
 pub use perturbation::{

@@ -830,7 +830,49 @@ pub(crate) struct PerturbationNear<'a> {
     gusts: &'a [DiscreteGust],
 }
 
+/// The parts of a [`PerturbationNear`] that do not borrow the perturbation state.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct NearParts {
+    large_scale: Option<(Vector3<f64>, Vector3<f64>)>,
+    turbulence_sigma: Option<(f64, f64)>,
+}
+
+impl NearParts {
+    /// The layers of `perturbation` with these altitude parts and the turbulence piece that
+    /// holds `t_s` (s).
+    #[inline]
+    pub(crate) fn attach(self, perturbation: &WindPerturbation, t_s: f64) -> PerturbationNear<'_> {
+        PerturbationNear {
+            large_scale: self.large_scale,
+            turbulence: perturbation
+                .turbulence
+                .as_ref()
+                .zip(self.turbulence_sigma)
+                .map(|(tb, sigma)| (tb, tb.segment(t_s), sigma)),
+            gusts: &perturbation.gusts,
+        }
+    }
+}
+
 impl PerturbationNear<'_> {
+    /// The parts that do not borrow the perturbation state.
+    #[inline]
+    pub(crate) fn detach(&self) -> NearParts {
+        NearParts {
+            large_scale: self.large_scale,
+            turbulence_sigma: self.turbulence.as_ref().map(|t| t.2),
+        }
+    }
+
+    /// The same layers with the turbulence piece that holds `t_s` (s).
+    #[inline]
+    pub(crate) fn with_turbulence_piece_at(mut self, t_s: f64) -> Self {
+        if let Some((tb, segment, _)) = &mut self.turbulence {
+            *segment = tb.segment(t_s);
+        }
+        self
+    }
+
     /// Offset (m/s, NED) and its total rate (m/s^2, NED) at time `t_s` (s), `dalt_m` (m) above
     /// the reference altitude, climbing at `climb_rate_m_s` (m/s). With `dalt_m` = 0 this is
     /// [`WindPerturbation::offset_and_rate_ned`] at the reference, to the bit.

@@ -613,15 +613,17 @@ impl Default for DrogueFile {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct IntegrationFile {
-    /// Fixed RK4 step of the 6-DOF dynamics, s (default 0.1: one step per GNC tick; on 20
-    /// sampled runs of the default campaign the landing point moves at most 6.4 m when it is
-    /// halved, see `examples/step_check.rs`).
+    /// Fixed RK4 step of the 6-DOF dynamics, s (default 0.2: one step per two 10 Hz GNC
+    /// ticks, the second at the step's midpoint, [`crate::runner::StepPlan`]; at most two GNC
+    /// periods; any whole fraction of one period steps between ticks instead). The embedded
+    /// default scenario gives the justification; check another scenario's step with
+    /// `examples/step_check.rs` (how far the landing point moves when it is halved).
     pub step_s: Positive,
 }
 
 impl Default for IntegrationFile {
     fn default() -> Self {
-        Self { step_s: pos(0.1) }
+        Self { step_s: pos(0.2) }
     }
 }
 

@@ -102,7 +102,9 @@ pub struct DrogueStage {
 /// Numerical integration settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Integration {
-    /// Fixed RK4 step of the 6-DOF dynamics, s.
+    /// Requested RK4 step of the 6-DOF dynamics, s (at most two GNC periods). The run loop
+    /// takes two GNC periods per step when this is (up to rounding) two periods, otherwise the
+    /// largest whole fraction of one period not above it ([`crate::runner::StepPlan`]).
     pub step_s: f64,
 }
 
@@ -358,6 +360,17 @@ pub fn resolve(mut file: ScenarioFile, base_dir: Option<&Path>) -> Result<Scenar
             "integration.step_s",
             format!(
                 "{} s is too coarse for the 6-DOF dynamics (at most 1 s)",
+                integration.step_s
+            ),
+        ));
+    }
+    let max_step_s = 2.0 / gnc.rate_hz;
+    if integration.step_s > max_step_s * (1.0 + 1e-9) {
+        return Err(invalid(
+            "integration.step_s",
+            format!(
+                "{} s spans more than two GNC periods (at most 2 / gnc.rate_hz = {max_step_s} s: \
+                 a step may contain one GNC tick, at its midpoint)",
                 integration.step_s
             ),
         ));
