@@ -135,4 +135,30 @@ fn parse_error_names_field_line_and_column() {
 fn too_coarse_step_is_rejected() {
     let err = Scenario::from_yaml_str("integration:\n  step_s: 5\n", "x", None).unwrap_err();
     assert!(err.to_string().contains("integration.step_s"), "{err}");
+    // A step may hold one GNC tick at its midpoint, not more: 0.3 s at 10 Hz is refused, and
+    // 0.4 s is fine at 5 Hz.
+    let err = Scenario::from_yaml_str("integration:\n  step_s: 0.3\n", "x", None).unwrap_err();
+    let msg = err.to_string();
+    assert!(
+        msg.contains("integration.step_s") && msg.contains("two GNC periods"),
+        "{msg}"
+    );
+    let slow = "gnc:\n  rate_hz: 5.0\nintegration:\n  step_s: 0.4\n";
+    assert!(Scenario::from_yaml_str(slow, "x", None).is_ok());
+}
+
+#[test]
+fn step_plan_spans_two_ticks_or_divides_one() {
+    use titan_sim::runner::StepPlan;
+    let across = StepPlan::new(0.1, 0.2);
+    assert!(across.across_tick && across.substeps == 1 && across.step_s == 0.2);
+    let one = StepPlan::new(0.1, 0.1);
+    assert!(!one.across_tick && one.substeps == 1 && one.step_s == 0.1);
+    // Between one and two periods: one step per period.
+    assert_eq!(StepPlan::new(0.1, 0.15).step_s, 0.1);
+    // Below a period: the largest whole fraction not above the request (a third of the
+    // period, up to rounding, stays three steps).
+    let third = StepPlan::new(0.1, 0.1 / 3.0);
+    assert_eq!((third.substeps, third.across_tick), (3, false));
+    assert_eq!(StepPlan::new(0.1, 0.04).substeps, 3);
 }
