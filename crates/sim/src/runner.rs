@@ -115,7 +115,9 @@ pub struct RunResult {
     pub events: Vec<RunEvent>,
 }
 
-/// What an observer sees at each GNC tick (and at touchdown).
+/// What an observer sees at each GNC tick (and at touchdown). At a tick inside an RK4 step
+/// (a step of two GNC periods, [`StepPlan`]) the state is the step's midpoint estimate, the
+/// one the GNC itself measured ([`parafoil_dyn::AcrossTick::midpoint`]).
 #[derive(Debug, Clone, Copy)]
 pub struct Sample<'a> {
     /// Simulation time, s.
