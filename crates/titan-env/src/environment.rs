@@ -434,9 +434,10 @@ mod tests {
 
     #[test]
     fn local_env_matches_full_sample_to_second_order_over_a_step() {
-        // The displacements of one 0.1 s step's stages: up to 0.6 m of descent and 1.5 m of
-        // horizontal travel. Reference: the full model sample at the displaced point (the
-        // spherical altitude, the models' own exponentials and lookups).
+        // The displacements of one step's stages: up to 0.6 m of descent and 1.5 m of
+        // horizontal travel in 0.1 s at 10 km, 1.6 m and 8 m in the default 0.2 s step at
+        // 40 km (sink 8 m/s, ground speed 40 m/s). Reference: the full model sample at the
+        // displaced point (the spherical altitude, the models' own exponentials and lookups).
         for env in [Environment::default(), huygens_env()] {
             let mut rng = ChaCha8Rng::seed_from_u64(9);
             let mut pert = WindPerturbation::new(&PerturbationConfig::default(), &mut rng).unwrap();
@@ -455,6 +456,7 @@ mod tests {
                 Vector3::new(0.0, 0.0, 0.6),
                 Vector3::new(1.5, 0.3, 0.6),
                 Vector3::new(-1.0, 1.2, -0.4),
+                Vector3::new(5.0, 6.2, 1.6),
             ] {
                 let p = p0 + d;
                 let v = Vector3::new(1.0, 12.0, 5.0);
@@ -463,23 +465,33 @@ mod tests {
                 for t in [1.95, 2.0, 1.975, 2.05] {
                     let exact = view.sample(t, &p, &v);
                     let approx = local.sample(t, &p, &v);
-                    // Density: (dalt / H)^2 / 2 ~ 5e-10 relative for H = 19.5 km; the Huygens
-                    // table is log-linear inside a row interval, exact up to the spherical
-                    // altitude's curvature term |d_h|^2 / 2R ~ 5e-7 m, times 1 / H.
+                    // Density: (dalt / H)^2 / 2 ~ 5e-10 relative for dalt = 0.6 m and H =
+                    // 19.5 km (3.4e-9 for 1.6 m); the Huygens table is log-linear inside a row
+                    // interval, exact up to the spherical altitude's curvature term
+                    // |d_h|^2 / 2R (3e-8 m for 8 m), times 1 / H.
+                    let bound = 1.2 * (d.z / 19_500.0).powi(2) / 2.0 + 1e-12;
                     let rel = (approx.density_kg_m3 / exact.density_kg_m3 - 1.0).abs();
-                    assert!(rel < 2e-9, "density rel error {rel:e} at {d}");
+                    assert!(rel < bound, "density rel error {rel:e} at {d}");
                     // Gravity: second order in |d| / r0 (8e-13 m/s^2 for 2 m); frozen at the
                     // origin's down it would be off by |d_h| / r0 = 6e-7 rad of 1.3 m/s^2.
                     let dg = (approx.gravity_ned_m_s2 - exact.gravity_ned_m_s2).norm();
-                    assert!(dg < 1e-11, "gravity error {dg:e} at {d}");
+                    let r_ratio = d.norm() / crate::constants::MEAN_RADIUS_M;
+                    assert!(
+                        dg < 2.0 * 1.36 * r_ratio * r_ratio + 1e-12,
+                        "gravity error {dg:e} at {d}"
+                    );
                     // Wind: second-order terms of the logistic (4e-8 m/s per m^2 of dalt) and of
                     // the large-scale layer between nodes (none: it is linear there). Wind rate:
                     // the shear's own altitude change W'' dalt (4e-8 /s per m) times the climb rate
                     // of 5 m/s.
+                    let dz2 = d.z * d.z;
                     let dw = (approx.wind_ned_m_s - exact.wind_ned_m_s).norm();
-                    assert!(dw < 2e-8, "wind error {dw:e} at {d}");
+                    assert!(dw < 5e-8 * dz2 + 1e-9, "wind error {dw:e} at {d}");
                     let dr = (approx.wind_rate_ned_m_s2 - exact.wind_rate_ned_m_s2).norm();
-                    assert!(dr < 2e-7, "wind-rate error {dr:e} at {d}");
+                    assert!(
+                        dr < 5.0 * 5e-8 * d.z.abs() + 1e-8,
+                        "wind-rate error {dr:e} at {d}"
+                    );
                     // The expansion does carry the altitude change: zeroth order would be off by
                     // the wind shear times dalt and the density by dalt / H.
                     let frozen = local.sample(t, &p0, &v);
