@@ -18,13 +18,13 @@ fn main() {
     });
     let mut half = scenario.clone();
     half.integration.step_s /= 2.0;
-    let mut worst: f64 = 0.0;
+    let mut moves = Vec::with_capacity(runs as usize);
     for run in 0..runs {
         let a = fly_run(&scenario, 1, run, false).result;
         let b = fly_run(&half, 1, run, false).result;
         let moved =
             (a.landing_north_m - b.landing_north_m).hypot(a.landing_east_m - b.landing_east_m);
-        worst = worst.max(moved);
+        moves.push(moved);
         println!(
             "run {run:3}: {} miss {:8.1} m / {} {:8.1} m at half step: landing moved {moved:.3} m",
             a.status.as_str(),
@@ -33,8 +33,13 @@ fn main() {
             b.miss_m
         );
     }
+    moves.sort_by(f64::total_cmp);
+    let worst = moves.last().copied().unwrap_or(0.0);
+    let median = moves.get(moves.len() / 2).copied().unwrap_or(0.0);
+    let over = moves.iter().filter(|&&m| m >= 10.0).count();
     println!(
-        "step {} s vs {} s: largest landing-point change {worst:.3} m over {runs} runs",
+        "step {} s vs {} s: largest landing-point change {worst:.3} m over {runs} runs \
+         (median {median:.3} m, {over} at 10 m or more)",
         scenario.integration.step_s, half.integration.step_s
     );
 }
