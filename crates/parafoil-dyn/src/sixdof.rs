@@ -266,6 +266,30 @@ struct Kin {
     rates: Vector3<f64>,
 }
 
+impl Kin {
+    #[inline(always)]
+    fn of(state: &SixDofState) -> Self {
+        Self {
+            pos: state.position_ned_m,
+            vel: state.velocity_body_m_s,
+            quat: *state.attitude.quaternion(),
+            rates: state.rates_body_rad_s,
+        }
+    }
+
+    /// The state with these kinematics (quaternion taken as unit) and `deflection`.
+    #[inline(always)]
+    fn with(&self, deflection: Controls) -> SixDofState {
+        SixDofState {
+            position_ned_m: self.pos,
+            velocity_body_m_s: self.vel,
+            attitude: UnitQuaternion::new_unchecked(self.quat),
+            rates_body_rad_s: self.rates,
+            deflection,
+        }
+    }
+}
+
 impl Integrable for Kin {
     type Derivative = SixDofDerivative;
 
@@ -463,17 +487,27 @@ impl SixDof {
         mass: &MassMatrix,
     ) -> SixDofDerivative {
         self.eval(
-            &Kin {
-                pos: state.position_ned_m,
-                vel: state.velocity_body_m_s,
-                quat: *state.attitude.quaternion(),
-                rates: state.rates_body_rad_s,
-            },
+            &Kin::of(state),
             &rotation_body_to_ned(state.attitude.quaternion()),
             deflection,
             env,
             mass,
         )
+    }
+
+    /// One RK4 stage: the derivative at stage state `k` and time `t` (s), sampling `env` there.
+    #[inline(always)]
+    fn stage<E: EnvSampler + ?Sized>(
+        &self,
+        k: &Kin,
+        t: f64,
+        deflection: &Controls,
+        env: &E,
+        mass: &MassMatrix,
+    ) -> SixDofDerivative {
+        let r_nb = rotation_body_to_ned(&k.quat);
+        let sample = env.sample(t, &k.pos, &(r_nb * k.vel));
+        self.eval(k, &r_nb, deflection, &sample, mass)
     }
 
     #[inline(always)]
@@ -639,18 +673,16 @@ impl SixDof {
             .params()
             .actuator
             .advance_with_decay(&d_start, command, half, decay);
-        let kin = Kin {
-            pos: state.position_ned_m,
-            vel: state.velocity_body_m_s,
-            quat: *state.attitude.quaternion(),
-            rates: state.rates_body_rad_s,
-        };
+        let kin = Kin::of(state);
         let r0 = rotation_body_to_ned(&kin.quat);
         let k1 = self.eval(&kin, &r0, &d_start, first, &mass);
-        let y2 = kin.advance(&k1, half);
-        let r2 = rotation_body_to_ned(&y2.quat);
-        let e2 = first_half.sample(t_s + half, &y2.pos, &(r2 * y2.vel));
-        let k2 = self.eval(&y2, &r2, &d_mid, &e2, &mass);
+        let k2 = self.stage(
+            &kin.advance(&k1, half),
+            t_s + half,
+            &d_mid,
+            first_half,
+            &mass,
+        );
         Some(AcrossTick {
             kin,
             k1,
@@ -693,26 +725,13 @@ impl SixDof {
         let decay = self.decay(dt_s);
         let d_end = actuator.advance_with_decay(&d_start, command, dt_s, decay);
         let inv_dt = if dt_s != 0.0 { 1.0 / dt_s } else { 0.0 };
-        let kin = Kin {
-            pos: state.position_ned_m,
-            vel: state.velocity_body_m_s,
-            quat: *state.attitude.quaternion(),
-            rates: state.rates_body_rad_s,
-        };
+        let kin = Kin::of(state);
         let k1 = self.eval(&kin, &r0, &d_start, &first, &mass);
         let next = rk4_step_from(&kin, t_s, dt_s, &k1, |t, k| {
             let deflection = d_start.lerp(&d_end, (t - t_s) * inv_dt);
-            let r_nb = rotation_body_to_ned(&k.quat);
-            let sample = env.sample(t, &k.pos, &(r_nb * k.vel));
-            self.eval(k, &r_nb, &deflection, &sample, &mass)
+            self.stage(k, t, &deflection, env, &mass)
         });
-        SixDofState {
-            position_ned_m: next.pos,
-            velocity_body_m_s: next.vel,
-            attitude: UnitQuaternion::new_unchecked(next.quat),
-            rates_body_rad_s: next.rates,
-            deflection: d_end,
-        }
+        next.with(d_end)
     }
 
     /// Total kinetic energy (rigid parts plus fluid) of `state` at density `density_kg_m3`
@@ -786,13 +805,7 @@ impl AcrossTick {
             .advance(&self.k1, q)
             .advance(&self.k2, q)
             .renormalize();
-        SixDofState {
-            position_ned_m: mid.pos,
-            velocity_body_m_s: mid.vel,
-            attitude: UnitQuaternion::new_unchecked(mid.quat),
-            rates_body_rad_s: mid.rates,
-            deflection: self.d_mid,
-        }
+        mid.with(self.d_mid)
     }
 
     /// Completes the step of `model` (the one that began it) with `command` (fractions of full
@@ -804,35 +817,19 @@ impl AcrossTick {
         second_half: &E,
         command: &Controls,
     ) -> SixDofState {
-        let Self {
-            kin,
-            k1,
-            k2,
-            mass,
-            d_mid,
-            t_s,
-            dt_s,
-            decay,
-        } = self;
+        let (kin, mass, d_mid, t_s, dt_s) =
+            (&self.kin, &self.mass, &self.d_mid, self.t_s, self.dt_s);
         let half = 0.5 * dt_s;
         let actuator = &model.vehicle.params().actuator;
-        let d_end = actuator.advance_with_decay(&d_mid, command, half, decay);
-        let y3 = kin.advance(&k2, half);
-        let r3 = rotation_body_to_ned(&y3.quat);
-        let e3 = second_half.sample(t_s + half, &y3.pos, &(r3 * y3.vel));
-        let k3 = model.eval(&y3, &r3, &d_mid, &e3, &mass);
+        let d_end = actuator.advance_with_decay(d_mid, command, half, self.decay);
+        let y3 = kin.advance(&self.k2, half);
+        let k3 = model.stage(&y3, t_s + half, d_mid, second_half, mass);
         let y4 = kin.advance(&k3, dt_s);
-        let r4 = rotation_body_to_ned(&y4.quat);
-        let e4 = second_half.sample(t_s + dt_s, &y4.pos, &(r4 * y4.vel));
-        let k4 = model.eval(&y4, &r4, &d_end, &e4, &mass);
-        let next = kin.rk4_combine(&k1, &k2, &k3, &k4, dt_s).renormalize();
-        SixDofState {
-            position_ned_m: next.pos,
-            velocity_body_m_s: next.vel,
-            attitude: UnitQuaternion::new_unchecked(next.quat),
-            rates_body_rad_s: next.rates,
-            deflection: d_end,
-        }
+        let k4 = model.stage(&y4, t_s + dt_s, &d_end, second_half, mass);
+        let next = kin
+            .rk4_combine(&self.k1, &self.k2, &k3, &k4, dt_s)
+            .renormalize();
+        next.with(d_end)
     }
 }
 

@@ -126,15 +126,17 @@ impl<'a> EnvView<'a> {
         let (gravity_m_s2, gravity_gradient) = env.gravity.gravity_and_gradient(alt);
         let (wind, wind_gradient) = env.wind.wind_and_gradient_ned(alt);
         LocalEnv {
-            origin_ned_m: *position_ned_m,
-            down_ned: down,
-            inv_radius_m,
-            density_kg_m3,
-            density_gradient: density_kg_m3 * log_slope,
-            gravity_m_s2,
-            gravity_gradient,
-            wind_ned_m_s: wind,
-            wind_gradient_ned: wind_gradient,
+            base: Expansion {
+                origin_ned_m: *position_ned_m,
+                down_ned: down,
+                inv_radius_m,
+                density_kg_m3,
+                density_gradient: density_kg_m3 * log_slope,
+                gravity_m_s2,
+                gravity_gradient,
+                wind_ned_m_s: wind,
+                wind_gradient_ned: wind_gradient,
+            },
             perturbation: self.perturbation.map(|p| p.near(t_s, alt)),
         }
     }
@@ -176,6 +178,13 @@ impl EnvSampler for EnvView<'_> {
 /// lookups), which is most of what an RK4 step spends on the environment.
 #[derive(Debug, Clone, Copy)]
 pub struct LocalEnv<'a> {
+    base: Expansion,
+    perturbation: Option<PerturbationNear<'a>>,
+}
+
+/// The mean models' part of a [`LocalEnv`]: values and altitude derivatives at the origin.
+#[derive(Debug, Clone, Copy)]
+struct Expansion {
     origin_ned_m: Vector3<f64>,
     down_ned: Vector3<f64>,
     /// 1 / distance from Titan's centre, 1/m.
@@ -189,14 +198,13 @@ pub struct LocalEnv<'a> {
     wind_ned_m_s: Vector3<f64>,
     /// (m/s)/m of altitude, NED.
     wind_gradient_ned: Vector3<f64>,
-    perturbation: Option<PerturbationNear<'a>>,
 }
 
 impl LocalEnv<'_> {
     /// The point the expansion is about, m, NED.
     #[inline]
     pub fn origin_ned_m(&self) -> Vector3<f64> {
-        self.origin_ned_m
+        self.base.origin_ned_m
     }
 
     /// The expansion without its borrow of the perturbation state: keep it across a
@@ -205,15 +213,7 @@ impl LocalEnv<'_> {
     #[inline]
     pub fn detach(&self) -> LocalExpansion {
         LocalExpansion {
-            origin_ned_m: self.origin_ned_m,
-            down_ned: self.down_ned,
-            inv_radius_m: self.inv_radius_m,
-            density_kg_m3: self.density_kg_m3,
-            density_gradient: self.density_gradient,
-            gravity_m_s2: self.gravity_m_s2,
-            gravity_gradient: self.gravity_gradient,
-            wind_ned_m_s: self.wind_ned_m_s,
-            wind_gradient_ned: self.wind_gradient_ned,
+            base: self.base,
             perturbation: self.perturbation.map(|p| p.detach()),
         }
     }
@@ -236,15 +236,7 @@ impl LocalEnv<'_> {
 /// A [`LocalEnv`] without the perturbation state it reads ([`LocalEnv::detach`]).
 #[derive(Debug, Clone, Copy)]
 pub struct LocalExpansion {
-    origin_ned_m: Vector3<f64>,
-    down_ned: Vector3<f64>,
-    inv_radius_m: f64,
-    density_kg_m3: f64,
-    density_gradient: f64,
-    gravity_m_s2: f64,
-    gravity_gradient: f64,
-    wind_ned_m_s: Vector3<f64>,
-    wind_gradient_ned: Vector3<f64>,
+    base: Expansion,
     perturbation: Option<crate::perturbation::NearParts>,
 }
 
@@ -254,15 +246,7 @@ impl LocalExpansion {
     #[inline]
     pub fn attach<'a>(&self, perturbation: &'a WindPerturbation, t_s: f64) -> LocalEnv<'a> {
         LocalEnv {
-            origin_ned_m: self.origin_ned_m,
-            down_ned: self.down_ned,
-            inv_radius_m: self.inv_radius_m,
-            density_kg_m3: self.density_kg_m3,
-            density_gradient: self.density_gradient,
-            gravity_m_s2: self.gravity_m_s2,
-            gravity_gradient: self.gravity_gradient,
-            wind_ned_m_s: self.wind_ned_m_s,
-            wind_gradient_ned: self.wind_gradient_ned,
+            base: self.base,
             perturbation: self.perturbation.map(|p| p.attach(perturbation, t_s)),
         }
     }
@@ -276,22 +260,23 @@ impl EnvSampler for LocalEnv<'_> {
         position_ned_m: &Vector3<f64>,
         velocity_ned_m_s: &Vector3<f64>,
     ) -> EnvSample {
-        let d = position_ned_m - self.origin_ned_m;
-        let along = self.down_ned.dot(&d);
+        let e = &self.base;
+        let d = position_ned_m - e.origin_ned_m;
+        let along = e.down_ned.dot(&d);
         let dalt = -along;
         // The local down turns by the horizontal displacement over the radius.
-        let down = self.down_ned - (d - self.down_ned * along) * self.inv_radius_m;
+        let down = e.down_ned - (d - e.down_ned * along) * e.inv_radius_m;
         let climb = -down.dot(velocity_ned_m_s);
-        let mut wind = self.wind_ned_m_s + self.wind_gradient_ned * dalt;
-        let mut wind_rate = self.wind_gradient_ned * climb;
+        let mut wind = e.wind_ned_m_s + e.wind_gradient_ned * dalt;
+        let mut wind_rate = e.wind_gradient_ned * climb;
         if let Some(p) = &self.perturbation {
             let (offset, rate) = p.offset_and_rate_ned(t_s, dalt, climb);
             wind += offset;
             wind_rate += rate;
         }
         EnvSample {
-            density_kg_m3: self.density_kg_m3 + self.density_gradient * dalt,
-            gravity_ned_m_s2: down * (self.gravity_m_s2 + self.gravity_gradient * dalt),
+            density_kg_m3: e.density_kg_m3 + e.density_gradient * dalt,
+            gravity_ned_m_s2: down * (e.gravity_m_s2 + e.gravity_gradient * dalt),
             wind_ned_m_s: wind,
             wind_rate_ned_m_s2: wind_rate,
         }
