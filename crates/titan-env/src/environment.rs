@@ -304,6 +304,16 @@ mod tests {
         }
     }
 
+    /// The default perturbation layers drawn from `seed`, turbulence advanced over 0..2 s
+    /// at 6 m/s and 10 km (samples every 0.1 s).
+    fn default_perturbation_to_2_s(seed: u64) -> WindPerturbation {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut pert = WindPerturbation::new(&PerturbationConfig::default(), &mut rng).unwrap();
+        pert.advance(0.0, 6.0, 10_000.0, &mut rng);
+        pert.advance(2.0, 6.0, 10_000.0, &mut rng);
+        pert
+    }
+
     /// The default perturbation layers plus an 8 s gust from t = 0.
     fn default_layers_and_a_gust() -> PerturbationConfig {
         PerturbationConfig {
@@ -424,10 +434,7 @@ mod tests {
         // 40 km (sink 8 m/s, ground speed 40 m/s). Reference: the full model sample at the
         // displaced point (the spherical altitude, the models' own exponentials and lookups).
         for env in [Environment::default(), huygens_env()] {
-            let mut rng = ChaCha8Rng::seed_from_u64(9);
-            let mut pert = WindPerturbation::new(&PerturbationConfig::default(), &mut rng).unwrap();
-            pert.advance(0.0, 6.0, 10_000.0, &mut rng);
-            pert.advance(2.0, 6.0, 10_000.0, &mut rng);
+            let pert = default_perturbation_to_2_s(9);
             let view = env.sampler(Some(&pert));
             // 10 123 m: 123 m above a large-scale node (every 500 m), inside the sigma ramps'
             // flat parts; the largest error is the second-order density and wind terms.
@@ -495,10 +502,7 @@ mod tests {
         // it keeps [1.9, 2.0], the piece the full lookup gives at 1.9 s (a time on a sample
         // belongs to the interval starting there).
         let env = Environment::default();
-        let mut rng = ChaCha8Rng::seed_from_u64(4);
-        let mut pert = WindPerturbation::new(&PerturbationConfig::default(), &mut rng).unwrap();
-        pert.advance(0.0, 6.0, 10_000.0, &mut rng);
-        pert.advance(2.0, 6.0, 10_000.0, &mut rng);
+        let pert = default_perturbation_to_2_s(4);
         let view = env.sampler(Some(&pert));
         let p0 = Vector3::new(3_000.0, -8_000.0, -10_123.0);
         let v = Vector3::new(1.0, 12.0, 5.0);
