@@ -86,6 +86,19 @@ fn summary_has_the_documented_keys_and_rerun_reproduces_a_row() {
             .as_f64()
             .is_some()
     );
+    // Per-run CPU time comes from the thread clock: positive, and no more than the wall time
+    // of the whole campaign (per thread). The steal share is a fraction, or null off Linux.
+    let t = &summary["timing"];
+    let (cpu, wall) = (
+        t["cpu_per_run_mean_s"].as_f64().unwrap(),
+        t["wall_s"].as_f64().unwrap(),
+    );
+    assert!(cpu > 0.0 && cpu <= wall, "{t}");
+    let steal = &t["steal_fraction"];
+    assert!(
+        steal.is_null() || (0.0..=1.0).contains(&steal.as_f64().unwrap()),
+        "{t}"
+    );
     let svg = read(d.path(), "c", "dispersion.svg");
     assert!(svg.contains("99% ellipse") && svg.contains("east of target [km]"));
     let header = read(d.path(), "c", "runs.csv");

@@ -246,10 +246,10 @@ fn _monte_carlo<'py>(
         threads,
     };
     let inner = &scenario.inner;
-    let (rows, wall) = py
+    let (rows, clock) = py
         .detach(|| {
-            let t0 = std::time::Instant::now();
-            run_campaign(inner, &options, &|| {}).map(|r| (r, t0.elapsed().as_secs_f64()))
+            let clock = titan_sim::clock::CampaignClock::start();
+            run_campaign(inner, &options, &|| {}).map(|r| (r, clock))
         })
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
     let names = run_columns(inner, baseline);
@@ -282,7 +282,7 @@ fn _monte_carlo<'py>(
         &inner.file.name,
         seed,
         &outcomes,
-        Some(timing(&rows, wall, used)),
+        Some(timing(&rows, &clock, used)),
     );
     let summary =
         serde_json::to_value(&summary).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;

@@ -5,13 +5,13 @@
 //! Rows are collected in run order and every sum over them is sequential.
 
 use std::ops::Range;
-use std::time::Instant;
 
 use parafoil_dyn::drogue::DrogueParams;
 use rayon::prelude::*;
 use serde::Serialize;
 use titan_env::WindPerturbation;
 
+use crate::clock::{CampaignClock, RunTimer};
 use crate::descent::{ParachuteLanding, drifting_start, parachute_landing};
 use crate::dispersion::{DispersedInputs, apply, draw_inputs};
 use crate::rng::{Purpose, stream};
@@ -31,7 +31,9 @@ pub struct RunRow {
     pub result: RunResult,
     /// The unguided baseline, when requested and it reached the ground.
     pub baseline: Option<ParachuteLanding>,
-    /// CPU time of this run (machine-dependent: summary only, never in runs.csv), s.
+    /// CPU time of this run on its thread (machine-dependent: summary only, never in
+    /// runs.csv), s; wall time where the platform has no thread CPU clock
+    /// ([`crate::clock::RunTimer`]).
     pub cpu_s: f64,
 }
 
@@ -77,7 +79,7 @@ pub fn fly_run_observed<O: Observer + ?Sized>(
     baseline: bool,
     observer: &mut O,
 ) -> RunRow {
-    let start = Instant::now();
+    let timer = RunTimer::start();
     let inputs = draw_inputs(&nominal.dispersions, seed, run);
     let scenario = apply(nominal, &inputs);
     let result =
@@ -90,7 +92,7 @@ pub fn fly_run_observed<O: Observer + ?Sized>(
         inputs,
         result,
         baseline,
-        cpu_s: start.elapsed().as_secs_f64(),
+        cpu_s: timer.elapsed_s(),
     }
 }
 
@@ -210,8 +212,13 @@ pub struct Timing {
     pub cpu_per_run_mean_s: f64,
     /// 95th percentile of the CPU time per run, s.
     pub cpu_per_run_p95_s: f64,
-    /// Sum of per-run CPU time / (wall time x threads).
+    /// Sum of per-run CPU time / (wall time x threads): below 1 when threads wait, or when
+    /// the host takes CPU time from a virtual machine (see `steal_fraction`).
     pub parallel_efficiency: f64,
+    /// Share of the machine's CPU time its hypervisor stole during the campaign (Linux
+    /// `/proc/stat`; `None` elsewhere): the wall time of a campaign on a busy host grows by
+    /// about 1 / (1 - steal).
+    pub steal_fraction: Option<f64>,
 }
 
 /// Guided-versus-unguided comparison.
@@ -327,8 +334,9 @@ pub fn summarize(
     }
 }
 
-/// Timing of a campaign from its rows and wall time.
-pub fn timing(rows: &[RunRow], wall_s: f64, threads: usize) -> Timing {
+/// Timing of a campaign from its rows and the clock started before it.
+pub fn timing(rows: &[RunRow], clock: &CampaignClock, threads: usize) -> Timing {
+    let wall_s = clock.wall_s();
     let mut cpu: Vec<f64> = rows.iter().map(|r| r.cpu_s).collect();
     let total: f64 = cpu.iter().sum();
     cpu.sort_by(f64::total_cmp);
@@ -338,5 +346,6 @@ pub fn timing(rows: &[RunRow], wall_s: f64, threads: usize) -> Timing {
         cpu_per_run_mean_s: total / rows.len().max(1) as f64,
         cpu_per_run_p95_s: percentile(&cpu, 95.0),
         parallel_efficiency: total / (wall_s * threads as f64),
+        steal_fraction: clock.steal_fraction(),
     }
 }

@@ -2,11 +2,12 @@
 
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use titan_sim::Scenario;
+use titan_sim::clock::CampaignClock;
 use titan_sim::mc::{
     CampaignOptions, Outcome, RunRow, Summary, fly_run_observed, run_campaign, summarize, timing,
 };
@@ -94,17 +95,16 @@ pub fn run(args: &McArgs) -> Result<()> {
         threads: Some(threads),
     };
     let bar = progress_bar(range.end - range.start, args.quiet);
-    let start = Instant::now();
+    let clock = CampaignClock::start();
     let rows =
         run_campaign(&scenario, &options, &|| bar.inc(1)).map_err(|e| BadInput(e.to_string()))?;
     bar.finish_and_clear();
-    let wall = start.elapsed().as_secs_f64();
     let outcomes: Vec<Outcome> = rows.iter().map(Outcome::from).collect();
     let summary = summarize(
         &scenario.file.name,
         args.seed,
         &outcomes,
-        Some(timing(&rows, wall, threads)),
+        Some(timing(&rows, &clock, threads)),
     );
     let info = CampaignInfo {
         scenario: scenario.file.name.clone(),
@@ -185,13 +185,18 @@ fn print_table(summary: &Summary, rows: &[RunRow], out: &Path) -> std::io::Resul
     if let Some(t) = &summary.timing {
         writeln!(
             o,
-            "  timing          {:.1} s wall on {} thread{}, {:.1} ms CPU per run (p95 {:.1} ms), parallel efficiency {:.0}%",
+            "  timing          {:.1} s wall on {} thread{}, {:.1} ms CPU per run (p95 {:.1} ms), parallel efficiency {:.0}%{}",
             t.wall_s,
             t.threads,
             if t.threads == 1 { "" } else { "s" },
             t.cpu_per_run_mean_s * 1e3,
             t.cpu_per_run_p95_s * 1e3,
-            t.parallel_efficiency * 100.0
+            t.parallel_efficiency * 100.0,
+            match t.steal_fraction {
+                // Below half a percent the host's share is noise, not worth a word.
+                Some(s) if s >= 0.005 => format!(", host stole {:.0}% of the CPU time", s * 100.0),
+                _ => String::new(),
+            }
         )?;
     }
     let failed: Vec<&RunRow> = rows
