@@ -779,14 +779,26 @@ impl PlanningModel<'_> {
         if altitude_m.is_nan() || altitude_m <= 0.0 {
             return 0.0;
         }
+        let top = self.glide_speeds(altitude_m);
+        self.glide_distance_from(altitude_m, course_rad, &top, self.wind.wind_ne(altitude_m))
+    }
+
+    /// [`PlanningModel::glide_distance_m`] for a caller that already has the glide speeds
+    /// `top` and the planned wind `top_wind_ne` (north, east, m/s) at `altitude_m` (m, > 0):
+    /// the integrand's top node takes them instead of evaluating them again.
+    fn glide_distance_from(
+        &self,
+        altitude_m: f64,
+        course_rad: f64,
+        top: &GlideSpeeds,
+        top_wind_ne: [f64; 2],
+    ) -> f64 {
         let cfg = self.config;
         let want = (altitude_m / cfg.glide_integration_spacing_m).ceil() as usize;
         let n = (want + want % 2).clamp(2, cfg.glide_integration_steps);
         let dh = altitude_m / n as f64;
         let (sc, cc) = titan_env::fastmath::sin_cos(course_rad);
-        let f = |h: f64| {
-            let s = self.glide_speeds(h);
-            let w = self.wind.wind_ne(h);
+        let integrand = |s: GlideSpeeds, w: [f64; 2]| {
             let w_cross = -w[0] * sc + w[1] * cc;
             let w_along = w[0] * cc + w[1] * sc;
             let vg = (s.horizontal_m_s * s.horizontal_m_s - w_cross * w_cross)
@@ -795,7 +807,8 @@ impl PlanningModel<'_> {
                 + w_along;
             vg.max(0.0) / s.sink_m_s
         };
-        let mut sum = f(0.0) + f(altitude_m);
+        let f = |h: f64| integrand(self.glide_speeds(h), self.wind.wind_ne(h));
+        let mut sum = f(0.0) + integrand(*top, top_wind_ne);
         for i in 1..n {
             let w = if i % 2 == 1 { 4.0 } else { 2.0 };
             sum += w * f(i as f64 * dh);
@@ -1022,12 +1035,22 @@ impl Weave {
         let d = norm2(north_m, east_m);
         // The weave ends two turn radii before the final straight: room to roll out of the
         // last reversal and line up on the target.
-        let ds = cfg.final_straight_m + cfg.weave_end_turn_radii * model.turn_radius_m(altitude_m);
+        // The glide speeds and wind here serve the turn radius, the glide distance's top node and
+        // the turn-rate bound: evaluated once (this runs at every planner step of an approach).
+        let top = model.glide_speeds(altitude_m);
+        let max_turn_rate = model.max_turn_rate_from(&top);
+        let turn_radius = top.horizontal_m_s / max_turn_rate;
+        let ds = cfg.final_straight_m + cfg.weave_end_turn_radii * turn_radius;
         let mut theta = 0.0;
         let mut excess = f64::NAN;
         if d > ds {
             let b = bearing_rad(north_m, east_m, 0.0, 0.0);
-            let g = model.glide_distance_m(altitude_m, b);
+            let w = model.wind.wind_ne(altitude_m);
+            let g = if altitude_m.is_nan() || altitude_m <= 0.0 {
+                0.0
+            } else {
+                model.glide_distance_from(altitude_m, b, &top, w)
+            };
             excess = g - d;
             if g > d {
                 // Burning the excess E = G - d over the distance D' needs
@@ -1041,9 +1064,8 @@ impl Weave {
                 theta = ratio.acos().min(cfg.weave_max_angle_rad);
                 // Holding the offset turns the line of sight at v sin(theta) / d: keep that
                 // within half the turn capability so the law stays flyable near the target.
-                let w = model.wind.wind_ne(altitude_m);
-                let vg = model.glide_speeds(altitude_m).horizontal_m_s + norm2(w[0], w[1]);
-                let sin_max = 0.5 * model.max_turn_rate_rad_s(altitude_m) * d / vg;
+                let vg = top.horizontal_m_s + norm2(w[0], w[1]);
+                let sin_max = 0.5 * max_turn_rate * d / vg;
                 if sin_max < 1.0 {
                     theta = theta.min(titan_env::fastmath::asin(sin_max));
                 }
