@@ -143,7 +143,7 @@ fn rk4_step_uniform_env(bencher: divan::Bencher) {
 }
 
 /// One step in titan-env's nominal environment (exponential atmosphere, inverse-square gravity,
-/// logistic wind), at the scenario's default step of 0.1 s.
+/// logistic wind), at one 10 Hz GNC period, 0.1 s.
 #[divan::bench(sample_count = 200, sample_size = 500)]
 fn rk4_step_titan_env(bencher: divan::Bencher) {
     let env = titan_env::Environment::nominal();
@@ -151,7 +151,8 @@ fn rk4_step_titan_env(bencher: divan::Bencher) {
     bench_step_local(bencher, &model, SCENARIO_STEP_S, 12.34, &env.sampler(None));
 }
 
-/// The same with the default scenario's perturbations, at 0.1 s: a Monte Carlo run's step.
+/// The same with the default scenario's perturbations, at 0.1 s: a Monte Carlo run's step
+/// (its default 0.2 s step across a GNC tick evaluates the same four derivatives).
 #[divan::bench(sample_count = 200, sample_size = 500)]
 fn rk4_step_titan_env_perturbed(bencher: divan::Bencher) {
     let env = titan_env::Environment::nominal();
@@ -181,7 +182,7 @@ fn rk4_step_titan_env_perturbed_full_sampling(bencher: divan::Bencher) {
     );
 }
 
-/// The scenario files' default integration step, s (`integration.step_s`).
+/// One period of the scenario files' default 10 Hz GNC, s: the plain step between two ticks.
 const SCENARIO_STEP_S: f64 = 0.1;
 
 fn main() {
