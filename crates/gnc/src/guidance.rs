@@ -776,16 +776,13 @@ impl PlanningModel<'_> {
     /// with intervals of about `glide_integration_spacing_m`, at most
     /// `glide_integration_steps`.
     pub fn glide_distance_m(&self, altitude_m: f64, course_rad: f64) -> f64 {
-        if altitude_m.is_nan() || altitude_m <= 0.0 {
-            return 0.0;
-        }
         let top = self.glide_speeds(altitude_m);
         self.glide_distance_from(altitude_m, course_rad, &top, self.wind.wind_ne(altitude_m))
     }
 
     /// [`PlanningModel::glide_distance_m`] for a caller that already has the glide speeds
-    /// `top` and the planned wind `top_wind_ne` (north, east, m/s) at `altitude_m` (m, > 0):
-    /// the integrand's top node takes them instead of evaluating them again.
+    /// `top` and the planned wind `top_wind_ne` (north, east, m/s) at `altitude_m` (m): the
+    /// integrand's top node takes them instead of evaluating them again.
     fn glide_distance_from(
         &self,
         altitude_m: f64,
@@ -793,6 +790,9 @@ impl PlanningModel<'_> {
         top: &GlideSpeeds,
         top_wind_ne: [f64; 2],
     ) -> f64 {
+        if altitude_m.is_nan() || altitude_m <= 0.0 {
+            return 0.0;
+        }
         let cfg = self.config;
         let want = (altitude_m / cfg.glide_integration_spacing_m).ceil() as usize;
         let n = (want + want % 2).clamp(2, cfg.glide_integration_steps);
@@ -890,7 +890,10 @@ impl PlanningModel<'_> {
         let omega = self.max_turn_rate_from(&air.speeds);
         let r = air.speeds.horizontal_m_s / omega;
         let drift = norm2(air.wind_ne_m_s[0], air.wind_ne_m_s[1]) / omega;
-        self.glide_distance_m(altitude_m, b) - d - 2.0 * (r + drift) * dpsi - 2.0 * r
+        self.glide_distance_from(altitude_m, b, &air.speeds, air.wind_ne_m_s)
+            - d
+            - 2.0 * (r + drift) * dpsi
+            - 2.0 * r
     }
 
     /// The excess glide distance where it matters for a comparison with `threshold_m` (m):
@@ -1046,11 +1049,7 @@ impl Weave {
         if d > ds {
             let b = bearing_rad(north_m, east_m, 0.0, 0.0);
             let w = model.wind.wind_ne(altitude_m);
-            let g = if altitude_m.is_nan() || altitude_m <= 0.0 {
-                0.0
-            } else {
-                model.glide_distance_from(altitude_m, b, &top, w)
-            };
+            let g = model.glide_distance_from(altitude_m, b, &top, w);
             excess = g - d;
             if g > d {
                 // Burning the excess E = G - d over the distance D' needs

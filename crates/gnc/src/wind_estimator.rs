@@ -101,7 +101,8 @@ impl WindEstimator {
             }
             self.estimate = self.sum / n as f64;
         }
-        self.head = (self.head + 1) % n;
+        // A compare, not `% n`: an integer division every tick.
+        self.head = if self.head + 1 == n { 0 } else { self.head + 1 };
         self.count += 1;
         self.estimate
     }
