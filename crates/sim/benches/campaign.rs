@@ -1,8 +1,9 @@
 //! Cost of one Monte Carlo run of the embedded default scenario: dispersions drawn, the
 //! 40 km guided 6-DOF descent flown to touchdown (run 0: 5 387 s of flight, ~27 000 RK4 steps
-//! of 0.2 s and ~54 000 GNC ticks, landing 6.5 m from the target), on one thread. This is the per-run cost that `titan-sim mc --runs 5000`
-//! multiplies by 5000 / threads. Unlike the campaign's wall time, the median of a
-//! single-thread benchmark does not depend on how many cores the host grants.
+//! of 0.2 s and ~54 000 GNC ticks, landing 6.5 m from the target), on one thread. This is the
+//! per-run cost that `titan-sim mc --runs 5000` multiplies by 5000 / threads. Unlike the
+//! campaign's wall time, the median of a single-thread benchmark does not depend on how many
+//! cores the host grants.
 //!
 //! `cargo bench -p titan-sim --bench campaign`
 

@@ -10,12 +10,8 @@ use std::time::Instant;
 
 /// CPU time consumed so far by the calling thread, s (`CLOCK_THREAD_CPUTIME_ID`), or `None`
 /// where the platform has no such clock.
-pub fn thread_cpu_s() -> Option<f64> {
-    thread_cpu_impl()
-}
-
 #[cfg(unix)]
-fn thread_cpu_impl() -> Option<f64> {
+pub fn thread_cpu_s() -> Option<f64> {
     let mut ts = libc::timespec {
         tv_sec: 0,
         tv_nsec: 0,
@@ -26,8 +22,9 @@ fn thread_cpu_impl() -> Option<f64> {
     (rc == 0).then_some(ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9)
 }
 
+/// CPU time consumed so far by the calling thread: `None`, this platform has no such clock.
 #[cfg(not(unix))]
-fn thread_cpu_impl() -> Option<f64> {
+pub fn thread_cpu_s() -> Option<f64> {
     None
 }
 
