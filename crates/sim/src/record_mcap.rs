@@ -1256,7 +1256,9 @@ pub struct McapRecorder {
     first_ns: Option<u64>,
     first_altitude_m: f64,
     path_points: Vec<V3>,
-    last_path_s: f64,
+    /// Index of the next point of the path's time grid (multiples of [`PATH_SPACING_S`]): a
+    /// grid keeps the mean spacing at PATH_SPACING_S for tick periods that do not divide it.
+    next_path_k: f64,
     carrots: Vec<V3>,
     last_carrot: Option<V3>,
     last_phase: Option<Phase>,
@@ -1316,7 +1318,7 @@ impl McapRecorder {
             first_ns: None,
             first_altitude_m: f64::NAN,
             path_points: Vec::new(),
-            last_path_s: f64::NEG_INFINITY,
+            next_path_k: f64::NEG_INFINITY,
             carrots: Vec::new(),
             last_carrot: None,
             last_phase: None,
@@ -1588,9 +1590,10 @@ impl McapRecorder {
         }
         self.buf = buf;
 
-        if s.time_s >= self.last_path_s + PATH_SPACING_S - DUE_EPS_S || self.force_next {
+        if s.time_s >= self.next_path_k * PATH_SPACING_S - DUE_EPS_S || self.force_next {
             self.path_points.push(to_cm(v3(&s.state.position_ned_m)));
-            self.last_path_s = s.time_s;
+            let k = ((s.time_s + DUE_EPS_S) / PATH_SPACING_S).floor() + 1.0;
+            self.next_path_k = self.next_path_k.max(k);
         }
 
         let carrot = s

@@ -488,6 +488,21 @@ fn scene_places_vehicle_path_and_frames_where_the_model_has_them() {
 }
 
 #[test]
+fn path_points_average_half_a_second_when_the_rate_does_not_divide_it() {
+    // At 3 Hz a point 0.5 s after the previous one would fall on every second sample (0.67 s
+    // apart); the path's 0.5 s grid takes samples 0.67 and 0.33 s apart in turn instead.
+    let f = fly_recorded(&[3.0]);
+    let msgs = read_all(&f.mcaps[0].1);
+    let path = entity(&msgs, "/scene/path");
+    let n = path["lines"][0]["points"].as_array().unwrap().len() as f64;
+    let expected = f.result.flight_time_s / 0.5 + 1.0;
+    assert!(
+        (n - expected).abs() <= 3.0,
+        "{n} path points, expected {expected}"
+    );
+}
+
+#[test]
 fn size_extrapolated_to_a_40_km_descent_stays_under_50_mb() {
     // Bytes per recorded tick of the short run times the ticks of a 5300 s descent at 10 Hz
     // (the full default scenario measured 33 MB; the bound leaves room for its entropy).
