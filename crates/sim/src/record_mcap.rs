@@ -92,6 +92,32 @@ const MAX_CARROTS: usize = 60;
 /// integration steps and are not exact multiples of the period).
 const DUE_EPS_S: f64 = 1e-6;
 
+/// Multiples of a period on the simulation clock, for decimating ticks: a tick is due once it
+/// reaches the next multiple (within [`DUE_EPS_S`]), so the mean spacing is the period even
+/// when the tick period does not divide it.
+#[derive(Debug, Clone, Copy)]
+struct TimeGrid {
+    period_s: f64,
+    /// Index of the next multiple.
+    next: u64,
+}
+
+impl TimeGrid {
+    fn new(period_s: f64) -> Self {
+        Self { period_s, next: 0 }
+    }
+
+    fn is_due(&self, t_s: f64) -> bool {
+        t_s >= self.next as f64 * self.period_s - DUE_EPS_S
+    }
+
+    /// Moves past time `t_s` (s): the next due time is the first multiple after it.
+    fn pass(&mut self, t_s: f64) {
+        let k = ((t_s + DUE_EPS_S) / self.period_s).floor();
+        self.next = (k as u64 + 1).max(self.next);
+    }
+}
+
 // ------------------------------------------------------------------------------------------
 // Time-series tables: the schema and the message come from the same field list, so they
 // cannot disagree.
@@ -1245,8 +1271,8 @@ pub struct McapRecorder {
     temp: PathBuf,
     writer: Option<mcap::Writer<BufWriter<File>>>,
     ids: ChannelIds,
-    period_s: f64,
-    next_due: u64,
+    /// The recording rate's grid of simulation times.
+    sample_grid: TimeGrid,
     force_next: bool,
     /// Last log time written per channel id, ns (clamps keep every channel non-decreasing).
     last_ns: BTreeMap<u16, u64>,
@@ -1256,9 +1282,9 @@ pub struct McapRecorder {
     first_ns: Option<u64>,
     first_altitude_m: f64,
     path_points: Vec<V3>,
-    /// Index of the next point of the path's time grid (multiples of [`PATH_SPACING_S`]): a
-    /// grid keeps the mean spacing at PATH_SPACING_S for tick periods that do not divide it.
-    next_path_k: f64,
+    /// The path's grid: it keeps the mean spacing at PATH_SPACING_S for tick periods that do
+    /// not divide it.
+    path_grid: TimeGrid,
     carrots: Vec<V3>,
     last_carrot: Option<V3>,
     last_phase: Option<Phase>,
@@ -1308,8 +1334,7 @@ impl McapRecorder {
                 scene_path: 0,
                 tables: Vec::new(),
             },
-            period_s: 1.0 / rate_hz,
-            next_due: 0,
+            sample_grid: TimeGrid::new(1.0 / rate_hz),
             force_next: false,
             last_ns: BTreeMap::new(),
             sequence: 0,
@@ -1318,7 +1343,7 @@ impl McapRecorder {
             first_ns: None,
             first_altitude_m: f64::NAN,
             path_points: Vec::new(),
-            next_path_k: f64::NEG_INFINITY,
+            path_grid: TimeGrid::new(PATH_SPACING_S),
             carrots: Vec::new(),
             last_carrot: None,
             last_phase: None,
@@ -1543,7 +1568,7 @@ impl McapRecorder {
     }
 
     fn due(&self, t: f64) -> bool {
-        self.force_next || t >= self.next_due as f64 * self.period_s - DUE_EPS_S
+        self.force_next || self.sample_grid.is_due(t)
     }
 
     fn record(&mut self, s: &Sample<'_>) -> Result<(), String> {
@@ -1590,10 +1615,9 @@ impl McapRecorder {
         }
         self.buf = buf;
 
-        if s.time_s >= self.next_path_k * PATH_SPACING_S - DUE_EPS_S || self.force_next {
+        if self.path_grid.is_due(s.time_s) || self.force_next {
             self.path_points.push(to_cm(v3(&s.state.position_ned_m)));
-            let k = ((s.time_s + DUE_EPS_S) / PATH_SPACING_S).floor() + 1.0;
-            self.next_path_k = self.next_path_k.max(k);
+            self.path_grid.pass(s.time_s);
         }
 
         let carrot = s
@@ -1820,9 +1844,7 @@ impl Observer for McapRecorder {
         if force {
             self.force_next = false;
         }
-        // Next due tick: the first multiple of the period after this time.
-        let k = ((s.time_s + DUE_EPS_S) / self.period_s).floor();
-        self.next_due = (k as u64 + 1).max(self.next_due);
+        self.sample_grid.pass(s.time_s);
     }
 
     fn event(&mut self, event: &RunEvent) {
