@@ -102,9 +102,10 @@ impl QuasiSteadyState {
         let r = MEAN_RADIUS_M + h_mid;
         let n_mid = self.north_m + 0.5 * dt_s * vn;
         let e_mid = self.east_m + 0.5 * dt_s * ve;
-        let sl = (n_mid / r).clamp(-1.0, 1.0);
+        let inv_r = 1.0 / r;
+        let sl = (n_mid * inv_r).clamp(-1.0, 1.0);
         let cl = (1.0 - sl * sl).sqrt();
-        let er = e_mid / r;
+        let er = e_mid * inv_r;
         let so = (er / cl).clamp(-1.0, 1.0);
         let co = (1.0 - so * so).sqrt();
         let dn = vn * cl - sp.sink_m_s * sl;

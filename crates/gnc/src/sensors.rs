@@ -49,9 +49,13 @@ impl TruthSample {
         air_velocity_ned_m_s: Vector3<f64>,
         density_kg_m3: f64,
     ) -> Self {
-        let v = air_velocity_ned_m_s.norm();
+        let a = &air_velocity_ned_m_s;
+        let horizontal2 = a.x * a.x + a.y * a.y;
+        let v = (horizontal2 + a.z * a.z).sqrt();
+        // asin(-w / V) as atan2(-w, |horizontal|): one square root and one division fewer
+        // on the tick's longest dependency chain.
         let gamma = if v > 0.0 {
-            titan_env::fastmath::asin((-air_velocity_ned_m_s.z / v).clamp(-1.0, 1.0))
+            titan_env::fastmath::atan2(-a.z, horizontal2.sqrt())
         } else {
             0.0
         };

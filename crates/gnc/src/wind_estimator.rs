@@ -99,7 +99,7 @@ impl WindEstimator {
             if self.head == n - 1 {
                 self.sum = self.window.iter().sum();
             }
-            self.estimate = self.sum / n as f64;
+            self.estimate = self.sum * (1.0 / n as f64);
         }
         // A compare, not `% n`: an integer division every tick.
         self.head = if self.head + 1 == n { 0 } else { self.head + 1 };

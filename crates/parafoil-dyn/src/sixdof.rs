@@ -307,7 +307,7 @@ impl Integrable for Kin {
     fn renormalize(self) -> Self {
         let n = self.quat.norm();
         Self {
-            quat: self.quat / n,
+            quat: self.quat * (1.0 / n),
             ..self
         }
     }

@@ -24,14 +24,17 @@ pub fn altitude_m(position_ned_m: &Vector3<f64>) -> f64 {
 /// centre: the local "down" at that point.
 #[inline]
 pub fn local_down_ned(position_ned_m: &Vector3<f64>) -> Vector3<f64> {
-    (centre_ned_m() - position_ned_m).normalize()
+    // One division, not the three of `normalize`: the GNC calls this every tick.
+    let to_centre = centre_ned_m() - position_ned_m;
+    to_centre * (1.0 / to_centre.norm())
 }
 
 /// Rate of change of altitude, m/s, for a point at `position_ned_m` (m) moving at
 /// `velocity_ned_m_s` (m/s, NED): minus the velocity component along the local down.
 #[inline]
 pub fn climb_rate_m_s(position_ned_m: &Vector3<f64>, velocity_ned_m_s: &Vector3<f64>) -> f64 {
-    -local_down_ned(position_ned_m).dot(velocity_ned_m_s)
+    let to_centre = centre_ned_m() - position_ned_m;
+    -to_centre.dot(velocity_ned_m_s) / to_centre.norm()
 }
 
 /// Altitude above the reference sphere (m) and the local down unit vector (NED) of a point
