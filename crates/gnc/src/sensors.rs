@@ -433,6 +433,39 @@ mod tests {
     }
 
     #[test]
+    fn truth_air_data_inverts_the_air_velocity() {
+        // (airspeed, flight-path angle, heading) -> air_velocity (sin_cos) -> TruthSample
+        // (atan2): a round trip through two independent codings, including straight up and
+        // down (no horizontal component) and headings in every quadrant.
+        let p = Vector3::new(0.0, 0.0, -5_000.0);
+        let cases = [
+            (9.0, -0.69, 0.3),
+            (12.0, 0.2, 2.9),
+            (7.5, -1.2, -2.0),
+            (30.0, 0.0, -0.7),
+            (5.0, -std::f64::consts::FRAC_PI_2, 0.0),
+            (5.0, std::f64::consts::FRAC_PI_2, 0.0),
+        ];
+        for (v, gamma, chi) in cases {
+            let va = air_velocity(v, gamma, chi);
+            let t = TruthSample::from_air_velocity(0.0, p, va, va, 1.0);
+            assert!((t.airspeed_m_s - v).abs() < 1e-12 * v, "{v} {gamma} {chi}");
+            assert!(
+                (t.flight_path_angle_rad - gamma).abs() < 1e-12,
+                "{v} {gamma} {chi}"
+            );
+            if gamma.abs() < 1.5 {
+                assert!((t.heading_rad - chi).abs() < 1e-12, "{v} {gamma} {chi}");
+            }
+        }
+        let still = TruthSample::from_air_velocity(0.0, p, Vector3::zeros(), Vector3::zeros(), 1.0);
+        assert_eq!(
+            (still.airspeed_m_s, still.flight_path_angle_rad),
+            (0.0, 0.0)
+        );
+    }
+
+    #[test]
     fn altimeter_noise_follows_the_relative_sigma_and_range() {
         let mut s = Sensors::new(SensorConfig::default()).unwrap();
         let mut r = rngs(1);

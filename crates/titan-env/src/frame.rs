@@ -90,4 +90,19 @@ mod tests {
         let v = Vector3::new(5.0, 0.0, 2.0);
         assert!((climb_rate_m_s(&p, &v) + 2.0).abs() < 1e-12);
     }
+
+    #[test]
+    fn off_axis_climb_rate_is_along_the_local_vertical() {
+        // 30 km north and 20 km east of the target the local vertical is tilted by ~14 mrad
+        // from the target's: motion along it climbs at its full speed, motion across it not
+        // at all (to round-off of the 2575 km radius), whatever the NED components say.
+        let p = Vector3::new(30_000.0, 20_000.0, -8_000.0);
+        let up = (p - centre_ned_m()) / (p - centre_ned_m()).norm();
+        assert!((climb_rate_m_s(&p, &(up * 3.0)) - 3.0).abs() < 1e-12);
+        let across = up.cross(&Vector3::x()).normalize() * 7.0;
+        assert!(climb_rate_m_s(&p, &across).abs() < 1e-12);
+        assert!((local_down_ned(&p) + up).norm() < 1e-15);
+        // The target frame's own down axis is not the local vertical there.
+        assert!((climb_rate_m_s(&p, &Vector3::new(0.0, 0.0, -3.0)) - 3.0).abs() > 1e-4);
+    }
 }
