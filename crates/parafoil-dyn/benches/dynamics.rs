@@ -68,6 +68,56 @@ fn derivative(bencher: divan::Bencher) {
     });
 }
 
+/// Two vehicles' derivatives: the setup state and a turning, faster copy (different states,
+/// environments and mass data, as two Monte Carlo runs would be).
+fn two_vehicles() -> (
+    SixDof,
+    [parafoil_dyn::SixDofState; 2],
+    [EnvSample; 2],
+    [parafoil_dyn::MassMatrix; 2],
+) {
+    let (model, a) = setup();
+    let mut b = a;
+    b.position_ned_m.z = -12_000.0;
+    b.velocity_body_m_s *= 1.1;
+    b.rates_body_rad_s.z += 0.05;
+    let env = BenchEnv;
+    let envs = [a, b].map(|s| env.sample(0.0, &s.position_ned_m, &s.velocity_ned_m_s()));
+    let masses = envs.map(|e| model.mass_matrix(e.density_kg_m3).unwrap());
+    (model, [a, b], envs, masses)
+}
+
+/// Two derivatives one after the other (compare `derivative_two_vehicles_in_lanes`).
+#[divan::bench(sample_count = 200, sample_size = 500)]
+fn derivative_two_vehicles(bencher: divan::Bencher) {
+    let (model, s, e, m) = two_vehicles();
+    bencher.bench_local(|| {
+        let (s, e, m) = black_box((&s, &e, &m));
+        [0, 1].map(|i| model.derivative_with(&s[i], &s[i].deflection, &e[i], &m[i]))
+    });
+}
+
+/// The same two derivatives in the lanes of one `F64x2` ([`parafoil_dyn::lanes`]), with the
+/// packing of each stage's state and environment: the per-stage cost when Monte Carlo runs
+/// are stepped in pairs (the vehicle constants pack once per pair, the mass data once per
+/// step).
+#[divan::bench(sample_count = 200, sample_size = 500)]
+fn derivative_two_vehicles_in_lanes(bencher: divan::Bencher) {
+    use parafoil_dyn::lanes::{
+        self, EnvLanes, F64x2, MassLanes, StageLanes, VehicleLanes, rotation_body_to_ned,
+    };
+    let (model, s, e, m) = two_vehicles();
+    let veh = VehicleLanes::<F64x2>::pack(|_| model.vehicle_lanes());
+    let mass = MassLanes::<F64x2>::pack(|i| m[i].lanes());
+    bencher.bench_local(|| {
+        let (s, e) = black_box((&s, &e));
+        let stage = StageLanes::<F64x2>::pack(|i| StageLanes::of(&s[i], &s[i].deflection));
+        let r = rotation_body_to_ned(&stage.quat);
+        let env = EnvLanes::<F64x2>::pack(|i| EnvLanes::from(&e[i]));
+        lanes::derivative(black_box(&veh), &stage, &r, &env, black_box(&mass))
+    });
+}
+
 /// Times one RK4 step of `dt_s` from the setup state, with a turning, braked command.
 fn bench_step<E: EnvSampler>(
     bencher: divan::Bencher,

@@ -80,7 +80,7 @@ pub fn aerodynamics(
 }
 
 /// [`aerodynamics`] from the air-relative velocities of the canopy centroid `v_k` and the
-/// payload centre `v_p` (m/s, body frame), which the equations of motion already have.
+/// payload centre `v_p` (m/s, body frame): [`crate::lanes::aero`] for one vehicle.
 #[inline(always)]
 pub(crate) fn aerodynamics_at(
     vehicle: &Vehicle,
@@ -90,63 +90,19 @@ pub(crate) fn aerodynamics_at(
     deflection: &Controls,
     density_kg_m3: f64,
 ) -> AeroOutput {
-    let params = vehicle.params();
-    let k = &params.aero;
-    let canopy = &params.canopy;
-    let (cmu, smu) = vehicle.rigging_cos_sin();
-    // Canopy frame = body frame rotated by mu about y: x_c = T^T x_b.
-    let w = rates_body_rad_s;
-    let vc = Vector3::new(cmu * v_k.x - smu * v_k.z, v_k.y, smu * v_k.x + cmu * v_k.z);
-    let wc = Vector3::new(cmu * w.x - smu * w.z, w.y, smu * w.x + cmu * w.z);
-    let v2 = vc.norm_squared();
-    let airspeed = v2.sqrt();
-    let (canopy_force, canopy_moment, alpha, beta, qbar) = if airspeed > MIN_AIRSPEED_M_S {
-        let inv_v = 1.0 / airspeed;
-        // For forward flow atan2(z, x) = atan(z / x); the inline atan avoids a libm call.
-        let alpha = if vc.x > 0.0 {
-            atan(vc.z / vc.x)
-        } else {
-            vc.z.atan2(vc.x)
-        };
-        // beta = atan(v_c / sqrt(u_c^2 + w_c^2)) (= asin(v_c / V), without the libm call).
-        let beta = atan(vc.y / (vc.x * vc.x + vc.z * vc.z).sqrt());
-        let qbar = 0.5 * density_kg_m3 * v2;
-        let qs = qbar * vehicle.area_m2();
-        let b = canopy.span_m;
-        let c = canopy.chord_m;
-        let cl = k.cl0 + k.cl_alpha * alpha + k.cl_delta_s * deflection.delta_s;
-        let cd =
-            vehicle.cd_base() + k.cd_alpha2 * alpha * alpha + k.cd_delta_s * deflection.delta_s;
-        let cy = k.cy_beta * beta;
-        let fx = (-cd * vc.x + cl * vc.z) * inv_v * qs;
-        let fy = cy * qs;
-        let fz = (-cd * vc.z - cl * vc.x) * inv_v * qs;
-        let hb = 0.5 * b * inv_v;
-        let hc = 0.5 * c * inv_v;
-        let c_roll = k.cl_beta * beta
-            + hb * (k.cl_p * wc.x + k.cl_r * wc.z)
-            + k.cl_delta_a * deflection.delta_a;
-        let c_pitch = k.cm0 + k.cm_alpha * alpha + hc * k.cm_q * wc.y;
-        let c_yaw = k.cn_beta * beta
-            + hb * (k.cn_p * wc.x + k.cn_r * wc.z)
-            + k.cn_delta_a * deflection.delta_a;
-        let (mx, my, mz) = (b * c_roll * qs, c * c_pitch * qs, b * c_yaw * qs);
-        (
-            Vector3::new(cmu * fx + smu * fz, fy, -smu * fx + cmu * fz),
-            Vector3::new(cmu * mx + smu * mz, my, -smu * mx + cmu * mz),
-            alpha,
-            beta,
-            qbar,
-        )
-    } else {
-        (Vector3::zeros(), Vector3::zeros(), 0.0, 0.0, 0.0)
-    };
-
-    // Payload: -1/2 rho C_D (projected area x V) v_P, with area x V = |v_P| . face areas.
-    let area_times_speed = v_p.abs().dot(vehicle.payload_area_factors_m2());
-    let payload_force =
-        v_p * (-0.5 * density_kg_m3 * params.payload.drag_coefficient * area_times_speed);
-
+    let a = crate::lanes::aero(
+        &crate::lanes::VehicleLanes::of(vehicle),
+        &(*v_k).into(),
+        &(*v_p).into(),
+        &(*rates_body_rad_s).into(),
+        &[deflection.delta_a, deflection.delta_s],
+        density_kg_m3,
+    );
+    let (canopy_force, canopy_moment, payload_force): (Vector3<f64>, Vector3<f64>, Vector3<f64>) = (
+        a.canopy_force.into(),
+        a.canopy_moment.into(),
+        a.payload_force.into(),
+    );
     AeroOutput {
         force_body_n: canopy_force + payload_force,
         moment_body_n_m: canopy_moment
@@ -155,14 +111,15 @@ pub(crate) fn aerodynamics_at(
         canopy_force_body_n: canopy_force,
         canopy_moment_n_m: canopy_moment,
         payload_force_body_n: payload_force,
-        airspeed_m_s: airspeed,
-        alpha_rad: alpha,
-        beta_rad: beta,
-        dynamic_pressure_pa: qbar,
+        airspeed_m_s: a.airspeed,
+        alpha_rad: a.alpha,
+        beta_rad: a.beta,
+        dynamic_pressure_pa: a.qbar,
     }
 }
 
-pub(crate) use titan_env::fastmath::atan;
+#[cfg(test)]
+use titan_env::fastmath::atan;
 
 #[cfg(test)]
 mod tests {

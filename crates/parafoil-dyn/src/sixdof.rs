@@ -65,12 +65,13 @@ use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3, Vector6};
 use titan_env::{EnvSample, EnvSampler};
 
 use crate::actuator::Controls;
-use crate::aero::{AeroOutput, aerodynamics, aerodynamics_at};
+use crate::aero::{AeroOutput, aerodynamics};
 use crate::error::DynError;
+use crate::lanes::{self, EnvLanes, M3, MassLanes, StageLanes, VehicleLanes};
 use crate::params::VehicleParams;
 use crate::rk4::{Integrable, rk4_step_from};
 use crate::spd6::MassFactor;
-use crate::symmetric::{XzTensor, cross_z, z_cross};
+use crate::symmetric::XzTensor;
 use crate::vehicle::Vehicle;
 
 /// Default integration step, s.
@@ -207,13 +208,10 @@ impl SixDofDerivative {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MassMatrix {
     density_kg_m3: f64,
-    enclosed_air_mass_kg: f64,
-    rigid_mass_kg: f64,
     rigid_inertia: XzTensor,
-    apparent_mass: XzTensor,
     apparent_inertia: XzTensor,
-    inertia_sum: XzTensor,
-    factor: MassFactor,
+    /// Everything the derivative reads, in the form it reads it.
+    parts: MassLanes,
 }
 
 impl MassMatrix {
@@ -226,13 +224,13 @@ impl MassMatrix {
     /// Enclosed-air mass, kg.
     #[inline]
     pub fn enclosed_air_mass_kg(&self) -> f64 {
-        self.enclosed_air_mass_kg
+        self.parts.enclosed_air_mass
     }
 
     /// Solid plus enclosed-air mass, kg.
     #[inline]
     pub fn rigid_mass_kg(&self) -> f64 {
-        self.rigid_mass_kg
+        self.parts.rigid_mass
     }
 
     /// Inertia of the solid parts and the enclosed air about B, body frame, kg m^2.
@@ -242,7 +240,7 @@ impl MassMatrix {
 
     /// Apparent-mass tensor M_a, body frame, kg.
     pub fn apparent_mass_kg(&self) -> Matrix3<f64> {
-        self.apparent_mass.to_matrix()
+        self.parts.apparent_mass.to_matrix()
     }
 
     /// Apparent-inertia tensor J_a about the canopy centroid, body frame, kg m^2.
@@ -253,7 +251,13 @@ impl MassMatrix {
     /// Cholesky factor of the total 6x6 mass matrix.
     #[inline]
     pub fn factor(&self) -> &MassFactor {
-        &self.factor
+        &self.parts.factor
+    }
+
+    /// What the derivative reads, as one lane ([`MassLanes::pack`] combines several).
+    #[inline(always)]
+    pub fn lanes(&self) -> &MassLanes {
+        &self.parts
     }
 }
 
@@ -313,39 +317,25 @@ impl Integrable for Kin {
     }
 }
 
-/// Body-to-NED rotation matrix of a quaternion that may be slightly off unit norm (RK4 stages):
-/// the exact rotation of the normalised quaternion, without a square root.
-#[inline]
-fn rotation_body_to_ned(q: &Quaternion<f64>) -> Matrix3<f64> {
-    let (w, x, y, z) = (q.w, q.i, q.j, q.k);
-    let s = 2.0 / (w * w + x * x + y * y + z * z);
-    let (xx, yy, zz) = (x * x * s, y * y * s, z * z * s);
-    let (xy, xz, yz) = (x * y * s, x * z * s, y * z * s);
-    let (wx, wy, wz) = (w * x * s, w * y * s, w * z * s);
-    Matrix3::new(
-        1.0 - yy - zz,
-        xy - wz,
-        xz + wy,
-        xy + wz,
-        1.0 - xx - zz,
-        yz - wx,
-        xz - wy,
-        yz + wx,
-        1.0 - xx - yy,
-    )
+/// Body-to-NED rotation of a quaternion that may be slightly off unit norm (RK4 stages): the
+/// exact rotation of the normalised quaternion, without a square root
+/// ([`lanes::rotation_body_to_ned`]).
+#[inline(always)]
+fn rotation_body_to_ned(q: &Quaternion<f64>) -> M3<f64> {
+    lanes::rotation_body_to_ned(&[q.w, q.i, q.j, q.k])
 }
 
-/// 1/2 q (0, w): the quaternion rate for body rates `w` (rad/s), without the products by the
-/// zero real part that a generic quaternion product would spend.
-#[inline]
+/// `r * v` for nalgebra's vector.
+#[inline(always)]
+fn rotate(r: &M3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
+    r.mul(&(*v).into()).into()
+}
+
+/// 1/2 q (0, w) ([`lanes::quaternion_rate`]).
+#[cfg(test)]
 fn quaternion_rate(q: &Quaternion<f64>, w: &Vector3<f64>) -> Quaternion<f64> {
-    let (qw, qx, qy, qz) = (0.5 * q.w, 0.5 * q.i, 0.5 * q.j, 0.5 * q.k);
-    Quaternion::new(
-        -qx * w.x - qy * w.y - qz * w.z,
-        qw * w.x + qy * w.z - qz * w.y,
-        qw * w.y + qz * w.x - qx * w.z,
-        qw * w.z + qx * w.y - qy * w.x,
-    )
+    let [a, b, c, d] = lanes::quaternion_rate(&[q.w, q.i, q.j, q.k], &(*w).into());
+    Quaternion::new(a, b, c, d)
 }
 
 #[inline]
@@ -370,6 +360,8 @@ pub struct SixDof {
     cached_step_s: f64,
     /// Actuator lag factor exp(-cached_step_s / tau): the common step needs no exp.
     cached_step_decay: f64,
+    /// The vehicle's constants as the derivative reads them.
+    lanes: VehicleLanes<f64>,
 }
 
 impl SixDof {
@@ -381,6 +373,7 @@ impl SixDof {
     fn with_cached_step(vehicle: Vehicle, step_s: f64) -> Self {
         let cached_step_decay = vehicle.params().actuator.decay(step_s);
         Self {
+            lanes: VehicleLanes::of(&vehicle),
             vehicle,
             cached_step_s: step_s,
             cached_step_decay,
@@ -405,6 +398,13 @@ impl SixDof {
     #[inline]
     pub fn vehicle(&self) -> &Vehicle {
         &self.vehicle
+    }
+
+    /// The vehicle's constants as [`lanes::derivative`] reads them ([`VehicleLanes::pack`]
+    /// combines several models' into lanes).
+    #[inline]
+    pub fn vehicle_lanes(&self) -> &VehicleLanes<f64> {
+        &self.lanes
     }
 
     /// Mass matrices at `density_kg_m3` (kg/m^3) and the Cholesky factor of their sum.
@@ -433,13 +433,15 @@ impl SixDof {
         let apparent_inertia = veh.apparent_inertia_xz_m5().scaled(density_kg_m3);
         Ok(MassMatrix {
             density_kg_m3,
-            enclosed_air_mass_kg,
-            rigid_mass_kg: veh.solid_mass_kg() + enclosed_air_mass_kg,
             rigid_inertia,
-            apparent_mass: veh.apparent_mass_xz_m3().scaled(density_kg_m3),
             apparent_inertia,
-            inertia_sum: rigid_inertia.plus(&apparent_inertia),
-            factor,
+            parts: MassLanes {
+                enclosed_air_mass: enclosed_air_mass_kg,
+                rigid_mass: veh.solid_mass_kg() + enclosed_air_mass_kg,
+                apparent_mass: veh.apparent_mass_xz_m3().scaled(density_kg_m3),
+                inertia_sum: rigid_inertia.plus(&apparent_inertia),
+                factor,
+            },
         })
     }
 
@@ -506,71 +508,41 @@ impl SixDof {
         mass: &MassMatrix,
     ) -> SixDofDerivative {
         let r_nb = rotation_body_to_ned(&k.quat);
-        let sample = env.sample(t, &k.pos, &(r_nb * k.vel));
+        let sample = env.sample(t, &k.pos, &rotate(&r_nb, &k.vel));
         self.eval(k, &r_nb, deflection, &sample, mass)
     }
 
+    /// The derivative ([`lanes::derivative`], one lane) at stage state `k` with rotation
+    /// `r_nb` (of `k.quat`).
     #[inline(always)]
     fn eval(
         &self,
         k: &Kin,
-        r_nb: &Matrix3<f64>,
+        r_nb: &M3<f64>,
         deflection: &Controls,
         env: &EnvSample,
         mass: &MassMatrix,
     ) -> SixDofDerivative {
-        let veh = &self.vehicle;
-        let v = k.vel;
-        let w = k.rates;
-        let wind_b = r_nb.tr_mul(&env.wind_ned_m_s);
-        let wind_rate_b = r_nb.tr_mul(&env.wind_rate_ned_m_s2);
-        let g_b = r_nb.tr_mul(&env.gravity_ned_m_s2);
-        let v_r = v - wind_b;
-        let rho = env.density_kg_m3;
-        // K and P lie on the body z axis (crate::symmetric): cross products have two terms.
-        let zk = veh.z_canopy_m();
-        let zp = veh.z_payload_m();
-        let m_a = &mass.apparent_mass;
-
-        // Momenta. Rigid: P = m_t v + m_e w x r_K, H = I_rb w + m_e r_K x v.
-        // Fluid: p_a = M_a (v_r + w x r_K) = M_a v_K, h_a = J_a w + r_K x p_a.
-        let w_x_rk = cross_z(&w, zk);
-        let v_k = v_r + w_x_rk;
-        let v_p = v_r + cross_z(&w, zp);
-        let m_e = mass.enclosed_air_mass_kg;
-        let p_rb = v * mass.rigid_mass_kg + w_x_rk * m_e;
-        let p_a = m_a.mul(&v_k);
-        let p_tot = p_rb + p_a;
-        let h_tot = mass.inertia_sum.mul(&w) + z_cross(zk, &(v * m_e + p_a));
-
-        let aero = aerodynamics_at(veh, &v_k, &v_p, &w, deflection, rho);
-        let f_payload_fluid = (wind_rate_b - g_b) * (rho * veh.payload_volume_m3());
-        let f_air_fk = wind_rate_b * (rho * veh.enclosed_air_volume_m3());
-        // Wind part of d(v_r)/dt, moved to the right-hand side: M_f [a_W; 0] =
-        // [M_a a_W; r_K x M_a a_W].
-        let a_w = w.cross(&wind_b) - wind_rate_b;
-        let fw_lin = m_a.mul(&a_w);
-        let f_at_k = aero.canopy_force_body_n + f_air_fk - fw_lin;
-        let f_at_p = aero.payload_force_body_n + f_payload_fluid;
-        let force = f_at_k + f_at_p + g_b * veh.solid_mass_kg();
-        let moment = aero.canopy_moment_n_m + z_cross(zk, &f_at_k) + z_cross(zp, &f_at_p);
-
-        // v_r x p_a, or without the steady Munk part v_r x M_a v_r: v_r x M_a (w x r_K).
-        let munk_like = if veh.params().munk_moment {
-            v_r.cross(&p_a)
-        } else {
-            v_r.cross(&m_a.mul(&w_x_rk))
+        let q = &k.quat;
+        let stage = StageLanes {
+            velocity: k.vel.into(),
+            rates: k.rates.into(),
+            quat: [q.w, q.i, q.j, q.k],
+            deflection: [deflection.delta_a, deflection.delta_s],
         };
-        let gyro_ang = w.cross(&h_tot) + v.cross(&p_rb) + munk_like;
-        let rhs = stack(&(force - w.cross(&p_tot)), &(moment - gyro_ang));
-        let acc = mass.factor.solve(&rhs);
-        let (dv, dw) = split(&acc);
-
+        let d = lanes::derivative(
+            &self.lanes,
+            &stage,
+            r_nb,
+            &EnvLanes::from(env),
+            mass.lanes(),
+        );
+        let [qw, qx, qy, qz] = d.quat_rate;
         SixDofDerivative {
-            position_rate_ned_m_s: r_nb * v,
-            velocity_rate_body_m_s2: dv,
-            attitude_rate: quaternion_rate(&k.quat, &w),
-            rates_rate_body_rad_s2: dw,
+            position_rate_ned_m_s: d.position_rate.into(),
+            velocity_rate_body_m_s2: d.velocity_rate.into(),
+            attitude_rate: Quaternion::new(qw, qx, qy, qz),
+            rates_rate_body_rad_s2: d.rates_rate.into(),
         }
     }
 
@@ -588,7 +560,11 @@ impl SixDof {
         env: &E,
     ) -> SixDofState {
         let r0 = rotation_body_to_ned(state.attitude.quaternion());
-        let first = env.sample(t_s, &state.position_ned_m, &(r0 * state.velocity_body_m_s));
+        let first = env.sample(
+            t_s,
+            &state.position_ned_m,
+            &rotate(&r0, &state.velocity_body_m_s),
+        );
         self.step_inner(state, command, t_s, dt_s, env, first, r0)
     }
 
@@ -715,7 +691,7 @@ impl SixDof {
         dt_s: f64,
         env: &E,
         first: EnvSample,
-        r0: Matrix3<f64>,
+        r0: M3<f64>,
     ) -> SixDofState {
         let Ok(mass) = self.mass_matrix(first.density_kg_m3) else {
             return SixDofState::nan();
@@ -881,10 +857,16 @@ mod tests {
     #[test]
     fn rotation_matrix_matches_nalgebra_and_ignores_scale() {
         let q = UnitQuaternion::from_euler_angles(0.3, -0.2, 1.1);
-        let r = rotation_body_to_ned(q.quaternion());
+        // Row-major entries as a nalgebra matrix.
+        let nalgebra_of = |m: M3<f64>| Matrix3::from_row_slice(&m.0);
+        let r = nalgebra_of(rotation_body_to_ned(q.quaternion()));
         assert!((r - q.to_rotation_matrix().into_inner()).abs().max() < 1e-15);
-        let r2 = rotation_body_to_ned(&(q.quaternion() * 1.3));
+        let r2 = nalgebra_of(rotation_body_to_ned(&(q.quaternion() * 1.3)));
         assert!((r2 - r).abs().max() < 1e-15);
+        // And `rotate` applies it.
+        let v = Vector3::new(1.0, -2.0, 0.5);
+        let rotated = rotate(&rotation_body_to_ned(q.quaternion()), &v);
+        assert!((rotated - q * v).norm() < 1e-15);
     }
 
     #[test]

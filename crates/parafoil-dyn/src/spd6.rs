@@ -10,14 +10,17 @@
 
 use nalgebra::{Matrix6, Vector6};
 
+use crate::lanes::Real;
+
 /// Square-root-free Cholesky factor L D L^T (unit lower L) of a 3x3 SPD matrix; the
-/// reciprocal pivots are stored so the solve has no division.
+/// reciprocal pivots are stored so the solve has no division. `T` is `f64`, or a
+/// [`crate::lanes::Real`] type holding the factors of several vehicles.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Spd3 {
-    l21: f64,
-    l31: f64,
-    l32: f64,
-    inv_d: [f64; 3],
+pub struct Spd3<T = f64> {
+    pub(crate) l21: T,
+    pub(crate) l31: T,
+    pub(crate) l32: T,
+    pub(crate) inv_d: [T; 3],
 }
 
 impl Spd3 {
@@ -43,10 +46,12 @@ impl Spd3 {
             inv_d: [i1, i2, 1.0 / d3],
         })
     }
+}
 
-    /// Solves A x = b.
-    #[inline]
-    pub fn solve(&self, b: [f64; 3]) -> [f64; 3] {
+impl<T: Real> Spd3<T> {
+    /// Solves A x = b (per lane).
+    #[inline(always)]
+    pub fn solve(&self, b: [T; 3]) -> [T; 3] {
         let [i1, i2, i3] = self.inv_d;
         let y2 = b[1] - self.l21 * b[0];
         let y3 = b[2] - self.l31 * b[0] - self.l32 * y2;
@@ -67,13 +72,14 @@ pub fn is_split(m: &Matrix6<f64>) -> bool {
         .all(|&i| LAT.iter().all(|&j| m[(i, j)] == 0.0 && m[(j, i)] == 0.0))
 }
 
-/// Cholesky factor of a mass matrix that [`is_split`]: longitudinal and lateral 3x3 blocks.
+/// Cholesky factor of a mass matrix that [`is_split`]: longitudinal and lateral 3x3 blocks
+/// (`T` as for [`Spd3`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MassFactor {
+pub struct MassFactor<T = f64> {
     /// Factor of the [u, w, q] block.
-    lon: Spd3,
+    pub(crate) lon: Spd3<T>,
     /// Factor of the [v, p, r] block.
-    lat: Spd3,
+    pub(crate) lat: Spd3<T>,
 }
 
 impl MassFactor {

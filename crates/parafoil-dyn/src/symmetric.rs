@@ -9,17 +9,18 @@
 
 use nalgebra::{Matrix3, Vector3};
 
-/// A symmetric 3x3 tensor with only xx, yy, zz and xz (= zx) entries.
+/// A symmetric 3x3 tensor with only xx, yy, zz and xz (= zx) entries (of one vehicle, or of
+/// several in the lanes of a [`crate::lanes::Real`] type).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct XzTensor {
+pub struct XzTensor<T = f64> {
     /// xx entry.
-    pub xx: f64,
+    pub xx: T,
     /// yy entry.
-    pub yy: f64,
+    pub yy: T,
     /// zz entry.
-    pub zz: f64,
+    pub zz: T,
     /// xz (= zx) entry.
-    pub xz: f64,
+    pub xz: T,
 }
 
 impl XzTensor {
