@@ -291,11 +291,12 @@ impl<T: Real> M3<T> {
     }
 }
 
-/// Body-to-NED rotation of a quaternion `[w, x, y, z]` that may be slightly off unit norm:
+/// Body-to-NED rotation of a quaternion `[x, y, z, w]` (vector part first, nalgebra's storage
+/// order) that may be slightly off unit norm:
 /// the exact rotation of the normalised quaternion, without a square root.
 #[inline(always)]
 pub fn rotation_body_to_ned<T: Real>(q: &[T; 4]) -> M3<T> {
-    let [w, x, y, z] = *q;
+    let [x, y, z, w] = *q;
     let s = T::splat(2.0) / (w * w + x * x + y * y + z * z);
     let (xx, yy, zz) = (x * x * s, y * y * s, z * z * s);
     let (xy, xz, yz) = (x * y * s, x * z * s, y * z * s);
@@ -528,7 +529,7 @@ impl<T: Real> EnvLanes<T> {
 }
 
 /// The integrated state at one stage, per lane: NED velocity is not needed, the quaternion is
-/// `[w, x, y, z]` (possibly off unit norm), the deflections are `[delta_a, delta_s]`.
+/// `[x, y, z, w]` (vector part first; possibly off unit norm), the deflections are `[delta_a, delta_s]`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StageLanes<T> {
     /// Body velocity, m/s.
@@ -562,7 +563,7 @@ impl StageLanes<f64> {
         Self {
             velocity: state.velocity_body_m_s.into(),
             rates: state.rates_body_rad_s.into(),
-            quat: [q.w, q.i, q.j, q.k],
+            quat: [q.i, q.j, q.k, q.w],
             deflection: [deflection.delta_a, deflection.delta_s],
         }
     }
@@ -670,7 +671,7 @@ pub struct DerivativeLanes<T> {
     pub position_rate: V3<T>,
     /// Body velocity rate, m/s^2.
     pub velocity_rate: V3<T>,
-    /// Quaternion component rates `[w, x, y, z]`, 1/s.
+    /// Quaternion component rates `[x, y, z, w]`, 1/s.
     pub quat_rate: [T; 4],
     /// Angular acceleration, rad/s^2.
     pub rates_rate: V3<T>,
@@ -758,17 +759,17 @@ pub fn derivative<T: Real>(
     }
 }
 
-/// 1/2 q (0, w): the rate of the quaternion `q` = `[w, x, y, z]` for body rates `w` (rad/s),
+/// 1/2 q (0, w): the rate of the quaternion `q` = `[x, y, z, w]` for body rates `w` (rad/s),
 /// without the products by the zero real part that a generic quaternion product would spend.
 #[inline(always)]
 pub fn quaternion_rate<T: Real>(q: &[T; 4], w: &V3<T>) -> [T; 4] {
     let half = T::splat(0.5);
-    let [qw, qx, qy, qz] = q.map(|c| half * c);
+    let [qx, qy, qz, qw] = q.map(|c| half * c);
     [
-        -qx * w.x - qy * w.y - qz * w.z,
         qw * w.x + qy * w.z - qz * w.y,
         qw * w.y + qz * w.x - qx * w.z,
         qw * w.z + qx * w.y - qy * w.x,
+        -qx * w.x - qy * w.y - qz * w.z,
     ]
 }
 
@@ -825,7 +826,7 @@ mod tests {
             let want = [
                 alone.position_rate_ned_m_s.as_slice(),
                 alone.velocity_rate_body_m_s2.as_slice(),
-                &[q.w, q.i, q.j, q.k],
+                &[q.i, q.j, q.k, q.w],
                 alone.rates_rate_body_rad_s2.as_slice(),
             ]
             .concat();

@@ -322,7 +322,7 @@ impl Integrable for Kin {
 /// ([`lanes::rotation_body_to_ned`]).
 #[inline(always)]
 fn rotation_body_to_ned(q: &Quaternion<f64>) -> M3<f64> {
-    lanes::rotation_body_to_ned(&[q.w, q.i, q.j, q.k])
+    lanes::rotation_body_to_ned(&[q.i, q.j, q.k, q.w])
 }
 
 /// `r * v` for nalgebra's vector.
@@ -334,8 +334,8 @@ fn rotate(r: &M3<f64>, v: &Vector3<f64>) -> Vector3<f64> {
 /// 1/2 q (0, w) ([`lanes::quaternion_rate`]).
 #[cfg(test)]
 fn quaternion_rate(q: &Quaternion<f64>, w: &Vector3<f64>) -> Quaternion<f64> {
-    let [a, b, c, d] = lanes::quaternion_rate(&[q.w, q.i, q.j, q.k], &(*w).into());
-    Quaternion::new(a, b, c, d)
+    let [i, j, k, r] = lanes::quaternion_rate(&[q.i, q.j, q.k, q.w], &(*w).into());
+    Quaternion::new(r, i, j, k)
 }
 
 #[inline]
@@ -527,7 +527,7 @@ impl SixDof {
         let stage = StageLanes {
             velocity: k.vel.into(),
             rates: k.rates.into(),
-            quat: [q.w, q.i, q.j, q.k],
+            quat: [q.i, q.j, q.k, q.w],
             deflection: [deflection.delta_a, deflection.delta_s],
         };
         let d = lanes::derivative(
@@ -537,7 +537,7 @@ impl SixDof {
             &EnvLanes::from(env),
             mass.lanes(),
         );
-        let [qw, qx, qy, qz] = d.quat_rate;
+        let [qx, qy, qz, qw] = d.quat_rate;
         SixDofDerivative {
             position_rate_ned_m_s: d.position_rate.into(),
             velocity_rate_body_m_s2: d.velocity_rate.into(),
