@@ -124,20 +124,8 @@ impl Neg for F64x2 {
 /// with the same operations (so the same bits): packed when every lane is in that range.
 #[inline(always)]
 fn atan_core(t: F64x2) -> F64x2 {
-    const P: [f64; 5] = [
-        -8.750_608_600_031_904e-1,
-        -1.615_753_718_733_365e1,
-        -7.500_855_792_314_705e1,
-        -1.228_866_684_490_136_2e2,
-        -6.485_021_904_942_025e1,
-    ];
-    const Q: [f64; 5] = [
-        2.485_846_490_142_306_3e1,
-        1.650_270_098_316_988_6e2,
-        4.328_810_604_912_903e2,
-        4.853_903_996_359_137e2,
-        1.945_506_571_482_614e2,
-    ];
+    const P: [f64; 5] = fastmath::ATAN_P;
+    const Q: [f64; 5] = fastmath::ATAN_Q;
     let c = F64x2::splat;
     let z = t * t;
     let p = (((c(P[0]) * z + c(P[1])) * z + c(P[2])) * z + c(P[3])) * z + c(P[4]);

@@ -78,6 +78,26 @@ pub fn exp(x: f64) -> f64 {
     poly * scale
 }
 
+/// Numerator coefficients of [`atan`]'s rational approximation on |x| <= 0.66 (Cephes), highest
+/// power of x^2 first: shared with the SIMD-lane version in parafoil-dyn, which must give the
+/// same bits.
+pub const ATAN_P: [f64; 5] = [
+    -8.750_608_600_031_904e-1,
+    -1.615_753_718_733_365e1,
+    -7.500_855_792_314_705e1,
+    -1.228_866_684_490_136_2e2,
+    -6.485_021_904_942_025e1,
+];
+/// Denominator coefficients of [`atan`]'s rational approximation (monic, highest power of x^2
+/// first, the leading 1 omitted).
+pub const ATAN_Q: [f64; 5] = [
+    2.485_846_490_142_306_3e1,
+    1.650_270_098_316_988_6e2,
+    4.328_810_604_912_903e2,
+    4.853_903_996_359_137e2,
+    1.945_506_571_482_614e2,
+];
+
 /// Arc tangent, rad, to within 2 ulp: Moshier's Cephes `atan` (range reduction at tan(3 pi/8)
 /// and 0.66, then a degree 4/5 rational approximation in x^2). Inlined: the 6-DOF
 /// derivative calls it twice per stage, where the libm call costs about twice as much.
@@ -85,20 +105,8 @@ pub fn exp(x: f64) -> f64 {
 pub fn atan(x: f64) -> f64 {
     const T3P8: f64 = 2.414_213_562_373_095; // tan(3 pi / 8)
     const MOREBITS: f64 = 6.123_233_995_736_766e-17;
-    const P: [f64; 5] = [
-        -8.750_608_600_031_904e-1,
-        -1.615_753_718_733_365e1,
-        -7.500_855_792_314_705e1,
-        -1.228_866_684_490_136_2e2,
-        -6.485_021_904_942_025e1,
-    ];
-    const Q: [f64; 5] = [
-        2.485_846_490_142_306_3e1,
-        1.650_270_098_316_988_6e2,
-        4.328_810_604_912_903e2,
-        4.853_903_996_359_137e2,
-        1.945_506_571_482_614e2,
-    ];
+    const P: [f64; 5] = ATAN_P;
+    const Q: [f64; 5] = ATAN_Q;
     let a = x.abs();
     let (base, t, extra) = if a > T3P8 {
         (std::f64::consts::FRAC_PI_2, -1.0 / a, MOREBITS)
