@@ -25,6 +25,7 @@
 use nalgebra::Vector3;
 
 use crate::actuator::Controls;
+use crate::lanes::VehicleLanes;
 use crate::symmetric::{cross_z, z_cross};
 use crate::vehicle::Vehicle;
 
@@ -67,33 +68,31 @@ pub fn aerodynamics(
     deflection: &Controls,
     density_kg_m3: f64,
 ) -> AeroOutput {
-    let v_k = v_rel_body_m_s + cross_z(rates_body_rad_s, vehicle.z_canopy_m());
-    let v_p = v_rel_body_m_s + cross_z(rates_body_rad_s, vehicle.z_payload_m());
-    aerodynamics_at(
-        vehicle,
-        &v_k,
-        &v_p,
+    aerodynamics_with(
+        &VehicleLanes::of(vehicle),
+        v_rel_body_m_s,
         rates_body_rad_s,
         deflection,
         density_kg_m3,
     )
 }
 
-/// [`aerodynamics`] from the air-relative velocities of the canopy centroid `v_k` and the
-/// payload centre `v_p` (m/s, body frame): [`crate::lanes::aero`] for one vehicle.
-#[inline(always)]
-pub(crate) fn aerodynamics_at(
-    vehicle: &Vehicle,
-    v_k: &Vector3<f64>,
-    v_p: &Vector3<f64>,
+/// [`aerodynamics`] from a vehicle's constants as [`crate::lanes::aero`] reads them (which
+/// [`crate::SixDof`] keeps, so its per-sample loads do not rebuild them).
+#[inline]
+pub(crate) fn aerodynamics_with(
+    veh: &VehicleLanes<f64>,
+    v_rel_body_m_s: &Vector3<f64>,
     rates_body_rad_s: &Vector3<f64>,
     deflection: &Controls,
     density_kg_m3: f64,
 ) -> AeroOutput {
+    let v_k = v_rel_body_m_s + cross_z(rates_body_rad_s, veh.z_canopy);
+    let v_p = v_rel_body_m_s + cross_z(rates_body_rad_s, veh.z_payload);
     let a = crate::lanes::aero(
-        &crate::lanes::VehicleLanes::of(vehicle),
-        &(*v_k).into(),
-        &(*v_p).into(),
+        veh,
+        &v_k.into(),
+        &v_p.into(),
         &(*rates_body_rad_s).into(),
         &[deflection.delta_a, deflection.delta_s],
         density_kg_m3,
@@ -106,8 +105,8 @@ pub(crate) fn aerodynamics_at(
     AeroOutput {
         force_body_n: canopy_force + payload_force,
         moment_body_n_m: canopy_moment
-            + z_cross(vehicle.z_canopy_m(), &canopy_force)
-            + z_cross(vehicle.z_payload_m(), &payload_force),
+            + z_cross(veh.z_canopy, &canopy_force)
+            + z_cross(veh.z_payload, &payload_force),
         canopy_force_body_n: canopy_force,
         canopy_moment_n_m: canopy_moment,
         payload_force_body_n: payload_force,

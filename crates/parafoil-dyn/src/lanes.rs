@@ -355,8 +355,8 @@ impl<T: Real> Spd3<T> {
 /// the aerodynamic coefficients, so two lanes are two vehicles).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VehicleLanes<T> {
-    z_canopy: T,
-    z_payload: T,
+    pub(crate) z_canopy: T,
+    pub(crate) z_payload: T,
     cos_mu: T,
     sin_mu: T,
     area: T,
@@ -718,14 +718,13 @@ pub fn derivative<T: Real>(
         .add(z_cross(zp, &f_at_p));
 
     // v_r x p_a, or without the steady Munk part v_r x M_a v_r: v_r x M_a (w x r_K).
-    let munk_like = if T::LANES == 1 || !veh.munk.any_gt(0.5) {
-        if veh.munk.any_gt(0.5) {
-            v_r.cross(p_a)
-        } else {
-            v_r.cross(m_a.mul_lanes(&w_x_rk))
-        }
+    let without = || v_r.cross(m_a.mul_lanes(&w_x_rk));
+    let munk_like = if !veh.munk.any_gt(0.5) {
+        without()
+    } else if T::LANES == 1 {
+        v_r.cross(p_a)
     } else {
-        let (with, without) = (v_r.cross(p_a), v_r.cross(m_a.mul_lanes(&w_x_rk)));
+        let (with, without) = (v_r.cross(p_a), without());
         let pick = |a: T, b: T| T::select_gt(veh.munk, 0.5, a, b);
         V3::new(
             pick(with.x, without.x),

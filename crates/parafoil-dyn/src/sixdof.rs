@@ -65,7 +65,7 @@ use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3, Vector6};
 use titan_env::{EnvSample, EnvSampler};
 
 use crate::actuator::Controls;
-use crate::aero::{AeroOutput, aerodynamics};
+use crate::aero::{AeroOutput, aerodynamics_with};
 use crate::error::DynError;
 use crate::lanes::{self, EnvLanes, M3, MassLanes, StageLanes, VehicleLanes};
 use crate::params::VehicleParams;
@@ -450,8 +450,8 @@ impl SixDof {
     pub fn aero(&self, state: &SixDofState, env: &EnvSample) -> AeroOutput {
         let v_r =
             state.velocity_body_m_s - state.attitude.inverse_transform_vector(&env.wind_ned_m_s);
-        aerodynamics(
-            &self.vehicle,
+        aerodynamics_with(
+            &self.lanes,
             &v_r,
             &state.rates_body_rad_s,
             &state.deflection,
