@@ -436,9 +436,26 @@ impl Gnc {
         &self.events
     }
 
-    /// Telemetry of the latest tick.
-    pub fn telemetry(&self) -> &Telemetry {
-        &self.telemetry
+    /// Telemetry of the latest tick (all defaults before the first). The estimator-derived
+    /// fields are computed here, from the estimators' state after that tick (unchanged until
+    /// the next), so that a loop nobody records does not pay their square roots every tick.
+    pub fn telemetry(&self) -> Telemetry {
+        let mut tel = self.telemetry;
+        if self.last_time_s.is_none() {
+            return tel;
+        }
+        let pe = self.nav.position_ned();
+        tel.position_est_ned_m = pe;
+        tel.altitude_est_m = self.nav.altitude_m();
+        tel.nav_sigma_m = self.nav.sigma_m();
+        tel.wind_sample_ned_m_s = self.wind.last_sample();
+        tel.wind_est_ned_m_s = self.wind.estimate();
+        tel.density_est_kg_m3 = self.density.density_kg_m3();
+        tel.distance_est_m = norm2(pe.x, pe.y);
+        tel.distance_true_m = norm2(tel.position_true_ned_m.x, tel.position_true_ned_m.y);
+        tel.planning_glide_ratio = self.planning_params.cl / self.planning_params.cd;
+        tel.calibration_samples = self.calibration.samples();
+        tel
     }
 
     /// The current plan.
@@ -833,6 +850,8 @@ impl Gnc {
         (delta_a, delta_s, course_cmd, heading_cmd, self.excess_m)
     }
 
+    /// Records what [`Gnc::telemetry`] needs of this tick's inputs (the rest it derives from
+    /// the estimators when asked).
     #[allow(clippy::too_many_arguments)]
     fn fill_telemetry(
         &mut self,
@@ -844,38 +863,22 @@ impl Gnc {
         heading_cmd: f64,
         excess: f64,
     ) {
-        let carrot = self.carrot;
-        let pe = self.nav.position_ned();
-        let (glide_ratio, samples) = (
-            self.planning_params.cl / self.planning_params.cd,
-            self.calibration.samples(),
-        );
         let tel = &mut self.telemetry;
         tel.time_s = truth.time_s;
         tel.phase = self.phase;
-        tel.position_est_ned_m = pe;
         tel.position_true_ned_m = truth.position_ned_m;
-        tel.altitude_est_m = self.nav.altitude_m();
         tel.altitude_true_m = truth.altitude_m;
-        tel.nav_sigma_m = self.nav.sigma_m();
         tel.velocity_meas_ned_m_s = m.velocity_ned_m_s;
-        tel.wind_sample_ned_m_s = self.wind.last_sample();
-        tel.wind_est_ned_m_s = self.wind.estimate();
         tel.wind_true_ned_m_s = truth.wind_ned();
-        tel.density_est_kg_m3 = self.density.density_kg_m3();
         tel.density_true_kg_m3 = truth.density_kg_m3;
         tel.heading_cmd_rad = heading_cmd;
         tel.heading_meas_rad = m.heading_rad;
         tel.heading_true_rad = truth.heading_rad;
         tel.course_cmd_rad = course_cmd;
-        tel.distance_est_m = norm2(pe.x, pe.y);
-        tel.distance_true_m = norm2(truth.position_ned_m.x, truth.position_ned_m.y);
         tel.energy_excess_m = excess;
-        tel.carrot = carrot;
+        tel.carrot = self.carrot;
         tel.altimeter_locked = m.altimeter_m.is_some();
         tel.nav_fix_received = m.nav_fix_ned_m.is_some();
-        tel.planning_glide_ratio = glide_ratio;
-        tel.calibration_samples = samples;
         tel.delta_a = delta_a;
         tel.delta_s = delta_s;
     }

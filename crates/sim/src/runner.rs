@@ -518,7 +518,7 @@ pub fn fly<O: Observer + ?Sized>(
                     aero: &td_aero,
                     command: command_of(&out),
                     phase: ticker.gnc.phase(),
-                    telemetry: ticker.gnc.telemetry(),
+                    telemetry: &ticker.gnc.telemetry(),
                 });
                 return Ok(finish(status, None, t_td, p, v, ticker));
             }
@@ -622,7 +622,7 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
                 aero: &aero,
                 command,
                 phase: out.phase,
-                telemetry: self.gnc.telemetry(),
+                telemetry: &self.gnc.telemetry(),
             });
         }
         let before = self.events.len();

@@ -191,7 +191,7 @@ pub fn fly_traced(
         let out = gnc.tick(&truth, &mut rngs);
         gnc_time += t0.elapsed();
         ticks += 1;
-        trace(&state, &truth, gnc.telemetry(), &out);
+        trace(&state, &truth, &gnc.telemetry(), &out);
         delta_a_sum += out.delta_a;
         if out.delta_a.abs() >= 0.99 {
             saturated += 1;
