@@ -217,6 +217,71 @@ fn rk4_step_titan_env_perturbed(bencher: divan::Bencher) {
     );
 }
 
+/// Two vehicles' RK4 steps across a GNC tick at the default 0.2 s step, as a Monte Carlo run
+/// takes them (`begin_across_tick`, the midpoint, `finish` with a new command, each vehicle in
+/// titan-env's perturbed environment expanded about its step's start), one after the other:
+/// compare `rk4_across_tick_two_vehicles_in_lanes`.
+#[divan::bench(sample_count = 200, sample_size = 500)]
+fn rk4_across_tick_two_vehicles(bencher: divan::Bencher) {
+    let env = titan_env::Environment::nominal();
+    let pert = default_perturbation();
+    let view = env.sampler(Some(&pert));
+    let (model, s, _, _) = two_vehicles();
+    let model = model.with_step_s(SCENARIO_STEP_S);
+    let (c1, c2) = (Controls::new(0.3, 0.1), Controls::new(0.25, 0.1));
+    let step = |s: &parafoil_dyn::SixDofState| {
+        let around = black_box(&view).around(12.34, &s.position_ned_m);
+        let first = around.sample(12.34, &s.position_ned_m, &s.velocity_ned_m_s());
+        let half = model
+            .begin_across_tick(s, &c1, 12.34, 2.0 * SCENARIO_STEP_S, &around, &first)
+            .unwrap();
+        black_box(half.midpoint());
+        half.finish(&model, &around, &c2)
+    };
+    bencher.bench_local(|| {
+        let s = black_box(&s);
+        [step(&s[0]), step(&s[1])]
+    });
+}
+
+/// The same two steps in the lanes of one `F64x2` ([`parafoil_dyn::lane_step`]): stage
+/// states, derivatives and the RK4 combination in lanes, the environment sampled per lane.
+#[divan::bench(sample_count = 200, sample_size = 500)]
+fn rk4_across_tick_two_vehicles_in_lanes(bencher: divan::Bencher) {
+    use parafoil_dyn::lane_step::LaneModels;
+    use parafoil_dyn::lanes::F64x2;
+    let env = titan_env::Environment::nominal();
+    let pert = default_perturbation();
+    let view = env.sampler(Some(&pert));
+    let (model, s, _, _) = two_vehicles();
+    let model = model.with_step_s(SCENARIO_STEP_S);
+    let batch = LaneModels::<F64x2, 2>::new([&model, &model]);
+    let (c1, c2) = ([Controls::new(0.3, 0.1); 2], [Controls::new(0.25, 0.1); 2]);
+    bencher.bench_local(|| {
+        let s = black_box(&s);
+        let view = black_box(&view);
+        let around = [
+            view.around(12.34, &s[0].position_ned_m),
+            view.around(12.34, &s[1].position_ned_m),
+        ];
+        let first: [EnvSample; 2] = std::array::from_fn(|i| {
+            around[i].sample(12.34, &s[i].position_ned_m, &s[i].velocity_ned_m_s())
+        });
+        let half = batch
+            .begin_across_tick(
+                s,
+                &c1,
+                [12.34; 2],
+                2.0 * SCENARIO_STEP_S,
+                [&around[0], &around[1]],
+                &first,
+            )
+            .unwrap();
+        black_box(half.midpoints());
+        half.finish(&batch, [&around[0], &around[1]], &c2)
+    });
+}
+
 /// The perturbed step with the full models sampled at all four stages (no expansion).
 #[divan::bench(sample_count = 200, sample_size = 500)]
 fn rk4_step_titan_env_perturbed_full_sampling(bencher: divan::Bencher) {

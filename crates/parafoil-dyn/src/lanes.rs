@@ -211,7 +211,7 @@ impl<T: Real> V3<T> {
         nalgebra::Vector3::new(self.x.lane(i), self.y.lane(i), self.z.lane(i))
     }
     #[inline(always)]
-    fn add(self, o: Self) -> Self {
+    pub(crate) fn add(self, o: Self) -> Self {
         Self::new(self.x + o.x, self.y + o.y, self.z + o.z)
     }
     #[inline(always)]
@@ -219,7 +219,7 @@ impl<T: Real> V3<T> {
         Self::new(self.x - o.x, self.y - o.y, self.z - o.z)
     }
     #[inline(always)]
-    fn scale(self, k: T) -> Self {
+    pub(crate) fn scale(self, k: T) -> Self {
         Self::new(self.x * k, self.y * k, self.z * k)
     }
     /// nalgebra's cross product, term for term.

@@ -52,6 +52,7 @@ pub mod actuator;
 pub mod aero;
 pub mod apparent_mass;
 pub mod error;
+pub mod lane_step;
 pub mod lanes;
 pub mod linearize;
 pub mod mass;

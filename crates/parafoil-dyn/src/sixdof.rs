@@ -673,7 +673,7 @@ impl SixDof {
 
     /// Actuator lag factor over `dt_s` (s), from the cache for the cached step.
     #[inline]
-    fn decay(&self, dt_s: f64) -> f64 {
+    pub(crate) fn decay(&self, dt_s: f64) -> f64 {
         if dt_s == self.cached_step_s {
             self.cached_step_decay
         } else {
