@@ -224,149 +224,396 @@ pub fn fly<O: Observer + ?Sized>(
     run: u64,
     observer: &mut O,
 ) -> Result<RunResult, ScenarioError> {
-    let invalid = |field: &str, e: String| ScenarioError::Invalid {
-        field: field.to_owned(),
-        message: e,
+    let mut flight = match Flight::start(scenario, seed, run, observer)? {
+        Started::Flying(flight) => flight,
+        Started::Ended(result) => return Ok(result),
     };
-    let env = &scenario.environment;
-    let mission = &scenario.mission;
-    let model = SixDof::new(&scenario.vehicle).map_err(|e| invalid("vehicle", e.to_string()))?;
+    loop {
+        if let Some(result) = flight.advance() {
+            return Ok(result);
+        }
+    }
+}
 
-    let mut profile_rng = stream(seed, run, Purpose::WindLargeScale);
-    let mut turbulence_rng = stream(seed, run, Purpose::Turbulence);
-    let mut perturbation = WindPerturbation::new(&scenario.perturbations, &mut profile_rng)
-        .map_err(|e| invalid("environment.wind.perturbations", e.to_string()))?;
-    let sensor_rngs: SensorRngs<ChaCha8Rng> = SensorRngs {
-        velocity: stream(seed, run, Purpose::VelocitySensor),
-        air_data: stream(seed, run, Purpose::AirDataSensor),
-        altimeter: stream(seed, run, Purpose::Altimeter),
-        nav_fix: stream(seed, run, Purpose::NavFix),
-    };
-    let p_start = mission.initial_position_ned_m;
-    let alt_start = mission.initial_altitude_m;
-    // The turbulence clock starts with the run.
-    perturbation.advance(
-        0.0,
-        mission.initial_airspeed_m_s,
-        alt_start,
-        &mut turbulence_rng,
-    );
-    let mut events = Vec::new();
+/// A run set up by [`Flight::start`]: flying under its parafoil, or already over (a drogue
+/// stage that never reached deployment).
+enum Started<F> {
+    Flying(F),
+    Ended(RunResult),
+}
 
-    // Optional drogue stage: an unguided drag-area point mass down to parafoil deployment.
-    let (p0, drogue_velocity, t_deploy) = match &mission.drogue {
-        None => (p_start, None, 0.0),
-        Some(stage) => {
-            let mass = scenario.vehicle.canopy.mass_kg + scenario.vehicle.payload.mass_kg;
-            let params =
-                DrogueParams::from_mass_per_drag_area(mass, stage.mass_per_drag_area_kg_m2)
-                    .map_err(|e| invalid("mission.drogue", e.to_string()))?;
-            let start = drifting_start(env, &perturbation, &params, p_start);
-            events.push(RunEvent {
-                time_s: 0.0,
-                kind: "drogue",
-                detail: format!(
-                    "drogue descent from {alt_start:.0} m, {:.0} m N, {:.0} m E of the target",
-                    p_start.x, p_start.y
-                ),
-            });
-            let mut air = Air {
-                env,
-                perturbation: &mut perturbation,
-                turbulence_rng: &mut turbulence_rng,
-            };
-            match descend(
-                &mut air,
-                &params,
-                start,
-                0.0,
-                stage.parafoil_deploy_altitude_m,
-                mission.max_flight_time_s,
-            ) {
-                Some((s, t)) => (s.position_ned_m, Some(s.velocity_ned_m_s), t),
-                None => {
-                    return Ok(stage_failure(
-                        scenario,
-                        "the drogue did not reach the parafoil deployment altitude in time",
-                        events,
-                    ));
+/// One run under its parafoil, between GNC periods: the truth, the models and random
+/// streams it owns, and the GNC with what the run records. [`Flight::advance`] flies one
+/// period (two for a step across a tick); its phases ([`Flight::step_start`],
+/// [`Flight::mid_tick`], [`Flight::step_end`]) around the dynamics are separate so that the
+/// loop reads as the multirate scheme it is.
+struct Flight<'s, 'o, O: Observer + ?Sized> {
+    scenario: &'s Scenario,
+    model: SixDof,
+    perturbation: WindPerturbation,
+    turbulence_rng: ChaCha8Rng,
+    ticker: Ticker<'o, O>,
+    state: SixDofState,
+    /// Simulation time, s.
+    t: f64,
+    plan: StepPlan,
+    /// Span of the turbulence draws at a step's start, s: one GNC period across a tick (the
+    /// midpoint draws the rest), else the step.
+    h_draw: f64,
+    deploy_ned_m: Vector3<f64>,
+    deploy_altitude_m: f64,
+}
+
+impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
+    /// Sets up run `run` of campaign `seed`: random streams, the drogue stage if any, the
+    /// trimmed deployment state and the GNC.
+    fn start(
+        scenario: &'s Scenario,
+        seed: u64,
+        run: u64,
+        observer: &'o mut O,
+    ) -> Result<Started<Self>, ScenarioError> {
+        let invalid = |field: &str, e: String| ScenarioError::Invalid {
+            field: field.to_owned(),
+            message: e,
+        };
+        let env = &scenario.environment;
+        let mission = &scenario.mission;
+        let model =
+            SixDof::new(&scenario.vehicle).map_err(|e| invalid("vehicle", e.to_string()))?;
+
+        let mut profile_rng = stream(seed, run, Purpose::WindLargeScale);
+        let mut turbulence_rng = stream(seed, run, Purpose::Turbulence);
+        let mut perturbation = WindPerturbation::new(&scenario.perturbations, &mut profile_rng)
+            .map_err(|e| invalid("environment.wind.perturbations", e.to_string()))?;
+        let sensor_rngs: SensorRngs<ChaCha8Rng> = SensorRngs {
+            velocity: stream(seed, run, Purpose::VelocitySensor),
+            air_data: stream(seed, run, Purpose::AirDataSensor),
+            altimeter: stream(seed, run, Purpose::Altimeter),
+            nav_fix: stream(seed, run, Purpose::NavFix),
+        };
+        let p_start = mission.initial_position_ned_m;
+        let alt_start = mission.initial_altitude_m;
+        // The turbulence clock starts with the run.
+        perturbation.advance(
+            0.0,
+            mission.initial_airspeed_m_s,
+            alt_start,
+            &mut turbulence_rng,
+        );
+        let mut events = Vec::new();
+
+        // Optional drogue stage: an unguided drag-area point mass down to parafoil deployment.
+        let (p0, drogue_velocity, t_deploy) = match &mission.drogue {
+            None => (p_start, None, 0.0),
+            Some(stage) => {
+                let mass = scenario.vehicle.canopy.mass_kg + scenario.vehicle.payload.mass_kg;
+                let params =
+                    DrogueParams::from_mass_per_drag_area(mass, stage.mass_per_drag_area_kg_m2)
+                        .map_err(|e| invalid("mission.drogue", e.to_string()))?;
+                let start = drifting_start(env, &perturbation, &params, p_start);
+                events.push(RunEvent {
+                    time_s: 0.0,
+                    kind: "drogue",
+                    detail: format!(
+                        "drogue descent from {alt_start:.0} m, {:.0} m N, {:.0} m E of the target",
+                        p_start.x, p_start.y
+                    ),
+                });
+                let mut air = Air {
+                    env,
+                    perturbation: &mut perturbation,
+                    turbulence_rng: &mut turbulence_rng,
+                };
+                match descend(
+                    &mut air,
+                    &params,
+                    start,
+                    0.0,
+                    stage.parafoil_deploy_altitude_m,
+                    mission.max_flight_time_s,
+                ) {
+                    Some((s, t)) => (s.position_ned_m, Some(s.velocity_ned_m_s), t),
+                    None => {
+                        return Ok(Started::Ended(stage_failure(
+                            scenario,
+                            "the drogue did not reach the parafoil deployment altitude in time",
+                            events,
+                        )));
+                    }
                 }
             }
+        };
+        let alt0 = frame::altitude_m(&p0);
+        let rho0 = env.density_scale * env.atmosphere.density_kg_m3(alt0);
+        let g0 = env.gravity.gravity_m_s2(alt0);
+        let trim0 = trim(&model, rho0, g0, &Controls::NEUTRAL)
+            .map_err(|e| invalid("vehicle", format!("no trimmed glide at deployment: {e}")))?;
+        let gnc_cfg = gnc_config(scenario, &model, &trim0);
+        let gnc = Gnc::new(gnc_cfg).map_err(|e| invalid("gnc", e.to_string()))?;
+
+        // Deployment: the canopy opens in its trimmed glide attitude, at the initial heading (or,
+        // after a drogue, pointing at the target) and at the initial airspeed (or the drogue's
+        // airspeed), carried by the local wind. The mismatch with the trimmed airspeed is the
+        // deployment transient; the inflation itself is not modelled.
+        let wind0 = env
+            .sampler(Some(&perturbation))
+            .sample(t_deploy, &p0, &Vector3::zeros())
+            .wind_ned_m_s;
+        let (heading0, airspeed0) = match drogue_velocity {
+            None => (mission.initial_heading_rad, mission.initial_airspeed_m_s),
+            Some(v) => ((-p0.y).atan2(-p0.x), (v - wind0).norm()),
+        };
+        let (roll, pitch, _) = trim0.state.attitude.euler_angles();
+        let attitude = UnitQuaternion::from_euler_angles(roll, pitch, heading0);
+        let air_body = trim0.state.velocity_body_m_s * (airspeed0 / trim0.airspeed_m_s);
+        let state = SixDofState {
+            position_ned_m: p0,
+            velocity_body_m_s: air_body + attitude.inverse() * wind0,
+            attitude,
+            rates_body_rad_s: Vector3::zeros(),
+            deflection: Controls::NEUTRAL,
+        };
+
+        let period = gnc.period_s();
+        let plan = StepPlan::new(period, scenario.integration.step_s);
+        let h = plan.step_s;
+        // The actuator lag is advanced over one GNC period or one sub-step.
+        let model = model.with_step_s(if plan.across_tick { period } else { h });
+
+        events.push(RunEvent {
+            time_s: t_deploy,
+            kind: "deploy",
+            detail: format!(
+                "parafoil deployed at {:.0} m, {:.0} m N, {:.0} m E of the target",
+                alt0, p0.x, p0.y
+            ),
+        });
+        for e in &events {
+            observer.event(e);
         }
-    };
-    let alt0 = frame::altitude_m(&p0);
-    let rho0 = env.density_scale * env.atmosphere.density_kg_m3(alt0);
-    let g0 = env.gravity.gravity_m_s2(alt0);
-    let trim0 = trim(&model, rho0, g0, &Controls::NEUTRAL)
-        .map_err(|e| invalid("vehicle", format!("no trimmed glide at deployment: {e}")))?;
-    let gnc_cfg = gnc_config(scenario, &model, &trim0);
-    let gnc = Gnc::new(gnc_cfg).map_err(|e| invalid("gnc", e.to_string()))?;
-
-    // Deployment: the canopy opens in its trimmed glide attitude, at the initial heading (or,
-    // after a drogue, pointing at the target) and at the initial airspeed (or the drogue's
-    // airspeed), carried by the local wind. The mismatch with the trimmed airspeed is the
-    // deployment transient; the inflation itself is not modelled.
-    let wind0 = env
-        .sampler(Some(&perturbation))
-        .sample(t_deploy, &p0, &Vector3::zeros())
-        .wind_ned_m_s;
-    let (heading0, airspeed0) = match drogue_velocity {
-        None => (mission.initial_heading_rad, mission.initial_airspeed_m_s),
-        Some(v) => ((-p0.y).atan2(-p0.x), (v - wind0).norm()),
-    };
-    let (roll, pitch, _) = trim0.state.attitude.euler_angles();
-    let attitude = UnitQuaternion::from_euler_angles(roll, pitch, heading0);
-    let air_body = trim0.state.velocity_body_m_s * (airspeed0 / trim0.airspeed_m_s);
-    let mut state = SixDofState {
-        position_ned_m: p0,
-        velocity_body_m_s: air_body + attitude.inverse() * wind0,
-        attitude,
-        rates_body_rad_s: Vector3::zeros(),
-        deflection: Controls::NEUTRAL,
-    };
-
-    let period = gnc.period_s();
-    let plan = StepPlan::new(period, scenario.integration.step_s);
-    let h = plan.step_s;
-    // The actuator lag is advanced over one GNC period or one sub-step.
-    let model = model.with_step_s(if plan.across_tick { period } else { h });
-    let max_time = mission.max_flight_time_s;
-
-    events.push(RunEvent {
-        time_s: t_deploy,
-        kind: "deploy",
-        detail: format!(
-            "parafoil deployed at {:.0} m, {:.0} m N, {:.0} m E of the target",
-            alt0, p0.x, p0.y
-        ),
-    });
-    for e in &events {
-        observer.event(e);
+        let ticker = Ticker {
+            gnc,
+            sensor_rngs,
+            observer,
+            events,
+            actuator_limit: scenario.vehicle.actuator.max_deflection,
+            ticks: 0,
+            sum_abs_da: 0.0,
+            travel_da: 0.0,
+            saturated_ticks: 0,
+            last_cmd: Controls::NEUTRAL,
+        };
+        Ok(Started::Flying(Self {
+            scenario,
+            model,
+            perturbation,
+            turbulence_rng,
+            ticker,
+            state,
+            t: t_deploy,
+            plan,
+            // A step across a tick draws the turbulence to its midpoint first, then to its end
+            // from the midpoint's airspeed.
+            h_draw: if plan.across_tick { period } else { h },
+            deploy_ned_m: p0,
+            deploy_altitude_m: alt0,
+        }))
     }
-    let mut ticker = Ticker {
-        gnc,
-        sensor_rngs,
-        observer,
-        events,
-        actuator_limit: scenario.vehicle.actuator.max_deflection,
-        ticks: 0,
-        sum_abs_da: 0.0,
-        travel_da: 0.0,
-        saturated_ticks: 0,
-        last_cmd: Controls::NEUTRAL,
-    };
-    let mut t = t_deploy;
 
-    let finish = |status: RunStatus,
-                  reason: Option<String>,
-                  t_end: f64,
-                  p: Vector3<f64>,
-                  v: Vector3<f64>,
-                  ticker: Ticker<'_, O>| {
+    /// Flies one GNC period (two across a tick): the tick on the current truth, then the
+    /// dynamics to the next tick. Some result when the run ended in it.
+    fn advance(&mut self) -> Option<RunResult> {
+        let (mut local, here) = self.step_start();
+        let mut out = self.ticker.tick(self.t, &self.state, &here, &self.model);
+        let h = self.plan.step_s;
+        for substep in 0..self.plan.substeps {
+            let first = if substep == 0 {
+                here
+            } else {
+                let (l, first) = self.step_start();
+                local = l;
+                first
+            };
+            let next = if self.plan.across_tick {
+                let first_half = local.attach(&self.perturbation, self.t);
+                match self.model.begin_across_tick(
+                    &self.state,
+                    &command_of(&out),
+                    self.t,
+                    h,
+                    &first_half,
+                    &first,
+                ) {
+                    None => SixDofState::nan(),
+                    Some(half) => {
+                        let t_mid = half.midpoint_time_s();
+                        self.mid_tick(&local, &half.midpoint(), t_mid, &mut out);
+                        half.finish(
+                            &self.model,
+                            &local.attach(&self.perturbation, t_mid),
+                            &command_of(&out),
+                        )
+                    }
+                }
+            } else {
+                let env_step = local.attach(&self.perturbation, self.t);
+                self.model
+                    .step_from(&self.state, &command_of(&out), self.t, h, &env_step, &first)
+            };
+            if let Some(result) = self.step_end(next, &out) {
+                return Some(result);
+            }
+        }
+        let max_time = self.scenario.mission.max_flight_time_s;
+        if self.t >= max_time {
+            let reason = format!("still flying after {max_time:.0} s");
+            self.ticker.event(RunEvent {
+                time_s: self.t,
+                kind: "timeout",
+                detail: reason.clone(),
+            });
+            let (p, v) = (self.state.position_ned_m, self.state.velocity_ned_m_s());
+            return Some(self.result(RunStatus::Timeout, Some(reason), self.t, p, v));
+        }
+        None
+    }
+
+    /// Draws the turbulence over the coming interval and expands the environment about the
+    /// current point ([`extend_and_expand`]): the expansion and the sample at the step's start.
+    fn step_start(&mut self) -> (LocalExpansion, EnvSample) {
+        let v_ned = self.state.velocity_ned_m_s();
+        extend_and_expand(
+            &self.scenario.environment,
+            &mut self.perturbation,
+            &mut self.turbulence_rng,
+            self.t,
+            self.h_draw,
+            &self.state.position_ned_m,
+            &v_ned,
+        )
+    }
+
+    /// The tick inside a step across a tick, at its midpoint state `mid` (time `t_mid`, s):
+    /// draws the turbulence to the step's end from the airspeed there (in the first half's
+    /// environment `local`), then ticks the GNC, which replaces `out`. No tick on a state that
+    /// touched down (the step's end is then below ground and the crossing is interpolated) or
+    /// went non-finite (the step's end is then reported as diverged).
+    fn mid_tick(
+        &mut self,
+        local: &LocalExpansion,
+        mid: &SixDofState,
+        t_mid: f64,
+        out: &mut GncOutput,
+    ) {
+        let mid_v = mid.velocity_ned_m_s();
+        let mid_wind = local
+            .attach(&self.perturbation, self.t)
+            .sample(t_mid, &mid.position_ned_m, &mid_v)
+            .wind_ned_m_s;
+        self.perturbation.advance(
+            self.t + self.plan.step_s,
+            (mid_v - mid_wind).norm(),
+            frame::altitude_m(&mid.position_ned_m),
+            &mut self.turbulence_rng,
+        );
+        if mid.is_finite() && frame::altitude_m(&mid.position_ned_m) > 0.0 {
+            let e =
+                local
+                    .attach(&self.perturbation, t_mid)
+                    .sample(t_mid, &mid.position_ned_m, &mid_v);
+            *out = self.ticker.tick(t_mid, mid, &e, &self.model);
+        }
+    }
+
+    /// Takes the step's end state `next` (commanded by `out`): the run's result if it
+    /// diverged or touched down in the step (the crossing interpolated), else None with the
+    /// truth and time moved to the step's end.
+    fn step_end(&mut self, next: SixDofState, out: &GncOutput) -> Option<RunResult> {
+        let (t, h) = (self.t, self.plan.step_s);
+        let speed = next.velocity_body_m_s.norm();
+        if !next.is_finite() || speed > 1.0e3 {
+            let reason = format!(
+                "state became {} at t = {:.2} s",
+                if next.is_finite() {
+                    "unphysical (speed > 1 km/s)"
+                } else {
+                    "non-finite"
+                },
+                t + h
+            );
+            self.ticker.event(RunEvent {
+                time_s: t + h,
+                kind: "diverged",
+                detail: reason.clone(),
+            });
+            let (p, v) = (self.state.position_ned_m, self.state.velocity_ned_m_s());
+            return Some(self.result(RunStatus::Diverged, Some(reason), t, p, v));
+        }
+        let alt_before = frame::altitude_m(&self.state.position_ned_m);
+        let alt_after = frame::altitude_m(&next.position_ned_m);
+        if alt_after <= 0.0 {
+            // Linear interpolation of the crossing within this step.
+            let f = alt_before / (alt_before - alt_after);
+            let p = self.state.position_ned_m.lerp(&next.position_ned_m, f);
+            let v = self
+                .state
+                .velocity_ned_m_s()
+                .lerp(&next.velocity_ned_m_s(), f);
+            let t_td = t + f * h;
+            let status = if out.unreachable {
+                RunStatus::Unreachable
+            } else {
+                RunStatus::Landed
+            };
+            let miss = p.x.hypot(p.y);
+            self.ticker.event(RunEvent {
+                time_s: t_td,
+                kind: "touchdown",
+                detail: format!("landed {miss:.1} m from the target"),
+            });
+            let td_state = SixDofState {
+                position_ned_m: p,
+                ..next
+            };
+            let td_env = self
+                .scenario
+                .environment
+                .sampler(Some(&self.perturbation))
+                .sample(t_td, &p, &v);
+            let td_aero = self.model.aero(&td_state, &td_env);
+            self.ticker.observer.sample(&Sample {
+                time_s: t_td,
+                altitude_m: 0.0,
+                state: &td_state,
+                env: &td_env,
+                aero: &td_aero,
+                command: command_of(out),
+                phase: self.ticker.gnc.phase(),
+                telemetry: &self.ticker.gnc.telemetry(),
+            });
+            return Some(self.result(status, None, t_td, p, v));
+        }
+        self.state = next;
+        self.t = t + h;
+        None
+    }
+
+    /// The run's row: `status` (with `reason`) at `t_end` (s), final position `p` (m, NED) and
+    /// velocity `v` (m/s, NED); takes the recorded events.
+    fn result(
+        &mut self,
+        status: RunStatus,
+        reason: Option<String>,
+        t_end: f64,
+        p: Vector3<f64>,
+        v: Vector3<f64>,
+    ) -> RunResult {
+        let ticker = &mut self.ticker;
         let tel = ticker.gnc.telemetry();
         let wind_err = tel.wind_est_ned_m_s - tel.wind_true_ned_m_s;
         let n = ticker.ticks.max(1) as f64;
-        let mut events = ticker.events;
+        let mut events = std::mem::take(&mut ticker.events);
         events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
         RunResult {
             status,
@@ -380,166 +627,15 @@ pub fn fly<O: Observer + ?Sized>(
                 let down = frame::local_down_ned(&p);
                 (v - down * down.dot(&v)).norm()
             },
-            deploy_north_m: p0.x,
-            deploy_east_m: p0.y,
-            deploy_altitude_m: alt0,
+            deploy_north_m: self.deploy_ned_m.x,
+            deploy_east_m: self.deploy_ned_m.y,
+            deploy_altitude_m: self.deploy_altitude_m,
             mean_abs_delta_a: ticker.sum_abs_da / n,
             delta_a_travel: ticker.travel_da,
             delta_a_saturated_fraction: ticker.saturated_ticks as f64 / n,
             final_wind_error_m_s: wind_err.x.hypot(wind_err.y),
             final_density_error: tel.density_est_kg_m3 / tel.density_true_kg_m3 - 1.0,
             events,
-        }
-    };
-
-    // A step across a tick draws the turbulence to its midpoint first, then to its end from
-    // the midpoint's airspeed.
-    let h_draw = if plan.across_tick { period } else { h };
-    loop {
-        // GNC tick on the current truth.
-        let v_ned = state.velocity_ned_m_s();
-        let (mut local, here) = extend_and_expand(
-            env,
-            &mut perturbation,
-            &mut turbulence_rng,
-            t,
-            h_draw,
-            &state.position_ned_m,
-            &v_ned,
-        );
-        let mut out = ticker.tick(t, &state, &here, &model);
-
-        // Dynamics until the next tick (or, across a tick, the one after).
-        for substep in 0..plan.substeps {
-            let alt_before = frame::altitude_m(&state.position_ned_m);
-            let first = if substep == 0 {
-                here
-            } else {
-                let (l, first) = extend_and_expand(
-                    env,
-                    &mut perturbation,
-                    &mut turbulence_rng,
-                    t,
-                    h_draw,
-                    &state.position_ned_m,
-                    &state.velocity_ned_m_s(),
-                );
-                local = l;
-                first
-            };
-            let next = if plan.across_tick {
-                let first_half = local.attach(&perturbation, t);
-                match model.begin_across_tick(&state, &command_of(&out), t, h, &first_half, &first)
-                {
-                    None => SixDofState::nan(),
-                    Some(half) => {
-                        let t_mid = half.midpoint_time_s();
-                        let mid = half.midpoint();
-                        let mid_v = mid.velocity_ned_m_s();
-                        // The turbulence to the step's end, from the airspeed at the midpoint.
-                        let mid_wind = first_half
-                            .sample(t_mid, &mid.position_ned_m, &mid_v)
-                            .wind_ned_m_s;
-                        perturbation.advance(
-                            t + h,
-                            (mid_v - mid_wind).norm(),
-                            frame::altitude_m(&mid.position_ned_m),
-                            &mut turbulence_rng,
-                        );
-                        let second_half = local.attach(&perturbation, t_mid);
-                        // No tick on a state that touched down (the step's end is then below
-                        // ground and the crossing is interpolated) or went non-finite (the
-                        // step's end is then reported as diverged).
-                        if mid.is_finite() && frame::altitude_m(&mid.position_ned_m) > 0.0 {
-                            let e = second_half.sample(t_mid, &mid.position_ned_m, &mid_v);
-                            out = ticker.tick(t_mid, &mid, &e, &model);
-                        }
-                        half.finish(&model, &second_half, &command_of(&out))
-                    }
-                }
-            } else {
-                let env_step = local.attach(&perturbation, t);
-                model.step_from(&state, &command_of(&out), t, h, &env_step, &first)
-            };
-            let speed = next.velocity_body_m_s.norm();
-            if !next.is_finite() || speed > 1.0e3 {
-                let reason = format!(
-                    "state became {} at t = {:.2} s",
-                    if next.is_finite() {
-                        "unphysical (speed > 1 km/s)"
-                    } else {
-                        "non-finite"
-                    },
-                    t + h
-                );
-                ticker.event(RunEvent {
-                    time_s: t + h,
-                    kind: "diverged",
-                    detail: reason.clone(),
-                });
-                return Ok(finish(
-                    RunStatus::Diverged,
-                    Some(reason),
-                    t,
-                    state.position_ned_m,
-                    state.velocity_ned_m_s(),
-                    ticker,
-                ));
-            }
-            let alt_after = frame::altitude_m(&next.position_ned_m);
-            if alt_after <= 0.0 {
-                // Linear interpolation of the crossing within this step.
-                let f = alt_before / (alt_before - alt_after);
-                let p = state.position_ned_m.lerp(&next.position_ned_m, f);
-                let v = state.velocity_ned_m_s().lerp(&next.velocity_ned_m_s(), f);
-                let t_td = t + f * h;
-                let status = if out.unreachable {
-                    RunStatus::Unreachable
-                } else {
-                    RunStatus::Landed
-                };
-                let miss = p.x.hypot(p.y);
-                ticker.event(RunEvent {
-                    time_s: t_td,
-                    kind: "touchdown",
-                    detail: format!("landed {miss:.1} m from the target"),
-                });
-                let td_state = SixDofState {
-                    position_ned_m: p,
-                    ..next
-                };
-                let td_env = env.sampler(Some(&perturbation)).sample(t_td, &p, &v);
-                let td_aero = model.aero(&td_state, &td_env);
-                ticker.observer.sample(&Sample {
-                    time_s: t_td,
-                    altitude_m: 0.0,
-                    state: &td_state,
-                    env: &td_env,
-                    aero: &td_aero,
-                    command: command_of(&out),
-                    phase: ticker.gnc.phase(),
-                    telemetry: &ticker.gnc.telemetry(),
-                });
-                return Ok(finish(status, None, t_td, p, v, ticker));
-            }
-            state = next;
-            t += h;
-        }
-        if t >= max_time {
-            let reason = format!("still flying after {max_time:.0} s");
-            ticker.event(RunEvent {
-                time_s: t,
-                kind: "timeout",
-                detail: reason.clone(),
-            });
-            return Ok(finish(
-                RunStatus::Timeout,
-                Some(reason),
-                t,
-                state.position_ned_m,
-                state.velocity_ned_m_s(),
-                ticker,
-            ));
         }
     }
 }
