@@ -248,14 +248,14 @@ fn rk4_across_tick_two_vehicles(bencher: divan::Bencher) {
 /// states, derivatives and the RK4 combination in lanes, the environment sampled per lane.
 #[divan::bench(sample_count = 200, sample_size = 500)]
 fn rk4_across_tick_two_vehicles_in_lanes(bencher: divan::Bencher) {
-    use parafoil_dyn::lane_step::LaneModels;
+    use parafoil_dyn::lane_step::LaneVehicles;
     use parafoil_dyn::lanes::F64x2;
     let env = titan_env::Environment::nominal();
     let pert = default_perturbation();
     let view = env.sampler(Some(&pert));
     let (model, s, _, _) = two_vehicles();
     let model = model.with_step_s(SCENARIO_STEP_S);
-    let batch = LaneModels::<F64x2, 2>::new([&model, &model]);
+    let batch = LaneVehicles::<F64x2, 2>::new([&model, &model]);
     let (c1, c2) = ([Controls::new(0.3, 0.1); 2], [Controls::new(0.25, 0.1); 2]);
     bencher.bench_local(|| {
         let s = black_box(&s);
@@ -269,6 +269,7 @@ fn rk4_across_tick_two_vehicles_in_lanes(bencher: divan::Bencher) {
         });
         let half = batch
             .begin_across_tick(
+                [&model, &model],
                 s,
                 &c1,
                 [12.34; 2],
@@ -278,7 +279,7 @@ fn rk4_across_tick_two_vehicles_in_lanes(bencher: divan::Bencher) {
             )
             .unwrap();
         black_box(half.midpoints());
-        half.finish(&batch, [&around[0], &around[1]], &c2)
+        half.finish(&batch, [&model, &model], [&around[0], &around[1]], &c2)
     });
 }
 

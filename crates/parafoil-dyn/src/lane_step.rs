@@ -108,27 +108,22 @@ fn per_lane<U: Copy, const N: usize>(init: U, mut f: impl FnMut(usize) -> U) -> 
     out
 }
 
-/// The vehicles of one batch: their models and, packed once, their constants.
-#[derive(Debug, Clone)]
-pub struct LaneModels<'a, T, const N: usize> {
-    models: [&'a SixDof; N],
+/// The vehicle constants of one batch, packed once: lane `i` flies `models[i]` of
+/// [`LaneVehicles::new`], and every call takes those models again (so that a caller may
+/// hold the batch while it changes other parts of what owns the models).
+#[derive(Debug, Clone, Copy)]
+pub struct LaneVehicles<T, const N: usize> {
     vehicle: VehicleLanes<T>,
 }
 
-impl<'a, T: Real, const N: usize> LaneModels<'a, T, N> {
+impl<T: Real, const N: usize> LaneVehicles<T, N> {
     /// The batch of `models`, lane `i` flying `models[i]`. Panics if `N` is not the lane
     /// count of `T` (a programming error, not an input).
-    pub fn new(models: [&'a SixDof; N]) -> Self {
+    pub fn new(models: [&SixDof; N]) -> Self {
         assert_eq!(N, T::LANES, "one model per lane");
         Self {
-            models,
             vehicle: VehicleLanes::pack(|i| models[i].vehicle_lanes()),
         }
-    }
-
-    /// The model of lane `i`.
-    pub fn model(&self, i: usize) -> &'a SixDof {
-        self.models[i]
     }
 
     /// The derivative at stage state `k`, lane `i` at time `t_s[i]` (s) with deflection
@@ -179,7 +174,8 @@ impl<'a, T: Real, const N: usize> LaneModels<'a, T, N> {
         lanes::derivative(&self.vehicle, &stage, r_nb, env, mass)
     }
 
-    /// [`SixDof::begin_across_tick`] for every lane: lane `i` steps `states[i]` from
+    /// [`SixDof::begin_across_tick`] for every lane: lane `i` steps `states[i]` of
+    /// `models[i]` (the batch's models) from
     /// `t_s[i]` (s) by `dt_s` (s, the same for all lanes) with `commands[i]` until the
     /// midpoint, sampling `first_half[i]` (`first[i]` must be its sample at the step's start).
     /// None if any lane's step-start density is negative or not finite (step those lanes
@@ -188,6 +184,7 @@ impl<'a, T: Real, const N: usize> LaneModels<'a, T, N> {
     #[inline]
     pub fn begin_across_tick<E: EnvSampler + ?Sized>(
         &self,
+        models: [&SixDof; N],
         states: &[SixDofState; N],
         commands: &[Controls; N],
         t_s: [f64; N],
@@ -197,13 +194,13 @@ impl<'a, T: Real, const N: usize> LaneModels<'a, T, N> {
     ) -> Option<AcrossTickLanes<T, N>> {
         let mut masses = [None; N];
         for (i, m) in masses.iter_mut().enumerate() {
-            *m = Some(self.models[i].mass_matrix(first[i].density_kg_m3).ok()?);
+            *m = Some(models[i].mass_matrix(first[i].density_kg_m3).ok()?);
         }
         let mass = MassLanes::pack(|i| masses[i].as_ref().expect("every lane factored").lanes());
         let half = 0.5 * dt_s;
-        let decay: [f64; N] = per_lane(0.0, |i| self.models[i].decay(half));
+        let decay: [f64; N] = per_lane(0.0, |i| models[i].decay(half));
         let d_mid: [Controls; N] = per_lane(Controls::NEUTRAL, |i| {
-            let actuator = &self.models[i].vehicle().params().actuator;
+            let actuator = &models[i].vehicle().params().actuator;
             actuator.advance_with_decay(&states[i].deflection, &commands[i], half, decay[i])
         });
         let d_start: [Controls; N] = per_lane(Controls::NEUTRAL, |i| states[i].deflection);
@@ -233,7 +230,7 @@ impl<'a, T: Real, const N: usize> LaneModels<'a, T, N> {
 }
 
 /// The first halves of a batch of RK4 steps across a control tick
-/// ([`LaneModels::begin_across_tick`]), lane `i` for vehicle `i`.
+/// ([`LaneVehicles::begin_across_tick`]), lane `i` for vehicle `i`.
 #[derive(Debug, Clone, Copy)]
 pub struct AcrossTickLanes<T, const N: usize> {
     kin: KinLanes<T>,
@@ -266,26 +263,27 @@ impl<T: Real, const N: usize> AcrossTickLanes<T, N> {
 
     /// Completes every lane's step ([`crate::AcrossTick::finish`]): lane `i` with
     /// `commands[i]` over the second half and the environment `second_half[i]` for the last
-    /// two stages. `models` must be the batch that began the steps.
+    /// two stages. `batch` and `models` must be those that began the steps.
     #[inline]
     pub fn finish<E: EnvSampler + ?Sized>(
         &self,
-        models: &LaneModels<'_, T, N>,
+        batch: &LaneVehicles<T, N>,
+        models: [&SixDof; N],
         second_half: [&E; N],
         commands: &[Controls; N],
     ) -> [SixDofState; N] {
         let (kin, mass, dt_s) = (&self.kin, &self.mass, self.dt_s);
         let half = 0.5 * dt_s;
         let d_end: [Controls; N] = per_lane(Controls::NEUTRAL, |i| {
-            let actuator = &models.models[i].vehicle().params().actuator;
+            let actuator = &models[i].vehicle().params().actuator;
             actuator.advance_with_decay(&self.d_mid[i], &commands[i], half, self.decay[i])
         });
         let y3 = kin.advance(&self.k2, T::splat(half));
         let t_half: [f64; N] = per_lane(0.0, |i| self.t_s[i] + half);
-        let k3 = models.stage(&y3, t_half, &self.d_mid, second_half, mass);
+        let k3 = batch.stage(&y3, t_half, &self.d_mid, second_half, mass);
         let y4 = kin.advance(&k3, T::splat(dt_s));
         let t_end: [f64; N] = per_lane(0.0, |i| self.t_s[i] + dt_s);
-        let k4 = models.stage(&y4, t_end, &d_end, second_half, mass);
+        let k4 = batch.stage(&y4, t_end, &d_end, second_half, mass);
         let next = kin
             .advance(&self.k1, T::splat(dt_s / 6.0))
             .advance(&self.k2, T::splat(dt_s / 3.0))
@@ -346,7 +344,7 @@ mod tests {
     #[test]
     fn lanes_step_like_each_vehicle_alone() {
         let m = models();
-        let batch: LaneModels<'_, F64x2, 2> = LaneModels::new([&m[0], &m[1]]);
+        let batch: LaneVehicles<F64x2, 2> = LaneVehicles::new([&m[0], &m[1]]);
         let mut states = [0, 1].map(|i| {
             let mut s = trim(&m[i], 3.6, 1.35, &Controls::NEUTRAL).unwrap().state;
             s.position_ned_m = Vector3::new(100.0 * i as f64, -50.0, -8_000.0 - 500.0 * i as f64);
@@ -374,10 +372,18 @@ mod tests {
                 )
             });
             let half = batch
-                .begin_across_tick(&states, &c1, t, dt, [&envs[0], &envs[1]], &first)
+                .begin_across_tick(
+                    [&m[0], &m[1]],
+                    &states,
+                    &c1,
+                    t,
+                    dt,
+                    [&envs[0], &envs[1]],
+                    &first,
+                )
                 .unwrap();
             let mids = half.midpoints();
-            states = half.finish(&batch, [&envs[1], &envs[0]], &c2);
+            states = half.finish(&batch, [&m[0], &m[1]], [&envs[1], &envs[0]], &c2);
             for i in 0..2 {
                 let f =
                     envs[i].sample(t[i], &alone[i].position_ned_m, &alone[i].velocity_ned_m_s());
@@ -401,7 +407,7 @@ mod tests {
     #[test]
     fn bad_density_refuses_the_batch() {
         let m = models();
-        let batch: LaneModels<'_, F64x2, 2> = LaneModels::new([&m[0], &m[1]]);
+        let batch: LaneVehicles<F64x2, 2> = LaneVehicles::new([&m[0], &m[1]]);
         let s = trim(&m[0], 3.6, 1.35, &Controls::NEUTRAL).unwrap().state;
         let env = Shear(0.0);
         let good = env.sample(0.0, &s.position_ned_m, &s.velocity_ned_m_s());
@@ -412,12 +418,28 @@ mod tests {
         let c = [Controls::NEUTRAL; 2];
         assert!(
             batch
-                .begin_across_tick(&[s, s], &c, [0.0; 2], 0.2, [&env, &env], &[good, bad])
+                .begin_across_tick(
+                    [&m[0], &m[1]],
+                    &[s, s],
+                    &c,
+                    [0.0; 2],
+                    0.2,
+                    [&env, &env],
+                    &[good, bad]
+                )
                 .is_none()
         );
         assert!(
             batch
-                .begin_across_tick(&[s, s], &c, [0.0; 2], 0.2, [&env, &env], &[good, good])
+                .begin_across_tick(
+                    [&m[0], &m[1]],
+                    &[s, s],
+                    &c,
+                    [0.0; 2],
+                    0.2,
+                    [&env, &env],
+                    &[good, good]
+                )
                 .is_some()
         );
     }

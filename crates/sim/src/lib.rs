@@ -6,6 +6,7 @@
 //! where a field name says `_deg`. Positions are in the North-East-Down frame at the target.
 #![warn(missing_docs)]
 
+mod batch;
 pub mod clock;
 pub mod descent;
 pub mod dispersion;

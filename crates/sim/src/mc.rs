@@ -33,7 +33,9 @@ pub struct RunRow {
     pub baseline: Option<ParachuteLanding>,
     /// CPU time of this run on its thread (machine-dependent: summary only, never in
     /// runs.csv), s; wall time where the platform has no thread CPU clock
-    /// ([`crate::clock::RunTimer`]).
+    /// ([`crate::clock::RunTimer`]). In a campaign, runs are flown in batches
+    /// ([`crate::batch`]) timed as one: each run gets its batch's time in proportion to its
+    /// flight time.
     pub cpu_s: f64,
 }
 
@@ -146,6 +148,57 @@ pub fn baseline_landing(s: &Scenario, seed: u64, run: u64) -> Option<ParachuteLa
     )
 }
 
+/// Runs per unit of parallel work: each is flown two at a time in SIMD lanes
+/// ([`crate::batch`]), and enough units remain to balance the threads.
+const BATCH_CHUNK_RUNS: u64 = 8;
+
+/// Flies `runs` of campaign `seed` in one batch ([`crate::batch`]), calling `progress` as
+/// each ends; the rows in run order. A batch has one CPU clock: each row gets the batch's
+/// CPU time in proportion to its flight time (its share of the integration steps).
+fn fly_chunk(
+    nominal: &Scenario,
+    seed: u64,
+    runs: Range<u64>,
+    baseline: bool,
+    progress: &(dyn Fn() + Sync),
+) -> Vec<RunRow> {
+    let timer = RunTimer::start();
+    let prepared: Vec<(DispersedInputs, (u64, Scenario))> = runs
+        .map(|run| {
+            let inputs = draw_inputs(&nominal.dispersions, seed, run);
+            let scenario = apply(nominal, &inputs);
+            (inputs, (run, scenario))
+        })
+        .collect();
+    let (inputs, jobs): (Vec<_>, Vec<_>) = prepared.into_iter().unzip();
+    let mut results: Vec<Option<RunResult>> = vec![None; jobs.len()];
+    crate::batch::fly_batch(&jobs, seed, |i, r| {
+        results[i] = Some(r.unwrap_or_else(|e| error_result(&jobs[i].1, &e)));
+        progress();
+    });
+    let mut rows: Vec<RunRow> = jobs
+        .iter()
+        .zip(inputs)
+        .zip(results)
+        .map(|(((run, scenario), inputs), result)| RunRow {
+            run: *run,
+            inputs,
+            result: result.expect("every run of the batch ends"),
+            baseline: baseline
+                .then(|| baseline_landing(scenario, seed, *run))
+                .flatten(),
+            cpu_s: 0.0,
+        })
+        .collect();
+    let cpu_s = timer.elapsed_s();
+    let weight = |r: &RunRow| r.result.flight_time_s.max(1.0);
+    let total: f64 = rows.iter().map(weight).sum();
+    for row in &mut rows {
+        row.cpu_s = cpu_s * weight(row) / total;
+    }
+    rows
+}
+
 /// Flies the campaign's runs in parallel and returns the rows in run order. `progress` is
 /// called once per finished run (from worker threads).
 pub fn run_campaign(
@@ -159,16 +212,19 @@ pub fn run_campaign(
             options.runs.start, options.runs.end
         )));
     }
+    let (start, end) = (options.runs.start, options.runs.end);
+    let chunks = (end - start).div_ceil(BATCH_CHUNK_RUNS);
     let work = || {
-        options
-            .runs
-            .clone()
+        (0..chunks)
             .into_par_iter()
-            .map(|run| {
-                let row = fly_run(scenario, options.seed, run, options.baseline);
-                progress();
-                row
+            .map(|c| {
+                let first = start + c * BATCH_CHUNK_RUNS;
+                let runs = first..(first + BATCH_CHUNK_RUNS).min(end);
+                fly_chunk(scenario, options.seed, runs, options.baseline, progress)
             })
+            .collect::<Vec<_>>()
+            .into_iter()
+            .flatten()
             .collect::<Vec<_>>()
     };
     match options.threads {

@@ -237,26 +237,27 @@ pub fn fly<O: Observer + ?Sized>(
 
 /// A run set up by [`Flight::start`]: flying under its parafoil, or already over (a drogue
 /// stage that never reached deployment).
-enum Started<F> {
+pub(crate) enum Started<F> {
     Flying(F),
     Ended(RunResult),
 }
 
 /// One run under its parafoil, between GNC periods: the truth, the models and random
 /// streams it owns, and the GNC with what the run records. [`Flight::advance`] flies one
-/// period (two for a step across a tick); its phases ([`Flight::step_start`],
-/// [`Flight::mid_tick`], [`Flight::step_end`]) around the dynamics are separate so that the
-/// loop reads as the multirate scheme it is.
-struct Flight<'s, 'o, O: Observer + ?Sized> {
+/// period (two for a step across a tick); its phases around the dynamics
+/// ([`Flight::step_start`], [`Flight::tick_here`], [`Flight::mid_tick`],
+/// [`Flight::step_end`], [`Flight::timeout`]) are separate so that [`crate::batch`] can step
+/// several runs' dynamics together in SIMD lanes between the same phases.
+pub(crate) struct Flight<'s, 'o, O: Observer + ?Sized> {
     scenario: &'s Scenario,
-    model: SixDof,
-    perturbation: WindPerturbation,
+    pub(crate) model: SixDof,
+    pub(crate) perturbation: WindPerturbation,
     turbulence_rng: ChaCha8Rng,
     ticker: Ticker<'o, O>,
-    state: SixDofState,
+    pub(crate) state: SixDofState,
     /// Simulation time, s.
-    t: f64,
-    plan: StepPlan,
+    pub(crate) t: f64,
+    pub(crate) plan: StepPlan,
     /// Span of the turbulence draws at a step's start, s: one GNC period across a tick (the
     /// midpoint draws the rest), else the step.
     h_draw: f64,
@@ -267,7 +268,7 @@ struct Flight<'s, 'o, O: Observer + ?Sized> {
 impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
     /// Sets up run `run` of campaign `seed`: random streams, the drogue stage if any, the
     /// trimmed deployment state and the GNC.
-    fn start(
+    pub(crate) fn start(
         scenario: &'s Scenario,
         seed: u64,
         run: u64,
@@ -423,10 +424,9 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
 
     /// Flies one GNC period (two across a tick): the tick on the current truth, then the
     /// dynamics to the next tick. Some result when the run ended in it.
-    fn advance(&mut self) -> Option<RunResult> {
+    pub(crate) fn advance(&mut self) -> Option<RunResult> {
         let (mut local, here) = self.step_start();
-        let mut out = self.ticker.tick(self.t, &self.state, &here, &self.model);
-        let h = self.plan.step_s;
+        let mut out = self.tick_here(&here);
         for substep in 0..self.plan.substeps {
             let first = if substep == 0 {
                 here
@@ -436,52 +436,87 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
                 first
             };
             let next = if self.plan.across_tick {
-                let first_half = local.attach(&self.perturbation, self.t);
-                match self.model.begin_across_tick(
+                self.across_tick_alone(&local, &first, &mut out)
+            } else {
+                let env_step = local.attach(&self.perturbation, self.t);
+                self.model.step_from(
                     &self.state,
                     &command_of(&out),
                     self.t,
-                    h,
-                    &first_half,
+                    self.plan.step_s,
+                    &env_step,
                     &first,
-                ) {
-                    None => SixDofState::nan(),
-                    Some(half) => {
-                        let t_mid = half.midpoint_time_s();
-                        self.mid_tick(&local, &half.midpoint(), t_mid, &mut out);
-                        half.finish(
-                            &self.model,
-                            &local.attach(&self.perturbation, t_mid),
-                            &command_of(&out),
-                        )
-                    }
-                }
-            } else {
-                let env_step = local.attach(&self.perturbation, self.t);
-                self.model
-                    .step_from(&self.state, &command_of(&out), self.t, h, &env_step, &first)
+                )
             };
             if let Some(result) = self.step_end(next, &out) {
                 return Some(result);
             }
         }
-        let max_time = self.scenario.mission.max_flight_time_s;
-        if self.t >= max_time {
-            let reason = format!("still flying after {max_time:.0} s");
-            self.ticker.event(RunEvent {
-                time_s: self.t,
-                kind: "timeout",
-                detail: reason.clone(),
-            });
-            let (p, v) = (self.state.position_ned_m, self.state.velocity_ned_m_s());
-            return Some(self.result(RunStatus::Timeout, Some(reason), self.t, p, v));
+        self.timeout()
+    }
+
+    /// Whether this run and `other` step alike (one step across each tick pair, of the same
+    /// length), so that a batch can step them together ([`crate::batch`]).
+    pub(crate) fn pairs_with(&self, other: &Self) -> bool {
+        self.plan.across_tick && self.plan == other.plan
+    }
+
+    /// The GNC tick at the step's start on the current truth, in the environment `here`
+    /// sampled there.
+    pub(crate) fn tick_here(&mut self, here: &EnvSample) -> GncOutput {
+        self.ticker.tick(self.t, &self.state, here, &self.model)
+    }
+
+    /// One RK4 step across a tick for this run alone, from the step's start (expansion
+    /// `local`, sample `first` there, command `out`, replaced by the midpoint tick's): the
+    /// state at the step's end.
+    pub(crate) fn across_tick_alone(
+        &mut self,
+        local: &LocalExpansion,
+        first: &EnvSample,
+        out: &mut GncOutput,
+    ) -> SixDofState {
+        let begun = self.model.begin_across_tick(
+            &self.state,
+            &command_of(out),
+            self.t,
+            self.plan.step_s,
+            &local.attach(&self.perturbation, self.t),
+            first,
+        );
+        match begun {
+            None => SixDofState::nan(),
+            Some(half) => {
+                let t_mid = half.midpoint_time_s();
+                self.mid_tick(local, &half.midpoint(), t_mid, out);
+                half.finish(
+                    &self.model,
+                    &local.attach(&self.perturbation, t_mid),
+                    &command_of(out),
+                )
+            }
         }
-        None
+    }
+
+    /// The run's result if it is still flying at the scenario's maximum flight time.
+    pub(crate) fn timeout(&mut self) -> Option<RunResult> {
+        let max_time = self.scenario.mission.max_flight_time_s;
+        if self.t < max_time {
+            return None;
+        }
+        let reason = format!("still flying after {max_time:.0} s");
+        self.ticker.event(RunEvent {
+            time_s: self.t,
+            kind: "timeout",
+            detail: reason.clone(),
+        });
+        let (p, v) = (self.state.position_ned_m, self.state.velocity_ned_m_s());
+        Some(self.result(RunStatus::Timeout, Some(reason), self.t, p, v))
     }
 
     /// Draws the turbulence over the coming interval and expands the environment about the
     /// current point ([`extend_and_expand`]): the expansion and the sample at the step's start.
-    fn step_start(&mut self) -> (LocalExpansion, EnvSample) {
+    pub(crate) fn step_start(&mut self) -> (LocalExpansion, EnvSample) {
         let v_ned = self.state.velocity_ned_m_s();
         extend_and_expand(
             &self.scenario.environment,
@@ -499,7 +534,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
     /// environment `local`), then ticks the GNC, which replaces `out`. No tick on a state that
     /// touched down (the step's end is then below ground and the crossing is interpolated) or
     /// went non-finite (the step's end is then reported as diverged).
-    fn mid_tick(
+    pub(crate) fn mid_tick(
         &mut self,
         local: &LocalExpansion,
         mid: &SixDofState,
@@ -529,7 +564,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
     /// Takes the step's end state `next` (commanded by `out`): the run's result if it
     /// diverged or touched down in the step (the crossing interpolated), else None with the
     /// truth and time moved to the step's end.
-    fn step_end(&mut self, next: SixDofState, out: &GncOutput) -> Option<RunResult> {
+    pub(crate) fn step_end(&mut self, next: SixDofState, out: &GncOutput) -> Option<RunResult> {
         let (t, h) = (self.t, self.plan.step_s);
         let speed = next.velocity_body_m_s.norm();
         if !next.is_finite() || speed > 1.0e3 {
@@ -738,7 +773,7 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
 
 /// The deflections a GNC tick commands.
 #[inline]
-fn command_of(out: &GncOutput) -> Controls {
+pub(crate) fn command_of(out: &GncOutput) -> Controls {
     Controls {
         delta_a: out.delta_a,
         delta_s: out.delta_s,
