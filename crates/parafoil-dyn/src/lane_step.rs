@@ -11,8 +11,8 @@
 //! Cost (`cargo bench -p parafoil-dyn --bench dynamics -- across_tick`, this 2-core VM in its
 //! slow state): two vehicles' steps in the lanes of [`lanes::F64x2`] take 1.9-2.0 us against
 //! 2.4-2.7 us one after the other, 1.25x; the per-lane environment sampling and mass-matrix
-//! factoring stay scalar. The Monte Carlo runner does not fly its runs in batches yet
-//! (docs/ARCHITECTURE.md, "Where the remaining speed is").
+//! factoring stay scalar. The Monte Carlo flies its runs through this (`titan_sim`'s batch
+//! module: four lanes of [`lanes::F64x4`] compiled for AVX2 where the CPU has it).
 //!
 //! [`AcrossTick::finish`]: crate::AcrossTick::finish
 
@@ -181,7 +181,7 @@ impl<T: Real, const N: usize> LaneVehicles<T, N> {
     /// None if any lane's step-start density is negative or not finite (step those lanes
     /// alone: their results are then non-finite).
     #[allow(clippy::too_many_arguments)]
-    #[inline]
+    #[inline(always)]
     pub fn begin_across_tick<E: EnvSampler + ?Sized>(
         &self,
         models: [&SixDof; N],
@@ -250,7 +250,7 @@ impl<T: Real, const N: usize> AcrossTickLanes<T, N> {
     }
 
     /// Every lane's midpoint state ([`crate::AcrossTick::midpoint`]).
-    #[inline]
+    #[inline(always)]
     pub fn midpoints(&self) -> [SixDofState; N] {
         let q = T::splat(0.25 * self.dt_s);
         let mid = self
@@ -264,7 +264,7 @@ impl<T: Real, const N: usize> AcrossTickLanes<T, N> {
     /// Completes every lane's step ([`crate::AcrossTick::finish`]): lane `i` with
     /// `commands[i]` over the second half and the environment `second_half[i]` for the last
     /// two stages. `batch` and `models` must be those that began the steps.
-    #[inline]
+    #[inline(always)]
     pub fn finish<E: EnvSampler + ?Sized>(
         &self,
         batch: &LaneVehicles<T, N>,

@@ -2,7 +2,9 @@
 //!
 //! On a core shared with another tenant's hyperthread the derivative is throughput-bound, and
 //! packed operations run at the scalar rate (docs/ARCHITECTURE.md, timing on a shared machine):
-//! two vehicles in the lanes of [`F64x2`] cost about what one costs alone. [`derivative`] is
+//! two vehicles in the lanes of [`F64x2`] cost about what one costs alone, and four in
+//! [`F64x4`] (in code compiled for AVX2, one 256-bit register per value) less than two
+//! alone. [`derivative`] is
 //! the equations of [`crate::sixdof`] and [`crate::aero`] over a [`Real`] lane type; the
 //! scalar model ([`crate::SixDof`]) is its `f64` instance, so a vehicle flown in a lane gets
 //! the same bits as flown alone (each lane does the same IEEE operations; where the scalar code
@@ -91,92 +93,137 @@ impl Real for f64 {
     }
 }
 
-/// Two f64 lanes (one SSE2 register).
-#[derive(Debug, Clone, Copy, PartialEq)]
-#[repr(C, align(16))]
-pub struct F64x2(pub [f64; 2]);
+/// A lane type of `$n` f64 lanes: element-wise arithmetic (LLVM packs it into SIMD
+/// registers), and the branches of [`Real`] taken packed when every lane agrees.
+macro_rules! lane_type {
+    ($name:ident, $n:literal, $align:literal, $doc:literal) => {
+        #[doc = $doc]
+        #[derive(Debug, Clone, Copy, PartialEq)]
+        #[repr(C, align($align))]
+        pub struct $name(pub [f64; $n]);
 
-macro_rules! lane_op {
-    ($tr:ident, $f:ident, $op:tt) => {
-        impl $tr for F64x2 {
-            type Output = F64x2;
+        impl $name {
             #[inline(always)]
-            fn $f(self, o: F64x2) -> F64x2 {
-                F64x2([self.0[0] $op o.0[0], self.0[1] $op o.0[1]])
+            fn zip(self, o: Self, f: impl Fn(f64, f64) -> f64) -> Self {
+                let mut r = self.0;
+                for (r, (a, b)) in r.iter_mut().zip(self.0.iter().zip(o.0.iter())) {
+                    *r = f(*a, *b);
+                }
+                Self(r)
+            }
+            #[inline(always)]
+            fn each(self, f: impl Fn(f64) -> f64) -> Self {
+                Self(self.0.map(f))
+            }
+        }
+
+        impl Add for $name {
+            type Output = Self;
+            #[inline(always)]
+            fn add(self, o: Self) -> Self {
+                self.zip(o, |a, b| a + b)
+            }
+        }
+        impl Sub for $name {
+            type Output = Self;
+            #[inline(always)]
+            fn sub(self, o: Self) -> Self {
+                self.zip(o, |a, b| a - b)
+            }
+        }
+        impl Mul for $name {
+            type Output = Self;
+            #[inline(always)]
+            fn mul(self, o: Self) -> Self {
+                self.zip(o, |a, b| a * b)
+            }
+        }
+        impl Div for $name {
+            type Output = Self;
+            #[inline(always)]
+            fn div(self, o: Self) -> Self {
+                self.zip(o, |a, b| a / b)
+            }
+        }
+        impl Neg for $name {
+            type Output = Self;
+            #[inline(always)]
+            fn neg(self) -> Self {
+                self.each(|a| -a)
+            }
+        }
+
+        impl Real for $name {
+            const LANES: usize = $n;
+            #[inline(always)]
+            fn splat(x: f64) -> Self {
+                Self([x; $n])
+            }
+            #[inline(always)]
+            fn lane(self, i: usize) -> f64 {
+                self.0[i]
+            }
+            #[inline(always)]
+            fn from_lanes(mut f: impl FnMut(usize) -> f64) -> Self {
+                let mut r = [0.0; $n];
+                for (i, r) in r.iter_mut().enumerate() {
+                    *r = f(i);
+                }
+                Self(r)
+            }
+            #[inline(always)]
+            fn sqrt(self) -> Self {
+                self.each(f64::sqrt)
+            }
+            #[inline(always)]
+            fn any_gt(self, t: f64) -> bool {
+                self.0.iter().any(|&x| x > t)
+            }
+            #[inline(always)]
+            fn select_gt(x: Self, t: f64, if_gt: Self, other: Self) -> Self {
+                Self::from_lanes(|i| if x.0[i] > t { if_gt.0[i] } else { other.0[i] })
+            }
+            #[inline(always)]
+            fn atan(self) -> Self {
+                let a = self.each(f64::abs);
+                if a.0.iter().all(|&x| x <= 0.66) {
+                    atan_core(a).zip(self, f64::copysign)
+                } else {
+                    self.each(fastmath::atan)
+                }
+            }
+            #[inline(always)]
+            fn alpha(w: Self, u: Self) -> Self {
+                if u.0.iter().all(|&x| x > 0.0) {
+                    (w / u).atan()
+                } else {
+                    w.zip(u, f64::alpha)
+                }
             }
         }
     };
 }
-lane_op!(Add, add, +);
-lane_op!(Sub, sub, -);
-lane_op!(Mul, mul, *);
-lane_op!(Div, div, /);
 
-impl Neg for F64x2 {
-    type Output = F64x2;
-    #[inline(always)]
-    fn neg(self) -> F64x2 {
-        F64x2([-self.0[0], -self.0[1]])
-    }
-}
+lane_type!(F64x2, 2, 16, "Two f64 lanes (one SSE2 register).");
+lane_type!(
+    F64x4,
+    4,
+    32,
+    "Four f64 lanes (one AVX register where the code is compiled for AVX; two SSE2 ones \
+     otherwise)."
+);
 
 /// Cephes' rational approximation on |x| <= 0.66, the middle branch of [`fastmath::atan`]
 /// with the same operations (so the same bits): packed when every lane is in that range.
 #[inline(always)]
-fn atan_core(t: F64x2) -> F64x2 {
+fn atan_core<T: Real>(t: T) -> T {
     const P: [f64; 5] = fastmath::ATAN_P;
     const Q: [f64; 5] = fastmath::ATAN_Q;
-    let c = F64x2::splat;
+    let c = T::splat;
     let z = t * t;
     let p = (((c(P[0]) * z + c(P[1])) * z + c(P[2])) * z + c(P[3])) * z + c(P[4]);
     let q = ((((z + c(Q[0])) * z + c(Q[1])) * z + c(Q[2])) * z + c(Q[3])) * z + c(Q[4]);
     c(0.0) + (t * (z * p / q) + t + c(0.0))
-}
-
-impl Real for F64x2 {
-    const LANES: usize = 2;
-    #[inline(always)]
-    fn splat(x: f64) -> Self {
-        F64x2([x, x])
-    }
-    #[inline(always)]
-    fn lane(self, i: usize) -> f64 {
-        self.0[i]
-    }
-    #[inline(always)]
-    fn from_lanes(mut f: impl FnMut(usize) -> f64) -> Self {
-        F64x2([f(0), f(1)])
-    }
-    #[inline(always)]
-    fn sqrt(self) -> Self {
-        F64x2([self.0[0].sqrt(), self.0[1].sqrt()])
-    }
-    #[inline(always)]
-    fn any_gt(self, t: f64) -> bool {
-        self.0[0] > t || self.0[1] > t
-    }
-    #[inline(always)]
-    fn select_gt(x: Self, t: f64, if_gt: Self, other: Self) -> Self {
-        Self::from_lanes(|i| if x.0[i] > t { if_gt.0[i] } else { other.0[i] })
-    }
-    #[inline(always)]
-    fn atan(self) -> Self {
-        let a = F64x2([self.0[0].abs(), self.0[1].abs()]);
-        if a.0[0] <= 0.66 && a.0[1] <= 0.66 {
-            let r = atan_core(a);
-            F64x2([r.0[0].copysign(self.0[0]), r.0[1].copysign(self.0[1])])
-        } else {
-            Self::from_lanes(|i| fastmath::atan(self.0[i]))
-        }
-    }
-    #[inline(always)]
-    fn alpha(w: Self, u: Self) -> Self {
-        if u.0[0] > 0.0 && u.0[1] > 0.0 {
-            (w / u).atan()
-        } else {
-            Self::from_lanes(|i| f64::alpha(w.0[i], u.0[i]))
-        }
-    }
 }
 
 /// A 3-vector of lanes (body or NED frame, per use).

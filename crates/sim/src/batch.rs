@@ -1,5 +1,5 @@
-//! Several runs flown together, two at a time in the SIMD lanes of
-//! [`parafoil_dyn::lanes::F64x2`]: each run keeps its own truth, time, GNC and random streams
+//! Several runs flown together in the SIMD lanes of [`parafoil_dyn::lanes`] (four with
+//! AVX2, else two): each run keeps its own truth, time, GNC and random streams
 //! ([`Flight`]), and only the RK4 steps between its ticks are taken together
 //! ([`parafoil_dyn::lane_step`]). A lane whose run ends takes the next run of the batch.
 //!
@@ -8,25 +8,51 @@
 //! thread count, changes no row of a campaign (tests below and in `tests/`).
 
 use parafoil_dyn::lane_step::LaneVehicles;
-use parafoil_dyn::lanes::F64x2;
+use parafoil_dyn::lanes::{F64x2, F64x4, Real};
 
 use crate::runner::{Flight, Started, command_of};
 use crate::{RunResult, Scenario, ScenarioError};
 
-/// Flies `jobs` (run index and its scenario) of campaign `seed`, two at a time, and hands
-/// each run's outcome to `done` with the run's position in `jobs`, in the order they end.
+/// What a batch calls as each run ends: the run's position in the jobs and its outcome.
+type Done<'a> = dyn FnMut(usize, Result<RunResult, ScenarioError>) + 'a;
+
+/// Flies `jobs` (run index and its scenario) of campaign `seed` in lanes (four of
+/// [`F64x4`] where the CPU has AVX2, else two of [`F64x2`]), and hands each run's outcome
+/// to `done` with the run's position in `jobs`, in the order they end.
 pub(crate) fn fly_batch(
     jobs: &[(u64, Scenario)],
     seed: u64,
     mut done: impl FnMut(usize, Result<RunResult, ScenarioError>),
 ) {
+    #[cfg(target_arch = "x86_64")]
+    if std::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2, checked just above.
+        unsafe { fly_avx2(jobs, seed, &mut done) };
+        return;
+    }
+    fly_lanes::<F64x2, 2>(jobs, seed, &mut done);
+}
+
+/// [`fly_lanes`] in four lanes, compiled for AVX2 (one 256-bit register per lane value).
+/// AVX2 without FMA: every operation rounds as the scalar code's does.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn fly_avx2(jobs: &[(u64, Scenario)], seed: u64, done: &mut Done<'_>) {
+    fly_lanes::<F64x4, 4>(jobs, seed, done);
+}
+
+/// Flies `jobs` (run index and its scenario) of campaign `seed`, `N` at a time in the lanes
+/// of `T`, and hands each run's outcome to `done` with the run's position in `jobs`, in the
+/// order they end.
+#[inline(always)]
+fn fly_lanes<T: Real, const N: usize>(jobs: &[(u64, Scenario)], seed: u64, done: &mut Done<'_>) {
     // The Monte Carlo records nothing while flying: one unit observer per run.
     let mut observers = vec![(); jobs.len()];
     let mut observers = observers.iter_mut();
     let mut next = 0;
-    let mut lanes: [Option<(usize, Flight<'_, '_, ()>)>; 2] = [None, None];
-    // The two lanes' vehicle constants, packed again whenever a lane takes a new run.
-    let mut vehicles: Option<LaneVehicles<F64x2, 2>> = None;
+    let mut lanes: [Option<(usize, Flight<'_, '_, ()>)>; N] = [const { None }; N];
+    // The lanes' vehicle constants, packed again whenever a lane takes a new run.
+    let mut vehicles: Option<LaneVehicles<T, N>> = None;
     loop {
         for lane in &mut lanes {
             while lane.is_none() && next < jobs.len() {
@@ -43,17 +69,29 @@ pub(crate) fn fly_batch(
                 next += 1;
             }
         }
-        let ended = match &mut lanes {
-            [Some((_, a)), Some((_, b))] if a.pairs_with(b) => {
-                let batch =
-                    *vehicles.get_or_insert_with(|| LaneVehicles::new([&a.model, &b.model]));
-                advance_pair(a, b, &batch)
-            }
-            [Some((_, a)), Some((_, b))] => [a.advance(), b.advance()],
-            [Some((_, a)), None] => [a.advance(), None],
-            [None, Some((_, b))] => [None, b.advance()],
-            [None, None] => break,
+        let flying = lanes.iter().filter(|l| l.is_some()).count();
+        if flying == 0 {
+            break;
+        }
+        let together = flying == N && {
+            let first = &lanes[0].as_ref().expect("flying").1;
+            lanes
+                .iter()
+                .all(|l| l.as_ref().is_some_and(|(_, f)| f.pairs_with(first)))
         };
+        let mut ended: [Option<RunResult>; N] = [const { None }; N];
+        if together {
+            let mut flights = lanes.each_mut().map(|l| &mut l.as_mut().expect("flying").1);
+            let batch = *vehicles
+                .get_or_insert_with(|| LaneVehicles::new(flights.each_ref().map(|f| &f.model)));
+            ended = advance_together(&mut flights, &batch);
+        } else {
+            for (lane, e) in lanes.iter_mut().zip(ended.iter_mut()) {
+                if let Some((_, flight)) = lane {
+                    *e = flight.advance();
+                }
+            }
+        }
         for (lane, result) in lanes.iter_mut().zip(ended) {
             if let Some(result) = result {
                 let (index, _) = lane.take().expect("a run that ended was flying");
@@ -63,50 +101,69 @@ pub(crate) fn fly_batch(
     }
 }
 
-/// [`Flight::advance`] for two runs that pair ([`Flight::pairs_with`]): one RK4 step across
-/// a tick for each, the two steps' dynamics in lanes. Each run's results, if it ended.
-fn advance_pair(
-    a: &mut Flight<'_, '_, ()>,
-    b: &mut Flight<'_, '_, ()>,
-    batch: &LaneVehicles<F64x2, 2>,
-) -> [Option<RunResult>; 2] {
-    let (local_a, here_a) = a.step_start();
-    let mut out_a = a.tick_here(&here_a);
-    let (local_b, here_b) = b.step_start();
-    let mut out_b = b.tick_here(&here_b);
-    let h = a.plan.step_s;
-    let begun = batch.begin_across_tick(
-        [&a.model, &b.model],
-        &[a.state, b.state],
-        &[command_of(&out_a), command_of(&out_b)],
-        [a.t, b.t],
-        h,
-        [
-            &local_a.attach(&a.perturbation, a.t),
-            &local_b.attach(&b.perturbation, b.t),
-        ],
-        &[here_a, here_b],
-    );
+/// [`Flight::advance`] for `N` runs that pair ([`Flight::pairs_with`]): one RK4 step
+/// across a tick for each, their dynamics in the lanes of `T`. Each run's result, if it
+/// ended.
+#[inline(always)]
+fn advance_together<T: Real, const N: usize>(
+    flights: &mut [&mut Flight<'_, '_, ()>; N],
+    batch: &LaneVehicles<T, N>,
+) -> [Option<RunResult>; N] {
+    let mut starts = [None; N];
+    let mut outs = [None; N];
+    for i in 0..N {
+        let (local, here) = flights[i].step_start();
+        outs[i] = Some(flights[i].tick_here(&here));
+        starts[i] = Some((local, here));
+    }
+    let starts = starts.map(|s| s.expect("every lane started"));
+    let mut outs = outs.map(|o| o.expect("every lane ticked"));
+    let h = flights[0].plan.step_s;
+    let begun = {
+        let firsts = std::array::from_fn::<_, N, _>(|i| {
+            starts[i].0.attach(&flights[i].perturbation, flights[i].t)
+        });
+        batch.begin_across_tick(
+            flights.each_ref().map(|f| &f.model),
+            &flights.each_ref().map(|f| f.state),
+            &outs.map(|o| command_of(&o)),
+            flights.each_ref().map(|f| f.t),
+            h,
+            firsts.each_ref(),
+            &starts.map(|s| s.1),
+        )
+    };
+    let mut ended = [const { None }; N];
     let Some(half) = begun else {
         // A step-start density the mass matrix rejects: each run alone, which reports it.
-        let next_a = a.across_tick_alone(&local_a, &here_a, &mut out_a);
-        let next_b = b.across_tick_alone(&local_b, &here_b, &mut out_b);
-        return [end(a, next_a, &out_a), end(b, next_b, &out_b)];
+        for i in 0..N {
+            let next = flights[i].across_tick_alone(&starts[i].0, &starts[i].1, &mut outs[i]);
+            ended[i] = end(flights[i], next, &outs[i]);
+        }
+        return ended;
     };
     let mids = half.midpoints();
-    let (t_mid_a, t_mid_b) = (half.midpoint_time_s(0), half.midpoint_time_s(1));
-    a.mid_tick(&local_a, &mids[0], t_mid_a, &mut out_a);
-    b.mid_tick(&local_b, &mids[1], t_mid_b, &mut out_b);
-    let next = half.finish(
-        batch,
-        [&a.model, &b.model],
-        [
-            &local_a.attach(&a.perturbation, t_mid_a),
-            &local_b.attach(&b.perturbation, t_mid_b),
-        ],
-        &[command_of(&out_a), command_of(&out_b)],
-    );
-    [end(a, next[0], &out_a), end(b, next[1], &out_b)]
+    for i in 0..N {
+        let t_mid = half.midpoint_time_s(i);
+        flights[i].mid_tick(&starts[i].0, &mids[i], t_mid, &mut outs[i]);
+    }
+    let next = {
+        let seconds = std::array::from_fn::<_, N, _>(|i| {
+            starts[i]
+                .0
+                .attach(&flights[i].perturbation, half.midpoint_time_s(i))
+        });
+        half.finish(
+            batch,
+            flights.each_ref().map(|f| &f.model),
+            seconds.each_ref(),
+            &outs.map(|o| command_of(&o)),
+        )
+    };
+    for i in 0..N {
+        ended[i] = end(flights[i], next[i], &outs[i]);
+    }
+    ended
 }
 
 /// The end of one run's step: touchdown, divergence or timeout, as [`Flight::advance`] ends.
@@ -123,9 +180,10 @@ mod tests {
     use super::*;
     use crate::dispersion::{apply, draw_inputs};
 
-    /// Dispersed runs of the default scenario flown in a batch against each flown alone: the
-    /// same rows, bit for bit (`RunResult` compares every float exactly), with lanes refilled
-    /// as runs of different lengths end, and every run reported once.
+    /// Dispersed runs of the default scenario flown in batches (the dispatched lanes, four
+    /// with AVX2, and two lanes explicitly) against each flown alone: the same rows, bit for
+    /// bit (`RunResult` compares every float exactly), with lanes refilled as runs of
+    /// different lengths end, and every run reported once.
     #[test]
     fn a_batch_changes_no_run() {
         let nominal = Scenario::default_scenario().unwrap();
@@ -138,18 +196,26 @@ mod tests {
                 )
             })
             .collect();
-        let mut batched: Vec<Option<RunResult>> = vec![None; jobs.len()];
-        fly_batch(&jobs, seed, |i, r| {
-            assert!(batched[i].is_none(), "run {i} reported twice");
-            batched[i] = Some(r.unwrap());
-        });
-        let mut times = Vec::new();
-        for (i, (run, scenario)) in jobs.iter().enumerate() {
-            let alone = crate::fly(scenario, seed, *run, &mut ()).unwrap();
-            times.push(alone.flight_time_s);
-            assert_eq!(batched[i].as_ref(), Some(&alone), "run {run}");
+        let alone: Vec<RunResult> = jobs
+            .iter()
+            .map(|(run, scenario)| crate::fly(scenario, seed, *run, &mut ()).unwrap())
+            .collect();
+        let collect = |fly: &dyn Fn(&mut Done<'_>)| {
+            let mut batched: Vec<Option<RunResult>> = vec![None; jobs.len()];
+            fly(&mut |i, r| {
+                assert!(batched[i].is_none(), "run {i} reported twice");
+                batched[i] = Some(r.unwrap());
+            });
+            batched
+        };
+        let dispatched = collect(&|done| fly_batch(&jobs, seed, done));
+        let two = collect(&|done| fly_lanes::<F64x2, 2>(&jobs, seed, done));
+        for (i, a) in alone.iter().enumerate() {
+            assert_eq!(dispatched[i].as_ref(), Some(a), "run {i}, dispatched lanes");
+            assert_eq!(two[i].as_ref(), Some(a), "run {i}, two lanes");
         }
         // The runs differ, so the lanes did hold different vehicles and did refill.
+        let mut times: Vec<f64> = alone.iter().map(|r| r.flight_time_s).collect();
         times.dedup();
         assert_eq!(times.len(), jobs.len(), "flight times {times:?}");
     }

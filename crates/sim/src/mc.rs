@@ -33,8 +33,8 @@ pub struct RunRow {
     pub baseline: Option<ParachuteLanding>,
     /// CPU time of this run on its thread (machine-dependent: summary only, never in
     /// runs.csv), s; wall time where the platform has no thread CPU clock
-    /// ([`crate::clock::RunTimer`]). In a campaign, runs are flown in batches
-    /// ([`crate::batch`]) timed as one: each run gets its batch's time in proportion to its
+    /// ([`crate::clock::RunTimer`]). In a campaign, runs are flown in batches of SIMD
+    /// lanes timed as one: each run gets its batch's time in proportion to its
     /// flight time.
     pub cpu_s: f64,
 }
