@@ -298,24 +298,12 @@ impl<T: Real, const N: usize> AcrossTickLanes<T, N> {
 mod tests {
     use super::*;
     use crate::lanes::F64x2;
-    use crate::{VehicleParams, trim};
+    use crate::trim;
     use nalgebra::{UnitQuaternion, Vector3};
 
-    /// Two different vehicles (dispersed masses and coefficients, Munk moment on in one).
+    /// The lane tests' two different vehicles, at the runner's 0.1 s actuator period.
     fn models() -> [SixDof; 2] {
-        let mut p = VehicleParams::default();
-        p.payload.mass_kg *= 1.07;
-        p.canopy.mass_kg *= 0.95;
-        p.aero.cl_alpha *= 1.05;
-        p.aero.cd0 *= 0.9;
-        p.aero.cn_r *= 1.1;
-        p.munk_moment = true;
-        [
-            SixDof::new(&VehicleParams::default())
-                .unwrap()
-                .with_step_s(0.1),
-            SixDof::new(&p).unwrap().with_step_s(0.1),
-        ]
+        crate::lanes::tests::models().map(|m| m.with_step_s(0.1))
     }
 
     /// An environment whose wind varies in time and space, so that stage positions and times

@@ -808,7 +808,7 @@ pub fn quaternion_rate<T: Real>(q: &[T; 4], w: &V3<T>) -> [T; 4] {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use crate::{Controls, SixDof, SixDofState, VehicleParams, trim};
     use nalgebra::{UnitQuaternion, Vector3};
@@ -816,7 +816,7 @@ mod tests {
 
     /// Two different vehicles: the default and one with dispersed masses, coefficients and
     /// the Munk moment on (so every vehicle constant differs between the lanes).
-    fn models() -> [SixDof; 2] {
+    pub(crate) fn models() -> [SixDof; 2] {
         let mut p = VehicleParams::default();
         p.payload.mass_kg *= 1.07;
         p.canopy.mass_kg *= 0.95;
