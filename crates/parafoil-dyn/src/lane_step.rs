@@ -19,7 +19,7 @@
 use titan_env::{EnvSample, EnvSampler};
 
 use crate::lanes::{
-    self, DerivativeLanes, EnvLanes, M3, MassLanes, Real, StageLanes, V3, VehicleLanes,
+    self, DerivativeLanes, EnvLanes, M3, MassLanes, MassModel, Real, StageLanes, V3, VehicleLanes,
 };
 use crate::{Controls, SixDof, SixDofState};
 
@@ -114,6 +114,7 @@ fn per_lane<U: Copy, const N: usize>(init: U, mut f: impl FnMut(usize) -> U) -> 
 #[derive(Debug, Clone, Copy)]
 pub struct LaneVehicles<T, const N: usize> {
     vehicle: VehicleLanes<T>,
+    mass: MassModel<T>,
 }
 
 impl<T: Real, const N: usize> LaneVehicles<T, N> {
@@ -123,6 +124,7 @@ impl<T: Real, const N: usize> LaneVehicles<T, N> {
         assert_eq!(N, T::LANES, "one model per lane");
         Self {
             vehicle: VehicleLanes::pack(|i| models[i].vehicle_lanes()),
+            mass: MassModel::pack(|i| models[i].mass_model()),
         }
     }
 
@@ -192,11 +194,19 @@ impl<T: Real, const N: usize> LaneVehicles<T, N> {
         first_half: [&E; N],
         first: &[EnvSample; N],
     ) -> Option<AcrossTickLanes<T, N>> {
-        let mut masses = [None; N];
-        for (i, m) in masses.iter_mut().enumerate() {
-            *m = Some(models[i].mass_matrix(first[i].density_kg_m3).ok()?);
+        // SixDof::mass_matrix's checks, for every lane at once.
+        if !first
+            .iter()
+            .all(|e| e.density_kg_m3.is_finite() && e.density_kg_m3 >= 0.0)
+        {
+            return None;
         }
-        let mass = MassLanes::pack(|i| masses[i].as_ref().expect("every lane factored").lanes());
+        let (mass, spd) = self
+            .mass
+            .at_density(T::from_lanes(|i| first[i].density_kg_m3));
+        if !spd {
+            return None;
+        }
         let half = 0.5 * dt_s;
         let decay: [f64; N] = per_lane(0.0, |i| models[i].decay(half));
         let d_mid: [Controls; N] = per_lane(Controls::NEUTRAL, |i| {

@@ -67,7 +67,7 @@ use titan_env::{EnvSample, EnvSampler};
 use crate::actuator::Controls;
 use crate::aero::{AeroOutput, aerodynamics_with};
 use crate::error::DynError;
-use crate::lanes::{self, EnvLanes, M3, MassLanes, StageLanes, VehicleLanes};
+use crate::lanes::{self, EnvLanes, M3, MassLanes, MassModel, StageLanes, VehicleLanes};
 use crate::params::VehicleParams;
 use crate::rk4::{Integrable, rk4_step_from};
 use crate::spd6::MassFactor;
@@ -362,6 +362,8 @@ pub struct SixDof {
     cached_step_decay: f64,
     /// The vehicle's constants as the derivative reads them.
     lanes: VehicleLanes<f64>,
+    /// The vehicle's mass properties as the mass matrix is built from them.
+    mass_model: MassModel<f64>,
 }
 
 impl SixDof {
@@ -374,6 +376,7 @@ impl SixDof {
         let cached_step_decay = vehicle.params().actuator.decay(step_s);
         Self {
             lanes: VehicleLanes::of(&vehicle),
+            mass_model: MassModel::of(&vehicle),
             vehicle,
             cached_step_s: step_s,
             cached_step_decay,
@@ -400,6 +403,13 @@ impl SixDof {
         &self.vehicle
     }
 
+    /// The vehicle's mass properties as [`SixDof::mass_matrix`] builds on them
+    /// ([`MassModel::pack`] combines several models' into lanes).
+    #[inline]
+    pub fn mass_model(&self) -> &MassModel<f64> {
+        &self.mass_model
+    }
+
     /// The vehicle's constants as [`lanes::derivative`] reads them ([`VehicleLanes::pack`]
     /// combines several models' into lanes).
     #[inline]
@@ -422,11 +432,11 @@ impl SixDof {
         if !(density_kg_m3.is_finite() && density_kg_m3 >= 0.0) {
             return Err(bad("must be non-negative and finite"));
         }
+        let (parts, spd) = self.mass_model.at_density(density_kg_m3);
+        if !spd {
+            return Err(bad("mass matrix is not positive definite"));
+        }
         let veh = &self.vehicle;
-        let (a, b) = veh.mass_matrix_affine();
-        let factor = MassFactor::factor_affine(a, b, density_kg_m3)
-            .ok_or_else(|| bad("mass matrix is not positive definite"))?;
-        let enclosed_air_mass_kg = veh.enclosed_air_mass_kg(density_kg_m3);
         let rigid_inertia = veh
             .solid_inertia_xz()
             .plus(&veh.enclosed_air_inertia_xz_m5().scaled(density_kg_m3));
@@ -435,13 +445,7 @@ impl SixDof {
             density_kg_m3,
             rigid_inertia,
             apparent_inertia,
-            parts: MassLanes {
-                enclosed_air_mass: enclosed_air_mass_kg,
-                rigid_mass: veh.solid_mass_kg() + enclosed_air_mass_kg,
-                apparent_mass: veh.apparent_mass_xz_m3().scaled(density_kg_m3),
-                inertia_sum: rigid_inertia.plus(&apparent_inertia),
-                factor,
-            },
+            parts,
         })
     }
 

@@ -28,27 +28,41 @@ impl Spd3 {
     /// `None` unless every pivot is positive and finite (i.e. the matrix is SPD).
     #[inline]
     pub fn factor(a11: f64, a21: f64, a22: f64, a31: f64, a32: f64, a33: f64) -> Option<Self> {
-        let i1 = 1.0 / a11;
-        let l21 = a21 * i1;
-        let l31 = a31 * i1;
-        let d2 = a22 - l21 * a21;
-        let i2 = 1.0 / d2;
-        let e32 = a32 - l31 * a21;
-        let l32 = e32 * i2;
-        let d3 = a33 - l31 * a31 - l32 * e32;
-        // One test for all pivots: a NaN anywhere reaches a pivot and fails `> 0`, an infinite
-        // pivot makes the product infinite.
-        let spd = a11 > 0.0 && d2 > 0.0 && d3 > 0.0 && (a11 * d2 * d3).is_finite();
-        spd.then(|| Self {
-            l21,
-            l31,
-            l32,
-            inv_d: [i1, i2, 1.0 / d3],
-        })
+        let (factor, spd) = Self::factor_lanes(a11, a21, a22, a31, a32, a33);
+        spd.then_some(factor)
     }
 }
 
 impl<T: Real> Spd3<T> {
+    /// [`Spd3::factor`] in every lane: the factors, and whether every lane's matrix is SPD
+    /// (the factor of a lane that is not holds non-finite or meaningless entries).
+    #[inline(always)]
+    pub(crate) fn factor_lanes(a11: T, a21: T, a22: T, a31: T, a32: T, a33: T) -> (Self, bool) {
+        let one = T::splat(1.0);
+        let i1 = one / a11;
+        let l21 = a21 * i1;
+        let l31 = a31 * i1;
+        let d2 = a22 - l21 * a21;
+        let i2 = one / d2;
+        let e32 = a32 - l31 * a21;
+        let l32 = e32 * i2;
+        let d3 = a33 - l31 * a31 - l32 * e32;
+        // One test for all pivots: a NaN anywhere reaches a pivot and fails `> 0`, an infinite
+        // pivot makes the product infinite (positive pivots make it non-negative or NaN, so
+        // `< inf` is its finiteness).
+        let spd = a11.all_gt(0.0)
+            && d2.all_gt(0.0)
+            && d3.all_gt(0.0)
+            && (a11 * d2 * d3).all_lt(f64::INFINITY);
+        let factor = Self {
+            l21,
+            l31,
+            l32,
+            inv_d: [i1, i2, one / d3],
+        };
+        (factor, spd)
+    }
+
     /// Solves A x = b (per lane).
     #[inline(always)]
     pub fn solve(&self, b: [T; 3]) -> [T; 3] {

@@ -79,12 +79,14 @@ fn fly_lanes<T: Real, const N: usize>(jobs: &[(u64, Scenario)], seed: u64, done:
                 .iter()
                 .all(|l| l.as_ref().is_some_and(|(_, f)| f.pairs_with(first)))
         };
+        // Filled in place: an array of run results is large, and moving it costs a memcpy per
+        // step.
         let mut ended: [Option<RunResult>; N] = [const { None }; N];
         if together {
             let mut flights = lanes.each_mut().map(|l| &mut l.as_mut().expect("flying").1);
-            let batch = *vehicles
+            let batch = vehicles
                 .get_or_insert_with(|| LaneVehicles::new(flights.each_ref().map(|f| &f.model)));
-            ended = advance_together(&mut flights, &batch);
+            advance_together(&mut flights, batch, &mut ended);
         } else {
             for (lane, e) in lanes.iter_mut().zip(ended.iter_mut()) {
                 if let Some((_, flight)) = lane {
@@ -92,8 +94,8 @@ fn fly_lanes<T: Real, const N: usize>(jobs: &[(u64, Scenario)], seed: u64, done:
                 }
             }
         }
-        for (lane, result) in lanes.iter_mut().zip(ended) {
-            if let Some(result) = result {
+        for (lane, result) in lanes.iter_mut().zip(&mut ended) {
+            if let Some(result) = result.take() {
                 let (index, _) = lane.take().expect("a run that ended was flying");
                 done(index, Ok(result));
             }
@@ -103,21 +105,22 @@ fn fly_lanes<T: Real, const N: usize>(jobs: &[(u64, Scenario)], seed: u64, done:
 
 /// [`Flight::advance`] for `N` runs that pair ([`Flight::pairs_with`]): one RK4 step
 /// across a tick for each, their dynamics in the lanes of `T`. Each run's result, if it
-/// ended.
+/// ended, in `ended` (which must hold None for every lane).
 #[inline(always)]
 fn advance_together<T: Real, const N: usize>(
     flights: &mut [&mut Flight<'_, '_, ()>; N],
     batch: &LaneVehicles<T, N>,
-) -> [Option<RunResult>; N] {
-    let mut starts = [None; N];
-    let mut outs = [None; N];
-    for i in 0..N {
-        let (local, here) = flights[i].step_start();
-        outs[i] = Some(flights[i].tick_here(&here));
-        starts[i] = Some((local, here));
+    ended: &mut [Option<RunResult>; N],
+) {
+    // Lane 0 seeds the arrays (no placeholder values, no Options to unwrap and copy); the
+    // runs are independent, so the order of their steps' starts and ticks does not matter.
+    let start = flights[0].step_start();
+    let mut starts = [start; N];
+    let mut outs = [flights[0].tick_here(&start.1); N];
+    for i in 1..N {
+        starts[i] = flights[i].step_start();
+        outs[i] = flights[i].tick_here(&starts[i].1);
     }
-    let starts = starts.map(|s| s.expect("every lane started"));
-    let mut outs = outs.map(|o| o.expect("every lane ticked"));
     let h = flights[0].plan.step_s;
     let begun = {
         let firsts = std::array::from_fn::<_, N, _>(|i| {
@@ -133,14 +136,14 @@ fn advance_together<T: Real, const N: usize>(
             &starts.map(|s| s.1),
         )
     };
-    let mut ended = [const { None }; N];
-    let Some(half) = begun else {
+    // Borrowed, not moved out: the lanes' half-step state is large.
+    let Some(half) = &begun else {
         // A step-start density the mass matrix rejects: each run alone, which reports it.
         for i in 0..N {
             let next = flights[i].across_tick_alone(&starts[i].0, &starts[i].1, &mut outs[i]);
             ended[i] = end(flights[i], next, &outs[i]);
         }
-        return ended;
+        return;
     };
     let mids = half.midpoints();
     for i in 0..N {
@@ -163,7 +166,6 @@ fn advance_together<T: Real, const N: usize>(
     for i in 0..N {
         ended[i] = end(flights[i], next[i], &outs[i]);
     }
-    ended
 }
 
 /// The end of one run's step: touchdown, divergence or timeout, as [`Flight::advance`] ends.
