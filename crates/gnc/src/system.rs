@@ -696,7 +696,9 @@ impl Gnc {
         }
 
         let g = &self.config.guidance;
-        let model = PlanningModel {
+        // Built only where a scheduled law needs it: most ticks need none, and rebasing the
+        // wind costs an exponential.
+        let model = || PlanningModel {
             params: &self.planning_params,
             density: self.density.model(),
             wind: self.base_wind.rebased([w.x, w.y], h),
@@ -704,7 +706,7 @@ impl Gnc {
         };
         // The loiter radius follows the altitude slowly: refreshed once a second.
         if t + 1e-9 >= self.next_loiter_radius_s {
-            self.loiter_radius_m = model.loiter_radius_m(h);
+            self.loiter_radius_m = model().loiter_radius_m(h);
             self.next_loiter_radius_s = t + 1.0;
         }
         let loiter_radius = self.loiter_radius_m;
@@ -716,6 +718,7 @@ impl Gnc {
                 return false;
             }
             let margin = g.terminal_margin(d);
+            let model = model();
             *excess = model.energy_excess_against_m(n, e, h, course, margin);
             *next = t + g.energy_recheck_s(*excess, margin, model.ground_speed_bound_m_s(h));
             *excess <= margin
@@ -800,12 +803,12 @@ impl Gnc {
                 Phase::EnergyManagement => {
                     let l = *self
                         .loiter
-                        .get_or_insert_with(|| Loiter::choose(&model, n, e, course));
+                        .get_or_insert_with(|| Loiter::choose(&model(), n, e, course));
                     l.course_rad(n, e, loiter_radius)
                 }
                 Phase::TerminalApproach => {
                     if t + 1e-9 >= self.next_weave_update_s || self.weave_offset.is_none() {
-                        let off = Weave::offset(&model, n, e, h);
+                        let off = Weave::offset(&model(), n, e, h);
                         // The excess the weave works on, for the telemetry.
                         self.excess_m = off.excess_m;
                         self.weave_offset = Some(off);
