@@ -21,6 +21,7 @@ use titan_env::{EnvSample, EnvSampler};
 use crate::lanes::{
     self, DerivativeLanes, EnvLanes, M3, MassLanes, MassModel, Real, StageLanes, V3, VehicleLanes,
 };
+use crate::sixdof::valid_density;
 use crate::{Controls, SixDof, SixDofState};
 
 /// The integrated state of a stage, per lane ([`crate::SixDofState`] without the deflection):
@@ -195,10 +196,7 @@ impl<T: Real, const N: usize> LaneVehicles<T, N> {
         first: &[EnvSample; N],
     ) -> Option<AcrossTickLanes<T, N>> {
         // SixDof::mass_matrix's checks, for every lane at once.
-        if !first
-            .iter()
-            .all(|e| e.density_kg_m3.is_finite() && e.density_kg_m3 >= 0.0)
-        {
+        if !first.iter().all(|e| valid_density(e.density_kg_m3)) {
             return None;
         }
         let (mass, spd) = self

@@ -18,7 +18,7 @@ use std::ops::{Add, Div, Mul, Neg, Sub};
 use titan_env::fastmath;
 
 use crate::aero::MIN_AIRSPEED_M_S;
-use crate::spd6::{MassFactor, Spd3};
+use crate::spd6::{LAT, LON, MassFactor, Spd3};
 use crate::symmetric::XzTensor;
 use crate::vehicle::Vehicle;
 
@@ -605,8 +605,6 @@ impl MassModel<f64> {
                 m[(r2, r2)],
             ]
         };
-        const LON: [usize; 3] = [0, 2, 4];
-        const LAT: [usize; 3] = [1, 3, 5];
         Self {
             solid_mass: vehicle.solid_mass_kg(),
             enclosed_air_volume: vehicle.enclosed_air_volume_m3(),
@@ -658,10 +656,7 @@ impl<T: Real> MassModel<T> {
         let (lon, lon_spd) = factor3(entries(&self.lon));
         let (lat, lat_spd) = factor3(entries(&self.lat));
         let enclosed_air_mass = self.enclosed_air_volume * rho;
-        let rigid_inertia = self
-            .solid_inertia
-            .plus_lanes(&self.air_inertia_m5.scaled_lanes(rho));
-        let apparent_inertia = self.apparent_inertia_m5.scaled_lanes(rho);
+        let (rigid_inertia, apparent_inertia) = self.inertias_at(rho);
         let mass = MassLanes {
             enclosed_air_mass,
             rigid_mass: self.solid_mass + enclosed_air_mass,
@@ -670,6 +665,16 @@ impl<T: Real> MassModel<T> {
             factor: MassFactor { lon, lat },
         };
         (mass, lon_spd && lat_spd)
+    }
+
+    /// The rigid (solid plus enclosed air) and apparent inertias at density `rho` (kg/m^3, per
+    /// lane), body frame, kg m^2.
+    #[inline(always)]
+    pub(crate) fn inertias_at(&self, rho: T) -> (XzTensor<T>, XzTensor<T>) {
+        let rigid = self
+            .solid_inertia
+            .plus_lanes(&self.air_inertia_m5.scaled_lanes(rho));
+        (rigid, self.apparent_inertia_m5.scaled_lanes(rho))
     }
 }
 

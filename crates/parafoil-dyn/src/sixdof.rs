@@ -317,6 +317,12 @@ impl Integrable for Kin {
     }
 }
 
+/// Whether [`SixDof::mass_matrix`] accepts `density_kg_m3` (kg/m^3): finite and non-negative.
+#[inline(always)]
+pub(crate) fn valid_density(density_kg_m3: f64) -> bool {
+    density_kg_m3.is_finite() && density_kg_m3 >= 0.0
+}
+
 /// Body-to-NED rotation of a quaternion that may be slightly off unit norm (RK4 stages): the
 /// exact rotation of the normalised quaternion, without a square root
 /// ([`lanes::rotation_body_to_ned`]).
@@ -429,18 +435,14 @@ impl SixDof {
             value: density_kg_m3,
             reason,
         };
-        if !(density_kg_m3.is_finite() && density_kg_m3 >= 0.0) {
+        if !valid_density(density_kg_m3) {
             return Err(bad("must be non-negative and finite"));
         }
         let (parts, spd) = self.mass_model.at_density(density_kg_m3);
         if !spd {
             return Err(bad("mass matrix is not positive definite"));
         }
-        let veh = &self.vehicle;
-        let rigid_inertia = veh
-            .solid_inertia_xz()
-            .plus(&veh.enclosed_air_inertia_xz_m5().scaled(density_kg_m3));
-        let apparent_inertia = veh.apparent_inertia_xz_m5().scaled(density_kg_m3);
+        let (rigid_inertia, apparent_inertia) = self.mass_model.inertias_at(density_kg_m3);
         Ok(MassMatrix {
             density_kg_m3,
             rigid_inertia,

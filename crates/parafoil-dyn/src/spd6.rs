@@ -77,8 +77,8 @@ impl<T: Real> Spd3<T> {
 }
 
 /// Longitudinal indices [u, w, q] and lateral indices [v, p, r] of [u, v, w, p, q, r].
-const LON: [usize; 3] = [0, 2, 4];
-const LAT: [usize; 3] = [1, 3, 5];
+pub(crate) const LON: [usize; 3] = [0, 2, 4];
+pub(crate) const LAT: [usize; 3] = [1, 3, 5];
 
 /// True if `m` couples no longitudinal with any lateral velocity (exact zeros).
 pub fn is_split(m: &Matrix6<f64>) -> bool {
