@@ -270,12 +270,12 @@ fn rk4_across_tick_two_vehicles_in_lanes(bencher: divan::Bencher) {
         let half = batch
             .begin_across_tick(
                 [&model, &model],
-                s,
+                [&s[0], &s[1]],
                 &c1,
                 [12.34; 2],
                 2.0 * SCENARIO_STEP_S,
                 [&around[0], &around[1]],
-                &first,
+                [&first[0], &first[1]],
             )
             .unwrap();
         black_box(half.midpoints());

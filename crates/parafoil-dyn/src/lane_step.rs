@@ -20,6 +20,7 @@ use titan_env::{EnvSample, EnvSampler};
 
 use crate::lanes::{
     self, DerivativeLanes, EnvLanes, M3, MassLanes, MassModel, Real, StageLanes, V3, VehicleLanes,
+    per_lane,
 };
 use crate::sixdof::valid_density;
 use crate::{Controls, SixDof, SixDofState};
@@ -36,7 +37,7 @@ struct KinLanes<T> {
 }
 
 impl<T: Real> KinLanes<T> {
-    fn pack(states: &[SixDofState]) -> Self {
+    fn pack(states: &[&SixDofState]) -> Self {
         let q = |i: usize| states[i].attitude.quaternion().coords;
         Self {
             pos: V3::pack(|i| states[i].position_ned_m.into()),
@@ -96,17 +97,6 @@ impl<T: Real> KinLanes<T> {
             deflection,
         }
     }
-}
-
-/// `[f(0), .., f(N - 1)]`. `std::array::from_fn` was not inlined here: its calls and the
-/// memmoves of their results took a fifth of a batch step.
-#[inline(always)]
-fn per_lane<U: Copy, const N: usize>(init: U, mut f: impl FnMut(usize) -> U) -> [U; N] {
-    let mut out = [init; N];
-    for (i, o) in out.iter_mut().enumerate() {
-        *o = f(i);
-    }
-    out
 }
 
 /// The vehicle constants of one batch, packed once: lane `i` flies `models[i]` of
@@ -188,12 +178,12 @@ impl<T: Real, const N: usize> LaneVehicles<T, N> {
     pub fn begin_across_tick<E: EnvSampler + ?Sized>(
         &self,
         models: [&SixDof; N],
-        states: &[SixDofState; N],
+        states: [&SixDofState; N],
         commands: &[Controls; N],
         t_s: [f64; N],
         dt_s: f64,
         first_half: [&E; N],
-        first: &[EnvSample; N],
+        first: [&EnvSample; N],
     ) -> Option<AcrossTickLanes<T, N>> {
         // SixDof::mass_matrix's checks, for every lane at once.
         if !first.iter().all(|e| valid_density(e.density_kg_m3)) {
@@ -212,9 +202,9 @@ impl<T: Real, const N: usize> LaneVehicles<T, N> {
             actuator.advance_with_decay(&states[i].deflection, &commands[i], half, decay[i])
         });
         let d_start: [Controls; N] = per_lane(Controls::NEUTRAL, |i| states[i].deflection);
-        let kin = KinLanes::pack(states);
+        let kin = KinLanes::pack(&states);
         let r0 = lanes::rotation_body_to_ned(&kin.quat);
-        let env0 = EnvLanes::pack(|i| EnvLanes::from(&first[i]));
+        let env0 = EnvLanes::pack(|i| EnvLanes::from(first[i]));
         let k1 = self.eval(&kin, &r0, &d_start, &env0, &mass);
         let t_half: [f64; N] = per_lane(0.0, |i| t_s[i] + half);
         let k2 = self.stage(
@@ -370,12 +360,12 @@ mod tests {
             let half = batch
                 .begin_across_tick(
                     [&m[0], &m[1]],
-                    &states,
+                    [&states[0], &states[1]],
                     &c1,
                     t,
                     dt,
                     [&envs[0], &envs[1]],
-                    &first,
+                    [&first[0], &first[1]],
                 )
                 .unwrap();
             let mids = half.midpoints();
@@ -416,12 +406,12 @@ mod tests {
             batch
                 .begin_across_tick(
                     [&m[0], &m[1]],
-                    &[s, s],
+                    [&s, &s],
                     &c,
                     [0.0; 2],
                     0.2,
                     [&env, &env],
-                    &[good, bad]
+                    [&good, &bad]
                 )
                 .is_none()
         );
@@ -429,12 +419,12 @@ mod tests {
             batch
                 .begin_across_tick(
                     [&m[0], &m[1]],
-                    &[s, s],
+                    [&s, &s],
                     &c,
                     [0.0; 2],
                     0.2,
                     [&env, &env],
-                    &[good, good]
+                    [&good, &good]
                 )
                 .is_some()
         );

@@ -346,6 +346,19 @@ impl<T: Real> M3<T> {
     }
 }
 
+/// `[f(0), .., f(N - 1)]`, one value per lane (or per vehicle of a batch), built in place.
+/// `std::array::from_fn` and `array::map` were not inlined in the batch step: their calls and
+/// the memmoves of their results took a fifth of it. `init` fills the array first and is
+/// overwritten.
+#[inline(always)]
+pub fn per_lane<U: Copy, const N: usize>(init: U, mut f: impl FnMut(usize) -> U) -> [U; N] {
+    let mut out = [init; N];
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = f(i);
+    }
+    out
+}
+
 /// Body-to-NED rotation of a quaternion `[x, y, z, w]` (vector part first, nalgebra's storage
 /// order) that may be slightly off unit norm:
 /// the exact rotation of the normalised quaternion, without a square root.

@@ -7,8 +7,9 @@
 //! batch is bit-identical to the same run flown alone ([`crate::fly`]): batching, like the
 //! thread count, changes no row of a campaign (tests below and in `tests/`).
 
+use parafoil_dyn::Controls;
 use parafoil_dyn::lane_step::LaneVehicles;
-use parafoil_dyn::lanes::{F64x2, F64x4, Real};
+use parafoil_dyn::lanes::{F64x2, F64x4, Real, per_lane};
 
 use crate::runner::{Flight, Started, command_of};
 use crate::{RunResult, Scenario, ScenarioError};
@@ -84,8 +85,9 @@ fn fly_lanes<T: Real, const N: usize>(jobs: &[(u64, Scenario)], seed: u64, done:
         let mut ended: [Option<RunResult>; N] = [const { None }; N];
         if together {
             let mut flights = lanes.each_mut().map(|l| &mut l.as_mut().expect("flying").1);
-            let batch = vehicles
-                .get_or_insert_with(|| LaneVehicles::new(flights.each_ref().map(|f| &f.model)));
+            let batch = vehicles.get_or_insert_with(|| {
+                LaneVehicles::new(per_lane(&flights[0].model, |i| &flights[i].model))
+            });
             advance_together(&mut flights, batch, &mut ended);
         } else {
             for (lane, e) in lanes.iter_mut().zip(ended.iter_mut()) {
@@ -122,18 +124,22 @@ fn advance_together<T: Real, const N: usize>(
         outs[i] = flights[i].tick_here(&starts[i].1);
     }
     let h = flights[0].plan.step_s;
+    // Built with `per_lane`, as references where a value is large: `array::map` and
+    // `from_fn` were not inlined here, and copied whole states and samples.
+    let commands = per_lane(Controls::NEUTRAL, |i| command_of(&outs[i]));
     let begun = {
-        let firsts = std::array::from_fn::<_, N, _>(|i| {
-            starts[i].0.attach(&flights[i].perturbation, flights[i].t)
-        });
+        let firsts: [_; N] = per_lane(
+            starts[0].0.attach(&flights[0].perturbation, flights[0].t),
+            |i| starts[i].0.attach(&flights[i].perturbation, flights[i].t),
+        );
         batch.begin_across_tick(
-            flights.each_ref().map(|f| &f.model),
-            &flights.each_ref().map(|f| f.state),
-            &outs.map(|o| command_of(&o)),
-            flights.each_ref().map(|f| f.t),
+            per_lane(&flights[0].model, |i| &flights[i].model),
+            per_lane(&flights[0].state, |i| &flights[i].state),
+            &commands,
+            per_lane(0.0, |i| flights[i].t),
             h,
-            firsts.each_ref(),
-            &starts.map(|s| s.1),
+            per_lane(&firsts[0], |i| &firsts[i]),
+            per_lane(&starts[0].1, |i| &starts[i].1),
         )
     };
     // Borrowed, not moved out: the lanes' half-step state is large.
@@ -151,16 +157,21 @@ fn advance_together<T: Real, const N: usize>(
         flights[i].mid_tick(&starts[i].0, &mids[i], t_mid, &mut outs[i]);
     }
     let next = {
-        let seconds = std::array::from_fn::<_, N, _>(|i| {
-            starts[i]
+        let seconds: [_; N] = per_lane(
+            starts[0]
                 .0
-                .attach(&flights[i].perturbation, half.midpoint_time_s(i))
-        });
+                .attach(&flights[0].perturbation, half.midpoint_time_s(0)),
+            |i| {
+                starts[i]
+                    .0
+                    .attach(&flights[i].perturbation, half.midpoint_time_s(i))
+            },
+        );
         half.finish(
             batch,
-            flights.each_ref().map(|f| &f.model),
-            seconds.each_ref(),
-            &outs.map(|o| command_of(&o)),
+            per_lane(&flights[0].model, |i| &flights[i].model),
+            per_lane(&seconds[0], |i| &seconds[i]),
+            &per_lane(Controls::NEUTRAL, |i| command_of(&outs[i])),
         )
     };
     for i in 0..N {
