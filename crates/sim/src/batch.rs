@@ -7,9 +7,11 @@
 //! batch is bit-identical to the same run flown alone ([`crate::fly`]): batching, like the
 //! thread count, changes no row of a campaign (tests below and in `tests/`).
 
-use parafoil_dyn::Controls;
+use gnc::GncOutput;
 use parafoil_dyn::lane_step::LaneVehicles;
 use parafoil_dyn::lanes::{F64x2, F64x4, Real, per_lane};
+use parafoil_dyn::{Controls, SixDof};
+use titan_env::{EnvSample, LocalEnv, LocalExpansion};
 
 use crate::runner::{Flight, Started, command_of};
 use crate::{RunResult, Scenario, ScenarioError};
@@ -85,9 +87,7 @@ fn fly_lanes<T: Real, const N: usize>(jobs: &[(u64, Scenario)], seed: u64, done:
         let mut ended: [Option<RunResult>; N] = [const { None }; N];
         if together {
             let mut flights = lanes.each_mut().map(|l| &mut l.as_mut().expect("flying").1);
-            let batch = vehicles.get_or_insert_with(|| {
-                LaneVehicles::new(per_lane(&flights[0].model, |i| &flights[i].model))
-            });
+            let batch = vehicles.get_or_insert_with(|| LaneVehicles::new(models(&flights)));
             advance_together(&mut flights, batch, &mut ended);
         } else {
             for (lane, e) in lanes.iter_mut().zip(ended.iter_mut()) {
@@ -124,18 +124,12 @@ fn advance_together<T: Real, const N: usize>(
         outs[i] = flights[i].tick_here(&starts[i].1);
     }
     let h = flights[0].plan.step_s;
-    // Built with `per_lane`, as references where a value is large: `array::map` and
-    // `from_fn` were not inlined here, and copied whole states and samples.
-    let commands = per_lane(Controls::NEUTRAL, |i| command_of(&outs[i]));
     let begun = {
-        let firsts: [_; N] = per_lane(
-            starts[0].0.attach(&flights[0].perturbation, flights[0].t),
-            |i| starts[i].0.attach(&flights[i].perturbation, flights[i].t),
-        );
+        let firsts = attached(&starts, flights, |i| flights[i].t);
         batch.begin_across_tick(
-            per_lane(&flights[0].model, |i| &flights[i].model),
+            models(flights),
             per_lane(&flights[0].state, |i| &flights[i].state),
-            &commands,
+            &commands(&outs),
             per_lane(0.0, |i| flights[i].t),
             h,
             per_lane(&firsts[0], |i| &firsts[i]),
@@ -157,21 +151,12 @@ fn advance_together<T: Real, const N: usize>(
         flights[i].mid_tick(&starts[i].0, &mids[i], t_mid, &mut outs[i]);
     }
     let next = {
-        let seconds: [_; N] = per_lane(
-            starts[0]
-                .0
-                .attach(&flights[0].perturbation, half.midpoint_time_s(0)),
-            |i| {
-                starts[i]
-                    .0
-                    .attach(&flights[i].perturbation, half.midpoint_time_s(i))
-            },
-        );
+        let seconds = attached(&starts, flights, |i| half.midpoint_time_s(i));
         half.finish(
             batch,
-            per_lane(&flights[0].model, |i| &flights[i].model),
+            models(flights),
             per_lane(&seconds[0], |i| &seconds[i]),
-            &per_lane(Controls::NEUTRAL, |i| command_of(&outs[i])),
+            &commands(&outs),
         )
     };
     for i in 0..N {
@@ -179,11 +164,39 @@ fn advance_together<T: Real, const N: usize>(
     }
 }
 
+// The per-lane arguments of a batch step, built with `per_lane` and as references where a
+// value is large: `array::map` and `from_fn` were not inlined here, and copied whole states
+// and samples.
+
+/// Each lane's model.
+#[inline(always)]
+fn models<'a, const N: usize>(flights: &'a [&mut Flight<'_, '_, ()>; N]) -> [&'a SixDof; N] {
+    per_lane(&flights[0].model, |i| &flights[i].model)
+}
+
+/// Each lane's command for the next (half) step.
+#[inline(always)]
+fn commands<const N: usize>(outs: &[GncOutput; N]) -> [Controls; N] {
+    per_lane(Controls::NEUTRAL, |i| command_of(&outs[i]))
+}
+
+/// Each lane's step-start expansion attached to its perturbation at time `t_s(i)` (s).
+#[inline(always)]
+fn attached<'a, const N: usize>(
+    starts: &[(LocalExpansion, EnvSample); N],
+    flights: &'a [&mut Flight<'_, '_, ()>; N],
+    t_s: impl Fn(usize) -> f64,
+) -> [LocalEnv<'a>; N] {
+    per_lane(starts[0].0.attach(&flights[0].perturbation, t_s(0)), |i| {
+        starts[i].0.attach(&flights[i].perturbation, t_s(i))
+    })
+}
+
 /// The end of one run's step: touchdown, divergence or timeout, as [`Flight::advance`] ends.
 fn end(
     flight: &mut Flight<'_, '_, ()>,
     next: parafoil_dyn::SixDofState,
-    out: &gnc::GncOutput,
+    out: &GncOutput,
 ) -> Option<RunResult> {
     flight.step_end(next, out).or_else(|| flight.timeout())
 }
