@@ -283,6 +283,74 @@ fn rk4_across_tick_two_vehicles_in_lanes(bencher: divan::Bencher) {
     });
 }
 
+/// Four vehicles' RK4 steps across a GNC tick in the four lanes of one `F64x4`, compiled for
+/// AVX2 as the Monte Carlo's batches are (`titan_sim::batch`): what four runs pay per step
+/// together. Divide by four for the cost per vehicle-step; compare four times
+/// `rk4_across_tick_two_vehicles` / 2. Skipped (returns at once) without AVX2.
+#[cfg(target_arch = "x86_64")]
+#[divan::bench(sample_count = 200, sample_size = 500)]
+fn rk4_across_tick_four_vehicles_in_lanes_avx2(bencher: divan::Bencher) {
+    use parafoil_dyn::lane_step::LaneVehicles;
+    use parafoil_dyn::lanes::{F64x4, per_lane};
+    if !std::is_x86_feature_detected!("avx2") {
+        return;
+    }
+    let env = titan_env::Environment::nominal();
+    let pert = default_perturbation();
+    let view = env.sampler(Some(&pert));
+    let (model, [a, b], _, _) = two_vehicles();
+    let model = model.with_step_s(SCENARIO_STEP_S);
+    let (mut c, mut d) = (a, b);
+    c.position_ned_m.x += 250.0;
+    c.rates_body_rad_s.x -= 0.03;
+    d.position_ned_m.y -= 400.0;
+    d.velocity_body_m_s *= 0.95;
+    let s = [a, b, c, d];
+    let batch = LaneVehicles::<F64x4, 4>::new([&model; 4]);
+    let (c1, c2) = ([Controls::new(0.3, 0.1); 4], [Controls::new(0.25, 0.1); 4]);
+
+    /// The steps, compiled for AVX2 (no FMA: the scalar code's rounding).
+    #[target_feature(enable = "avx2")]
+    fn steps(
+        batch: &LaneVehicles<F64x4, 4>,
+        model: &SixDof,
+        view: &titan_env::EnvView<'_>,
+        s: &[parafoil_dyn::SixDofState; 4],
+        c1: &[Controls; 4],
+        c2: &[Controls; 4],
+    ) -> [parafoil_dyn::SixDofState; 4] {
+        // per_lane as the batches build their arrays (array::map is not inlined there).
+        let origin = view.around(12.34, &s[0].position_ned_m);
+        let around: [_; 4] = per_lane(origin, |i| view.around(12.34, &s[i].position_ned_m));
+        let sample =
+            |i: usize| around[i].sample(12.34, &s[i].position_ned_m, &s[i].velocity_ned_m_s());
+        let first: [EnvSample; 4] = per_lane(sample(0), sample);
+        let half = batch
+            .begin_across_tick(
+                [model; 4],
+                [&s[0], &s[1], &s[2], &s[3]],
+                c1,
+                [12.34; 4],
+                2.0 * SCENARIO_STEP_S,
+                [&around[0], &around[1], &around[2], &around[3]],
+                [&first[0], &first[1], &first[2], &first[3]],
+            )
+            .unwrap();
+        black_box(half.midpoints());
+        half.finish(
+            batch,
+            [model; 4],
+            [&around[0], &around[1], &around[2], &around[3]],
+            c2,
+        )
+    }
+
+    bencher.bench_local(|| {
+        // SAFETY: the CPU has AVX2, checked above.
+        unsafe { steps(&batch, &model, black_box(&view), black_box(&s), &c1, &c2) }
+    });
+}
+
 /// The perturbed step with the full models sampled at all four stages (no expansion).
 #[divan::bench(sample_count = 200, sample_size = 500)]
 fn rk4_step_titan_env_perturbed_full_sampling(bencher: divan::Bencher) {
