@@ -54,10 +54,7 @@ impl DensityModel {
                 altitudes_m,
                 densities_kg_m3,
             } => {
-                let n = altitudes_m.len();
-                let i = altitudes_m
-                    .partition_point(|&a| a <= altitude_m)
-                    .clamp(1, n - 1);
+                let i = interval(altitudes_m, altitude_m);
                 let (h0, h1) = (altitudes_m[i - 1], altitudes_m[i]);
                 let (l0, l1) = (densities_kg_m3[i - 1].ln(), densities_kg_m3[i].ln());
                 titan_env::fastmath::exp(l0 + (altitude_m - h0) / (h1 - h0) * (l1 - l0))
@@ -74,10 +71,7 @@ impl DensityModel {
                 altitudes_m,
                 densities_kg_m3,
             } => {
-                let n = altitudes_m.len();
-                let i = altitudes_m
-                    .partition_point(|&a| a <= altitude_m)
-                    .clamp(1, n - 1);
+                let i = interval(altitudes_m, altitude_m);
                 let (h0, h1) = (altitudes_m[i - 1], altitudes_m[i]);
                 (densities_kg_m3[i - 1] / densities_kg_m3[i]).ln() / (h1 - h0)
             }
@@ -211,6 +205,14 @@ impl DensityEstimator {
     pub fn filtered_altitude_m(&self) -> f64 {
         self.altitude_m
     }
+}
+
+/// Index `i` of the table interval `[altitudes_m[i - 1], altitudes_m[i]]` (m, increasing, at
+/// least two rows) that holds `altitude_m` (m), or the end interval beyond the table.
+fn interval(altitudes_m: &[f64], altitude_m: f64) -> usize {
+    altitudes_m
+        .partition_point(|&a| a <= altitude_m)
+        .clamp(1, altitudes_m.len() - 1)
 }
 
 #[cfg(test)]

@@ -1,7 +1,7 @@
 //! Titan atmosphere models: the corrected exponential fit and tabulated profiles (PHYSICS.md
 //! sections 1 and 4).
 
-use crate::error::{EnvError, check_positive};
+use crate::error::{EnvError, check_positive, check_table_altitudes};
 
 /// Density, temperature and pressure of the atmosphere as functions of altitude.
 ///
@@ -258,32 +258,8 @@ impl TabulatedAtmosphere {
     /// positive density; temperature and pressure finite positive and given in all rows or
     /// none). Errors name the 0-based row and the field.
     pub fn new(rows: Vec<AtmosphereRow>) -> Result<Self, EnvError> {
-        if rows.len() < 2 {
-            return Err(EnvError::TooFewRows {
-                table: ATMO_TABLE,
-                rows: rows.len(),
-                min: 2,
-            });
-        }
+        check_table_altitudes(ATMO_TABLE, &rows, |r| r.altitude_m)?;
         for (i, r) in rows.iter().enumerate() {
-            if !r.altitude_m.is_finite() {
-                return Err(row_error(
-                    i,
-                    "altitude_m",
-                    format!("must be finite, got {}", r.altitude_m),
-                ));
-            }
-            if i > 0 && r.altitude_m <= rows[i - 1].altitude_m {
-                return Err(row_error(
-                    i,
-                    "altitude_m",
-                    format!(
-                        "must be strictly greater than the previous row's ({} <= {})",
-                        r.altitude_m,
-                        rows[i - 1].altitude_m
-                    ),
-                ));
-            }
             if !(r.density_kg_m3.is_finite() && r.density_kg_m3 > 0.0) {
                 return Err(row_error(
                     i,

@@ -78,6 +78,42 @@ pub(crate) fn check_finite(field: impl Into<String>, value: f64) -> Result<(), E
     }
 }
 
+/// Checks the `altitude_m` column of table `table` (`altitude(row)`, m): at least two rows,
+/// every altitude finite and strictly above the previous row's. The error names the first
+/// bad row.
+pub(crate) fn check_table_altitudes<R>(
+    table: &'static str,
+    rows: &[R],
+    altitude: impl Fn(&R) -> f64,
+) -> Result<(), EnvError> {
+    if rows.len() < 2 {
+        return Err(EnvError::TooFewRows {
+            table,
+            rows: rows.len(),
+            min: 2,
+        });
+    }
+    let mut previous: Option<f64> = None;
+    for (row, r) in rows.iter().enumerate() {
+        let a = altitude(r);
+        let reason = if !a.is_finite() {
+            format!("must be finite, got {a}")
+        } else if let Some(p) = previous.filter(|&p| a <= p) {
+            format!("must be strictly greater than the previous row's ({a} <= {p})")
+        } else {
+            previous = Some(a);
+            continue;
+        };
+        return Err(EnvError::InvalidRow {
+            table,
+            row,
+            field: "altitude_m",
+            reason,
+        });
+    }
+    Ok(())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -97,5 +133,33 @@ mod tests {
         assert!(check_non_negative("x", 0.0).is_ok());
         assert!(check_non_negative("x", f64::NAN).is_err());
         assert!(check_finite("x", f64::INFINITY).is_err());
+    }
+
+    #[test]
+    fn table_altitudes_name_the_first_bad_row() {
+        let check = |a: &[f64]| check_table_altitudes("wind table", a, |&h| h);
+        assert!(check(&[0.0, 1.0, 5.0]).is_ok());
+        assert!(matches!(
+            check(&[0.0]).unwrap_err(),
+            EnvError::TooFewRows {
+                rows: 1,
+                min: 2,
+                ..
+            }
+        ));
+        let e = check(&[0.0, 2.0, f64::NAN, 1.0]).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                EnvError::InvalidRow {
+                    row: 2,
+                    field: "altitude_m",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        let e = check(&[0.0, 2.0, 2.0]).unwrap_err().to_string();
+        assert!(e.contains("row 2") && e.contains("(2 <= 2)"), "{e}");
     }
 }

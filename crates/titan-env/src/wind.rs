@@ -6,7 +6,7 @@
 
 use nalgebra::Vector3;
 
-use crate::error::{EnvError, check_finite, check_positive};
+use crate::error::{EnvError, check_finite, check_positive, check_table_altitudes};
 
 /// A mean wind field that depends on altitude only.
 ///
@@ -133,13 +133,7 @@ impl TabulatedWind {
     /// Builds a table from `rows`: at least 2, strictly increasing finite `altitude_m`, finite
     /// winds. Errors name the 0-based row and the field.
     pub fn new(rows: Vec<WindRow>) -> Result<Self, EnvError> {
-        if rows.len() < 2 {
-            return Err(EnvError::TooFewRows {
-                table: WIND_TABLE,
-                rows: rows.len(),
-                min: 2,
-            });
-        }
+        check_table_altitudes(WIND_TABLE, &rows, |r| r.altitude_m)?;
         let err = |row, field, reason| EnvError::InvalidRow {
             table: WIND_TABLE,
             row,
@@ -147,24 +141,6 @@ impl TabulatedWind {
             reason,
         };
         for (i, r) in rows.iter().enumerate() {
-            if !r.altitude_m.is_finite() {
-                return Err(err(
-                    i,
-                    "altitude_m",
-                    format!("must be finite, got {}", r.altitude_m),
-                ));
-            }
-            if i > 0 && r.altitude_m <= rows[i - 1].altitude_m {
-                return Err(err(
-                    i,
-                    "altitude_m",
-                    format!(
-                        "must be strictly greater than the previous row's ({} <= {})",
-                        r.altitude_m,
-                        rows[i - 1].altitude_m
-                    ),
-                ));
-            }
             if !r.north_m_s.is_finite() {
                 return Err(err(
                     i,
