@@ -1,7 +1,7 @@
 //! The 6-DOF right-hand side written once for one vehicle (`f64`) or several in SIMD lanes.
 //!
 //! On a core shared with another tenant's hyperthread the derivative is throughput-bound, and
-//! packed operations run at the scalar rate (docs/ARCHITECTURE.md, timing on a shared machine):
+//! packed operations run at the scalar rate (docs/PERFORMANCE.md, the host):
 //! two vehicles in the lanes of [`F64x2`] cost about what one costs alone, and four in
 //! [`F64x4`] (in code compiled for AVX2, one 256-bit register per value) less than two
 //! alone. [`derivative`] is
