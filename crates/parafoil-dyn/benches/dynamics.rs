@@ -366,6 +366,34 @@ fn rk4_step_titan_env_perturbed_full_sampling(bencher: divan::Bencher) {
     );
 }
 
+/// Not titan-sim code: a probe of the host's state, to read the other benches by. Eight
+/// independent chains of 125 scalar multiplies (`mulsd`, 1000 in all). A core of this VM's
+/// generation (two FP ports, 4-cycle latency) completes two per cycle when its other
+/// hyperthread is idle, ~130 ns at 3.9 GHz; a busy co-tenant there halves the rate
+/// (docs/PERFORMANCE.md, the host).
+#[cfg(target_arch = "x86_64")]
+#[divan::bench(sample_count = 200, sample_size = 500)]
+fn host_fp_canary(bencher: divan::Bencher) {
+    bencher.bench_local(|| {
+        let mut x = black_box([1.0_f64; 8]);
+        let m = black_box(1.000_000_000_1_f64);
+        for _ in 0..125 {
+            // SAFETY: register-only multiplies, no memory access or flags.
+            unsafe {
+                std::arch::asm!(
+                    "mulsd {0}, {m}", "mulsd {1}, {m}", "mulsd {2}, {m}", "mulsd {3}, {m}",
+                    "mulsd {4}, {m}", "mulsd {5}, {m}", "mulsd {6}, {m}", "mulsd {7}, {m}",
+                    inout(xmm_reg) x[0], inout(xmm_reg) x[1], inout(xmm_reg) x[2],
+                    inout(xmm_reg) x[3], inout(xmm_reg) x[4], inout(xmm_reg) x[5],
+                    inout(xmm_reg) x[6], inout(xmm_reg) x[7], m = in(xmm_reg) m,
+                    options(pure, nomem, nostack),
+                );
+            }
+        }
+        x
+    });
+}
+
 /// One period of the scenario files' default 10 Hz GNC, s: the plain step between two ticks.
 const SCENARIO_STEP_S: f64 = 0.1;
 
