@@ -291,7 +291,7 @@ fn rk4_across_tick_two_vehicles_in_lanes(bencher: divan::Bencher) {
 #[divan::bench(sample_count = 200, sample_size = 500)]
 fn rk4_across_tick_four_vehicles_in_lanes_avx2(bencher: divan::Bencher) {
     use parafoil_dyn::lane_step::LaneVehicles;
-    use parafoil_dyn::lanes::{F64x4, per_lane};
+    use parafoil_dyn::lanes::F64x4;
     if !std::is_x86_feature_detected!("avx2") {
         return;
     }
@@ -319,12 +319,17 @@ fn rk4_across_tick_four_vehicles_in_lanes_avx2(bencher: divan::Bencher) {
         c1: &[Controls; 4],
         c2: &[Controls; 4],
     ) -> [parafoil_dyn::SixDofState; 4] {
-        // per_lane as the batches build their arrays (array::map is not inlined there).
-        let origin = view.around(12.34, &s[0].position_ned_m);
-        let around: [_; 4] = per_lane(origin, |i| view.around(12.34, &s[i].position_ned_m));
+        // Lane 0 seeds the arrays, as in the batches (array::map is not inlined there).
+        let mut around = [view.around(12.34, &s[0].position_ned_m); 4];
+        for i in 1..4 {
+            around[i] = view.around(12.34, &s[i].position_ned_m);
+        }
         let sample =
             |i: usize| around[i].sample(12.34, &s[i].position_ned_m, &s[i].velocity_ned_m_s());
-        let first: [EnvSample; 4] = per_lane(sample(0), sample);
+        let mut first = [sample(0); 4];
+        for (i, f) in first.iter_mut().enumerate().skip(1) {
+            *f = sample(i);
+        }
         let half = batch
             .begin_across_tick(
                 [model; 4],

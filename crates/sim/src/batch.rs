@@ -187,9 +187,13 @@ fn attached<'a, const N: usize>(
     flights: &'a [&mut Flight<'_, '_, ()>; N],
     t_s: impl Fn(usize) -> f64,
 ) -> [LocalEnv<'a>; N] {
-    per_lane(starts[0].0.attach(&flights[0].perturbation, t_s(0)), |i| {
-        starts[i].0.attach(&flights[i].perturbation, t_s(i))
-    })
+    // Lane 0 seeds the array and is not attached a second time.
+    let attach = |i: usize| starts[i].0.attach(&flights[i].perturbation, t_s(i));
+    let mut out = [attach(0); N];
+    for (i, o) in out.iter_mut().enumerate().skip(1) {
+        *o = attach(i);
+    }
+    out
 }
 
 /// The end of one run's step: touchdown, divergence or timeout, as [`Flight::advance`] ends.
