@@ -60,6 +60,16 @@
 //! vehicle is mirror-symmetric about its x-z plane, so the factor is two 3x3 L D L^T blocks,
 //! [`crate::spd6`]); [`SixDof::kinetic_energy_j`] and [`SixDof::momentum_ned`] use the full 6x6
 //! matrices instead, so the conservation tests compare two independent codings.
+//!
+//! # Instruction sets
+//!
+//! On x86-64 the stepping functions ([`SixDof::step`], [`SixDof::step_from`],
+//! [`SixDof::begin_across_tick`], [`AcrossTick::finish`]) run a copy of themselves compiled for
+//! AVX2 where the CPU has it (checked at run time). It performs the same operations, without
+//! FMA, so every result rounds as in the baseline SSE2 build, bit for bit. What changes is the
+//! encoding: SSE2's two-operand instructions overwrite a source, so the baseline step spends a
+//! third of its instructions on register copies (`movapd`); AVX's three-operand forms need
+//! none. Measured: 5-10% per step (docs/PERFORMANCE.md).
 
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3, Vector6};
 use titan_env::{EnvSample, EnvSampler};
@@ -69,7 +79,7 @@ use crate::aero::{AeroOutput, aerodynamics_with};
 use crate::error::DynError;
 use crate::lanes::{self, EnvLanes, M3, MassLanes, MassModel, StageLanes, VehicleLanes};
 use crate::params::VehicleParams;
-use crate::rk4::{Integrable, rk4_step_from};
+use crate::rk4::Integrable;
 use crate::spd6::MassFactor;
 use crate::symmetric::XzTensor;
 use crate::vehicle::Vehicle;
@@ -565,6 +575,37 @@ impl SixDof {
         dt_s: f64,
         env: &E,
     ) -> SixDofState {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2, checked just above.
+            return unsafe { self.step_avx2(state, command, t_s, dt_s, env) };
+        }
+        self.step_portable(state, command, t_s, dt_s, env)
+    }
+
+    /// [`SixDof::step`] compiled for AVX2 (module docs, "Instruction sets").
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn step_avx2<E: EnvSampler + ?Sized>(
+        &self,
+        state: &SixDofState,
+        command: &Controls,
+        t_s: f64,
+        dt_s: f64,
+        env: &E,
+    ) -> SixDofState {
+        self.step_portable(state, command, t_s, dt_s, env)
+    }
+
+    #[inline(always)]
+    fn step_portable<E: EnvSampler + ?Sized>(
+        &self,
+        state: &SixDofState,
+        command: &Controls,
+        t_s: f64,
+        dt_s: f64,
+        env: &E,
+    ) -> SixDofState {
         let r0 = rotation_body_to_ned(state.attitude.quaternion());
         let first = env.sample(
             t_s,
@@ -578,6 +619,39 @@ impl SixDof {
     /// `first` must be `env.sample(t_s, &state.position_ned_m, &state.velocity_ned_m_s())`
     /// (a loop that already sampled there, e.g. for its sensors, saves one sample per step).
     pub fn step_from<E: EnvSampler + ?Sized>(
+        &self,
+        state: &SixDofState,
+        command: &Controls,
+        t_s: f64,
+        dt_s: f64,
+        env: &E,
+        first: &EnvSample,
+    ) -> SixDofState {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2, checked just above.
+            return unsafe { self.step_from_avx2(state, command, t_s, dt_s, env, first) };
+        }
+        self.step_from_portable(state, command, t_s, dt_s, env, first)
+    }
+
+    /// [`SixDof::step_from`] compiled for AVX2 (module docs, "Instruction sets").
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn step_from_avx2<E: EnvSampler + ?Sized>(
+        &self,
+        state: &SixDofState,
+        command: &Controls,
+        t_s: f64,
+        dt_s: f64,
+        env: &E,
+        first: &EnvSample,
+    ) -> SixDofState {
+        self.step_from_portable(state, command, t_s, dt_s, env, first)
+    }
+
+    #[inline(always)]
+    fn step_from_portable<E: EnvSampler + ?Sized>(
         &self,
         state: &SixDofState,
         command: &Controls,
@@ -638,6 +712,41 @@ impl SixDof {
     /// forcing whose pieces meet at the midpoint (turbulence sampled at the GNC period), RK4's
     /// weights then integrate each piece's slope over its own half exactly.
     pub fn begin_across_tick<E: EnvSampler + ?Sized>(
+        &self,
+        state: &SixDofState,
+        command: &Controls,
+        t_s: f64,
+        dt_s: f64,
+        first_half: &E,
+        first: &EnvSample,
+    ) -> Option<AcrossTick> {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2, checked just above.
+            return unsafe {
+                self.begin_across_tick_avx2(state, command, t_s, dt_s, first_half, first)
+            };
+        }
+        self.begin_across_tick_portable(state, command, t_s, dt_s, first_half, first)
+    }
+
+    /// [`SixDof::begin_across_tick`] compiled for AVX2 (module docs, "Instruction sets").
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn begin_across_tick_avx2<E: EnvSampler + ?Sized>(
+        &self,
+        state: &SixDofState,
+        command: &Controls,
+        t_s: f64,
+        dt_s: f64,
+        first_half: &E,
+        first: &EnvSample,
+    ) -> Option<AcrossTick> {
+        self.begin_across_tick_portable(state, command, t_s, dt_s, first_half, first)
+    }
+
+    #[inline(always)]
+    fn begin_across_tick_portable<E: EnvSampler + ?Sized>(
         &self,
         state: &SixDofState,
         command: &Controls,
@@ -707,12 +816,24 @@ impl SixDof {
         let decay = self.decay(dt_s);
         let d_end = actuator.advance_with_decay(&d_start, command, dt_s, decay);
         let inv_dt = if dt_s != 0.0 { 1.0 / dt_s } else { 0.0 };
+        let deflection_at = |t: f64| d_start.lerp(&d_end, (t - t_s) * inv_dt);
+        // rk4::rk4_step_from's stages, written out so that they inline into the AVX2 copy
+        // (module docs, "Instruction sets") instead of calling baseline code.
         let kin = Kin::of(state);
+        let half = 0.5 * dt_s;
+        let (t_mid, t_end) = (t_s + half, t_s + dt_s);
+        let d_mid = deflection_at(t_mid);
         let k1 = self.eval(&kin, &r0, &d_start, &first, &mass);
-        let next = rk4_step_from(&kin, t_s, dt_s, &k1, |t, k| {
-            let deflection = d_start.lerp(&d_end, (t - t_s) * inv_dt);
-            self.stage(k, t, &deflection, env, &mass)
-        });
+        let k2 = self.stage(&kin.advance(&k1, half), t_mid, &d_mid, env, &mass);
+        let k3 = self.stage(&kin.advance(&k2, half), t_mid, &d_mid, env, &mass);
+        let k4 = self.stage(
+            &kin.advance(&k3, dt_s),
+            t_end,
+            &deflection_at(t_end),
+            env,
+            &mass,
+        );
+        let next = kin.rk4_combine(&k1, &k2, &k3, &k4, dt_s).renormalize();
         next.with(d_end)
     }
 
@@ -794,6 +915,33 @@ impl AcrossTick {
     /// deflection) held over the second half and the environment `second_half` for the last
     /// two stages.
     pub fn finish<E: EnvSampler + ?Sized>(
+        self,
+        model: &SixDof,
+        second_half: &E,
+        command: &Controls,
+    ) -> SixDofState {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2, checked just above.
+            return unsafe { self.finish_avx2(model, second_half, command) };
+        }
+        self.finish_portable(model, second_half, command)
+    }
+
+    /// [`AcrossTick::finish`] compiled for AVX2 (module docs, "Instruction sets").
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn finish_avx2<E: EnvSampler + ?Sized>(
+        self,
+        model: &SixDof,
+        second_half: &E,
+        command: &Controls,
+    ) -> SixDofState {
+        self.finish_portable(model, second_half, command)
+    }
+
+    #[inline(always)]
+    fn finish_portable<E: EnvSampler + ?Sized>(
         self,
         model: &SixDof,
         second_half: &E,
@@ -899,5 +1047,74 @@ mod tests {
         assert!((d.generalized_acceleration() - expected).norm() < 1e-12);
         // Heave: dw/dt < g because the apparent mass C cos^2(mu) ~ 9.8 kg resists.
         assert!(d.velocity_rate_body_m_s2.z < g && d.velocity_rate_body_m_s2.z > 0.9 * g);
+    }
+
+    fn bits(s: &SixDofState) -> Vec<u64> {
+        let q = s.attitude.quaternion();
+        s.position_ned_m
+            .iter()
+            .chain(s.velocity_body_m_s.iter())
+            .chain([q.i, q.j, q.k, q.w].iter())
+            .chain(s.rates_body_rad_s.iter())
+            .chain([s.deflection.delta_a, s.deflection.delta_s].iter())
+            .map(|x| x.to_bits())
+            .collect()
+    }
+
+    /// The public stepping functions (the AVX2 copies where the CPU has them, module docs
+    /// "Instruction sets") against their baseline bodies, bit for bit, over a turning, braking
+    /// descent in titan-env's nominal environment (density, gravity and wind vary along it).
+    /// Without AVX2 both sides run the same code.
+    #[test]
+    fn dispatched_steps_give_the_baseline_bits() {
+        let model = SixDof::new(&VehicleParams::default()).unwrap();
+        let env = titan_env::Environment::nominal();
+        let view = env.sampler(None);
+        let mut s = SixDofState::from_euler(
+            Vector3::new(0.0, 0.0, -10_000.0),
+            Vector3::new(6.0, 0.0, 3.0),
+            0.0,
+            0.0,
+            0.0,
+        );
+        let dt = DEFAULT_STEP_S;
+        for i in 0..300 {
+            let t = i as f64 * dt;
+            let cmd = Controls::new(if i % 100 < 50 { 0.4 } else { -0.2 }, 0.1 * (i % 3) as f64);
+            let first = view.sample(t, &s.position_ned_m, &s.velocity_ned_m_s());
+            let stepped = model.step(&s, &cmd, t, dt, &view);
+            assert_eq!(
+                bits(&stepped),
+                bits(&model.step_portable(&s, &cmd, t, dt, &view)),
+                "step {i}"
+            );
+            assert_eq!(
+                bits(&model.step_from(&s, &cmd, t, dt, &view, &first)),
+                bits(&model.step_from_portable(&s, &cmd, t, dt, &view, &first)),
+                "step_from {i}"
+            );
+            let half = model
+                .begin_across_tick(&s, &cmd, t, dt, &view, &first)
+                .unwrap();
+            let baseline = model
+                .begin_across_tick_portable(&s, &cmd, t, dt, &view, &first)
+                .unwrap();
+            assert_eq!(
+                bits(&half.midpoint()),
+                bits(&baseline.midpoint()),
+                "mid {i}"
+            );
+            let second = Controls::new(-cmd.delta_a, cmd.delta_s);
+            assert_eq!(
+                bits(&half.finish(&model, &view, &second)),
+                bits(&baseline.finish_portable(&model, &view, &second)),
+                "finish {i}"
+            );
+            s = stepped;
+        }
+        assert!(
+            s.is_finite() && s.position_ned_m.z > -10_000.0 + 50.0,
+            "{s:?}"
+        );
     }
 }
