@@ -69,7 +69,7 @@
 //! FMA, so every result rounds as in the baseline SSE2 build, bit for bit. What changes is the
 //! encoding: SSE2's two-operand instructions overwrite a source, so the baseline step spends a
 //! third of its instructions on register copies (`movapd`); AVX's three-operand forms need
-//! none. Measured: 5-10% per step (docs/PERFORMANCE.md).
+//! none. Measured: 10-19% per step in the host's fast state (docs/PERFORMANCE.md).
 
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3, Vector6};
 use titan_env::{EnvSample, EnvSampler};
