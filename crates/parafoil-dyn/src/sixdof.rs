@@ -67,9 +67,10 @@
 //! [`SixDof::begin_across_tick`], [`AcrossTick::finish`]) run a copy of themselves compiled for
 //! AVX2 where the CPU has it (checked at run time). It performs the same operations, without
 //! FMA, so every result rounds as in the baseline SSE2 build, bit for bit. What changes is the
-//! encoding: SSE2's two-operand instructions overwrite a source, so the baseline step spends a
-//! third of its instructions on register copies (`movapd`); AVX's three-operand forms need
-//! none. Measured: 10-19% per step in the host's fast state (docs/PERFORMANCE.md).
+//! encoding: SSE2's two-operand instructions overwrite a source, so the baseline stages copy
+//! registers before many operations (434 register-to-register `movapd` among their 3608
+//! instructions); AVX's three-operand forms need no copies. Measured: 10-19% per step in the
+//! host's fast state (docs/PERFORMANCE.md).
 
 use nalgebra::{Matrix3, Quaternion, UnitQuaternion, Vector3, Vector6};
 use titan_env::{EnvSample, EnvSampler};
