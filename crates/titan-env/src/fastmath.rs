@@ -100,7 +100,7 @@ pub const ATAN_Q: [f64; 5] = [
 
 /// Arc tangent, rad, to within 2 ulp: Moshier's Cephes `atan` (range reduction at tan(3 pi/8)
 /// and 0.66, then a degree 4/5 rational approximation in x^2). Inlined: the 6-DOF
-/// derivative calls it twice per stage, where the libm call costs about twice as much.
+/// derivative calls it twice per stage, where a libm call would spill the caller's registers.
 #[inline]
 pub fn atan(x: f64) -> f64 {
     const T3P8: f64 = 2.414_213_562_373_095; // tan(3 pi / 8)

@@ -1,22 +1,25 @@
 //! Compares the built-in Huygens tables and the exponential fit against the HASI PDS product
 //! HASI_L4_ATMO_PROFILE_DESCEN (data set HP-SSA-HASI-2-3-4-MISSION-V1.1) and the DWE product
-//! ZONALWIND. Skips with a message when the shared data folder is absent.
+//! ZONALWIND, read from the repository's copy in `data/huygens/`. A missing file fails the
+//! test: without the data nothing here is checked.
 
 use std::path::PathBuf;
 
 use titan_env::{Atmosphere, Exponential, TabulatedAtmosphere, TabulatedWind, WindField};
 
-fn data_dir() -> Option<PathBuf> {
-    let dir = PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/data/huygens"
-    ));
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        println!("skipping: Huygens PDS data not found at {}", dir.display());
-        None
-    }
+/// The repository's copy of the Huygens PDS products.
+const DATA_DIR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/huygens");
+
+/// The text of `file` in [`DATA_DIR`]; panics with the path if it cannot be read.
+fn read_data(file: &str) -> String {
+    let path = PathBuf::from(DATA_DIR).join(file);
+    std::fs::read_to_string(&path).unwrap_or_else(|e| {
+        panic!(
+            "Huygens PDS file {} cannot be read ({e}); it ships with the repository in \
+             data/huygens/ (see data/huygens/README.md)",
+            path.display()
+        )
+    })
 }
 
 /// One HASI descent sample: altitude m, pressure Pa, temperature K, density kg/m^3.
@@ -29,8 +32,8 @@ struct HasiRow {
 
 /// Reads the `;`-separated HASI descent table (columns per the .LBL: time ms; altitude m;
 /// pressure Pa; temperature K; density kg/m^3), sorted by increasing altitude.
-fn read_hasi(dir: &std::path::Path) -> Vec<HasiRow> {
-    let text = std::fs::read_to_string(dir.join("HASI_L4_ATMO_PROFILE_DESCEN.TAB")).unwrap();
+fn read_hasi() -> Vec<HasiRow> {
+    let text = read_data("HASI_L4_ATMO_PROFILE_DESCEN.TAB");
     let mut rows: Vec<HasiRow> = text
         .lines()
         .filter(|l| !l.trim().is_empty())
@@ -58,8 +61,7 @@ fn nearest(rows: &[HasiRow], alt_m: f64) -> &HasiRow {
 
 #[test]
 fn builtin_table_interpolates_within_3_percent_of_hasi() {
-    let Some(dir) = data_dir() else { return };
-    let hasi = read_hasi(&dir);
+    let hasi = read_hasi();
     let table = TabulatedAtmosphere::huygens();
     // Between the tabulated rows: log-linear interpolation of density and pressure versus the
     // measured profile (3%, the brief's tolerance; the actual gaps are ~1-2%). Not across the
@@ -91,8 +93,7 @@ fn builtin_table_interpolates_within_3_percent_of_hasi() {
 
 #[test]
 fn builtin_rows_match_hasi_samples() {
-    let Some(dir) = data_dir() else { return };
-    let hasi = read_hasi(&dir);
+    let hasi = read_hasi();
     // Each built-in row against the nearest HASI sample (within ~150 m of the row altitude):
     // density and pressure within 1%, temperature within 0.5 K. PHYSICS.md rounds to 4 digits.
     for r in TabulatedAtmosphere::huygens().rows() {
@@ -118,8 +119,7 @@ fn builtin_rows_match_hasi_samples() {
 
 #[test]
 fn exponential_within_11_percent_of_hasi_to_45_km() {
-    let Some(dir) = data_dir() else { return };
-    let hasi = read_hasi(&dir);
+    let hasi = read_hasi();
     // PHYSICS.md section 4: "within about 11% of Huygens up to 45 km" (max 10.9% near 19 km).
     let m = Exponential::default();
     let mut checked = 0;
@@ -136,9 +136,8 @@ fn exponential_within_11_percent_of_hasi_to_45_km() {
 
 #[test]
 fn huygens_zonal_table_matches_dwe_product() {
-    let Some(dir) = data_dir() else { return };
     // ZONALWIND.TAB: UTC, altitude km, zonal wind m/s (+east), systematic error m/s.
-    let text = std::fs::read_to_string(dir.join("ZONALWIND.TAB")).unwrap();
+    let text = read_data("ZONALWIND.TAB");
     let samples: Vec<(f64, f64)> = text
         .lines()
         .filter_map(|l| {
