@@ -97,24 +97,25 @@ fn derivative_two_vehicles(bencher: divan::Bencher) {
     });
 }
 
-/// The same two derivatives in the lanes of one `F64x2` ([`parafoil_dyn::lanes`]), with the
+/// The same two derivatives in the lanes of one `F64x2` ([`parafoil_dyn::real`]), with the
 /// packing of each stage's state and environment: the per-stage cost when Monte Carlo runs
 /// are stepped in pairs (the vehicle constants pack once per pair, the mass data once per
 /// step).
 #[divan::bench(sample_count = 200, sample_size = 500)]
 fn derivative_two_vehicles_in_lanes(bencher: divan::Bencher) {
-    use parafoil_dyn::lanes::{
-        self, EnvLanes, F64x2, MassLanes, StageLanes, VehicleLanes, rotation_body_to_ned,
-    };
+    use parafoil_dyn::equations::{self, StageEnv, StageState, rotation_body_to_ned};
+    use parafoil_dyn::mass_matrix::MassAtDensity;
+    use parafoil_dyn::real::F64x2;
+    use parafoil_dyn::vehicle_constants::VehicleConstants;
     let (model, s, e, m) = two_vehicles();
-    let veh = VehicleLanes::<F64x2>::pack(|_| model.vehicle_lanes());
-    let mass = MassLanes::<F64x2>::pack(|i| m[i].lanes());
+    let veh = VehicleConstants::<F64x2>::pack(|_| model.constants());
+    let mass = MassAtDensity::<F64x2>::pack(|i| m[i].parts());
     bencher.bench_local(|| {
         let (s, e) = black_box((&s, &e));
-        let stage = StageLanes::<F64x2>::pack(|i| StageLanes::of(&s[i], &s[i].deflection));
+        let stage = StageState::<F64x2>::pack(|i| StageState::of(&s[i], &s[i].deflection));
         let r = rotation_body_to_ned(&stage.quat);
-        let env = EnvLanes::<F64x2>::pack(|i| EnvLanes::from(&e[i]));
-        lanes::derivative(black_box(&veh), &stage, &r, &env, black_box(&mass))
+        let env = StageEnv::<F64x2>::pack(|i| StageEnv::from(&e[i]));
+        equations::derivative(black_box(&veh), &stage, &r, &env, black_box(&mass))
     });
 }
 
@@ -244,18 +245,18 @@ fn rk4_across_tick_two_vehicles(bencher: divan::Bencher) {
     });
 }
 
-/// The same two steps in the lanes of one `F64x2` ([`parafoil_dyn::lane_step`]): stage
+/// The same two steps in the lanes of one `F64x2` ([`parafoil_dyn::stepper`]): stage
 /// states, derivatives and the RK4 combination in lanes, the environment sampled per lane.
 #[divan::bench(sample_count = 200, sample_size = 500)]
 fn rk4_across_tick_two_vehicles_in_lanes(bencher: divan::Bencher) {
-    use parafoil_dyn::lane_step::LaneVehicles;
-    use parafoil_dyn::lanes::F64x2;
+    use parafoil_dyn::VehicleBatch;
+    use parafoil_dyn::real::F64x2;
     let env = titan_env::Environment::nominal();
     let pert = default_perturbation();
     let view = env.sampler(Some(&pert));
     let (model, s, _, _) = two_vehicles();
     let model = model.with_step_s(SCENARIO_STEP_S);
-    let batch = LaneVehicles::<F64x2, 2>::new([&model, &model]);
+    let batch = VehicleBatch::<F64x2, 2>::new([&model, &model]);
     let (c1, c2) = ([Controls::new(0.3, 0.1); 2], [Controls::new(0.25, 0.1); 2]);
     bencher.bench_local(|| {
         let s = black_box(&s);
@@ -290,8 +291,8 @@ fn rk4_across_tick_two_vehicles_in_lanes(bencher: divan::Bencher) {
 #[cfg(target_arch = "x86_64")]
 #[divan::bench(sample_count = 200, sample_size = 500)]
 fn rk4_across_tick_four_vehicles_in_lanes_avx2(bencher: divan::Bencher) {
-    use parafoil_dyn::lane_step::LaneVehicles;
-    use parafoil_dyn::lanes::F64x4;
+    use parafoil_dyn::VehicleBatch;
+    use parafoil_dyn::real::F64x4;
     if !std::is_x86_feature_detected!("avx2") {
         return;
     }
@@ -306,13 +307,13 @@ fn rk4_across_tick_four_vehicles_in_lanes_avx2(bencher: divan::Bencher) {
     d.position_ned_m.y -= 400.0;
     d.velocity_body_m_s *= 0.95;
     let s = [a, b, c, d];
-    let batch = LaneVehicles::<F64x4, 4>::new([&model; 4]);
+    let batch = VehicleBatch::<F64x4, 4>::new([&model; 4]);
     let (c1, c2) = ([Controls::new(0.3, 0.1); 4], [Controls::new(0.25, 0.1); 4]);
 
     /// The steps, compiled for AVX2 (no FMA: the scalar code's rounding).
     #[target_feature(enable = "avx2")]
     fn steps(
-        batch: &LaneVehicles<F64x4, 4>,
+        batch: &VehicleBatch<F64x4, 4>,
         model: &SixDof,
         view: &titan_env::EnvView<'_>,
         s: &[parafoil_dyn::SixDofState; 4],

@@ -25,9 +25,10 @@
 use nalgebra::Vector3;
 
 use crate::actuator::Controls;
-use crate::lanes::VehicleLanes;
+use crate::real::{Real, V3};
 use crate::symmetric::{cross_z, z_cross};
 use crate::vehicle::Vehicle;
+use crate::vehicle_constants::VehicleConstants;
 
 /// Below this canopy airspeed (m/s) the canopy coefficients are undefined and the aerodynamic
 /// force is taken as zero (it is O(V^2) anyway).
@@ -69,7 +70,7 @@ pub fn aerodynamics(
     density_kg_m3: f64,
 ) -> AeroOutput {
     aerodynamics_with(
-        &VehicleLanes::of(vehicle),
+        &VehicleConstants::of(vehicle),
         v_rel_body_m_s,
         rates_body_rad_s,
         deflection,
@@ -77,11 +78,11 @@ pub fn aerodynamics(
     )
 }
 
-/// [`aerodynamics`] from a vehicle's constants as [`crate::lanes::aero`] reads them (which
+/// [`aerodynamics`] from a vehicle's constants as [`loads`] reads them (which
 /// [`crate::SixDof`] keeps, so its per-sample loads do not rebuild them).
 #[inline]
 pub(crate) fn aerodynamics_with(
-    veh: &VehicleLanes<f64>,
+    veh: &VehicleConstants<f64>,
     v_rel_body_m_s: &Vector3<f64>,
     rates_body_rad_s: &Vector3<f64>,
     deflection: &Controls,
@@ -89,7 +90,7 @@ pub(crate) fn aerodynamics_with(
 ) -> AeroOutput {
     let v_k = v_rel_body_m_s + cross_z(rates_body_rad_s, veh.z_canopy);
     let v_p = v_rel_body_m_s + cross_z(rates_body_rad_s, veh.z_payload);
-    let a = crate::lanes::aero(
+    let a = loads(
         veh,
         &v_k.into(),
         &v_p.into(),
@@ -114,6 +115,101 @@ pub(crate) fn aerodynamics_with(
         alpha_rad: a.alpha,
         beta_rad: a.beta,
         dynamic_pressure_pa: a.qbar,
+    }
+}
+
+/// Canopy and payload loads and air data, per lane ([`crate::AeroOutput`]'s parts).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AeroLoads<T> {
+    /// Canopy force, body frame, N.
+    pub canopy_force: V3<T>,
+    /// Canopy moment about its centroid, body frame, N m.
+    pub canopy_moment: V3<T>,
+    /// Payload drag, body frame, N.
+    pub payload_force: V3<T>,
+    /// Canopy airspeed, m/s.
+    pub airspeed: T,
+    /// Angle of attack, rad.
+    pub alpha: T,
+    /// Sideslip, rad.
+    pub beta: T,
+    /// Dynamic pressure, Pa.
+    pub qbar: T,
+}
+
+/// The canopy and payload loads (paper eq. 6 and the payload drag above) from the
+/// canopy-centroid and payload-centre air velocities `v_k`, `v_p` (m/s, body frame), rates `w` (rad/s), deflections and density.
+#[inline(always)]
+pub fn loads<T: Real>(
+    veh: &VehicleConstants<T>,
+    v_k: &V3<T>,
+    v_p: &V3<T>,
+    w: &V3<T>,
+    deflection: &[T; 2],
+    rho: T,
+) -> AeroLoads<T> {
+    let c = T::splat;
+    let k = &veh.k;
+    let [delta_a, delta_s] = *deflection;
+    let (cmu, smu) = (veh.cos_mu, veh.sin_mu);
+    // Canopy frame = body frame rotated by mu about y: x_c = T^T x_b.
+    let vc = V3::new(cmu * v_k.x - smu * v_k.z, v_k.y, smu * v_k.x + cmu * v_k.z);
+    let wc = V3::new(cmu * w.x - smu * w.z, w.y, smu * w.x + cmu * w.z);
+    let v2 = vc.x * vc.x + vc.y * vc.y + vc.z * vc.z;
+    let airspeed = v2.sqrt();
+    let zero = V3::zero();
+    let (canopy_force, canopy_moment, alpha, beta, qbar) = if airspeed.any_gt(MIN_AIRSPEED_M_S) {
+        let inv_v = c(1.0) / airspeed;
+        let alpha = T::alpha(vc.z, vc.x);
+        // beta = atan(v_c / sqrt(u_c^2 + w_c^2)) (= asin(v_c / V), without the libm call).
+        let beta = (vc.y / (vc.x * vc.x + vc.z * vc.z).sqrt()).atan();
+        let qbar = c(0.5) * rho * v2;
+        let qs = qbar * veh.area;
+        let (b, ch) = (veh.span, veh.chord);
+        let cl = k[0] + k[1] * alpha + k[2] * delta_s;
+        let cd = veh.cd_base + k[3] * alpha * alpha + k[4] * delta_s;
+        let cy = k[5] * beta;
+        let fx = (-cd * vc.x + cl * vc.z) * inv_v * qs;
+        let fy = cy * qs;
+        let fz = (-cd * vc.z - cl * vc.x) * inv_v * qs;
+        let hb = c(0.5) * b * inv_v;
+        let hc = c(0.5) * ch * inv_v;
+        let c_roll = k[6] * beta + hb * (k[7] * wc.x + k[8] * wc.z) + k[9] * delta_a;
+        let c_pitch = k[10] + k[11] * alpha + hc * k[12] * wc.y;
+        let c_yaw = k[13] * beta + hb * (k[14] * wc.x + k[15] * wc.z) + k[16] * delta_a;
+        let (mx, my, mz) = (b * c_roll * qs, ch * c_pitch * qs, b * c_yaw * qs);
+        let force = V3::new(cmu * fx + smu * fz, fy, -smu * fx + cmu * fz);
+        let moment = V3::new(cmu * mx + smu * mz, my, -smu * mx + cmu * mz);
+        if T::LANES == 1 {
+            (force, moment, alpha, beta, qbar)
+        } else {
+            // A lane at rest has no canopy loads (the coefficients are undefined there).
+            let keep = |x: T| T::select_gt(airspeed, MIN_AIRSPEED_M_S, x, c(0.0));
+            let keep3 = |v: V3<T>| V3::new(keep(v.x), keep(v.y), keep(v.z));
+            (
+                keep3(force),
+                keep3(moment),
+                keep(alpha),
+                keep(beta),
+                keep(qbar),
+            )
+        }
+    } else {
+        (zero, zero, c(0.0), c(0.0), c(0.0))
+    };
+    // Payload: -1/2 rho C_D (projected area x V) v_P, with area x V = |v_P| . face areas.
+    let abs = |x: T| T::from_lanes(|i| x.lane(i).abs());
+    let af = &veh.payload_area_factors;
+    let area_times_speed = abs(v_p.x) * af.x + abs(v_p.y) * af.y + abs(v_p.z) * af.z;
+    let payload_force = v_p.scale(c(-0.5) * rho * veh.payload_cd * area_times_speed);
+    AeroLoads {
+        canopy_force,
+        canopy_moment,
+        payload_force,
+        airspeed,
+        alpha,
+        beta,
+        qbar,
     }
 }
 

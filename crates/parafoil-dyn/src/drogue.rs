@@ -133,6 +133,7 @@ pub struct DrogueDerivative {
 }
 
 impl crate::rk4::Integrable for DrogueState {
+    type Real = f64;
     type Derivative = DrogueDerivative;
 
     #[inline]

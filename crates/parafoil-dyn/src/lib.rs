@@ -2,7 +2,7 @@
 //! aerodynamics, 6-DOF equations of motion, RK4 integration, trim and linearisation.
 //!
 //! The model follows the paper's sections 4-7 (Tables 1-4, eqs. 3-7) with the corrections of
-//! PHYSICS.md sections 1-2. Units are SI; angles in radians. Positions and wind are in the NED
+//! docs/physics.md sections 1-2. Units are SI; angles in radians. Positions and wind are in the NED
 //! frame at the target (x north, y east, z down); body axes are forward-right-down with the origin
 //! at the mass centre B of the solid parts.
 //!
@@ -11,8 +11,13 @@
 //!   properties ([`mass`]) and Lissaman & Brown apparent mass ([`apparent_mass`]).
 //! * [`aero`]: paper eq. 6 plus payload drag; [`actuator`]: control sign convention (positive
 //!   `delta_a` turns right), saturation, rate limit and lag.
-//! * [`SixDof`]: momentum-form equations of motion ([`sixdof`] derives them), the derivative
-//!   and the fixed-step RK4 step ([`rk4`]); [`DEFAULT_STEP_S`] is the recommended step.
+//! * [`equations`]: the momentum-form 6-DOF equations of motion with apparent mass (derived
+//!   there), on the mass matrix of [`mass_matrix`] and the constants of [`vehicle_constants`].
+//! * [`SixDof`] ([`sixdof`]): the model and its state; [`rk4`] is the one Runge-Kutta step of
+//!   the crate and [`stepper`] applies it to a batch of vehicles in SIMD lanes, one vehicle
+//!   being the batch of one; [`DEFAULT_STEP_S`] is the recommended step.
+//! * [`real`]: the numeric layer, `f64` or several values in lanes (the only place lanes
+//!   appear).
 //! * [`trim()`] and [`linearize()`]: steady glide or turn and the eigen-modes about it (paper
 //!   section 7).
 //! * [`symmetric`] and [`spd6`]: the vehicle's mirror symmetry about its x-z plane, which the
@@ -51,27 +56,32 @@
 pub mod actuator;
 pub mod aero;
 pub mod apparent_mass;
+pub mod equations;
 pub mod error;
-pub mod lane_step;
-pub mod lanes;
 pub mod linearize;
 pub mod mass;
+pub mod mass_matrix;
 pub mod params;
+pub mod real;
 pub mod rk4;
 pub mod sixdof;
 pub mod spd6;
+pub mod stepper;
 pub mod symmetric;
 pub mod trim;
 pub mod vehicle;
+pub mod vehicle_constants;
 
 pub use actuator::Controls;
 pub use aero::{AeroOutput, aerodynamics};
 pub use apparent_mass::ApparentMassShape;
 pub use error::DynError;
 pub use linearize::{Linearization, Mode, ModeKind, linearize};
+pub use mass_matrix::MassMatrix;
 pub use params::{ActuatorParams, AeroCoefficients, CanopyParams, PayloadParams, VehicleParams};
-pub use rk4::{Integrable, rk4_step, rk4_step_from};
-pub use sixdof::{AcrossTick, DEFAULT_STEP_S, MassMatrix, SixDof, SixDofDerivative, SixDofState};
+pub use rk4::{Integrable, Rk4Midpoint, rk4_step, rk4_step_from};
+pub use sixdof::{AcrossTick, DEFAULT_STEP_S, SixDof, SixDofDerivative, SixDofState};
+pub use stepper::{HalfStep, VehicleBatch};
 pub use trim::{Trim, trim};
 pub use vehicle::Vehicle;
 

@@ -515,20 +515,20 @@ pub fn rk4_step<F>(
 where
     F: FnMut(f64, &Vector3<f64>, &Vector3<f64>) -> EnvSample,
 {
-    let mut f = |t: f64, s: &PointMassState| {
+    crate::rk4::rk4_step(state, t_s, dt_s, |t: f64, s: &PointMassState| {
         let e = env(t, &s.position_ned(), &s.air_velocity_ned());
         derivative(params, s, bank_rad, &e)
-    };
-    let half = 0.5 * dt_s;
-    let k1 = f(t_s, state);
-    let k2 = f(t_s + half, &state.advanced(&k1, half));
-    let k3 = f(t_s + half, &state.advanced(&k2, half));
-    let k4 = f(t_s + dt_s, &state.advanced(&k3, dt_s));
-    state
-        .advanced(&k1, dt_s / 6.0)
-        .advanced(&k2, dt_s / 3.0)
-        .advanced(&k3, dt_s / 3.0)
-        .advanced(&k4, dt_s / 6.0)
+    })
+}
+
+impl crate::rk4::Integrable for PointMassState {
+    type Real = f64;
+    type Derivative = PointMassDerivative;
+
+    #[inline]
+    fn advance(&self, d: &PointMassDerivative, h_s: f64) -> Self {
+        self.advanced(d, h_s)
+    }
 }
 
 #[cfg(test)]

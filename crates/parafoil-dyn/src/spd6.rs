@@ -10,11 +10,11 @@
 
 use nalgebra::{Matrix6, Vector6};
 
-use crate::lanes::Real;
+use crate::real::Real;
 
 /// Square-root-free Cholesky factor L D L^T (unit lower L) of a 3x3 SPD matrix; the
 /// reciprocal pivots are stored so the solve has no division. `T` is `f64`, or a
-/// [`crate::lanes::Real`] type holding the factors of several vehicles.
+/// [`crate::real::Real`] type holding the factors of several vehicles.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Spd3<T = f64> {
     pub(crate) l21: T,
@@ -73,6 +73,19 @@ impl<T: Real> Spd3<T> {
         let x2 = y2 * i2 - self.l32 * x3;
         let x1 = b[0] * i1 - self.l21 * x2 - self.l31 * x3;
         [x1, x2, x3]
+    }
+}
+
+impl<T: Real> Spd3<T> {
+    /// Lane `i` from `one(i)`.
+    #[inline(always)]
+    pub fn pack(one: impl Fn(usize) -> Spd3) -> Self {
+        Self {
+            l21: T::from_lanes(|i| one(i).l21),
+            l31: T::from_lanes(|i| one(i).l31),
+            l32: T::from_lanes(|i| one(i).l32),
+            inv_d: std::array::from_fn(|j| T::from_lanes(|i| one(i).inv_d[j])),
+        }
     }
 }
 

@@ -9,8 +9,10 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use crate::real::{Real, V3};
+
 /// A symmetric 3x3 tensor with only xx, yy, zz and xz (= zx) entries (of one vehicle, or of
-/// several in the lanes of a [`crate::lanes::Real`] type).
+/// several in the lanes of a [`crate::real::Real`] type).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct XzTensor<T = f64> {
     /// xx entry.
@@ -88,6 +90,51 @@ pub fn z_cross(z: f64, v: &Vector3<f64>) -> Vector3<f64> {
 #[inline]
 pub fn cross_z(v: &Vector3<f64>, z: f64) -> Vector3<f64> {
     Vector3::new(v.y * z, -v.x * z, 0.0)
+}
+
+impl<T: Real> XzTensor<T> {
+    /// Lane `i` from `one(i)`.
+    #[inline(always)]
+    pub fn pack(one: impl Fn(usize) -> XzTensor) -> Self {
+        Self {
+            xx: T::from_lanes(|i| one(i).xx),
+            yy: T::from_lanes(|i| one(i).yy),
+            zz: T::from_lanes(|i| one(i).zz),
+            xz: T::from_lanes(|i| one(i).xz),
+        }
+    }
+
+    /// `self * k`, per lane ([`XzTensor::scaled`]'s operations).
+    #[inline(always)]
+    pub(crate) fn scaled_lanes(&self, k: T) -> Self {
+        Self {
+            xx: self.xx * k,
+            yy: self.yy * k,
+            zz: self.zz * k,
+            xz: self.xz * k,
+        }
+    }
+
+    /// `self + other`, per lane ([`XzTensor::plus`]'s operations).
+    #[inline(always)]
+    pub(crate) fn plus_lanes(&self, other: &Self) -> Self {
+        Self {
+            xx: self.xx + other.xx,
+            yy: self.yy + other.yy,
+            zz: self.zz + other.zz,
+            xz: self.xz + other.xz,
+        }
+    }
+
+    /// `self * v`, per lane ([`XzTensor::mul`]'s operations).
+    #[inline(always)]
+    pub(crate) fn mul_lanes(&self, v: &V3<T>) -> V3<T> {
+        V3::new(
+            self.xx * v.x + self.xz * v.z,
+            self.yy * v.y,
+            self.xz * v.x + self.zz * v.z,
+        )
+    }
 }
 
 #[cfg(test)]

@@ -1,15 +1,15 @@
-//! Several runs flown together in the SIMD lanes of [`parafoil_dyn::lanes`] (four with
+//! Several runs flown together in the SIMD lanes of [`parafoil_dyn::real`] (four with
 //! AVX2, else two): each run keeps its own truth, time, GNC and random streams
 //! ([`Flight`]), and only the RK4 steps between its ticks are taken together
-//! ([`parafoil_dyn::lane_step`]). A lane whose run ends takes the next run of the batch.
+//! ([`parafoil_dyn::stepper`]). A lane whose run ends takes the next run of the batch.
 //!
 //! Each lane's arithmetic is the one-run step's, operation for operation, so a run flown in a
 //! batch is bit-identical to the same run flown alone ([`crate::fly`]): batching, like the
 //! thread count, changes no row of a campaign (tests below and in `tests/`).
 
 use gnc::GncOutput;
-use parafoil_dyn::lane_step::LaneVehicles;
-use parafoil_dyn::lanes::{F64x2, F64x4, Real, per_lane};
+use parafoil_dyn::VehicleBatch;
+use parafoil_dyn::real::{F64x2, F64x4, Real, per_lane};
 use parafoil_dyn::{Controls, SixDof};
 use titan_env::{EnvSample, LocalEnv, LocalExpansion};
 
@@ -55,7 +55,7 @@ fn fly_lanes<T: Real, const N: usize>(jobs: &[(u64, Scenario)], seed: u64, done:
     let mut next = 0;
     let mut lanes: [Option<(usize, Flight<'_, '_, ()>)>; N] = [const { None }; N];
     // The lanes' vehicle constants, packed again whenever a lane takes a new run.
-    let mut vehicles: Option<LaneVehicles<T, N>> = None;
+    let mut vehicles: Option<VehicleBatch<T, N>> = None;
     loop {
         for lane in &mut lanes {
             while lane.is_none() && next < jobs.len() {
@@ -87,7 +87,7 @@ fn fly_lanes<T: Real, const N: usize>(jobs: &[(u64, Scenario)], seed: u64, done:
         let mut ended: [Option<RunResult>; N] = [const { None }; N];
         if together {
             let mut flights = lanes.each_mut().map(|l| &mut l.as_mut().expect("flying").1);
-            let batch = vehicles.get_or_insert_with(|| LaneVehicles::new(models(&flights)));
+            let batch = vehicles.get_or_insert_with(|| VehicleBatch::new(models(&flights)));
             advance_together(&mut flights, batch, &mut ended);
         } else {
             for (lane, e) in lanes.iter_mut().zip(ended.iter_mut()) {
@@ -111,7 +111,7 @@ fn fly_lanes<T: Real, const N: usize>(jobs: &[(u64, Scenario)], seed: u64, done:
 #[inline(always)]
 fn advance_together<T: Real, const N: usize>(
     flights: &mut [&mut Flight<'_, '_, ()>; N],
-    batch: &LaneVehicles<T, N>,
+    batch: &VehicleBatch<T, N>,
     ended: &mut [Option<RunResult>; N],
 ) {
     // Lane 0 seeds the arrays (no placeholder values, no Options to unwrap and copy); the

@@ -1,42 +1,45 @@
-//! RK4 steps across a control tick ([`SixDof::begin_across_tick`], [`AcrossTick::finish`]) of
-//! several vehicles at once, one per SIMD lane of a [`Real`] lane type: the stage states, the
-//! derivatives and the RK4 combination stay in lanes from the step's start to its end. Only
-//! the environment is sampled per lane (each vehicle has its own time, position and
-//! perturbation state), and the mass matrix is factored per lane once per step.
+//! The 6-DOF RK4 step ([`crate::rk4`] over [`Kinematics`]) for a batch of vehicles, one per
+//! lane of a [`Real`] type; one vehicle is the batch of one `f64` lane, which is what
+//! [`SixDof::step`] and its siblings run. Two forms: a whole step under one command, and a
+//! step across a control tick at its midpoint ([`VehicleBatch::begin_across_tick`],
+//! [`HalfStep::finish`]).
 //!
-//! Every operation is the one-vehicle step's, in the same order, so lane `i` of a batch is
-//! bit-identical to vehicle `i` stepped alone (tests below): a Monte Carlo may fly its runs in
-//! batches without any run depending on the others.
+//! The stage states, derivatives and the RK4 combination stay in lanes from the step's start
+//! to its end; only the environment is sampled per lane (each vehicle has its own time,
+//! position and perturbation state), and the mass matrix is factored per lane once per step
+//! at the step-start density. Every lane performs the one-vehicle step's operations in the
+//! same order, so lane `i` of a batch is bit-identical to vehicle `i` stepped alone (tests
+//! below): a Monte Carlo may fly its runs in batches without any run depending on the others.
 //!
-//! Cost (`cargo bench -p parafoil-dyn --bench dynamics -- across_tick`, this 2-core VM in its
-//! slow state): two vehicles' steps in the lanes of [`lanes::F64x2`] take 1.9-2.0 us against
-//! 2.4-2.7 us one after the other, 1.25x; the per-lane environment sampling and mass-matrix
-//! factoring stay scalar. The Monte Carlo flies its runs through this (`titan_sim`'s batch
-//! module: four lanes of [`lanes::F64x4`] compiled for AVX2 where the CPU has it).
-//!
-//! [`AcrossTick::finish`]: crate::AcrossTick::finish
+//! Actuator deflections advance once per step (or once per half step across a tick) with the
+//! exact first-order lag response ([`crate::actuator`]), and the stages take the deflection at
+//! their time: linear across a whole step; across a tick the middle stages take the
+//! midpoint's deflection and the last stage the one at the step's end after the second
+//! command's half period.
 
 use titan_env::{EnvSample, EnvSampler};
 
-use crate::lanes::{
-    self, DerivativeLanes, EnvLanes, M3, MassLanes, MassModel, Real, StageLanes, V3, VehicleLanes,
-    per_lane,
-};
-use crate::sixdof::valid_density;
+use crate::equations::{StageEnv, StageRates, StageState, derivative, rotation_body_to_ned};
+use crate::mass_matrix::{MassAtDensity, MassModel, valid_density};
+use crate::real::{M3, Real, V3, per_lane};
+use crate::rk4::{Integrable, Rk4Midpoint};
+use crate::vehicle_constants::VehicleConstants;
 use crate::{Controls, SixDof, SixDofState};
 
 /// The integrated state of a stage, per lane ([`crate::SixDofState`] without the deflection):
 /// NED position (m), body velocity (m/s), attitude quaternion `[x, y, z, w]` (possibly off
 /// unit norm within a step), body rates (rad/s).
 #[derive(Debug, Clone, Copy, PartialEq)]
-struct KinLanes<T> {
+pub struct Kinematics<T> {
     pos: V3<T>,
     vel: V3<T>,
     quat: [T; 4],
     rates: V3<T>,
 }
 
-impl<T: Real> KinLanes<T> {
+impl<T: Real> Kinematics<T> {
+    /// Lane `i` from `states[i]`.
+    #[inline(always)]
     fn pack(states: &[&SixDofState]) -> Self {
         let q = |i: usize| states[i].attitude.quaternion().coords;
         Self {
@@ -52,36 +55,8 @@ impl<T: Real> KinLanes<T> {
         }
     }
 
-    /// `self + h d` (the one-vehicle `Kin::advance`).
-    #[inline(always)]
-    fn advance(&self, d: &DerivativeLanes<T>, h: T) -> Self {
-        Self {
-            pos: self.pos.add(d.position_rate.scale(h)),
-            vel: self.vel.add(d.velocity_rate.scale(h)),
-            quat: [
-                self.quat[0] + d.quat_rate[0] * h,
-                self.quat[1] + d.quat_rate[1] * h,
-                self.quat[2] + d.quat_rate[2] * h,
-                self.quat[3] + d.quat_rate[3] * h,
-            ],
-            rates: self.rates.add(d.rates_rate.scale(h)),
-        }
-    }
-
-    /// The quaternion scaled to unit norm, with nalgebra's association of the squared norm
-    /// ((x^2 + z^2) + (y^2 + w^2)).
-    #[inline(always)]
-    fn renormalize(self) -> Self {
-        let [x, y, z, w] = self.quat;
-        let n = ((x * x + z * z) + (y * y + w * w)).sqrt();
-        let inv = T::splat(1.0) / n;
-        Self {
-            quat: self.quat.map(|c| c * inv),
-            ..self
-        }
-    }
-
     /// Lane `i` as a state with `deflection`.
+    #[inline(always)]
     fn lane(&self, i: usize, deflection: Controls) -> SixDofState {
         let q = nalgebra::Quaternion::new(
             self.quat[3].lane(i),
@@ -99,41 +74,105 @@ impl<T: Real> KinLanes<T> {
     }
 }
 
+impl<T: Real> Integrable for Kinematics<T> {
+    type Real = T;
+    type Derivative = StageRates<T>;
+
+    #[inline(always)]
+    fn advance(&self, d: &StageRates<T>, h: T) -> Self {
+        Self {
+            pos: self.pos.add(d.position_rate.scale(h)),
+            vel: self.vel.add(d.velocity_rate.scale(h)),
+            quat: [
+                self.quat[0] + d.quat_rate[0] * h,
+                self.quat[1] + d.quat_rate[1] * h,
+                self.quat[2] + d.quat_rate[2] * h,
+                self.quat[3] + d.quat_rate[3] * h,
+            ],
+            rates: self.rates.add(d.rates_rate.scale(h)),
+        }
+    }
+
+    /// The quaternion scaled to unit norm, with nalgebra's association of the squared norm
+    /// ((x^2 + z^2) + (y^2 + w^2)), so one vehicle gets nalgebra's bits.
+    #[inline(always)]
+    fn renormalize(self) -> Self {
+        let [x, y, z, w] = self.quat;
+        let n = ((x * x + z * z) + (y * y + w * w)).sqrt();
+        let inv = T::splat(1.0) / n;
+        Self {
+            quat: self.quat.map(|c| c * inv),
+            ..self
+        }
+    }
+}
+
 /// The vehicle constants of one batch, packed once: lane `i` flies `models[i]` of
-/// [`LaneVehicles::new`], and every call takes those models again (so that a caller may
-/// hold the batch while it changes other parts of what owns the models).
-#[derive(Debug, Clone, Copy)]
-pub struct LaneVehicles<T, const N: usize> {
-    vehicle: VehicleLanes<T>,
+/// [`VehicleBatch::new`], and every call takes those models again (for their actuators).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VehicleBatch<T, const N: usize> {
+    constants: VehicleConstants<T>,
     mass: MassModel<T>,
 }
 
-impl<T: Real, const N: usize> LaneVehicles<T, N> {
+impl VehicleBatch<f64, 1> {
+    /// The batch of one vehicle, from its constants and mass model.
+    pub(crate) fn single(constants: VehicleConstants<f64>, mass: MassModel<f64>) -> Self {
+        Self { constants, mass }
+    }
+
+    /// The vehicle's constants.
+    pub(crate) fn constants(&self) -> &VehicleConstants<f64> {
+        &self.constants
+    }
+
+    /// The vehicle's mass model.
+    pub(crate) fn mass_model(&self) -> &MassModel<f64> {
+        &self.mass
+    }
+}
+
+impl<T: Real, const N: usize> VehicleBatch<T, N> {
     /// The batch of `models`, lane `i` flying `models[i]`. Panics if `N` is not the lane
     /// count of `T` (a programming error, not an input).
     pub fn new(models: [&SixDof; N]) -> Self {
         assert_eq!(N, T::LANES, "one model per lane");
         Self {
-            vehicle: VehicleLanes::pack(|i| models[i].vehicle_lanes()),
+            constants: VehicleConstants::pack(|i| models[i].constants()),
             mass: MassModel::pack(|i| models[i].mass_model()),
         }
     }
 
-    /// The derivative at stage state `k`, lane `i` at time `t_s[i]` (s) with deflection
-    /// `deflection[i]`, sampling `env[i]` there.
+    /// The step-start inertial data of every lane at the densities of `first`, or None if any
+    /// lane's density is negative or not finite or its mass matrix not positive definite.
     #[inline(always)]
+    fn mass_at_start(&self, first: &[&EnvSample; N]) -> Option<MassAtDensity<T>> {
+        if !first.iter().all(|e| valid_density(e.density_kg_m3)) {
+            return None;
+        }
+        let (mass, spd) = self
+            .mass
+            .at_density(T::from_lanes(|i| first[i].density_kg_m3));
+        spd.then_some(mass)
+    }
+
+    /// The derivative at stage state `k`, lane `i` at time `t_s[i] + offset_s` (s) with
+    /// deflection `deflection[i]`, sampling `env[i]` there.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
     fn stage<E: EnvSampler + ?Sized>(
         &self,
-        k: &KinLanes<T>,
-        t_s: [f64; N],
+        k: &Kinematics<T>,
+        t_s: &[f64; N],
+        offset_s: f64,
         deflection: &[Controls; N],
-        env: [&E; N],
-        mass: &MassLanes<T>,
-    ) -> DerivativeLanes<T> {
-        let r_nb = lanes::rotation_body_to_ned(&k.quat);
+        env: &[&E; N],
+        mass: &MassAtDensity<T>,
+    ) -> StageRates<T> {
+        let r_nb = rotation_body_to_ned(&k.quat);
         let v_ned = r_nb.mul(&k.vel);
         let zero = V3::new(0.0, 0.0, 0.0);
-        let none = EnvLanes {
+        let none = StageEnv {
             density: 0.0,
             gravity: zero,
             wind: zero,
@@ -141,21 +180,24 @@ impl<T: Real, const N: usize> LaneVehicles<T, N> {
         };
         let mut samples = [none; N];
         for (i, sample) in samples.iter_mut().enumerate() {
-            *sample = EnvLanes::from(&env[i].sample(t_s[i], &k.pos.lane(i), &v_ned.lane(i)));
+            let t = t_s[i] + offset_s;
+            *sample = StageEnv::from(&env[i].sample(t, &k.pos.lane(i), &v_ned.lane(i)));
         }
-        self.eval(k, &r_nb, deflection, &EnvLanes::pack(|i| samples[i]), mass)
+        self.eval(k, &r_nb, deflection, &StageEnv::pack(|i| samples[i]), mass)
     }
 
+    /// The derivative at stage state `k` with rotation `r_nb` (of `k.quat`) in the
+    /// environment `env`.
     #[inline(always)]
     fn eval(
         &self,
-        k: &KinLanes<T>,
+        k: &Kinematics<T>,
         r_nb: &M3<T>,
         deflection: &[Controls; N],
-        env: &EnvLanes<T>,
-        mass: &MassLanes<T>,
-    ) -> DerivativeLanes<T> {
-        let stage = StageLanes {
+        env: &StageEnv<T>,
+        mass: &MassAtDensity<T>,
+    ) -> StageRates<T> {
+        let stage = StageState {
             velocity: k.vel,
             rates: k.rates,
             quat: k.quat,
@@ -164,15 +206,58 @@ impl<T: Real, const N: usize> LaneVehicles<T, N> {
                 T::from_lanes(|i| deflection[i].delta_s),
             ],
         };
-        lanes::derivative(&self.vehicle, &stage, r_nb, env, mass)
+        derivative(&self.constants, &stage, r_nb, env, mass)
     }
 
-    /// [`SixDof::begin_across_tick`] for every lane: lane `i` steps `states[i]` of
-    /// `models[i]` (the batch's models) from
-    /// `t_s[i]` (s) by `dt_s` (s, the same for all lanes) with `commands[i]` until the
-    /// midpoint, sampling `first_half[i]` (`first[i]` must be its sample at the step's start).
-    /// None if any lane's step-start density is negative or not finite (step those lanes
-    /// alone: their results are then non-finite).
+    /// One RK4 step of `dt_s` (s) for every lane under one command each: lane `i` steps
+    /// `states[i]` of `models[i]` from `t_s[i]` (s) with `commands[i]` (fractions of full
+    /// deflection), sampling `env[i]` at each stage's time, position and NED velocity;
+    /// `first[i]` must be `env[i]`'s sample at the step's start. None if any lane's
+    /// step-start density is negative or not finite.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    pub fn step<E: EnvSampler + ?Sized>(
+        &self,
+        models: [&SixDof; N],
+        states: [&SixDofState; N],
+        commands: &[Controls; N],
+        t_s: [f64; N],
+        dt_s: f64,
+        env: [&E; N],
+        first: [&EnvSample; N],
+    ) -> Option<[SixDofState; N]> {
+        let mass = self.mass_at_start(&first)?;
+        let d_start: [Controls; N] = per_lane(Controls::NEUTRAL, |i| states[i].deflection);
+        let d_end: [Controls; N] = per_lane(Controls::NEUTRAL, |i| {
+            let decay = models[i].decay(dt_s);
+            let actuator = &models[i].vehicle().params().actuator;
+            actuator.advance_with_decay(&d_start[i], &commands[i], dt_s, decay)
+        });
+        let inv_dt = if dt_s != 0.0 { 1.0 / dt_s } else { 0.0 };
+        // The deflection of every lane at offset `offset_s` (s) into the step: linear between
+        // the step's ends.
+        let deflection_at = |offset_s: f64| -> [Controls; N] {
+            per_lane(Controls::NEUTRAL, |i| {
+                let t = t_s[i] + offset_s;
+                d_start[i].lerp(&d_end[i], (t - t_s[i]) * inv_dt)
+            })
+        };
+        let kin = Kinematics::pack(&states);
+        let r0 = rotation_body_to_ned(&kin.quat);
+        let env0 = StageEnv::pack(|i| StageEnv::from(first[i]));
+        let k1 = self.eval(&kin, &r0, &d_start, &env0, &mass);
+        let mut stage = |offset_s: f64, k: &Kinematics<T>| {
+            self.stage(k, &t_s, offset_s, &deflection_at(offset_s), &env, &mass)
+        };
+        let next = Rk4Midpoint::begin(&kin, dt_s, &k1, &mut stage).finish(stage);
+        Some(per_lane(SixDofState::nan(), |i| next.lane(i, d_end[i])))
+    }
+
+    /// The first half of an RK4 step across a control tick for every lane: lane `i` steps
+    /// `states[i]` of `models[i]` from `t_s[i]` (s) by `dt_s` (s, the same for all lanes)
+    /// with `commands[i]` until the midpoint, sampling `first_half[i]` (`first[i]` must be its
+    /// sample at the step's start). None if any lane's step-start density is negative or not
+    /// finite (step those lanes alone: their results are then non-finite).
     #[allow(clippy::too_many_arguments)]
     #[inline(always)]
     pub fn begin_across_tick<E: EnvSampler + ?Sized>(
@@ -184,17 +269,8 @@ impl<T: Real, const N: usize> LaneVehicles<T, N> {
         dt_s: f64,
         first_half: [&E; N],
         first: [&EnvSample; N],
-    ) -> Option<AcrossTickLanes<T, N>> {
-        // SixDof::mass_matrix's checks, for every lane at once.
-        if !first.iter().all(|e| valid_density(e.density_kg_m3)) {
-            return None;
-        }
-        let (mass, spd) = self
-            .mass
-            .at_density(T::from_lanes(|i| first[i].density_kg_m3));
-        if !spd {
-            return None;
-        }
+    ) -> Option<HalfStep<T, N>> {
+        let mass = self.mass_at_start(&first)?;
         let half = 0.5 * dt_s;
         let decay: [f64; N] = per_lane(0.0, |i| models[i].decay(half));
         let d_mid: [Controls; N] = per_lane(Controls::NEUTRAL, |i| {
@@ -202,92 +278,70 @@ impl<T: Real, const N: usize> LaneVehicles<T, N> {
             actuator.advance_with_decay(&states[i].deflection, &commands[i], half, decay[i])
         });
         let d_start: [Controls; N] = per_lane(Controls::NEUTRAL, |i| states[i].deflection);
-        let kin = KinLanes::pack(&states);
-        let r0 = lanes::rotation_body_to_ned(&kin.quat);
-        let env0 = EnvLanes::pack(|i| EnvLanes::from(first[i]));
+        let kin = Kinematics::pack(&states);
+        let r0 = rotation_body_to_ned(&kin.quat);
+        let env0 = StageEnv::pack(|i| StageEnv::from(first[i]));
         let k1 = self.eval(&kin, &r0, &d_start, &env0, &mass);
-        let t_half: [f64; N] = per_lane(0.0, |i| t_s[i] + half);
-        let k2 = self.stage(
-            &kin.advance(&k1, T::splat(half)),
-            t_half,
-            &d_mid,
-            first_half,
-            &mass,
-        );
-        Some(AcrossTickLanes {
-            kin,
-            k1,
-            k2,
+        let rk4 = Rk4Midpoint::begin(&kin, dt_s, &k1, |offset_s, k| {
+            self.stage(k, &t_s, offset_s, &d_mid, &first_half, &mass)
+        });
+        Some(HalfStep {
+            rk4,
             mass,
             d_mid,
             t_s,
-            dt_s,
             decay,
         })
     }
 }
 
 /// The first halves of a batch of RK4 steps across a control tick
-/// ([`LaneVehicles::begin_across_tick`]), lane `i` for vehicle `i`.
+/// ([`VehicleBatch::begin_across_tick`]), lane `i` for vehicle `i`.
 #[derive(Debug, Clone, Copy)]
-pub struct AcrossTickLanes<T, const N: usize> {
-    kin: KinLanes<T>,
-    k1: DerivativeLanes<T>,
-    k2: DerivativeLanes<T>,
-    mass: MassLanes<T>,
+pub struct HalfStep<T: Real, const N: usize> {
+    rk4: Rk4Midpoint<Kinematics<T>>,
+    mass: MassAtDensity<T>,
     d_mid: [Controls; N],
     t_s: [f64; N],
-    dt_s: f64,
     decay: [f64; N],
 }
 
-impl<T: Real, const N: usize> AcrossTickLanes<T, N> {
+impl<T: Real, const N: usize> HalfStep<T, N> {
     /// Time of lane `i`'s midpoint, s.
+    #[inline]
     pub fn midpoint_time_s(&self, i: usize) -> f64 {
-        self.t_s[i] + 0.5 * self.dt_s
+        self.t_s[i] + 0.5 * self.rk4.dt_s()
     }
 
-    /// Every lane's midpoint state ([`crate::AcrossTick::midpoint`]).
+    /// Every lane's midpoint state ([`Rk4Midpoint::midpoint`], with the deflection there).
     #[inline(always)]
     pub fn midpoints(&self) -> [SixDofState; N] {
-        let q = T::splat(0.25 * self.dt_s);
-        let mid = self
-            .kin
-            .advance(&self.k1, q)
-            .advance(&self.k2, q)
-            .renormalize();
+        let mid = self.rk4.midpoint();
         per_lane(SixDofState::nan(), |i| mid.lane(i, self.d_mid[i]))
     }
 
-    /// Completes every lane's step ([`crate::AcrossTick::finish`]): lane `i` with
-    /// `commands[i]` over the second half and the environment `second_half[i]` for the last
-    /// two stages. `batch` and `models` must be those that began the steps.
+    /// Completes every lane's step: lane `i` with `commands[i]` over the second half and the
+    /// environment `second_half[i]` for the last two stages. `batch` and `models` must be
+    /// those that began the steps.
     #[inline(always)]
     pub fn finish<E: EnvSampler + ?Sized>(
         &self,
-        batch: &LaneVehicles<T, N>,
+        batch: &VehicleBatch<T, N>,
         models: [&SixDof; N],
         second_half: [&E; N],
         commands: &[Controls; N],
     ) -> [SixDofState; N] {
-        let (kin, mass, dt_s) = (&self.kin, &self.mass, self.dt_s);
-        let half = 0.5 * dt_s;
+        let half = 0.5 * self.rk4.dt_s();
         let d_end: [Controls; N] = per_lane(Controls::NEUTRAL, |i| {
             let actuator = &models[i].vehicle().params().actuator;
             actuator.advance_with_decay(&self.d_mid[i], &commands[i], half, self.decay[i])
         });
-        let y3 = kin.advance(&self.k2, T::splat(half));
-        let t_half: [f64; N] = per_lane(0.0, |i| self.t_s[i] + half);
-        let k3 = batch.stage(&y3, t_half, &self.d_mid, second_half, mass);
-        let y4 = kin.advance(&k3, T::splat(dt_s));
-        let t_end: [f64; N] = per_lane(0.0, |i| self.t_s[i] + dt_s);
-        let k4 = batch.stage(&y4, t_end, &d_end, second_half, mass);
-        let next = kin
-            .advance(&self.k1, T::splat(dt_s / 6.0))
-            .advance(&self.k2, T::splat(dt_s / 3.0))
-            .advance(&k3, T::splat(dt_s / 3.0))
-            .advance(&k4, T::splat(dt_s / 6.0))
-            .renormalize();
+        // The third stage keeps the midpoint's deflection, the fourth takes the step end's.
+        let mut deflections = [&self.d_mid, &d_end].into_iter();
+        let next = self.rk4.finish(|offset_s, k| {
+            let deflection = deflections.next().unwrap_or(&d_end);
+            batch.stage(k, &self.t_s, offset_s, deflection, &second_half, &self.mass)
+        });
         per_lane(SixDofState::nan(), |i| next.lane(i, d_end[i]))
     }
 }
@@ -295,13 +349,13 @@ impl<T: Real, const N: usize> AcrossTickLanes<T, N> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::lanes::F64x2;
+    use crate::real::F64x2;
     use crate::trim;
     use nalgebra::{UnitQuaternion, Vector3};
 
     /// The lane tests' two different vehicles, at the runner's 0.1 s actuator period.
     fn models() -> [SixDof; 2] {
-        crate::lanes::tests::models().map(|m| m.with_step_s(0.1))
+        crate::equations::tests::models().map(|m| m.with_step_s(0.1))
     }
 
     /// An environment whose wind varies in time and space, so that stage positions and times
@@ -330,7 +384,7 @@ mod tests {
     #[test]
     fn lanes_step_like_each_vehicle_alone() {
         let m = models();
-        let batch: LaneVehicles<F64x2, 2> = LaneVehicles::new([&m[0], &m[1]]);
+        let batch: VehicleBatch<F64x2, 2> = VehicleBatch::new([&m[0], &m[1]]);
         let mut states = [0, 1].map(|i| {
             let mut s = trim(&m[i], 3.6, 1.35, &Controls::NEUTRAL).unwrap().state;
             s.position_ned_m = Vector3::new(100.0 * i as f64, -50.0, -8_000.0 - 500.0 * i as f64);
@@ -393,7 +447,7 @@ mod tests {
     #[test]
     fn bad_density_refuses_the_batch() {
         let m = models();
-        let batch: LaneVehicles<F64x2, 2> = LaneVehicles::new([&m[0], &m[1]]);
+        let batch: VehicleBatch<F64x2, 2> = VehicleBatch::new([&m[0], &m[1]]);
         let s = trim(&m[0], 3.6, 1.35, &Controls::NEUTRAL).unwrap().state;
         let env = Shear(0.0);
         let good = env.sample(0.0, &s.position_ned_m, &s.velocity_ned_m_s());
