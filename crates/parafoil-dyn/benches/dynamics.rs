@@ -2,7 +2,7 @@
 //!
 //! Environments, cheapest first: `UniformEnv` (constant density, gravity and wind: the cost of
 //! the dynamics alone); `BenchEnv`, an inline stand-in with the corrected exponential density
-//! of PHYSICS.md note 1, inverse-square gravity and the logistic zonal wind of note 2; and
+//! of docs/physics.md note 1, inverse-square gravity and the logistic zonal wind of note 2; and
 //! titan-env's own `Environment` (the same models), bare and with the default scenario's wind
 //! perturbations (large-scale profile and turbulence). The titan-env steps are timed the way
 //! the simulator's runner steps: the environment sampled in full at the step's start and
@@ -191,6 +191,35 @@ fn mass_matrix_factor(bencher: divan::Bencher) {
 fn rk4_step_uniform_env(bencher: divan::Bencher) {
     let env = titan_env::UniformEnv::new(3.5, 1.34, Vector3::new(0.0, 3.0, 0.0));
     bench_step(bencher, &setup().0, DEFAULT_STEP_S, 0.0, &env);
+}
+
+/// The same step called from code compiled for AVX2 (no FMA, so the same bits), as the Monte
+/// Carlo's campaign driver calls it: the library compiles for the baseline target, and the
+/// stepper inlines into the driver's AVX2 entry. Skipped (returns at once) without AVX2.
+#[cfg(target_arch = "x86_64")]
+#[divan::bench(sample_count = 200, sample_size = 500)]
+fn rk4_step_uniform_env_avx2(bencher: divan::Bencher) {
+    if !std::is_x86_feature_detected!("avx2") {
+        return;
+    }
+    let env = titan_env::UniformEnv::new(3.5, 1.34, Vector3::new(0.0, 3.0, 0.0));
+    let (model, s) = setup();
+    let cmd = Controls::new(0.3, 0.1);
+
+    #[target_feature(enable = "avx2")]
+    fn step(
+        model: &SixDof,
+        s: &parafoil_dyn::SixDofState,
+        cmd: &Controls,
+        env: &titan_env::UniformEnv,
+    ) -> parafoil_dyn::SixDofState {
+        model.step(s, cmd, 0.0, DEFAULT_STEP_S, env)
+    }
+
+    bencher.bench_local(|| {
+        // SAFETY: the CPU has AVX2, checked above.
+        unsafe { step(&model, black_box(&s), black_box(&cmd), black_box(&env)) }
+    });
 }
 
 /// One step in titan-env's nominal environment (exponential atmosphere, inverse-square gravity,

@@ -8,8 +8,9 @@
 //! state). The step is split at its midpoint ([`Rk4Midpoint`]) so that a caller may act
 //! between the second and third stages, where a control tick falls when the step spans two
 //! control periods (docs/physics.md, the multirate scheme); a whole step is the two halves run
-//! back to back. Stage functions receive the stage's offset from the step's start (0, h/2 or
-//! h, in seconds), so a batch of vehicles with different clocks adds its own start times.
+//! back to back. Stage functions receive the [`Stage`]: its index and offset from the step's
+//! start (0, h/2 or h, in seconds), so a batch of vehicles with different clocks adds its own
+//! start times.
 
 use crate::real::Real;
 
@@ -31,8 +32,21 @@ pub trait Integrable: Copy {
     }
 }
 
+/// One RK4 stage: which of the four (1-4) and its offset from the step's start, s (0, h/2,
+/// h/2, h).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stage {
+    /// 1, 2, 3 or 4.
+    pub index: u8,
+    /// Offset of the stage's time from the step's start, s.
+    pub offset_s: f64,
+}
+
 /// An RK4 step of `dt_s` (s) halfway through: its start and the two stages known at the
 /// midpoint.
+///
+/// Each half evaluates its two stages in a loop, so that a stage function (the whole 6-DOF
+/// right-hand side, inlined) is compiled once per half rather than once per stage.
 #[derive(Debug, Clone, Copy)]
 pub struct Rk4Midpoint<S: Integrable> {
     start: S,
@@ -42,21 +56,25 @@ pub struct Rk4Midpoint<S: Integrable> {
 }
 
 impl<S: Integrable> Rk4Midpoint<S> {
-    /// The first half of a step of `dt_s` (s) from `start`, whose first stage `k1` the caller
-    /// evaluated (it may have had the environment there at hand): evaluates the second stage,
-    /// `f(dt_s / 2, start + dt_s/2 k1)`.
+    /// The first half of a step of `dt_s` (s) from `start`: stages 1 and 2,
+    /// `f(stage 1, start)` and `f(stage 2, start + dt_s/2 k1)`.
     #[inline(always)]
-    pub fn begin(
-        start: &S,
-        dt_s: f64,
-        k1: &S::Derivative,
-        f: impl FnOnce(f64, &S) -> S::Derivative,
-    ) -> Self {
+    pub fn begin(start: &S, dt_s: f64, mut f: impl FnMut(Stage, &S) -> S::Derivative) -> Self {
         let half = 0.5 * dt_s;
-        let k2 = f(half, &start.advance(k1, S::Real::splat(half)));
+        let mut k: [Option<S::Derivative>; 2] = [None, None];
+        for (j, index) in [1_u8, 2].into_iter().enumerate() {
+            let (y, offset_s) = match k[0] {
+                Some(k1) => (start.advance(&k1, S::Real::splat(half)), half),
+                None => (*start, 0.0),
+            };
+            k[j] = Some(f(Stage { index, offset_s }, &y));
+        }
+        let [Some(k1), Some(k2)] = k else {
+            unreachable!("the loop evaluates both stages")
+        };
         Self {
             start: *start,
-            k1: *k1,
+            k1,
             k2,
             dt_s,
         }
@@ -80,15 +98,20 @@ impl<S: Integrable> Rk4Midpoint<S> {
             .renormalize()
     }
 
-    /// Completes the step: the third and fourth stages `f(dt/2, y0 + dt/2 k2)` and
-    /// `f(dt, y0 + dt k3)`, then the RK4 combination, renormalised.
+    /// Completes the step: stages 3 and 4, `f(stage 3, y0 + dt/2 k2)` and
+    /// `f(stage 4, y0 + dt k3)`, then the RK4 combination, renormalised.
     #[inline(always)]
-    pub fn finish(&self, mut f: impl FnMut(f64, &S) -> S::Derivative) -> S {
+    pub fn finish(&self, mut f: impl FnMut(Stage, &S) -> S::Derivative) -> S {
         let dt = self.dt_s;
         let half = 0.5 * dt;
         let splat = S::Real::splat;
-        let k3 = f(half, &self.start.advance(&self.k2, splat(half)));
-        let k4 = f(dt, &self.start.advance(&k3, splat(dt)));
+        let mut k = [self.k2; 2];
+        for (j, index) in [3_u8, 4].into_iter().enumerate() {
+            let (from, offset_s) = if j == 0 { (self.k2, half) } else { (k[0], dt) };
+            let y = self.start.advance(&from, splat(offset_s));
+            k[j] = f(Stage { index, offset_s }, &y);
+        }
+        let [k3, k4] = k;
         self.start
             .advance(&self.k1, splat(dt / 6.0))
             .advance(&self.k2, splat(dt / 3.0))
@@ -106,8 +129,12 @@ where
     S: Integrable,
     F: FnMut(f64, &S) -> S::Derivative,
 {
-    let k1 = f(t_s, state);
-    rk4_step_from(state, t_s, dt_s, &k1, f)
+    // Stage 1 at t_s itself, not t_s + 0 (which differs for t_s = -0).
+    let mut at = |stage: Stage, s: &S| match stage.index {
+        1 => f(t_s, s),
+        _ => f(t_s + stage.offset_s, s),
+    };
+    Rk4Midpoint::begin(state, dt_s, &mut at).finish(at)
 }
 
 /// [`rk4_step`] with the first stage's derivative `k1` = f(t_s, state) already evaluated by
@@ -118,8 +145,11 @@ where
     S: Integrable,
     F: FnMut(f64, &S) -> S::Derivative,
 {
-    let mut at_offset = |offset: f64, s: &S| f(t_s + offset, s);
-    Rk4Midpoint::begin(state, dt_s, k1, &mut at_offset).finish(at_offset)
+    let mut at = |stage: Stage, s: &S| match stage.index {
+        1 => *k1,
+        _ => f(t_s + stage.offset_s, s),
+    };
+    Rk4Midpoint::begin(state, dt_s, &mut at).finish(at)
 }
 
 impl Integrable for f64 {

@@ -22,7 +22,7 @@ use titan_env::{EnvSample, EnvSampler};
 use crate::equations::{StageEnv, StageRates, StageState, derivative, rotation_body_to_ned};
 use crate::mass_matrix::{MassAtDensity, MassModel, valid_density};
 use crate::real::{M3, Real, V3, per_lane};
-use crate::rk4::{Integrable, Rk4Midpoint};
+use crate::rk4::{Integrable, Rk4Midpoint, Stage};
 use crate::vehicle_constants::VehicleConstants;
 use crate::{Controls, SixDof, SixDofState};
 
@@ -156,20 +156,25 @@ impl<T: Real, const N: usize> VehicleBatch<T, N> {
         spd.then_some(mass)
     }
 
-    /// The derivative at stage state `k`, lane `i` at time `t_s[i] + offset_s` (s) with
-    /// deflection `deflection[i]`, sampling `env[i]` there.
+    /// The derivative at `stage` of state `k`, lane `i` at time `t_s[i]` plus the stage's
+    /// offset (s) with deflection `deflection[i]`: in the environment `at_start` for stage 1
+    /// (the samples at the step's start, which the caller has), else sampling `env[i]` there.
     #[inline(always)]
     #[allow(clippy::too_many_arguments)]
     fn stage<E: EnvSampler + ?Sized>(
         &self,
+        stage: Stage,
         k: &Kinematics<T>,
         t_s: &[f64; N],
-        offset_s: f64,
         deflection: &[Controls; N],
         env: &[&E; N],
+        at_start: Option<&StageEnv<T>>,
         mass: &MassAtDensity<T>,
     ) -> StageRates<T> {
         let r_nb = rotation_body_to_ned(&k.quat);
+        if let (1, Some(at_start)) = (stage.index, at_start) {
+            return self.eval(k, &r_nb, deflection, at_start, mass);
+        }
         let v_ned = r_nb.mul(&k.vel);
         let zero = V3::new(0.0, 0.0, 0.0);
         let none = StageEnv {
@@ -180,7 +185,7 @@ impl<T: Real, const N: usize> VehicleBatch<T, N> {
         };
         let mut samples = [none; N];
         for (i, sample) in samples.iter_mut().enumerate() {
-            let t = t_s[i] + offset_s;
+            let t = t_s[i] + stage.offset_s;
             *sample = StageEnv::from(&env[i].sample(t, &k.pos.lane(i), &v_ned.lane(i)));
         }
         self.eval(k, &r_nb, deflection, &StageEnv::pack(|i| samples[i]), mass)
@@ -234,22 +239,23 @@ impl<T: Real, const N: usize> VehicleBatch<T, N> {
             actuator.advance_with_decay(&d_start[i], &commands[i], dt_s, decay)
         });
         let inv_dt = if dt_s != 0.0 { 1.0 / dt_s } else { 0.0 };
-        // The deflection of every lane at offset `offset_s` (s) into the step: linear between
-        // the step's ends.
-        let deflection_at = |offset_s: f64| -> [Controls; N] {
+        // Each lane's deflection at `stage`: linear between the step's ends.
+        let deflection_at = |stage: Stage| -> [Controls; N] {
+            if stage.index == 1 {
+                return d_start;
+            }
             per_lane(Controls::NEUTRAL, |i| {
-                let t = t_s[i] + offset_s;
+                let t = t_s[i] + stage.offset_s;
                 d_start[i].lerp(&d_end[i], (t - t_s[i]) * inv_dt)
             })
         };
         let kin = Kinematics::pack(&states);
-        let r0 = rotation_body_to_ned(&kin.quat);
-        let env0 = StageEnv::pack(|i| StageEnv::from(first[i]));
-        let k1 = self.eval(&kin, &r0, &d_start, &env0, &mass);
-        let mut stage = |offset_s: f64, k: &Kinematics<T>| {
-            self.stage(k, &t_s, offset_s, &deflection_at(offset_s), &env, &mass)
+        let at_start = StageEnv::pack(|i| StageEnv::from(first[i]));
+        let mut stage = |stage: Stage, k: &Kinematics<T>| {
+            let deflection = deflection_at(stage);
+            self.stage(stage, k, &t_s, &deflection, &env, Some(&at_start), &mass)
         };
-        let next = Rk4Midpoint::begin(&kin, dt_s, &k1, &mut stage).finish(stage);
+        let next = Rk4Midpoint::begin(&kin, dt_s, &mut stage).finish(stage);
         Some(per_lane(SixDofState::nan(), |i| next.lane(i, d_end[i])))
     }
 
@@ -279,11 +285,18 @@ impl<T: Real, const N: usize> VehicleBatch<T, N> {
         });
         let d_start: [Controls; N] = per_lane(Controls::NEUTRAL, |i| states[i].deflection);
         let kin = Kinematics::pack(&states);
-        let r0 = rotation_body_to_ned(&kin.quat);
-        let env0 = StageEnv::pack(|i| StageEnv::from(first[i]));
-        let k1 = self.eval(&kin, &r0, &d_start, &env0, &mass);
-        let rk4 = Rk4Midpoint::begin(&kin, dt_s, &k1, |offset_s, k| {
-            self.stage(k, &t_s, offset_s, &d_mid, &first_half, &mass)
+        let at_start = StageEnv::pack(|i| StageEnv::from(first[i]));
+        let rk4 = Rk4Midpoint::begin(&kin, dt_s, |stage, k| {
+            let deflection = if stage.index == 1 { &d_start } else { &d_mid };
+            self.stage(
+                stage,
+                k,
+                &t_s,
+                deflection,
+                &first_half,
+                Some(&at_start),
+                &mass,
+            )
         });
         Some(HalfStep {
             rk4,
@@ -336,11 +349,22 @@ impl<T: Real, const N: usize> HalfStep<T, N> {
             let actuator = &models[i].vehicle().params().actuator;
             actuator.advance_with_decay(&self.d_mid[i], &commands[i], half, self.decay[i])
         });
-        // The third stage keeps the midpoint's deflection, the fourth takes the step end's.
-        let mut deflections = [&self.d_mid, &d_end].into_iter();
-        let next = self.rk4.finish(|offset_s, k| {
-            let deflection = deflections.next().unwrap_or(&d_end);
-            batch.stage(k, &self.t_s, offset_s, deflection, &second_half, &self.mass)
+        let next = self.rk4.finish(|stage, k| {
+            // The third stage keeps the midpoint's deflection, the fourth takes the step end's.
+            let deflection = if stage.index == 3 {
+                &self.d_mid
+            } else {
+                &d_end
+            };
+            batch.stage(
+                stage,
+                k,
+                &self.t_s,
+                deflection,
+                &second_half,
+                None,
+                &self.mass,
+            )
         });
         per_lane(SixDofState::nan(), |i| next.lane(i, d_end[i]))
     }
