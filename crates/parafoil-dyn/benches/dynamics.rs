@@ -2,7 +2,7 @@
 //!
 //! Environments, cheapest first: `UniformEnv` (constant density, gravity and wind: the cost of
 //! the dynamics alone); `BenchEnv`, an inline stand-in with the corrected exponential density
-//! of PHYSICS.md note 1, inverse-square gravity and the logistic zonal wind of note 2; and
+//! of docs/physics.md note 1, inverse-square gravity and the logistic zonal wind of note 2; and
 //! titan-env's own `Environment` (the same models), bare and with the default scenario's wind
 //! perturbations (large-scale profile and turbulence). The titan-env steps are timed the way
 //! the simulator's runner steps: the environment sampled in full at the step's start and
@@ -97,24 +97,25 @@ fn derivative_two_vehicles(bencher: divan::Bencher) {
     });
 }
 
-/// The same two derivatives in the lanes of one `F64x2` ([`parafoil_dyn::lanes`]), with the
+/// The same two derivatives in the lanes of one `F64x2` ([`parafoil_dyn::real`]), with the
 /// packing of each stage's state and environment: the per-stage cost when Monte Carlo runs
 /// are stepped in pairs (the vehicle constants pack once per pair, the mass data once per
 /// step).
 #[divan::bench(sample_count = 200, sample_size = 500)]
 fn derivative_two_vehicles_in_lanes(bencher: divan::Bencher) {
-    use parafoil_dyn::lanes::{
-        self, EnvLanes, F64x2, MassLanes, StageLanes, VehicleLanes, rotation_body_to_ned,
-    };
+    use parafoil_dyn::equations::{self, StageEnv, StageState, rotation_body_to_ned};
+    use parafoil_dyn::mass_matrix::MassAtDensity;
+    use parafoil_dyn::real::F64x2;
+    use parafoil_dyn::vehicle_constants::VehicleConstants;
     let (model, s, e, m) = two_vehicles();
-    let veh = VehicleLanes::<F64x2>::pack(|_| model.vehicle_lanes());
-    let mass = MassLanes::<F64x2>::pack(|i| m[i].lanes());
+    let veh = VehicleConstants::<F64x2>::pack(|_| model.constants());
+    let mass = MassAtDensity::<F64x2>::pack(|i| m[i].parts());
     bencher.bench_local(|| {
         let (s, e) = black_box((&s, &e));
-        let stage = StageLanes::<F64x2>::pack(|i| StageLanes::of(&s[i], &s[i].deflection));
+        let stage = StageState::<F64x2>::pack(|i| StageState::of(&s[i], &s[i].deflection));
         let r = rotation_body_to_ned(&stage.quat);
-        let env = EnvLanes::<F64x2>::pack(|i| EnvLanes::from(&e[i]));
-        lanes::derivative(black_box(&veh), &stage, &r, &env, black_box(&mass))
+        let env = StageEnv::<F64x2>::pack(|i| StageEnv::from(&e[i]));
+        equations::derivative(black_box(&veh), &stage, &r, &env, black_box(&mass))
     });
 }
 
@@ -192,6 +193,35 @@ fn rk4_step_uniform_env(bencher: divan::Bencher) {
     bench_step(bencher, &setup().0, DEFAULT_STEP_S, 0.0, &env);
 }
 
+/// The same step called from code compiled for AVX2 (no FMA, so the same bits), as the Monte
+/// Carlo's campaign driver calls it: the library compiles for the baseline target, and the
+/// stepper inlines into the driver's AVX2 entry. Skipped (returns at once) without AVX2.
+#[cfg(target_arch = "x86_64")]
+#[divan::bench(sample_count = 200, sample_size = 500)]
+fn rk4_step_uniform_env_avx2(bencher: divan::Bencher) {
+    if !std::is_x86_feature_detected!("avx2") {
+        return;
+    }
+    let env = titan_env::UniformEnv::new(3.5, 1.34, Vector3::new(0.0, 3.0, 0.0));
+    let (model, s) = setup();
+    let cmd = Controls::new(0.3, 0.1);
+
+    #[target_feature(enable = "avx2")]
+    fn step(
+        model: &SixDof,
+        s: &parafoil_dyn::SixDofState,
+        cmd: &Controls,
+        env: &titan_env::UniformEnv,
+    ) -> parafoil_dyn::SixDofState {
+        model.step(s, cmd, 0.0, DEFAULT_STEP_S, env)
+    }
+
+    bencher.bench_local(|| {
+        // SAFETY: the CPU has AVX2, checked above.
+        unsafe { step(&model, black_box(&s), black_box(&cmd), black_box(&env)) }
+    });
+}
+
 /// One step in titan-env's nominal environment (exponential atmosphere, inverse-square gravity,
 /// logistic wind), at one 10 Hz GNC period, 0.1 s.
 #[divan::bench(sample_count = 200, sample_size = 500)]
@@ -244,18 +274,18 @@ fn rk4_across_tick_two_vehicles(bencher: divan::Bencher) {
     });
 }
 
-/// The same two steps in the lanes of one `F64x2` ([`parafoil_dyn::lane_step`]): stage
+/// The same two steps in the lanes of one `F64x2` ([`parafoil_dyn::stepper`]): stage
 /// states, derivatives and the RK4 combination in lanes, the environment sampled per lane.
 #[divan::bench(sample_count = 200, sample_size = 500)]
 fn rk4_across_tick_two_vehicles_in_lanes(bencher: divan::Bencher) {
-    use parafoil_dyn::lane_step::LaneVehicles;
-    use parafoil_dyn::lanes::F64x2;
+    use parafoil_dyn::VehicleBatch;
+    use parafoil_dyn::real::F64x2;
     let env = titan_env::Environment::nominal();
     let pert = default_perturbation();
     let view = env.sampler(Some(&pert));
     let (model, s, _, _) = two_vehicles();
     let model = model.with_step_s(SCENARIO_STEP_S);
-    let batch = LaneVehicles::<F64x2, 2>::new([&model, &model]);
+    let batch = VehicleBatch::<F64x2, 2>::new([&model, &model]);
     let (c1, c2) = ([Controls::new(0.3, 0.1); 2], [Controls::new(0.25, 0.1); 2]);
     bencher.bench_local(|| {
         let s = black_box(&s);
@@ -290,8 +320,8 @@ fn rk4_across_tick_two_vehicles_in_lanes(bencher: divan::Bencher) {
 #[cfg(target_arch = "x86_64")]
 #[divan::bench(sample_count = 200, sample_size = 500)]
 fn rk4_across_tick_four_vehicles_in_lanes_avx2(bencher: divan::Bencher) {
-    use parafoil_dyn::lane_step::LaneVehicles;
-    use parafoil_dyn::lanes::F64x4;
+    use parafoil_dyn::VehicleBatch;
+    use parafoil_dyn::real::F64x4;
     if !std::is_x86_feature_detected!("avx2") {
         return;
     }
@@ -306,13 +336,13 @@ fn rk4_across_tick_four_vehicles_in_lanes_avx2(bencher: divan::Bencher) {
     d.position_ned_m.y -= 400.0;
     d.velocity_body_m_s *= 0.95;
     let s = [a, b, c, d];
-    let batch = LaneVehicles::<F64x4, 4>::new([&model; 4]);
+    let batch = VehicleBatch::<F64x4, 4>::new([&model; 4]);
     let (c1, c2) = ([Controls::new(0.3, 0.1); 4], [Controls::new(0.25, 0.1); 4]);
 
     /// The steps, compiled for AVX2 (no FMA: the scalar code's rounding).
     #[target_feature(enable = "avx2")]
     fn steps(
-        batch: &LaneVehicles<F64x4, 4>,
+        batch: &VehicleBatch<F64x4, 4>,
         model: &SixDof,
         view: &titan_env::EnvView<'_>,
         s: &[parafoil_dyn::SixDofState; 4],
