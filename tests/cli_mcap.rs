@@ -215,9 +215,9 @@ fn rerun_records_the_dispersed_run_it_replays() {
     // L - rho (1 - sin(eps) / eps) above the confluence point Q (rho = b / (2 eps)), the payload
     // centre harness + h / 2 below it, and B divides K-payload in the ratio of the masses.
     let nominal = Scenario::from_path(&d.path().join("c").join("scenario.yaml")).unwrap();
-    let flown = titan_sim::dispersion::apply(
+    let flown = titan_sim::campaign::draws::apply(
         &nominal,
-        &titan_sim::dispersion::draw_inputs(&nominal.dispersions, 5, 2),
+        &titan_sim::campaign::draws::draw_inputs(&nominal.dispersions, 5, 2),
     );
     let payload_z = |s: &Scenario| {
         let (c, p) = (&s.vehicle.canopy, &s.vehicle.payload);

@@ -10,10 +10,10 @@ use pyo3::exceptions::{PyOSError, PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use titan_sim::mc::{CampaignOptions, Outcome, run_campaign, summarize, timing};
-use titan_sim::output::{run_columns, run_fields};
+use titan_sim::campaign::output::{run_columns, run_fields};
+use titan_sim::campaign::{CampaignOptions, Outcome, run_campaign, summarize, timing};
 use titan_sim::record::TrajectoryBuffer;
-use titan_sim::runner::RunStatus;
+use titan_sim::run::RunStatus;
 use titan_sim::scenario::path;
 
 /// Maps an engine error to the Python exception a user expects: bad input is a `ValueError`
@@ -248,7 +248,7 @@ fn _monte_carlo<'py>(
     let inner = &scenario.inner;
     let (rows, clock) = py
         .detach(|| {
-            let clock = titan_sim::clock::CampaignClock::start();
+            let clock = titan_sim::campaign::clock::CampaignClock::start();
             run_campaign(inner, &options, &|| {}).map(|r| (r, clock))
         })
         .map_err(|e| PyValueError::new_err(e.to_string()))?;

@@ -9,7 +9,7 @@
 
 use divan::black_box;
 use titan_sim::Scenario;
-use titan_sim::mc::fly_run;
+use titan_sim::campaign::fly_run;
 
 /// Run 0 of seed 1, the same workload every sample: runs differ in flight time and pattern,
 /// so mixing them would measure the mix rather than the code.

@@ -3,7 +3,7 @@
 //!
 //! `cargo run --release -p titan-sim --example step_check -- [RUNS] [scenario.yaml]`
 use titan_sim::Scenario;
-use titan_sim::mc::fly_run;
+use titan_sim::campaign::fly_run;
 
 fn main() {
     let mut args = std::env::args().skip(1);

@@ -1,30 +1,35 @@
-//! The titan-sim engine: scenario files, environment profiles, and (as they land) the mission
-//! runner, Monte Carlo, statistics and recorders. The one place the CLI and the Python
+//! The titan-sim engine: scenario files, the mission runner, Monte Carlo campaigns,
+//! statistics, recorders and the Huygens validation. The one place the CLI and the Python
 //! bindings share: front ends hold no logic of their own.
+//!
+//! The folders follow the pipeline: [`scenario`] (files, defaults, dispersions) ->
+//! [`run`] (one descent, several in SIMD lanes) -> [`campaign`] (Monte Carlo draws,
+//! statistics, output files) and [`record`] (what one run leaves behind); [`validation`]
+//! replays Huygens' descent.
 //!
 //! Units are SI and angles radians in every runtime type; scenario files use degrees only
 //! where a field name says `_deg`. Positions are in the North-East-Down frame at the target.
 #![warn(missing_docs)]
 
-mod batch;
-pub mod clock;
-pub mod descent;
-pub mod dispersion;
+pub mod campaign;
 pub mod error;
-pub mod mc;
-pub mod output;
 pub mod profile;
 pub mod record;
 pub mod record_mcap;
-pub mod rng;
-pub mod runner;
+pub mod run;
 pub mod scenario;
-pub mod stats;
 pub mod trim;
-pub mod validate;
+pub mod validation;
 
 pub use error::ScenarioError;
 pub use profile::{EnvRow, env_profile};
-pub use runner::{Observer, RunEvent, RunResult, RunStatus, Sample, fly};
+pub use run::{Observer, RunEvent, RunResult, RunStatus, Sample, fly, phase_name};
 pub use scenario::{Scenario, ScenarioFile};
 pub use trim::{ModeReport, TrimReport, trim_report};
+
+/// The run types under their former path, for code written before [`run`]: use
+/// `titan_sim::run` (or the root re-exports) in new code.
+#[doc(hidden)]
+pub mod runner {
+    pub use crate::run::*;
+}

@@ -149,7 +149,7 @@ fn too_coarse_step_is_rejected() {
 
 #[test]
 fn step_plan_spans_two_ticks_or_divides_one() {
-    use titan_sim::runner::StepPlan;
+    use titan_sim::run::StepPlan;
     let across = StepPlan::new(0.1, 0.2);
     assert!(across.across_tick && across.substeps == 1 && across.step_s == 0.2);
     let one = StepPlan::new(0.1, 0.1);

@@ -7,13 +7,14 @@ use std::time::Duration;
 use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use titan_sim::Scenario;
-use titan_sim::clock::CampaignClock;
-use titan_sim::mc::{
-    CampaignOptions, Outcome, RunRow, Summary, fly_run_observed, run_campaign, summarize, timing,
+use titan_sim::campaign::clock::CampaignClock;
+use titan_sim::campaign::output::{
+    CampaignInfo, outcomes_from_csv, read_runs_csv, run_columns, run_fields, write_runs_csv,
+    write_summary, write_text,
 };
-use titan_sim::output::{
-    CampaignInfo, outcomes_from_csv, read_runs_csv, run_columns, run_fields, write_dispersion_svg,
-    write_runs_csv, write_summary, write_text,
+use titan_sim::campaign::svg::write_dispersion_svg;
+use titan_sim::campaign::{
+    CampaignOptions, Outcome, RunRow, Summary, fly_run_observed, run_campaign, summarize, timing,
 };
 
 use crate::cli::{McArgs, MergeArgs, RerunArgs};
@@ -334,9 +335,9 @@ pub fn rerun(args: &RerunArgs) -> Result<()> {
         .into());
     }
     // The MCAP scene shows the vehicle of this run: the dispersed scenario it flies.
-    let flown = titan_sim::dispersion::apply(
+    let flown = titan_sim::campaign::draws::apply(
         &scenario,
-        &titan_sim::dispersion::draw_inputs(&scenario.dispersions, info.seed, args.run),
+        &titan_sim::campaign::draws::draw_inputs(&scenario.dispersions, info.seed, args.run),
     );
     let mut recorders = open_recorders(args.csv.as_deref(), &args.mcap, &flown)?;
     let row = fly_run_observed(

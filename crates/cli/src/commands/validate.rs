@@ -4,7 +4,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Result, bail};
-use titan_sim::validate::{
+use titan_sim::validation::huygens::{
     DRIFT_TOLERANCE_M, ReplayConfig, ReplayResult, TIME_TOLERANCE_FRACTION, ValidateError,
     WindInput, load_huygens, replay_huygens,
 };

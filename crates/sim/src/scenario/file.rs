@@ -30,7 +30,7 @@ pub struct ScenarioFile {
     /// Guidance, navigation and control.
     pub gnc: GncFile,
     /// What a Monte Carlo campaign scatters from run to run.
-    pub dispersions: crate::dispersion::DispersionsFile,
+    pub dispersions: super::dispersion::DispersionsFile,
     /// Numerical integration settings.
     pub integration: IntegrationFile,
 }
@@ -43,7 +43,7 @@ impl Default for ScenarioFile {
             vehicle: VehicleFile::default(),
             mission: MissionFile::default(),
             gnc: GncFile::default(),
-            dispersions: crate::dispersion::DispersionsFile::default(),
+            dispersions: super::dispersion::DispersionsFile::default(),
             integration: IntegrationFile::default(),
         }
     }
@@ -614,7 +614,7 @@ impl Default for DrogueFile {
 #[serde(deny_unknown_fields, default)]
 pub struct IntegrationFile {
     /// Fixed RK4 step of the 6-DOF dynamics, s (default 0.2: one step per two 10 Hz GNC
-    /// ticks, the second at the step's midpoint, [`crate::runner::StepPlan`]; at most two GNC
+    /// ticks, the second at the step's midpoint, [`crate::run::StepPlan`]; at most two GNC
     /// periods; any whole fraction of one period steps between ticks instead). The embedded
     /// default scenario gives the justification; check another scenario's step with
     /// `examples/step_check.rs` (how far the landing point moves when it is halved).

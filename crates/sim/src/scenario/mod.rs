@@ -4,6 +4,7 @@
 //! with line/column errors) -> [`resolve`] -> [`Scenario`] (SI units, radians, model objects
 //! ready for the physics crates).
 
+pub mod dispersion;
 pub mod file;
 pub mod path;
 mod raw;
@@ -59,7 +60,7 @@ pub struct Scenario {
     /// are replaced by the 6-DOF trim at deployment when a run starts).
     pub gnc: gnc::GncConfig,
     /// What a Monte Carlo campaign scatters (validated).
-    pub dispersions: crate::dispersion::DispersionsFile,
+    pub dispersions: dispersion::DispersionsFile,
     /// Target and initial state.
     pub mission: Mission,
     /// Integration settings.
@@ -104,7 +105,7 @@ pub struct DrogueStage {
 pub struct Integration {
     /// Requested RK4 step of the 6-DOF dynamics, s (at most two GNC periods). The run loop
     /// takes two GNC periods per step when this is (up to rounding) two periods, otherwise the
-    /// largest whole fraction of one period not above it ([`crate::runner::StepPlan`]).
+    /// largest whole fraction of one period not above it ([`crate::run::StepPlan`]).
     pub step_s: f64,
 }
 

@@ -13,7 +13,7 @@ use parafoil_dyn::lanes::{F64x2, F64x4, Real, per_lane};
 use parafoil_dyn::{Controls, SixDof};
 use titan_env::{EnvSample, LocalEnv, LocalExpansion};
 
-use crate::runner::{Flight, Started, command_of};
+use super::flight::{Flight, Started, command_of};
 use crate::{RunResult, Scenario, ScenarioError};
 
 /// What a batch calls as each run ends: the run's position in the jobs and its outcome.
@@ -22,7 +22,7 @@ type Done<'a> = dyn FnMut(usize, Result<RunResult, ScenarioError>) + 'a;
 /// Flies `jobs` (run index and its scenario) of campaign `seed` in lanes (four of
 /// [`F64x4`] where the CPU has AVX2, else two of [`F64x2`]), and hands each run's outcome
 /// to `done` with the run's position in `jobs`, in the order they end.
-pub(crate) fn fly_batch(
+pub fn fly_batch(
     jobs: &[(u64, Scenario)],
     seed: u64,
     mut done: impl FnMut(usize, Result<RunResult, ScenarioError>),
@@ -208,7 +208,7 @@ fn end(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dispersion::{apply, draw_inputs};
+    use crate::campaign::draws::{apply, draw_inputs};
 
     /// Dispersed runs of the default scenario flown in batches (the dispatched lanes, four
     /// with AVX2, and two lanes explicitly) against each flown alone: the same rows, bit for

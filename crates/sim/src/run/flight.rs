@@ -7,210 +7,22 @@
 //! noise advance on their own clocks, never on the integration step. Touchdown is found by
 //! interpolating within the step that crosses zero altitude.
 
-use gnc::{Gnc, GncConfig, GncEventKind, GncOutput, Phase, SensorRngs, TruthSample};
+use gnc::{Gnc, GncOutput, SensorRngs};
 use nalgebra::{UnitQuaternion, Vector3};
 use parafoil_dyn::drogue::DrogueParams;
-use parafoil_dyn::point_mass::PointMassParams;
-use parafoil_dyn::{AeroOutput, Controls, SixDof, SixDofState, trim};
+use parafoil_dyn::{Controls, SixDof, SixDofState, trim};
 use rand_chacha::ChaCha8Rng;
-use serde::Serialize;
 use titan_env::{
     Atmosphere, EnvSample, EnvSampler, Gravity, LocalExpansion, WindPerturbation, frame,
 };
 
-use crate::descent::{Air, descend, drifting_start};
-
-use crate::rng::{Purpose, stream};
+use super::descent::{Air, descend, drifting_start};
+use super::rng::{Purpose, stream};
+use super::ticker::{Ticker, gnc_config};
+use super::{Observer, RunEvent, RunResult, RunStatus, Sample};
 use crate::{Scenario, ScenarioError};
 
-/// How a run ended. A physical failure is a status, never an error.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum RunStatus {
-    /// Touched down; the target was reachable.
-    Landed,
-    /// Touched down, but guidance had found the target out of reach and flew to the closest
-    /// reachable point.
-    Unreachable,
-    /// The state became non-finite or unphysical.
-    Diverged,
-    /// Still flying at the scenario's `mission.max_flight_time_s`.
-    Timeout,
-    /// The run could not start (e.g. a dispersed vehicle with no trimmed glide).
-    Error,
-}
-
-impl RunStatus {
-    /// The snake-case name used in files (`landed`, `unreachable`, ...).
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Self::Landed => "landed",
-            Self::Unreachable => "unreachable",
-            Self::Diverged => "diverged",
-            Self::Timeout => "timeout",
-            Self::Error => "error",
-        }
-    }
-}
-
-/// Snake-case name of a guidance phase.
-pub fn phase_name(phase: Phase) -> &'static str {
-    match phase {
-        Phase::Unguided => "unguided",
-        Phase::Homing => "homing",
-        Phase::EnergyManagement => "energy_management",
-        Phase::TerminalApproach => "terminal_approach",
-        Phase::Flare => "flare",
-    }
-}
-
-/// Something that happened during a run, at a simulation time.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RunEvent {
-    /// Simulation time, s since deployment.
-    pub time_s: f64,
-    /// Short machine-readable kind: `deploy`, `phase`, `replan`, `unreachable`, `reachable`,
-    /// `altimeter`, `nav_fix`, `touchdown`, `diverged`, `timeout`.
-    pub kind: &'static str,
-    /// Human-readable detail.
-    pub detail: String,
-}
-
-/// The outcome of one run: one row of a Monte Carlo table.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RunResult {
-    /// How the run ended.
-    pub status: RunStatus,
-    /// Why, for a failed run.
-    pub reason: Option<String>,
-    /// Landing (or final) point, m north of the target.
-    pub landing_north_m: f64,
-    /// Landing (or final) point, m east of the target.
-    pub landing_east_m: f64,
-    /// Horizontal distance from the target, m.
-    pub miss_m: f64,
-    /// Time from deployment to touchdown (or the end of the run), s.
-    pub flight_time_s: f64,
-    /// Vertical speed at touchdown, m/s (positive down).
-    pub touchdown_vertical_m_s: f64,
-    /// Horizontal ground speed at touchdown, m/s.
-    pub touchdown_horizontal_m_s: f64,
-    /// Deployment point, m north of the target.
-    pub deploy_north_m: f64,
-    /// Deployment point, m east of the target.
-    pub deploy_east_m: f64,
-    /// Deployment altitude, m.
-    pub deploy_altitude_m: f64,
-    /// Mean of |delta_a| commanded over the flight, fraction of full deflection.
-    pub mean_abs_delta_a: f64,
-    /// Total travel of the commanded delta_a, sum of |change|, fractions of full deflection.
-    pub delta_a_travel: f64,
-    /// Fraction of the flight with |delta_a| commanded at the actuator limit.
-    pub delta_a_saturated_fraction: f64,
-    /// Horizontal wind-estimate error at the end, m/s (estimate minus truth, norm).
-    pub final_wind_error_m_s: f64,
-    /// Relative density-estimate error at the end (estimate / truth - 1).
-    pub final_density_error: f64,
-    /// Events in time order.
-    pub events: Vec<RunEvent>,
-}
-
-/// What an observer sees at each GNC tick (and at touchdown). At a tick inside an RK4 step
-/// (a step of two GNC periods, [`StepPlan`]) the state is the step's midpoint estimate, the
-/// one the GNC itself measured ([`parafoil_dyn::AcrossTick::midpoint`]).
-#[derive(Debug, Clone, Copy)]
-pub struct Sample<'a> {
-    /// Simulation time, s.
-    pub time_s: f64,
-    /// Altitude above the reference sphere, m.
-    pub altitude_m: f64,
-    /// 6-DOF truth state.
-    pub state: &'a SixDofState,
-    /// Environment at the vehicle.
-    pub env: &'a EnvSample,
-    /// Aerodynamic forces, moments and air data.
-    pub aero: &'a AeroOutput,
-    /// Commanded deflections held until the next tick.
-    pub command: Controls,
-    /// Guidance phase.
-    pub phase: Phase,
-    /// GNC telemetry (estimates next to truth).
-    pub telemetry: &'a gnc::Telemetry,
-}
-
-/// Receives samples and events of a run; reads, never steers. `()` records nothing.
-pub trait Observer {
-    /// Called at every GNC tick and once at touchdown.
-    fn sample(&mut self, sample: &Sample<'_>);
-    /// Called for every event, in time order.
-    fn event(&mut self, _event: &RunEvent) {}
-    /// Whether the observer uses samples at all; when not, the runner skips building them
-    /// (the aerodynamic breakdown of every tick) in the Monte Carlo hot loop.
-    fn wants_samples(&self) -> bool {
-        true
-    }
-}
-
-impl Observer for () {
-    fn sample(&mut self, _sample: &Sample<'_>) {}
-    fn wants_samples(&self) -> bool {
-        false
-    }
-}
-
-/// Builds the GNC configuration of a scenario: its `gnc` settings, with the planning model's
-/// lift and drag coefficients taken from the 6-DOF trim at deployment.
-fn gnc_config(scenario: &Scenario, model: &SixDof, trim_state: &parafoil_dyn::Trim) -> GncConfig {
-    let mut config = scenario.gnc.clone();
-    config.vehicle =
-        PointMassParams::from_trim(model, trim_state, config.vehicle.buoyancy_volume_m3);
-    config
-}
-
-/// Appends the events the GNC raised during its last tick.
-fn push_gnc_events(gnc: &Gnc, events: &mut Vec<RunEvent>) {
-    for e in gnc.events() {
-        let (kind, detail) = match e.kind {
-            GncEventKind::PhaseChange { from, to } => (
-                "phase",
-                format!("{} -> {}", phase_name(from), phase_name(to)),
-            ),
-            GncEventKind::Replan {
-                reason,
-                predicted_miss_m,
-            } => (
-                "replan",
-                format!("{reason:?}, predicted miss {predicted_miss_m:.0} m"),
-            ),
-            GncEventKind::Unreachable { predicted_miss_m } => (
-                "unreachable",
-                format!("target out of reach, predicted miss {predicted_miss_m:.0} m"),
-            ),
-            GncEventKind::Reachable { predicted_miss_m } => (
-                "reachable",
-                format!("target reachable again, predicted miss {predicted_miss_m:.0} m"),
-            ),
-            GncEventKind::AltimeterLock { locked } => (
-                "altimeter",
-                if locked { "lock acquired" } else { "lock lost" }.to_owned(),
-            ),
-            GncEventKind::NavFixOutage { active } => (
-                "nav_fix",
-                if active {
-                    "outage began"
-                } else {
-                    "fixes resumed"
-                }
-                .to_owned(),
-            ),
-        };
-        events.push(RunEvent {
-            time_s: e.time_s,
-            kind,
-            detail,
-        });
-    }
-}
+pub(crate) use super::ticker::command_of;
 
 /// Flies one descent of `scenario` with random streams of campaign `seed`, run `run`,
 /// reporting to `observer`.
@@ -246,7 +58,7 @@ pub(crate) enum Started<F> {
 /// streams it owns, and the GNC with what the run records. [`Flight::advance`] flies one
 /// period (two for a step across a tick); its phases around the dynamics
 /// ([`Flight::step_start`], [`Flight::tick_here`], [`Flight::mid_tick`],
-/// [`Flight::step_end`], [`Flight::timeout`]) are separate so that [`crate::batch`] can step
+/// [`Flight::step_end`], [`Flight::timeout`]) are separate so that [`super::batch`] can step
 /// several runs' dynamics together in SIMD lanes between the same phases.
 pub(crate) struct Flight<'s, 'o, O: Observer + ?Sized> {
     scenario: &'s Scenario,
@@ -456,7 +268,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
     }
 
     /// Whether this run and `other` step alike (one step across each tick pair, of the same
-    /// length), so that a batch can step them together ([`crate::batch`]).
+    /// length), so that a batch can step them together ([`super::batch`]).
     pub(crate) fn pairs_with(&self, other: &Self) -> bool {
         self.plan.across_tick && self.plan == other.plan
     }
@@ -706,77 +518,6 @@ impl StepPlan {
             substeps: substeps as usize,
             across_tick: false,
         }
-    }
-}
-
-/// The GNC and what the run records of its ticks: counters, events, the observer.
-struct Ticker<'o, O: Observer + ?Sized> {
-    gnc: Gnc,
-    sensor_rngs: SensorRngs<ChaCha8Rng>,
-    observer: &'o mut O,
-    events: Vec<RunEvent>,
-    actuator_limit: f64,
-    ticks: u64,
-    sum_abs_da: f64,
-    travel_da: f64,
-    saturated_ticks: u64,
-    last_cmd: Controls,
-}
-
-impl<O: Observer + ?Sized> Ticker<'_, O> {
-    /// One GNC tick at `t` (s) on the truth `state` with the environment `here` there.
-    fn tick(&mut self, t: f64, state: &SixDofState, here: &EnvSample, model: &SixDof) -> GncOutput {
-        let v_ned = state.velocity_ned_m_s();
-        let truth = TruthSample::from_air_velocity(
-            t,
-            state.position_ned_m,
-            v_ned,
-            v_ned - here.wind_ned_m_s,
-            here.density_kg_m3,
-        );
-        let out = self.gnc.tick(&truth, &mut self.sensor_rngs);
-        let command = command_of(&out);
-        self.ticks += 1;
-        self.sum_abs_da += command.delta_a.abs();
-        self.travel_da += (command.delta_a - self.last_cmd.delta_a).abs();
-        if command.delta_a.abs() >= self.actuator_limit - 1e-9 {
-            self.saturated_ticks += 1;
-        }
-        self.last_cmd = command;
-        if self.observer.wants_samples() {
-            let aero = model.aero(state, here);
-            self.observer.sample(&Sample {
-                time_s: t,
-                altitude_m: truth.altitude_m,
-                state,
-                env: here,
-                aero: &aero,
-                command,
-                phase: out.phase,
-                telemetry: &self.gnc.telemetry(),
-            });
-        }
-        let before = self.events.len();
-        push_gnc_events(&self.gnc, &mut self.events);
-        for e in &self.events[before..] {
-            self.observer.event(e);
-        }
-        out
-    }
-
-    /// Records a run event and shows it to the observer.
-    fn event(&mut self, event: RunEvent) {
-        self.observer.event(&event);
-        self.events.push(event);
-    }
-}
-
-/// The deflections a GNC tick commands.
-#[inline]
-pub(crate) fn command_of(out: &GncOutput) -> Controls {
-    Controls {
-        delta_a: out.delta_a,
-        delta_s: out.delta_s,
     }
 }
 

@@ -1,0 +1,173 @@
+//! The campaign summary (`summary.json`): counts by status, landing statistics, the unguided
+//! comparison and the machine-dependent timing, reduced from the rows in run order.
+
+use serde::Serialize;
+
+use super::RunRow;
+use super::clock::CampaignClock;
+use super::stats::{Ellipse, LandingStats, landing_stats, percentile};
+use crate::RunStatus;
+
+/// Counts of runs by status.
+#[derive(Debug, Clone, Default, PartialEq, Serialize)]
+pub struct StatusCounts {
+    /// Landed (target reachable).
+    pub landed: usize,
+    /// Landed after guidance found the target out of reach.
+    pub unreachable: usize,
+    /// Diverged.
+    pub diverged: usize,
+    /// Timed out.
+    pub timeout: usize,
+    /// Could not start.
+    pub error: usize,
+}
+
+/// Machine-dependent timing of a campaign.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Timing {
+    /// Wall time of the whole campaign, s.
+    pub wall_s: f64,
+    /// Worker threads used.
+    pub threads: usize,
+    /// Mean CPU time per run, s.
+    pub cpu_per_run_mean_s: f64,
+    /// 95th percentile of the CPU time per run, s.
+    pub cpu_per_run_p95_s: f64,
+    /// Sum of per-run CPU time / (wall time x threads): below 1 when threads wait, or when
+    /// the host takes CPU time from a virtual machine (see `steal_fraction`).
+    pub parallel_efficiency: f64,
+    /// Share of the machine's CPU time its hypervisor stole during the campaign (Linux
+    /// `/proc/stat`; `None` elsewhere): the wall time of a campaign on a busy host grows by
+    /// about 1 / (1 - steal).
+    pub steal_fraction: Option<f64>,
+}
+
+/// Guided-versus-unguided comparison.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BaselineComparison {
+    /// Statistics of the unguided landings.
+    pub unguided: LandingStats,
+    /// Median miss of the unguided descents minus that of the guided ones, m: the reduction
+    /// of the delivery error (the paper's goal: at least 100 km from a Huygens-like entry).
+    pub delivery_error_reduction_m: f64,
+    /// 99th-percentile miss, unguided minus guided, m.
+    pub r99_reduction_m: f64,
+}
+
+/// `summary.json` of a campaign.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Summary {
+    /// Scenario name.
+    pub scenario: String,
+    /// Campaign seed.
+    pub seed: u64,
+    /// First run index.
+    pub run_start: u64,
+    /// One past the last run index.
+    pub run_end: u64,
+    /// Number of runs.
+    pub runs: usize,
+    /// Runs that touched down with the target reachable (status `landed`).
+    pub ok: usize,
+    /// Runs by status.
+    pub status_counts: StatusCounts,
+    /// Statistics of every landing point (status `landed` and `unreachable`).
+    pub landing: Option<LandingStats>,
+    /// Median distance from the target, m (the same as `landing.cep50_target_m`).
+    pub cep50_target_m: Option<f64>,
+    /// The 99% ellipse (the same as `landing.ellipses[3]`).
+    pub ellipse_99: Option<Ellipse>,
+    /// With `--baseline`: the unguided comparison.
+    pub baseline: Option<BaselineComparison>,
+    /// Timing (absent from merged results' reproducibility checks).
+    pub timing: Option<Timing>,
+}
+
+/// What the summary needs of a run (also rebuilt from runs.csv when merging slices).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Outcome {
+    /// Run index.
+    pub run: u64,
+    /// Status.
+    pub status: RunStatus,
+    /// Landing point (north, east), m.
+    pub landing: (f64, f64),
+    /// Baseline landing point (north, east), m.
+    pub baseline: Option<(f64, f64)>,
+}
+
+impl From<&RunRow> for Outcome {
+    fn from(r: &RunRow) -> Self {
+        Self {
+            run: r.run,
+            status: r.result.status,
+            landing: (r.result.landing_north_m, r.result.landing_east_m),
+            baseline: r.baseline.map(|b| (b.north_m, b.east_m)),
+        }
+    }
+}
+
+/// Reduces outcomes (in run order) to the campaign summary.
+pub fn summarize(
+    scenario_name: &str,
+    seed: u64,
+    rows: &[Outcome],
+    timing: Option<Timing>,
+) -> Summary {
+    let mut counts = StatusCounts::default();
+    for r in rows {
+        match r.status {
+            RunStatus::Landed => counts.landed += 1,
+            RunStatus::Unreachable => counts.unreachable += 1,
+            RunStatus::Diverged => counts.diverged += 1,
+            RunStatus::Timeout => counts.timeout += 1,
+            RunStatus::Error => counts.error += 1,
+        }
+    }
+    let points: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| matches!(r.status, RunStatus::Landed | RunStatus::Unreachable))
+        .map(|r| r.landing)
+        .collect();
+    let landing = landing_stats(&points);
+    let baseline_points: Vec<(f64, f64)> = rows.iter().filter_map(|r| r.baseline).collect();
+    let baseline = landing_stats(&baseline_points).and_then(|unguided| {
+        let guided = landing.as_ref()?;
+        Some(BaselineComparison {
+            delivery_error_reduction_m: unguided.cep50_target_m - guided.cep50_target_m,
+            r99_reduction_m: unguided.r99_m - guided.r99_m,
+            unguided,
+        })
+    });
+    Summary {
+        scenario: scenario_name.to_owned(),
+        seed,
+        run_start: rows.first().map_or(0, |r| r.run),
+        run_end: rows.last().map_or(0, |r| r.run + 1),
+        runs: rows.len(),
+        ok: counts.landed,
+        status_counts: counts,
+        cep50_target_m: landing.as_ref().map(|l| l.cep50_target_m),
+        ellipse_99: landing.as_ref().map(|l| l.ellipses[3]),
+        landing,
+        baseline,
+        timing,
+    }
+}
+
+/// Timing of a campaign from its rows and the clock started before it.
+pub fn timing(rows: &[RunRow], clock: &CampaignClock, threads: usize) -> Timing {
+    let wall_s = clock.wall_s();
+    let mut cpu: Vec<f64> = rows.iter().map(|r| r.cpu_s).collect();
+    let total: f64 = cpu.iter().sum();
+    cpu.sort_by(f64::total_cmp);
+    Timing {
+        wall_s,
+        threads,
+        cpu_per_run_mean_s: total / rows.len().max(1) as f64,
+        cpu_per_run_p95_s: percentile(&cpu, 95.0),
+        parallel_efficiency: total / (wall_s * threads as f64),
+        steal_fraction: clock.steal_fraction(),
+    }
+}

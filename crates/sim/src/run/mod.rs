@@ -1,0 +1,154 @@
+//! One run, from the scenario to its result: the multirate parafoil run loop ([`flight`]),
+//! several runs in SIMD lanes ([`batch`]), the GNC tick and its bookkeeping ([`ticker`]), the
+//! parachute descent loop ([`descent`]) and the per-run random streams ([`rng`]).
+//!
+//! A run reports to an [`Observer`] ([`Sample`]s at each GNC tick, [`RunEvent`]s) and ends in
+//! a [`RunResult`] with its [`RunStatus`].
+
+pub mod batch;
+pub mod descent;
+pub mod flight;
+pub mod rng;
+mod ticker;
+
+use gnc::Phase;
+use parafoil_dyn::{AeroOutput, Controls, SixDofState};
+use serde::Serialize;
+use titan_env::EnvSample;
+
+pub use flight::{StepPlan, fly};
+
+/// How a run ended. A physical failure is a status, never an error.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RunStatus {
+    /// Touched down; the target was reachable.
+    Landed,
+    /// Touched down, but guidance had found the target out of reach and flew to the closest
+    /// reachable point.
+    Unreachable,
+    /// The state became non-finite or unphysical.
+    Diverged,
+    /// Still flying at the scenario's `mission.max_flight_time_s`.
+    Timeout,
+    /// The run could not start (e.g. a dispersed vehicle with no trimmed glide).
+    Error,
+}
+
+impl RunStatus {
+    /// The snake-case name used in files (`landed`, `unreachable`, ...).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Landed => "landed",
+            Self::Unreachable => "unreachable",
+            Self::Diverged => "diverged",
+            Self::Timeout => "timeout",
+            Self::Error => "error",
+        }
+    }
+}
+
+/// Snake-case name of a guidance phase.
+pub fn phase_name(phase: Phase) -> &'static str {
+    match phase {
+        Phase::Unguided => "unguided",
+        Phase::Homing => "homing",
+        Phase::EnergyManagement => "energy_management",
+        Phase::TerminalApproach => "terminal_approach",
+        Phase::Flare => "flare",
+    }
+}
+
+/// Something that happened during a run, at a simulation time.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunEvent {
+    /// Simulation time, s since deployment.
+    pub time_s: f64,
+    /// Short machine-readable kind: `deploy`, `phase`, `replan`, `unreachable`, `reachable`,
+    /// `altimeter`, `nav_fix`, `touchdown`, `diverged`, `timeout`.
+    pub kind: &'static str,
+    /// Human-readable detail.
+    pub detail: String,
+}
+
+/// The outcome of one run: one row of a Monte Carlo table.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct RunResult {
+    /// How the run ended.
+    pub status: RunStatus,
+    /// Why, for a failed run.
+    pub reason: Option<String>,
+    /// Landing (or final) point, m north of the target.
+    pub landing_north_m: f64,
+    /// Landing (or final) point, m east of the target.
+    pub landing_east_m: f64,
+    /// Horizontal distance from the target, m.
+    pub miss_m: f64,
+    /// Time from deployment to touchdown (or the end of the run), s.
+    pub flight_time_s: f64,
+    /// Vertical speed at touchdown, m/s (positive down).
+    pub touchdown_vertical_m_s: f64,
+    /// Horizontal ground speed at touchdown, m/s.
+    pub touchdown_horizontal_m_s: f64,
+    /// Deployment point, m north of the target.
+    pub deploy_north_m: f64,
+    /// Deployment point, m east of the target.
+    pub deploy_east_m: f64,
+    /// Deployment altitude, m.
+    pub deploy_altitude_m: f64,
+    /// Mean of |delta_a| commanded over the flight, fraction of full deflection.
+    pub mean_abs_delta_a: f64,
+    /// Total travel of the commanded delta_a, sum of |change|, fractions of full deflection.
+    pub delta_a_travel: f64,
+    /// Fraction of the flight with |delta_a| commanded at the actuator limit.
+    pub delta_a_saturated_fraction: f64,
+    /// Horizontal wind-estimate error at the end, m/s (estimate minus truth, norm).
+    pub final_wind_error_m_s: f64,
+    /// Relative density-estimate error at the end (estimate / truth - 1).
+    pub final_density_error: f64,
+    /// Events in time order.
+    pub events: Vec<RunEvent>,
+}
+
+/// What an observer sees at each GNC tick (and at touchdown). At a tick inside an RK4 step
+/// (a step of two GNC periods, [`StepPlan`]) the state is the step's midpoint estimate, the
+/// one the GNC itself measured ([`parafoil_dyn::AcrossTick::midpoint`]).
+#[derive(Debug, Clone, Copy)]
+pub struct Sample<'a> {
+    /// Simulation time, s.
+    pub time_s: f64,
+    /// Altitude above the reference sphere, m.
+    pub altitude_m: f64,
+    /// 6-DOF truth state.
+    pub state: &'a SixDofState,
+    /// Environment at the vehicle.
+    pub env: &'a EnvSample,
+    /// Aerodynamic forces, moments and air data.
+    pub aero: &'a AeroOutput,
+    /// Commanded deflections held until the next tick.
+    pub command: Controls,
+    /// Guidance phase.
+    pub phase: Phase,
+    /// GNC telemetry (estimates next to truth).
+    pub telemetry: &'a gnc::Telemetry,
+}
+
+/// Receives samples and events of a run; reads, never steers. `()` records nothing.
+pub trait Observer {
+    /// Called at every GNC tick and once at touchdown.
+    fn sample(&mut self, sample: &Sample<'_>);
+    /// Called for every event, in time order.
+    fn event(&mut self, _event: &RunEvent) {}
+    /// Whether the observer uses samples at all; when not, the runner skips building them
+    /// (the aerodynamic breakdown of every tick) in the Monte Carlo hot loop.
+    fn wants_samples(&self) -> bool {
+        true
+    }
+}
+
+impl Observer for () {
+    fn sample(&mut self, _sample: &Sample<'_>) {}
+    fn wants_samples(&self) -> bool {
+        false
+    }
+}

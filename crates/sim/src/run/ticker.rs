@@ -1,0 +1,146 @@
+//! The GNC tick of a run and what the run records of it: the command statistics, the events
+//! and the observer.
+
+use gnc::{Gnc, GncConfig, GncEventKind, GncOutput, SensorRngs, TruthSample};
+use parafoil_dyn::point_mass::PointMassParams;
+use parafoil_dyn::{Controls, SixDof, SixDofState};
+use rand_chacha::ChaCha8Rng;
+use titan_env::EnvSample;
+
+use super::{Observer, RunEvent, Sample, phase_name};
+use crate::Scenario;
+
+/// Builds the GNC configuration of a scenario: its `gnc` settings, with the planning model's
+/// lift and drag coefficients taken from the 6-DOF trim at deployment.
+pub(super) fn gnc_config(
+    scenario: &Scenario,
+    model: &SixDof,
+    trim_state: &parafoil_dyn::Trim,
+) -> GncConfig {
+    let mut config = scenario.gnc.clone();
+    config.vehicle =
+        PointMassParams::from_trim(model, trim_state, config.vehicle.buoyancy_volume_m3);
+    config
+}
+
+/// Appends the events the GNC raised during its last tick.
+fn push_gnc_events(gnc: &Gnc, events: &mut Vec<RunEvent>) {
+    for e in gnc.events() {
+        let (kind, detail) = match e.kind {
+            GncEventKind::PhaseChange { from, to } => (
+                "phase",
+                format!("{} -> {}", phase_name(from), phase_name(to)),
+            ),
+            GncEventKind::Replan {
+                reason,
+                predicted_miss_m,
+            } => (
+                "replan",
+                format!("{reason:?}, predicted miss {predicted_miss_m:.0} m"),
+            ),
+            GncEventKind::Unreachable { predicted_miss_m } => (
+                "unreachable",
+                format!("target out of reach, predicted miss {predicted_miss_m:.0} m"),
+            ),
+            GncEventKind::Reachable { predicted_miss_m } => (
+                "reachable",
+                format!("target reachable again, predicted miss {predicted_miss_m:.0} m"),
+            ),
+            GncEventKind::AltimeterLock { locked } => (
+                "altimeter",
+                if locked { "lock acquired" } else { "lock lost" }.to_owned(),
+            ),
+            GncEventKind::NavFixOutage { active } => (
+                "nav_fix",
+                if active {
+                    "outage began"
+                } else {
+                    "fixes resumed"
+                }
+                .to_owned(),
+            ),
+        };
+        events.push(RunEvent {
+            time_s: e.time_s,
+            kind,
+            detail,
+        });
+    }
+}
+
+/// The GNC and what the run records of its ticks: counters, events, the observer.
+pub(super) struct Ticker<'o, O: Observer + ?Sized> {
+    pub(super) gnc: Gnc,
+    pub(super) sensor_rngs: SensorRngs<ChaCha8Rng>,
+    pub(super) observer: &'o mut O,
+    pub(super) events: Vec<RunEvent>,
+    pub(super) actuator_limit: f64,
+    pub(super) ticks: u64,
+    pub(super) sum_abs_da: f64,
+    pub(super) travel_da: f64,
+    pub(super) saturated_ticks: u64,
+    pub(super) last_cmd: Controls,
+}
+
+impl<O: Observer + ?Sized> Ticker<'_, O> {
+    /// One GNC tick at `t` (s) on the truth `state` with the environment `here` there.
+    pub(super) fn tick(
+        &mut self,
+        t: f64,
+        state: &SixDofState,
+        here: &EnvSample,
+        model: &SixDof,
+    ) -> GncOutput {
+        let v_ned = state.velocity_ned_m_s();
+        let truth = TruthSample::from_air_velocity(
+            t,
+            state.position_ned_m,
+            v_ned,
+            v_ned - here.wind_ned_m_s,
+            here.density_kg_m3,
+        );
+        let out = self.gnc.tick(&truth, &mut self.sensor_rngs);
+        let command = command_of(&out);
+        self.ticks += 1;
+        self.sum_abs_da += command.delta_a.abs();
+        self.travel_da += (command.delta_a - self.last_cmd.delta_a).abs();
+        if command.delta_a.abs() >= self.actuator_limit - 1e-9 {
+            self.saturated_ticks += 1;
+        }
+        self.last_cmd = command;
+        if self.observer.wants_samples() {
+            let aero = model.aero(state, here);
+            self.observer.sample(&Sample {
+                time_s: t,
+                altitude_m: truth.altitude_m,
+                state,
+                env: here,
+                aero: &aero,
+                command,
+                phase: out.phase,
+                telemetry: &self.gnc.telemetry(),
+            });
+        }
+        let before = self.events.len();
+        push_gnc_events(&self.gnc, &mut self.events);
+        for e in &self.events[before..] {
+            self.observer.event(e);
+        }
+        out
+    }
+
+    /// Records a run event and shows it to the observer.
+    pub(super) fn event(&mut self, event: RunEvent) {
+        self.observer.event(&event);
+        self.events.push(event);
+    }
+}
+
+/// The deflections a GNC tick commands.
+#[inline]
+pub(crate) fn command_of(out: &GncOutput) -> Controls {
+    Controls {
+        delta_a: out.delta_a,
+        delta_s: out.delta_s,
+    }
+}

@@ -1,0 +1,4 @@
+//! Validation of the models against measured descents: Huygens' parachute descent through
+//! Titan's atmosphere ([`huygens`]).
+
+pub mod huygens;
