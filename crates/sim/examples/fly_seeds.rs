@@ -26,7 +26,10 @@ fn main() {
                     r.flight_time_s,
                     r.touchdown_vertical_m_s,
                     r.touchdown_horizontal_m_s,
-                    r.events.iter().filter(|e| e.kind == "replan").count(),
+                    r.events
+                        .iter()
+                        .filter(|e| e.kind == titan_sim::run::EventKind::Replan)
+                        .count(),
                     t.elapsed().as_secs_f64()
                 );
                 misses.push(r.miss_m);

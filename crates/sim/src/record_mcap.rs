@@ -1709,7 +1709,7 @@ impl McapRecorder {
             return Err(format!("event time {} s is not finite", event.time_s));
         }
         let ns = time_ns(event.time_s);
-        let level = match event.kind {
+        let level = match event.kind.as_str() {
             "replan" => 1,
             "unreachable" | "timeout" => 3,
             "diverged" => 4,
@@ -1722,7 +1722,7 @@ impl McapRecorder {
                 timestamp: Time::from_ns(ns),
                 level,
                 message: &event.detail,
-                name: event.kind,
+                name: event.kind.as_str(),
                 file: "",
                 line: 0,
             },
@@ -1851,12 +1851,12 @@ impl Observer for McapRecorder {
         if self.error.is_some() {
             return;
         }
-        if event.kind == "replan" {
+        if event.kind.as_str() == "replan" {
             // The carrots aimed at since the last replan are this plan's waypoints.
             self.carrots.clear();
             self.last_carrot = None;
         }
-        if event.kind == "touchdown" {
+        if event.kind.as_str() == "touchdown" {
             // The runner reports the touchdown state right after this event.
             self.force_next = true;
         }

@@ -375,13 +375,13 @@ fn events_are_foxglove_logs_at_their_times() {
     let mut events = f.result.events.clone();
     events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
     assert_eq!(logs.len(), events.len());
-    assert!(events.iter().any(|e| e.kind == "replan"));
+    assert!(events.iter().any(|e| e.kind.as_str() == "replan"));
     for (log, e) in logs.iter().zip(&events) {
-        assert_eq!(log.json["name"], Value::from(e.kind));
+        assert_eq!(log.json["name"], Value::from(e.kind.as_str()));
         assert_eq!(log.json["message"], Value::from(e.detail.as_str()));
         assert_eq!(log.log_time, (e.time_s * 1e9).round() as u64);
         // foxglove.LogLevel: replans are DEBUG (1), the rest of a landed run INFO (2).
-        let level = if e.kind == "replan" { 1 } else { 2 };
+        let level = if e.kind.as_str() == "replan" { 1 } else { 2 };
         assert_eq!(log.json["level"], Value::from(level), "{}", e.kind);
     }
     assert_eq!(logs.last().unwrap().json["name"], "touchdown");
@@ -557,7 +557,7 @@ fn an_observer_error_fails_finish_and_leaves_no_file() {
     assert!(!path.exists());
     rec.event(&RunEvent {
         time_s: f64::NAN,
-        kind: "deploy",
+        kind: titan_sim::EventKind::Deploy,
         detail: String::new(),
     });
     let err = rec.finish().expect_err("a non-finite time is an error");

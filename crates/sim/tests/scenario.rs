@@ -162,3 +162,20 @@ fn step_plan_spans_two_ticks_or_divides_one() {
     assert_eq!((third.substeps, third.across_tick), (3, false));
     assert_eq!(StepPlan::new(0.1, 0.04).substeps, 3);
 }
+
+/// A run's dispersed scenario keeps the nominal file and says so; the dotted-path readers,
+/// which read the file, refuse it instead of describing what did not fly.
+#[test]
+fn a_dispersed_scenario_is_marked_and_has_no_file_form() {
+    use titan_sim::campaign::draws::{apply, draw_inputs};
+    use titan_sim::scenario::path;
+    let nominal = Scenario::default_scenario().unwrap();
+    assert!(!nominal.dispersed);
+    let flown = apply(&nominal, &draw_inputs(&nominal.dispersions, 1, 0));
+    assert!(flown.dispersed);
+    assert_eq!(flown.file, nominal.file);
+    assert!(path::get(&nominal, "vehicle.payload.mass_kg").is_ok());
+    let e = path::get(&flown, "vehicle.payload.mass_kg").unwrap_err();
+    assert!(e.to_string().contains("dispersed"), "{e}");
+    assert!(path::set(&flown, "vehicle.payload.mass_kg", serde_json::json!(150.0)).is_err());
+}

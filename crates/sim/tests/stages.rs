@@ -18,7 +18,7 @@ fn drogue_stage_hands_over_to_the_parafoil_at_the_deployment_altitude() {
     let s = Scenario::from_yaml_str(DROGUE, "drogue", None).unwrap();
     let r = fly(&s, 1, 0, &mut ()).unwrap();
     assert_eq!(r.status, RunStatus::Landed, "{r:?}");
-    let kinds: Vec<&str> = r.events.iter().map(|e| e.kind).collect();
+    let kinds: Vec<&str> = r.events.iter().map(|e| e.kind.as_str()).collect();
     assert_eq!(&kinds[..2], &["drogue", "deploy"]);
     assert_eq!(*kinds.last().unwrap(), "touchdown");
     assert!(

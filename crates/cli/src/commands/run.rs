@@ -112,9 +112,17 @@ fn write_summary(
         r.final_wind_error_m_s,
         100.0 * r.final_density_error
     )?;
-    let replans = r.events.iter().filter(|e| e.kind == "replan").count();
+    let replans = r
+        .events
+        .iter()
+        .filter(|e| e.kind == titan_sim::EventKind::Replan)
+        .count();
     writeln!(out, "  timeline           ({replans} replans not listed)")?;
-    for e in r.events.iter().filter(|e| e.kind != "replan") {
+    for e in r
+        .events
+        .iter()
+        .filter(|e| e.kind != titan_sim::EventKind::Replan)
+    {
         writeln!(out, "    {:>9.1} s  {:<12} {}", e.time_s, e.kind, e.detail)?;
     }
     Ok(())

@@ -58,11 +58,13 @@ pub fn input_columns(spec: &DispersionsFile) -> Vec<&'static str> {
         .collect()
 }
 
-/// The scenario of one run: `nominal` with `inputs` applied.
+/// The scenario of one run: `nominal` with `inputs` applied to its runtime fields. Its
+/// `file` stays the nominal file, and [`crate::Scenario::dispersed`] says so.
 pub fn apply(nominal: &crate::Scenario, inputs: &DispersedInputs) -> crate::Scenario {
     use titan_env::WindProfile;
 
     let mut s = nominal.clone();
+    s.dispersed = true;
     let get = |n: &str| inputs.get(n);
     let m = &mut s.mission;
     let north = m.initial_position_ned_m.x + get("deploy_offset_north_m").unwrap_or(0.0);

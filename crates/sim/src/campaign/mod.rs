@@ -19,13 +19,10 @@ pub use summary::{BaselineComparison, Outcome, StatusCounts, Summary, Timing, su
 
 use std::ops::Range;
 
-use parafoil_dyn::drogue::DrogueParams;
 use rayon::prelude::*;
-use titan_env::WindPerturbation;
 
-use crate::run::descent::{ParachuteLanding, drifting_start, parachute_landing};
-use crate::run::rng::{Purpose, stream};
-use crate::{Observer, RunResult, RunStatus, Scenario, ScenarioError, fly};
+use crate::run::descent::{ParachuteLanding, baseline_landing};
+use crate::{Observer, RunResult, Scenario, fly};
 use clock::RunTimer;
 use draws::{DispersedInputs, apply, draw_inputs};
 
@@ -95,7 +92,7 @@ pub fn fly_run_observed<O: Observer + ?Sized>(
     let inputs = draw_inputs(&nominal.dispersions, seed, run);
     let scenario = apply(nominal, &inputs);
     let result =
-        fly(&scenario, seed, run, observer).unwrap_or_else(|e| error_result(&scenario, &e));
+        fly(&scenario, seed, run, observer).unwrap_or_else(|e| RunResult::error(&scenario, &e));
     let baseline = baseline
         .then(|| baseline_landing(&scenario, seed, run))
         .flatten();
@@ -106,56 +103,6 @@ pub fn fly_run_observed<O: Observer + ?Sized>(
         baseline,
         cpu_s: timer.elapsed_s(),
     }
-}
-
-fn error_result(s: &Scenario, e: &ScenarioError) -> RunResult {
-    let p = s.mission.initial_position_ned_m;
-    RunResult {
-        status: RunStatus::Error,
-        reason: Some(e.to_string()),
-        landing_north_m: f64::NAN,
-        landing_east_m: f64::NAN,
-        miss_m: f64::NAN,
-        flight_time_s: 0.0,
-        touchdown_vertical_m_s: f64::NAN,
-        touchdown_horizontal_m_s: f64::NAN,
-        deploy_north_m: p.x,
-        deploy_east_m: p.y,
-        deploy_altitude_m: s.mission.initial_altitude_m,
-        mean_abs_delta_a: 0.0,
-        delta_a_travel: 0.0,
-        delta_a_saturated_fraction: 0.0,
-        final_wind_error_m_s: f64::NAN,
-        final_density_error: f64::NAN,
-        events: Vec::new(),
-    }
-}
-
-/// The Huygens-like baseline: the same deployment flown to the ground under an unguided
-/// parachute of the scenario's `mission.baseline_mass_per_drag_area_kg_m2`, through the same
-/// wind realisation (same random streams as the guided run).
-pub fn baseline_landing(s: &Scenario, seed: u64, run: u64) -> Option<ParachuteLanding> {
-    let mass = s.vehicle.canopy.mass_kg + s.vehicle.payload.mass_kg;
-    let params =
-        DrogueParams::from_mass_per_drag_area(mass, s.mission.baseline_mass_per_drag_area_kg_m2)
-            .ok()?;
-    let mut profile_rng = stream(seed, run, Purpose::WindLargeScale);
-    let mut turbulence_rng = stream(seed, run, Purpose::Turbulence);
-    let mut perturbation = WindPerturbation::new(&s.perturbations, &mut profile_rng).ok()?;
-    let start = drifting_start(
-        &s.environment,
-        &perturbation,
-        &params,
-        s.mission.initial_position_ned_m,
-    );
-    parachute_landing(
-        &s.environment,
-        &mut perturbation,
-        &mut turbulence_rng,
-        &params,
-        start,
-        10.0 * s.mission.max_flight_time_s,
-    )
 }
 
 /// Runs per unit of parallel work: each is flown two at a time in SIMD lanes
@@ -183,7 +130,7 @@ fn fly_chunk(
     let (inputs, jobs): (Vec<_>, Vec<_>) = prepared.into_iter().unzip();
     let mut results: Vec<Option<RunResult>> = vec![None; jobs.len()];
     crate::run::batch::fly_batch(&jobs, seed, |i, r| {
-        results[i] = Some(r.unwrap_or_else(|e| error_result(&jobs[i].1, &e)));
+        results[i] = Some(r.unwrap_or_else(|e| RunResult::error(&jobs[i].1, &e)));
         progress();
     });
     let mut rows: Vec<RunRow> = jobs

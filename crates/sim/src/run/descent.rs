@@ -1,12 +1,16 @@
 //! Unguided descent under a parachute: a drag-area point mass carried by the wind.
 //!
-//! Used for the Huygens-like baseline (the same deployment flown to the ground under a
-//! parachute, no guidance) and for drogue stages.
+//! One descent loop ([`fly_down`]) serves the drogue stage before a parafoil opens, the
+//! Huygens-like baseline ([`baseline_landing`]: the same deployment flown to the ground under
+//! a parachute, no guidance) and the Huygens replay ([`crate::validation::huygens`]).
 
 use nalgebra::Vector3;
 use parafoil_dyn::drogue::{DrogueParams, DrogueState, rk4_step};
 use serde::Serialize;
 use titan_env::{EnvSampler, Environment, WindPerturbation, frame};
+
+use super::rng::{Purpose, stream};
+use crate::Scenario;
 
 /// Integration step of the parachute point mass, s. Its velocity relaxes to terminal in
 /// v_t / g ~ 3-40 s, so 0.2 s resolves it with RK4 (checked in the tests: halving it moves the
@@ -39,23 +43,122 @@ pub struct Air<'a, R: ?Sized> {
     pub turbulence_rng: &'a mut R,
 }
 
+/// One step of a parachute descent, as [`fly_down`] hands it to its caller: the states at
+/// the step's two ends and their altitudes.
+#[derive(Debug, Clone, Copy)]
+pub struct DescentStep {
+    /// Time at the step's start, s.
+    pub t_s: f64,
+    /// Step length, s.
+    pub h_s: f64,
+    /// State at the step's start.
+    pub before: DrogueState,
+    /// State at the step's end.
+    pub after: DrogueState,
+    /// Altitude at the step's start, m.
+    pub alt_before_m: f64,
+    /// Altitude at the step's end, m.
+    pub alt_after_m: f64,
+}
+
+impl DescentStep {
+    /// Fraction of the step at which the descent crosses `alt_m` (m), linear in altitude.
+    #[inline]
+    pub fn fraction(&self, alt_m: f64) -> f64 {
+        crossing_fraction(self.alt_before_m, self.alt_after_m, alt_m)
+    }
+
+    /// Whether the step goes down through `alt_m` (m): at or above it at the start, below it
+    /// at the end.
+    #[inline]
+    pub fn crosses(&self, alt_m: f64) -> bool {
+        self.alt_before_m >= alt_m && self.alt_after_m < alt_m
+    }
+
+    /// The state and time (s) a fraction `f` into the step, interpolated linearly.
+    #[inline]
+    pub fn at(&self, f: f64) -> (DrogueState, f64) {
+        let state = DrogueState {
+            position_ned_m: self
+                .before
+                .position_ned_m
+                .lerp(&self.after.position_ned_m, f),
+            velocity_ned_m_s: self
+                .before
+                .velocity_ned_m_s
+                .lerp(&self.after.velocity_ned_m_s, f),
+        };
+        (state, self.t_s + f * self.h_s)
+    }
+}
+
+/// Fraction of a step from altitude `alt_before_m` to `alt_after_m` (m) at which it crosses
+/// `alt_m` (m): the linear interpolation every run loop finds its touchdown with.
+#[inline]
+pub fn crossing_fraction(alt_before_m: f64, alt_after_m: f64, alt_m: f64) -> f64 {
+    (alt_before_m - alt_m) / (alt_before_m - alt_after_m)
+}
+
+/// The parachute descent loop: from `start` (at altitude `start_alt_m`, m, as the caller
+/// has it) at `t0_s` (s), takes the steps `step` gives
+/// (`step(t, state, altitude)` returns the step length, s, and the state at its end) until the
+/// altitude falls to `until_alt_m` (m), showing each step to `each`. Returns the step that got
+/// there; `None` if the state went non-finite or the time reached `end_time_s` (s) first.
+///
+/// The drogue stage, the Huygens-like baseline and the Huygens replay all descend through
+/// it; only their dynamics and what they record of each step differ.
+pub fn fly_down(
+    start: DrogueState,
+    start_alt_m: f64,
+    t0_s: f64,
+    until_alt_m: f64,
+    end_time_s: f64,
+    mut step: impl FnMut(f64, &DrogueState, f64) -> (f64, DrogueState),
+    mut each: impl FnMut(&DescentStep),
+) -> Option<DescentStep> {
+    let mut s = start;
+    let mut t = t0_s;
+    let mut alt = start_alt_m;
+    while t < end_time_s {
+        let (h, next) = step(t, &s, alt);
+        let next_alt = frame::altitude_m(&next.position_ned_m);
+        if !next_alt.is_finite() {
+            return None;
+        }
+        let done = DescentStep {
+            t_s: t,
+            h_s: h,
+            before: s,
+            after: next,
+            alt_before_m: alt,
+            alt_after_m: next_alt,
+        };
+        each(&done);
+        if next_alt <= until_alt_m {
+            return Some(done);
+        }
+        s = next;
+        alt = next_alt;
+        t += h;
+    }
+    None
+}
+
 /// Flies a parachute (`params`) from `start` at time `t0_s` (s) down to `until_alt_m` (m)
-/// through `air`. Returns the final state and time; `None` if it did not get there within
-/// `max_time_s` (s).
+/// through `air`, in steps of [`PARACHUTE_STEP_S`], the turbulence drawn over each step
+/// from the airspeed at its start. Returns the state and time at `until_alt_m`; `None` if it
+/// did not get there by the time `end_time_s` (s).
 pub fn descend<R: rand::Rng + ?Sized>(
     air: &mut Air<'_, R>,
     params: &DrogueParams,
     start: DrogueState,
     t0_s: f64,
     until_alt_m: f64,
-    max_time_s: f64,
+    end_time_s: f64,
 ) -> Option<(DrogueState, f64)> {
     let env = air.env;
     let h = PARACHUTE_STEP_S;
-    let mut s = start;
-    let mut t = t0_s;
-    let mut alt = frame::altitude_m(&s.position_ned_m);
-    while t - t0_s < max_time_s {
+    let step = |t: f64, s: &DrogueState, alt: f64| {
         let wind = env
             .sampler(Some(air.perturbation))
             .sample(t, &s.position_ned_m, &s.velocity_ned_m_s)
@@ -64,28 +167,14 @@ pub fn descend<R: rand::Rng + ?Sized>(
         air.perturbation
             .advance(t + h, airspeed, alt, air.turbulence_rng);
         let sampler = env.sampler(Some(air.perturbation));
-        let next = rk4_step(params, &s, t, h, |tt, p, v| sampler.sample(tt, p, v));
-        let next_alt = frame::altitude_m(&next.position_ned_m);
-        if !next_alt.is_finite() {
-            return None;
-        }
-        if next_alt <= until_alt_m {
-            let f = (alt - until_alt_m) / (alt - next_alt);
-            let p = s.position_ned_m.lerp(&next.position_ned_m, f);
-            let v = s.velocity_ned_m_s.lerp(&next.velocity_ned_m_s, f);
-            return Some((
-                DrogueState {
-                    position_ned_m: p,
-                    velocity_ned_m_s: v,
-                },
-                t + f * h,
-            ));
-        }
-        s = next;
-        alt = next_alt;
-        t += h;
-    }
-    None
+        (
+            h,
+            rk4_step(params, s, t, h, |tt, p, v| sampler.sample(tt, p, v)),
+        )
+    };
+    let alt0 = frame::altitude_m(&start.position_ned_m);
+    let last = fly_down(start, alt0, t0_s, until_alt_m, end_time_s, step, |_| {})?;
+    Some(last.at(last.fraction(until_alt_m)))
 }
 
 /// The landing of a parachute descent that starts at `start` (time 0).
@@ -129,4 +218,31 @@ pub fn drifting_start(
         position_ned_m,
         velocity_ned_m_s: e.wind_ned_m_s + frame::local_down_ned(&position_ned_m) * vt,
     }
+}
+
+/// The Huygens-like baseline: the same deployment flown to the ground under an unguided
+/// parachute of the scenario's `mission.baseline_mass_per_drag_area_kg_m2`, through the same
+/// wind realisation (same random streams as the guided run).
+pub fn baseline_landing(s: &Scenario, seed: u64, run: u64) -> Option<ParachuteLanding> {
+    let mass = s.vehicle.canopy.mass_kg + s.vehicle.payload.mass_kg;
+    let params =
+        DrogueParams::from_mass_per_drag_area(mass, s.mission.baseline_mass_per_drag_area_kg_m2)
+            .ok()?;
+    let mut profile_rng = stream(seed, run, Purpose::WindLargeScale);
+    let mut turbulence_rng = stream(seed, run, Purpose::Turbulence);
+    let mut perturbation = WindPerturbation::new(&s.perturbations, &mut profile_rng).ok()?;
+    let start = drifting_start(
+        &s.environment,
+        &perturbation,
+        &params,
+        s.mission.initial_position_ned_m,
+    );
+    parachute_landing(
+        &s.environment,
+        &mut perturbation,
+        &mut turbulence_rng,
+        &params,
+        start,
+        10.0 * s.mission.max_flight_time_s,
+    )
 }

@@ -16,10 +16,10 @@ use titan_env::{
     Atmosphere, EnvSample, EnvSampler, Gravity, LocalExpansion, WindPerturbation, frame,
 };
 
-use super::descent::{Air, descend, drifting_start};
+use super::descent::{Air, crossing_fraction, descend, drifting_start};
 use super::rng::{Purpose, stream};
 use super::ticker::{Ticker, gnc_config};
-use super::{Observer, RunEvent, RunResult, RunStatus, Sample};
+use super::{EventKind, Observer, RunEvent, RunResult, RunStatus, Sample};
 use crate::{Scenario, ScenarioError};
 
 pub(crate) use super::ticker::command_of;
@@ -127,7 +127,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
                 let start = drifting_start(env, &perturbation, &params, p_start);
                 events.push(RunEvent {
                     time_s: 0.0,
-                    kind: "drogue",
+                    kind: EventKind::Drogue,
                     detail: format!(
                         "drogue descent from {alt_start:.0} m, {:.0} m N, {:.0} m E of the target",
                         p_start.x, p_start.y
@@ -196,7 +196,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
 
         events.push(RunEvent {
             time_s: t_deploy,
-            kind: "deploy",
+            kind: EventKind::Deploy,
             detail: format!(
                 "parafoil deployed at {:.0} m, {:.0} m N, {:.0} m E of the target",
                 alt0, p0.x, p0.y
@@ -319,7 +319,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
         let reason = format!("still flying after {max_time:.0} s");
         self.ticker.event(RunEvent {
             time_s: self.t,
-            kind: "timeout",
+            kind: EventKind::Timeout,
             detail: reason.clone(),
         });
         let (p, v) = (self.state.position_ned_m, self.state.velocity_ned_m_s());
@@ -391,7 +391,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
             );
             self.ticker.event(RunEvent {
                 time_s: t + h,
-                kind: "diverged",
+                kind: EventKind::Diverged,
                 detail: reason.clone(),
             });
             let (p, v) = (self.state.position_ned_m, self.state.velocity_ned_m_s());
@@ -401,7 +401,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
         let alt_after = frame::altitude_m(&next.position_ned_m);
         if alt_after <= 0.0 {
             // Linear interpolation of the crossing within this step.
-            let f = alt_before / (alt_before - alt_after);
+            let f = crossing_fraction(alt_before, alt_after, 0.0);
             let p = self.state.position_ned_m.lerp(&next.position_ned_m, f);
             let v = self
                 .state
@@ -416,7 +416,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
             let miss = p.x.hypot(p.y);
             self.ticker.event(RunEvent {
                 time_s: t_td,
-                kind: "touchdown",
+                kind: EventKind::Touchdown,
                 detail: format!("landed {miss:.1} m from the target"),
             });
             let td_state = SixDofState {
@@ -562,29 +562,18 @@ fn extend_and_expand(
 
 /// The result of a run whose drogue stage never reached parafoil deployment.
 fn stage_failure(scenario: &Scenario, reason: &str, mut events: Vec<RunEvent>) -> RunResult {
-    let p = scenario.mission.initial_position_ned_m;
+    let t_end = scenario.mission.max_flight_time_s;
     events.push(RunEvent {
-        time_s: scenario.mission.max_flight_time_s,
-        kind: "timeout",
+        time_s: t_end,
+        kind: EventKind::Timeout,
         detail: reason.to_owned(),
     });
-    RunResult {
-        status: RunStatus::Timeout,
-        reason: Some(reason.to_owned()),
-        landing_north_m: f64::NAN,
-        landing_east_m: f64::NAN,
-        miss_m: f64::NAN,
-        flight_time_s: scenario.mission.max_flight_time_s,
-        touchdown_vertical_m_s: f64::NAN,
-        touchdown_horizontal_m_s: f64::NAN,
-        deploy_north_m: p.x,
-        deploy_east_m: p.y,
-        deploy_altitude_m: f64::NAN,
-        mean_abs_delta_a: 0.0,
-        delta_a_travel: 0.0,
-        delta_a_saturated_fraction: 0.0,
-        final_wind_error_m_s: f64::NAN,
-        final_density_error: f64::NAN,
+    RunResult::not_flown(
+        scenario,
+        RunStatus::Timeout,
+        reason.to_owned(),
+        t_end,
+        f64::NAN,
         events,
-    }
+    )
 }

@@ -16,6 +16,8 @@ use parafoil_dyn::{AeroOutput, Controls, SixDofState};
 use serde::Serialize;
 use titan_env::EnvSample;
 
+use crate::{Scenario, ScenarioError};
+
 pub use flight::{StepPlan, fly};
 
 /// How a run ended. A physical failure is a status, never an error.
@@ -64,11 +66,65 @@ pub fn phase_name(phase: Phase) -> &'static str {
 pub struct RunEvent {
     /// Simulation time, s since deployment.
     pub time_s: f64,
-    /// Short machine-readable kind: `deploy`, `phase`, `replan`, `unreachable`, `reachable`,
-    /// `altimeter`, `nav_fix`, `touchdown`, `diverged`, `timeout`.
-    pub kind: &'static str,
+    /// What happened.
+    pub kind: EventKind,
     /// Human-readable detail.
     pub detail: String,
+}
+
+/// The kinds of [`RunEvent`]. Files name them by [`EventKind::as_str`] (the serde names are
+/// the same).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EventKind {
+    /// A drogue stage began.
+    Drogue,
+    /// The parafoil opened.
+    Deploy,
+    /// Guidance changed phase.
+    Phase,
+    /// Guidance planned again.
+    Replan,
+    /// Guidance found the target out of reach.
+    Unreachable,
+    /// Guidance found the target reachable again.
+    Reachable,
+    /// The radar altimeter acquired or lost its lock.
+    Altimeter,
+    /// Navigation fixes stopped or resumed.
+    NavFix,
+    /// The vehicle touched down.
+    Touchdown,
+    /// The state became non-finite or unphysical.
+    Diverged,
+    /// The run reached its time limit.
+    Timeout,
+}
+
+impl EventKind {
+    /// The snake-case name used in files (`deploy`, `nav_fix`, ...).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Self::Drogue => "drogue",
+            Self::Deploy => "deploy",
+            Self::Phase => "phase",
+            Self::Replan => "replan",
+            Self::Unreachable => "unreachable",
+            Self::Reachable => "reachable",
+            Self::Altimeter => "altimeter",
+            Self::NavFix => "nav_fix",
+            Self::Touchdown => "touchdown",
+            Self::Diverged => "diverged",
+            Self::Timeout => "timeout",
+        }
+    }
+}
+
+impl std::fmt::Display for EventKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        // `pad`, so that width and alignment in a format string apply.
+        f.pad(self.as_str())
+    }
 }
 
 /// The outcome of one run: one row of a Monte Carlo table.
@@ -108,6 +164,53 @@ pub struct RunResult {
     pub final_density_error: f64,
     /// Events in time order.
     pub events: Vec<RunEvent>,
+}
+
+impl RunResult {
+    /// The row of a run that never flew its parafoil: `status` for `reason`, after
+    /// `flight_time_s` (s), with the scenario's deployment point and `deploy_altitude_m` (m)
+    /// and the `events` so far; every landing and estimate quantity is NaN.
+    pub fn not_flown(
+        scenario: &Scenario,
+        status: RunStatus,
+        reason: String,
+        flight_time_s: f64,
+        deploy_altitude_m: f64,
+        events: Vec<RunEvent>,
+    ) -> Self {
+        let p = scenario.mission.initial_position_ned_m;
+        Self {
+            status,
+            reason: Some(reason),
+            landing_north_m: f64::NAN,
+            landing_east_m: f64::NAN,
+            miss_m: f64::NAN,
+            flight_time_s,
+            touchdown_vertical_m_s: f64::NAN,
+            touchdown_horizontal_m_s: f64::NAN,
+            deploy_north_m: p.x,
+            deploy_east_m: p.y,
+            deploy_altitude_m,
+            mean_abs_delta_a: 0.0,
+            delta_a_travel: 0.0,
+            delta_a_saturated_fraction: 0.0,
+            final_wind_error_m_s: f64::NAN,
+            final_density_error: f64::NAN,
+            events,
+        }
+    }
+
+    /// The row of a run the models rejected before it started ([`RunStatus::Error`]).
+    pub fn error(scenario: &Scenario, error: &ScenarioError) -> Self {
+        Self::not_flown(
+            scenario,
+            RunStatus::Error,
+            error.to_string(),
+            0.0,
+            scenario.mission.initial_altitude_m,
+            Vec::new(),
+        )
+    }
 }
 
 /// What an observer sees at each GNC tick (and at touchdown). At a tick inside an RK4 step

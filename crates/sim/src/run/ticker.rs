@@ -7,7 +7,7 @@ use parafoil_dyn::{Controls, SixDof, SixDofState};
 use rand_chacha::ChaCha8Rng;
 use titan_env::EnvSample;
 
-use super::{Observer, RunEvent, Sample, phase_name};
+use super::{EventKind, Observer, RunEvent, Sample, phase_name};
 use crate::Scenario;
 
 /// Builds the GNC configuration of a scenario: its `gnc` settings, with the planning model's
@@ -28,30 +28,30 @@ fn push_gnc_events(gnc: &Gnc, events: &mut Vec<RunEvent>) {
     for e in gnc.events() {
         let (kind, detail) = match e.kind {
             GncEventKind::PhaseChange { from, to } => (
-                "phase",
+                EventKind::Phase,
                 format!("{} -> {}", phase_name(from), phase_name(to)),
             ),
             GncEventKind::Replan {
                 reason,
                 predicted_miss_m,
             } => (
-                "replan",
+                EventKind::Replan,
                 format!("{reason:?}, predicted miss {predicted_miss_m:.0} m"),
             ),
             GncEventKind::Unreachable { predicted_miss_m } => (
-                "unreachable",
+                EventKind::Unreachable,
                 format!("target out of reach, predicted miss {predicted_miss_m:.0} m"),
             ),
             GncEventKind::Reachable { predicted_miss_m } => (
-                "reachable",
+                EventKind::Reachable,
                 format!("target reachable again, predicted miss {predicted_miss_m:.0} m"),
             ),
             GncEventKind::AltimeterLock { locked } => (
-                "altimeter",
+                EventKind::Altimeter,
                 if locked { "lock acquired" } else { "lock lost" }.to_owned(),
             ),
             GncEventKind::NavFixOutage { active } => (
-                "nav_fix",
+                EventKind::NavFix,
                 if active {
                     "outage began"
                 } else {

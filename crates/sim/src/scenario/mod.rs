@@ -47,9 +47,17 @@ pub const EMBEDDED_SCENARIOS: &[(&str, &str)] = &[
 /// frame at the target.
 #[derive(Debug, Clone)]
 pub struct Scenario {
-    /// The fully resolved file form (every default filled in, table paths absolute):
-    /// what `titan-sim scenario show` prints and what results record.
+    /// The fully resolved file this scenario was built from (every default filled in, table
+    /// paths absolute): what `titan-sim scenario show` prints and what a campaign records.
+    /// For one run's dispersed scenario ([`crate::campaign::draws::apply`]) it stays the
+    /// campaign's nominal file, and [`Scenario::dispersed`] is set: the draws live only in the
+    /// runtime fields below (a scaled wind table has no file form), so readers of `file`
+    /// ([`Scenario::to_yaml`], [`path`]) describe the nominal scenario, and [`path`] refuses a
+    /// dispersed one.
     pub file: ScenarioFile,
+    /// Whether Monte Carlo draws were applied to the runtime fields, so that they differ from
+    /// `file` (which then describes the nominal scenario).
+    pub dispersed: bool,
     /// Atmosphere, gravity and mean wind.
     pub environment: Environment,
     /// The parafoil-payload vehicle (SI, radians).
@@ -145,7 +153,8 @@ impl Scenario {
         resolve(file, base_dir)
     }
 
-    /// The resolved scenario as YAML; parsing it back gives the same scenario.
+    /// The resolved scenario as YAML; parsing it back gives the same scenario (for a
+    /// [`Scenario::dispersed`] one, the nominal scenario it was drawn from).
     pub fn to_yaml(&self) -> String {
         to_yaml(&self.file)
     }
@@ -378,6 +387,7 @@ pub fn resolve(mut file: ScenarioFile, base_dir: Option<&Path>) -> Result<Scenar
     }
     Ok(Scenario {
         file,
+        dispersed: false,
         environment,
         vehicle,
         perturbations,

@@ -18,9 +18,22 @@ fn to_value(file: &ScenarioFile) -> Value {
     serde_json::to_value(file).unwrap_or(Value::Null)
 }
 
+/// The file form of `scenario`, which only describes what flies when no draws were applied
+/// ([`Scenario::dispersed`]).
+fn file_of<'a>(scenario: &'a Scenario, path: &str) -> Result<&'a ScenarioFile, ScenarioError> {
+    if scenario.dispersed {
+        return Err(invalid(
+            path,
+            "this is one run's dispersed scenario, which has no file form: read or set the \
+             nominal scenario",
+        ));
+    }
+    Ok(&scenario.file)
+}
+
 /// The value at `path` in the resolved scenario, as JSON.
 pub fn get(scenario: &Scenario, path: &str) -> Result<Value, ScenarioError> {
-    let mut v = to_value(&scenario.file);
+    let mut v = to_value(file_of(scenario, path)?);
     let keys: Vec<&str> = path.split('.').collect();
     for (i, key) in keys.iter().enumerate() {
         let here = keys[..=i].join(".");
@@ -45,7 +58,7 @@ pub fn get(scenario: &Scenario, path: &str) -> Result<Value, ScenarioError> {
 /// The scenario with the value at `path` replaced by `value`, validated like a file
 /// (unknown fields, wrong types and out-of-range numbers are errors naming the field).
 pub fn set(scenario: &Scenario, path: &str, value: Value) -> Result<Scenario, ScenarioError> {
-    let mut root = to_value(&scenario.file);
+    let mut root = to_value(file_of(scenario, path)?);
     let keys: Vec<&str> = path.split('.').collect();
     let mut node = &mut root;
     for (i, key) in keys.iter().enumerate() {

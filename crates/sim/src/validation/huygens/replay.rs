@@ -4,6 +4,8 @@ use std::path::PathBuf;
 
 use nalgebra::Vector3;
 use parafoil_dyn::drogue::{DrogueParams, DrogueState, rk4_step};
+
+use crate::run::descent::{DescentStep, fly_down};
 use titan_env::constants::MEAN_RADIUS_M;
 use titan_env::{
     Atmosphere, AtmosphereModel, EnvError, EnvSample, EnvSampler, Environment, GravityModel,
@@ -223,66 +225,71 @@ pub(super) fn fly_replay(
     };
     let vt =
         params_at(start.time_s).terminal_speed_m_s(e0.density_kg_m3, e0.gravity_ned_m_s2.norm());
-    let mut s = DrogueState {
+    let start_state = DrogueState {
         position_ned_m: p0,
         velocity_ned_m_s: e0.wind_ned_m_s + frame::local_down_ned(&p0) * vt,
     };
-    let mut t = start.time_s;
-    let mut alt = start.altitude_m;
-    let mut path_east_m = 0.0;
-    let mut switch_altitude_m = f64::NAN;
-    let mut crossings = vec![None; marks.len()];
-    while t < config.max_time_s {
-        // Land a step exactly on the canopy release so each step sees one parachute.
+    // Land a step exactly on the canopy release so each step sees one parachute.
+    let step = |t: f64, s: &DrogueState, _alt: f64| {
         let mut h = config.step_s;
         if t < config.switch_time_s && t + h > config.switch_time_s {
             h = config.switch_time_s - t;
         }
-        let params = params_at(t);
-        let next = rk4_step(params, &s, t, h, sample);
-        let next_alt = frame::altitude_m(&next.position_ned_m);
-        if !next_alt.is_finite() {
-            return Err(ValidateError::NoImpact {
-                limit_s: config.max_time_s,
-            });
-        }
-        // Trapezoid: second order like the linear interpolation of the crossings below.
-        let next_path_east_m = path_east_m + 0.5 * h * (east_speed_m_s(&s) + east_speed_m_s(&next));
+        (h, rk4_step(params_at(t), s, t, h, sample))
+    };
+    let mut path_east_m = 0.0;
+    let mut switch_altitude_m = f64::NAN;
+    let mut crossings = vec![None; marks.len()];
+    let mut impact = None;
+    let each = |d: &DescentStep| {
+        // Trapezoid: second order like the linear interpolation of the crossings.
+        let next_path_east_m =
+            path_east_m + 0.5 * d.h_s * (east_speed_m_s(&d.before) + east_speed_m_s(&d.after));
         let mark_at = |z: f64| {
-            let f = (alt - z) / (alt - next_alt);
-            let p = s.position_ned_m.lerp(&next.position_ned_m, f);
-            let v = s.velocity_ned_m_s.lerp(&next.velocity_ned_m_s, f);
+            let f = d.fraction(z);
+            let (s, time_s) = d.at(f);
+            let p = s.position_ned_m;
             Mark {
-                time_s: t + f * h,
+                time_s,
                 position_ned_m: p,
-                descent_rate_m_s: -frame::climb_rate_m_s(&p, &v),
+                descent_rate_m_s: -frame::climb_rate_m_s(&p, &s.velocity_ned_m_s),
                 path_east_m: path_east_m + f * (next_path_east_m - path_east_m),
             }
         };
         for (z, slot) in marks.iter().zip(crossings.iter_mut()) {
-            if slot.is_none() && alt >= *z && next_alt < *z {
+            if slot.is_none() && d.crosses(*z) {
                 *slot = Some(mark_at(*z));
             }
         }
-        if next_alt <= 0.0 {
-            return Ok(Flight {
-                start_speed_m_s: vt,
-                switch_altitude_m,
-                impact: mark_at(0.0),
-                crossings,
-            });
+        if d.alt_after_m <= 0.0 {
+            impact = Some(mark_at(0.0));
+            return;
         }
-        s = next;
-        alt = next_alt;
         path_east_m = next_path_east_m;
-        t += h;
-        if switch_altitude_m.is_nan() && t >= config.switch_time_s {
-            switch_altitude_m = alt;
+        if switch_altitude_m.is_nan() && d.t_s + d.h_s >= config.switch_time_s {
+            switch_altitude_m = d.alt_after_m;
         }
+    };
+    let landed = fly_down(
+        start_state,
+        start.altitude_m,
+        start.time_s,
+        0.0,
+        config.max_time_s,
+        step,
+        each,
+    );
+    match (landed, impact) {
+        (Some(_), Some(impact)) => Ok(Flight {
+            start_speed_m_s: vt,
+            switch_altitude_m,
+            impact,
+            crossings,
+        }),
+        _ => Err(ValidateError::NoImpact {
+            limit_s: config.max_time_s,
+        }),
     }
-    Err(ValidateError::NoImpact {
-        limit_s: config.max_time_s,
-    })
 }
 
 /// Replays Huygens' parachute descent through the measured atmosphere and winds and compares
