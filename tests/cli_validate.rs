@@ -10,18 +10,15 @@ use serde_json::Value;
 mod common;
 use common::{num, titan_sim};
 
-/// The Huygens PDS folder, or `None` (with a message) when it is absent.
-fn huygens_dir() -> Option<PathBuf> {
-    let dir = PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/data/huygens"
-    ));
-    if dir.is_dir() {
-        Some(dir)
-    } else {
-        eprintln!("skipped: Huygens data folder {} is absent", dir.display());
-        None
-    }
+/// The repository's Huygens PDS folder: the tests that need it fail when it is missing.
+fn huygens_dir() -> PathBuf {
+    let dir = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/huygens"));
+    assert!(
+        dir.is_dir(),
+        "the Huygens data folder {} is missing",
+        dir.display()
+    );
+    dir
 }
 
 /// A temporary copy of the two tables the command reads, with `edit` applied to the HASI text.
@@ -39,7 +36,7 @@ fn copy_with_hasi_edit(dir: &Path, edit: impl Fn(&str) -> String) -> tempfile::T
 
 #[test]
 fn huygens_replay_meets_the_acceptance() {
-    let Some(dir) = huygens_dir() else { return };
+    let dir = huygens_dir();
     let out = titan_sim()
         .args(["validate", "huygens", "--json", "--data"])
         .arg(&dir)
@@ -92,7 +89,7 @@ fn huygens_replay_meets_the_acceptance() {
 
 #[test]
 fn huygens_table_names_the_quantities_and_passes() {
-    let Some(dir) = huygens_dir() else { return };
+    let dir = huygens_dir();
     titan_sim()
         .args(["validate", "huygens", "--data"])
         .arg(&dir)
@@ -111,7 +108,7 @@ fn huygens_table_names_the_quantities_and_passes() {
 fn raw_dwe_wind_fails_the_drift_and_exits_1() {
     // The DWE profile is the probe's own velocity; used directly as the wind, the parachute
     // lag is counted twice and the drift overshoots by ~3.5 km (> 3 km): a genuine FAIL.
-    let Some(dir) = huygens_dir() else { return };
+    let dir = huygens_dir();
     titan_sim()
         .args(["validate", "huygens", "--raw-wind", "--data"])
         .arg(&dir)
@@ -135,23 +132,41 @@ fn missing_data_folder_exits_2_naming_it() {
 }
 
 #[test]
-fn default_folder_absent_asks_for_data() {
-    // A fresh temporary directory has no ../shared/data/huygens next to it.
+fn no_flag_replays_the_built_in_data_from_any_directory() {
+    // A fresh temporary directory has no data folder anywhere near it.
     let tmp = tempfile::tempdir().unwrap();
-    let cwd = tmp.path().join("a");
-    std::fs::create_dir(&cwd).unwrap();
+    let from_files = titan_sim()
+        .args(["validate", "huygens", "--json", "--data"])
+        .arg(huygens_dir())
+        .output()
+        .unwrap();
+    let built_in = titan_sim()
+        .current_dir(tmp.path())
+        .args(["validate", "huygens", "--json"])
+        .output()
+        .unwrap();
+    assert_eq!(
+        built_in.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&built_in.stderr)
+    );
+    // The same replay as the repository's files give.
+    assert_eq!(built_in.stdout, from_files.stdout);
     titan_sim()
-        .current_dir(&cwd)
+        .current_dir(tmp.path())
         .args(["validate", "huygens"])
         .assert()
-        .code(2)
-        .stdout(predicate::str::is_empty())
-        .stderr(predicate::str::contains("--data"));
+        .code(0)
+        .stdout(
+            predicate::str::contains("<embedded data/huygens>")
+                .and(predicate::str::contains("RESULT: PASS")),
+        );
 }
 
 #[test]
 fn missing_wind_file_exits_2_naming_it() {
-    let Some(dir) = huygens_dir() else { return };
+    let dir = huygens_dir();
     let tmp = copy_with_hasi_edit(&dir, str::to_owned);
     std::fs::remove_file(tmp.path().join("ZONALWIND.TAB")).unwrap();
     titan_sim()
@@ -165,7 +180,7 @@ fn missing_wind_file_exits_2_naming_it() {
 
 #[test]
 fn malformed_row_exits_2_naming_file_and_line() {
-    let Some(dir) = huygens_dir() else { return };
+    let dir = huygens_dir();
     // Line 5 loses its density column.
     let tmp = copy_with_hasi_edit(&dir, |text| {
         text.lines()

@@ -229,8 +229,8 @@ pub enum ValidateCase {
 /// `titan-sim validate huygens`
 #[derive(Debug, Args)]
 pub struct HuygensArgs {
-    /// Folder holding HASI_L4_ATMO_PROFILE_DESCEN.TAB and ZONALWIND.TAB (PDS products);
-    /// default `../shared/data/huygens` if that exists.
+    /// Folder holding HASI_L4_ATMO_PROFILE_DESCEN.TAB and ZONALWIND.TAB (PDS products) to
+    /// replay instead of the copy of the repository's `data/huygens/` built into the binary.
     #[arg(long, value_name = "DIR")]
     pub data: Option<PathBuf>,
     /// RK4 step, s.

@@ -1,19 +1,16 @@
 //! `titan-sim validate huygens`: the Huygens descent replayed and compared with the probe.
 
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use anyhow::{Result, bail};
 use titan_sim::validation::huygens::{
     DRIFT_TOLERANCE_M, ReplayConfig, ReplayResult, TIME_TOLERANCE_FRACTION, ValidateError,
-    WindInput, load_huygens, replay_huygens,
+    WindInput, embedded_huygens, load_huygens, replay_huygens,
 };
 
 use crate::cli::{HuygensArgs, ValidateArgs, ValidateCase};
 use crate::input::BadInput;
-
-/// Default data folder, relative to the current directory.
-const DEFAULT_DATA_DIR: &str = "../shared/data/huygens";
 
 /// Runs a validation case.
 pub fn run(args: &ValidateArgs) -> Result<()> {
@@ -31,25 +28,6 @@ fn classify(e: ValidateError) -> anyhow::Error {
     }
 }
 
-fn data_dir(arg: Option<&Path>) -> Result<PathBuf> {
-    match arg {
-        Some(dir) => Ok(dir.to_path_buf()),
-        None => {
-            let dir = PathBuf::from(DEFAULT_DATA_DIR);
-            if dir.is_dir() {
-                Ok(dir)
-            } else {
-                Err(BadInput(format!(
-                    "no Huygens data folder: {DEFAULT_DATA_DIR} does not exist here; pass \
-                     --data DIR (the folder holding HASI_L4_ATMO_PROFILE_DESCEN.TAB and \
-                     ZONALWIND.TAB)"
-                ))
-                .into())
-            }
-        }
-    }
-}
-
 fn huygens(args: &HuygensArgs) -> Result<()> {
     if !(args.step.is_finite() && args.step > 0.0 && args.step <= 10.0) {
         return Err(BadInput(format!(
@@ -58,8 +36,12 @@ fn huygens(args: &HuygensArgs) -> Result<()> {
         ))
         .into());
     }
-    let dir = data_dir(args.data.as_deref())?;
-    let data = load_huygens(&dir).map_err(classify)?;
+    // The tables built into the binary unless `--data` names another copy.
+    let data = match args.data.as_deref() {
+        Some(dir) => load_huygens(dir),
+        None => embedded_huygens(),
+    }
+    .map_err(classify)?;
     let config = ReplayConfig {
         step_s: args.step,
         wind: if args.raw_wind {
@@ -75,7 +57,7 @@ fn huygens(args: &HuygensArgs) -> Result<()> {
         serde_json::to_writer_pretty(&mut out, &r)?;
         writeln!(out)?;
     } else {
-        write_table(&mut out, &dir, data.hasi.len(), data.wind.len(), &r)?;
+        write_table(&mut out, &data.dir, data.hasi.len(), data.wind.len(), &r)?;
     }
     out.flush()?;
     if !r.passed {

@@ -1,5 +1,6 @@
 //! Validation against Huygens' own descent (PHYSICS.md sections 4-5): readers for the public
-//! PDS products in `data/huygens/` and a replay of the parachute descent through the measured
+//! PDS products in `data/huygens/` (built into the binary, [`embedded_huygens`], or read from
+//! a folder, [`load_huygens`]) and a replay of the parachute descent through the measured
 //! atmosphere and winds, compared with what the probe did.
 //!
 //! The replay flies the drag-area point mass of [`parafoil_dyn::drogue`] (main canopy
@@ -147,7 +148,7 @@ impl ValidateError {
 /// The Huygens PDS tables the replay uses.
 #[derive(Debug, Clone, PartialEq)]
 pub struct HuygensData {
-    /// Folder the tables were read from.
+    /// Folder the tables were read from ([`EMBEDDED_SOURCE`] for the built-in copy).
     pub dir: PathBuf,
     /// HASI descent profile, in file order (decreasing altitude).
     pub hasi: Vec<HasiRow>,
@@ -170,14 +171,42 @@ pub fn load_huygens(dir: &Path) -> Result<HuygensData, ValidateError> {
             path: dir.to_path_buf(),
         });
     }
+    // Each file read and parsed before the next, so the first problem is the one reported.
     let hasi_path = dir.join(HASI_DESCENT_FILE);
-    let wind_path = dir.join(ZONAL_WIND_FILE);
     let hasi = parse_hasi_descent(&read_text(&hasi_path)?, &hasi_path)?;
+    let wind_path = dir.join(ZONAL_WIND_FILE);
     let wind = parse_zonal_wind(&read_text(&wind_path)?, &wind_path)?;
     Ok(HuygensData {
         dir: dir.to_path_buf(),
         hasi,
         wind,
+    })
+}
+
+/// Where the embedded tables come from, as error messages and reports name it.
+pub const EMBEDDED_SOURCE: &str = "<embedded data/huygens>";
+
+/// The text of [`HASI_DESCENT_FILE`] as shipped in the repository's `data/huygens/`, built
+/// into the binary so that `validate huygens` needs no file beside it.
+pub const EMBEDDED_HASI_DESCENT: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../data/huygens/HASI_L4_ATMO_PROFILE_DESCEN.TAB"
+));
+
+/// The text of [`ZONAL_WIND_FILE`] as shipped in the repository's `data/huygens/`.
+pub const EMBEDDED_ZONAL_WIND: &str = include_str!(concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/../../data/huygens/ZONALWIND.TAB"
+));
+
+/// The Huygens tables built into the binary ([`EMBEDDED_HASI_DESCENT`],
+/// [`EMBEDDED_ZONAL_WIND`]), named [`EMBEDDED_SOURCE`] in messages.
+pub fn embedded_huygens() -> Result<HuygensData, ValidateError> {
+    let dir = Path::new(EMBEDDED_SOURCE);
+    Ok(HuygensData {
+        hasi: parse_hasi_descent(EMBEDDED_HASI_DESCENT, &dir.join(HASI_DESCENT_FILE))?,
+        wind: parse_zonal_wind(EMBEDDED_ZONAL_WIND, &dir.join(ZONAL_WIND_FILE))?,
+        dir: dir.to_path_buf(),
     })
 }
 

@@ -11,17 +11,15 @@ use super::pds::*;
 use super::replay::*;
 use super::*;
 
-fn data_dir() -> Option<PathBuf> {
-    let d = PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../../shared/data/huygens"
-    ));
-    if d.is_dir() {
-        Some(d)
-    } else {
-        eprintln!("skipped: Huygens data folder {} is absent", d.display());
-        None
-    }
+/// The repository's Huygens folder: the tests that need it fail when it is missing.
+fn data_dir() -> PathBuf {
+    let d = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../data/huygens"));
+    assert!(
+        d.is_dir(),
+        "the Huygens data folder {} is missing",
+        d.display()
+    );
+    d
 }
 
 const HASI_SAMPLE: &str = "   60545; 146797.0;   275.00000; 167.0835; 0.0056589\r\n\
@@ -316,7 +314,7 @@ fn missing_folder_and_bad_settings_are_classified() {
 /// speed summed at altitude along the descent (not the ground arc, ~5 km shorter).
 #[test]
 fn data_files_reproduce_the_published_drift() {
-    let Some(dir) = data_dir() else { return };
+    let dir = data_dir();
     let data = load_huygens(&dir).unwrap();
     assert_eq!(data.hasi.len(), 1816); // .LBL: ROWS = 1816
     assert_eq!(data.wind.len(), 2915); // .LBL: ROWS = 2915
@@ -338,7 +336,7 @@ fn data_files_reproduce_the_published_drift() {
 
 #[test]
 fn replay_matches_huygens_and_the_step_is_converged() {
-    let Some(dir) = data_dir() else { return };
+    let dir = data_dir();
     let data = load_huygens(&dir).unwrap();
     let r = replay_huygens(&data, &ReplayConfig::default()).unwrap();
     // Acceptance (data README 8869.8 s within 2%; Bird et al. 165.8 km within 3 km).
@@ -359,4 +357,14 @@ fn replay_matches_huygens_and_the_step_is_converged() {
     // Halving the 0.2 s step changes nothing at the scale of the comparison.
     assert!(r.step_check.descent_time_change_s.abs() < 0.01);
     assert!(r.step_check.drift_change_m.abs() < 1.0);
+}
+
+/// The tables built into the binary are the repository's files, read the same way.
+#[test]
+fn embedded_tables_are_the_repository_files() {
+    let embedded = embedded_huygens().unwrap();
+    let loaded = load_huygens(&data_dir()).unwrap();
+    assert_eq!(embedded.hasi, loaded.hasi);
+    assert_eq!(embedded.wind, loaded.wind);
+    assert_eq!(embedded.dir, PathBuf::from(EMBEDDED_SOURCE));
 }
