@@ -11,7 +11,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use titan_sim::campaign::output::{run_columns, run_fields};
-use titan_sim::campaign::{CampaignOptions, Outcome, run_campaign, summarize, timing};
+use titan_sim::campaign::{ArgumentNames, Campaign, CampaignRun, Outcome, summarize};
 use titan_sim::record::TrajectoryBuffer;
 use titan_sim::run::RunStatus;
 use titan_sim::scenario::path;
@@ -227,30 +227,23 @@ fn _monte_carlo<'py>(
     run_range: Option<(u64, u64)>,
     baseline: bool,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyAny>)> {
-    if runs == 0 {
-        return Err(PyValueError::new_err("runs: must be at least 1"));
-    }
-    if threads == Some(0) {
-        return Err(PyValueError::new_err("threads: must be at least 1"));
-    }
-    let (a, b) = run_range.unwrap_or((0, runs));
-    if a >= b {
-        return Err(PyValueError::new_err(format!(
-            "run_range: ({a}, {b}) is empty"
-        )));
-    }
-    let options = CampaignOptions {
+    let inner = &scenario.inner;
+    let campaign = Campaign::new(
+        inner,
+        runs,
+        run_range.map(|(a, b)| a..b),
         seed,
-        runs: a..b,
         baseline,
         threads,
-    };
-    let inner = &scenario.inner;
-    let (rows, clock) = py
-        .detach(|| {
-            let clock = titan_sim::campaign::clock::CampaignClock::start();
-            run_campaign(inner, &options, &|| {}).map(|r| (r, clock))
-        })
+        ArgumentNames {
+            runs: "runs",
+            run_range: "run_range",
+            threads: "threads",
+        },
+    )
+    .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let CampaignRun { rows, summary } = py
+        .detach(|| campaign.run(&|| {}))
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
     let names = run_columns(inner, baseline);
     let fields: Vec<Vec<String>> = rows.iter().map(|r| run_fields(r, baseline)).collect();
@@ -276,21 +269,9 @@ fn _monte_carlo<'py>(
             }
         }
     }
-    let outcomes: Vec<Outcome> = rows.iter().map(Outcome::from).collect();
-    let used = threads.unwrap_or_else(rayon_threads);
-    let summary = summarize(
-        &inner.file.name,
-        seed,
-        &outcomes,
-        Some(timing(&rows, &clock, used)),
-    );
     let summary =
         serde_json::to_value(&summary).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     Ok((out, json_to_py(py, &summary)?))
-}
-
-fn rayon_threads() -> usize {
-    std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
 /// The `summary.json` dict of already-flown runs given as columns (`run`, `status`,

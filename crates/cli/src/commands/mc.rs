@@ -7,14 +7,13 @@ use std::time::Duration;
 use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use titan_sim::Scenario;
-use titan_sim::campaign::clock::CampaignClock;
 use titan_sim::campaign::output::{
     CampaignInfo, outcomes_from_csv, read_runs_csv, run_columns, run_fields, write_runs_csv,
     write_summary, write_text,
 };
 use titan_sim::campaign::svg::write_dispersion_svg;
 use titan_sim::campaign::{
-    CampaignOptions, Outcome, RunRow, Summary, fly_run_observed, run_campaign, summarize, timing,
+    ArgumentNames, Campaign, CampaignRun, Outcome, RunRow, Summary, fly_run_observed, summarize,
 };
 
 use crate::cli::{McArgs, MergeArgs, RerunArgs};
@@ -74,39 +73,32 @@ fn write_outputs(
 /// `titan-sim mc`.
 pub fn run(args: &McArgs) -> Result<()> {
     let scenario = load_scenario(args.file.as_deref())?;
-    if args.runs == 0 {
-        return Err(BadInput("--runs: must be at least 1".to_owned()).into());
-    }
-    if args.threads == Some(0) {
-        return Err(BadInput("--threads: must be at least 1".to_owned()).into());
-    }
-    let range = args.runs_range.clone().unwrap_or(0..args.runs);
+    let campaign = Campaign::new(
+        &scenario,
+        args.runs,
+        args.runs_range.clone(),
+        args.seed,
+        args.baseline,
+        args.threads,
+        ArgumentNames {
+            runs: "--runs",
+            run_range: "--runs-range",
+            threads: "--threads",
+        },
+    )
+    .map_err(|e| BadInput(e.to_string()))?;
+    let range = campaign.options().runs.clone();
     let out = args
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from(format!("titan-mc-{}", args.seed)));
     prepare_out_dir(&out)?;
-    let threads = args
-        .threads
-        .unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
-    let options = CampaignOptions {
-        seed: args.seed,
-        runs: range.clone(),
-        baseline: args.baseline,
-        threads: Some(threads),
-    };
     let bar = progress_bar(range.end - range.start, args.quiet);
-    let clock = CampaignClock::start();
-    let rows =
-        run_campaign(&scenario, &options, &|| bar.inc(1)).map_err(|e| BadInput(e.to_string()))?;
+    let CampaignRun { rows, summary } = campaign
+        .run(&|| bar.inc(1))
+        .map_err(|e| BadInput(e.to_string()))?;
     bar.finish_and_clear();
     let outcomes: Vec<Outcome> = rows.iter().map(Outcome::from).collect();
-    let summary = summarize(
-        &scenario.file.name,
-        args.seed,
-        &outcomes,
-        Some(timing(&rows, &clock, threads)),
-    );
     let info = CampaignInfo {
         scenario: scenario.file.name.clone(),
         seed: args.seed,

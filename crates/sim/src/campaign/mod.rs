@@ -23,7 +23,7 @@ use rayon::prelude::*;
 
 use crate::run::descent::{ParachuteLanding, baseline_landing};
 use crate::{Observer, RunResult, Scenario, fly};
-use clock::RunTimer;
+use clock::{CampaignClock, RunTimer};
 use draws::{DispersedInputs, apply, draw_inputs};
 
 /// One run of a campaign: its dispersed inputs, its result and (with `--baseline`) the
@@ -156,23 +156,112 @@ fn fly_chunk(
     rows
 }
 
-/// Flies the campaign's runs in parallel and returns the rows in run order. `progress` is
-/// called once per finished run (from worker threads).
-pub fn run_campaign(
+/// A Monte Carlo campaign of one scenario, its arguments checked: what the CLI (`mc`) and
+/// the Python bindings (`monte_carlo`) both fly, so that they check, time and summarise it
+/// the same way.
+#[derive(Debug, Clone)]
+pub struct Campaign<'s> {
+    scenario: &'s Scenario,
+    options: CampaignOptions,
+}
+
+/// How a front end names its campaign arguments in error messages (`--runs` or `runs`).
+#[derive(Debug, Clone, Copy)]
+pub struct ArgumentNames {
+    /// The run count.
+    pub runs: &'static str,
+    /// The run slice.
+    pub run_range: &'static str,
+    /// The thread count.
+    pub threads: &'static str,
+}
+
+/// A flown campaign: its rows in run order and its summary (with the timing).
+#[derive(Debug, Clone)]
+pub struct CampaignRun {
+    /// One row per run, in run order.
+    pub rows: Vec<RunRow>,
+    /// The reduction of the rows, with the machine-dependent timing.
+    pub summary: Summary,
+}
+
+impl<'s> Campaign<'s> {
+    /// A campaign of `runs` runs of `scenario` with campaign `seed` (only the slice
+    /// `run_range` when given), with the unguided `baseline` of each run if asked, on
+    /// `threads` worker threads (`None`: one per core). `names` names the arguments in the
+    /// messages of [`CampaignError::Options`].
+    pub fn new(
+        scenario: &'s Scenario,
+        runs: u64,
+        run_range: Option<Range<u64>>,
+        seed: u64,
+        baseline: bool,
+        threads: Option<usize>,
+        names: ArgumentNames,
+    ) -> Result<Self, CampaignError> {
+        if runs == 0 {
+            return Err(CampaignError::Options(format!(
+                "{}: must be at least 1",
+                names.runs
+            )));
+        }
+        if threads == Some(0) {
+            return Err(CampaignError::Options(format!(
+                "{}: must be at least 1",
+                names.threads
+            )));
+        }
+        let range = run_range.unwrap_or(0..runs);
+        if range.is_empty() {
+            return Err(CampaignError::Options(format!(
+                "{}: {}..{} is empty",
+                names.run_range, range.start, range.end
+            )));
+        }
+        Ok(Self {
+            scenario,
+            options: CampaignOptions {
+                seed,
+                runs: range,
+                baseline,
+                threads,
+            },
+        })
+    }
+
+    /// The campaign's options.
+    pub fn options(&self) -> &CampaignOptions {
+        &self.options
+    }
+
+    /// Flies the runs in parallel, calling `progress` once per finished run (from worker
+    /// threads), and summarises them with the campaign's clock.
+    pub fn run(&self, progress: &(dyn Fn() + Sync)) -> Result<CampaignRun, CampaignError> {
+        let clock = CampaignClock::start();
+        let (rows, threads) = run_campaign(self.scenario, &self.options, progress)?;
+        let outcomes: Vec<Outcome> = rows.iter().map(Outcome::from).collect();
+        let summary = summarize(
+            &self.scenario.file.name,
+            self.options.seed,
+            &outcomes,
+            Some(timing(&rows, &clock, threads)),
+        );
+        Ok(CampaignRun { rows, summary })
+    }
+}
+
+/// Flies the campaign's runs in parallel and returns the rows in run order with the number
+/// of worker threads that flew them. `progress` is called once per finished run (from worker
+/// threads).
+fn run_campaign(
     scenario: &Scenario,
     options: &CampaignOptions,
     progress: &(dyn Fn() + Sync),
-) -> Result<Vec<RunRow>, CampaignError> {
-    if options.runs.is_empty() {
-        return Err(CampaignError::Options(format!(
-            "the run range {}..{} is empty",
-            options.runs.start, options.runs.end
-        )));
-    }
+) -> Result<(Vec<RunRow>, usize), CampaignError> {
     let (start, end) = (options.runs.start, options.runs.end);
     let chunks = (end - start).div_ceil(BATCH_CHUNK_RUNS);
     let work = || {
-        (0..chunks)
+        let rows = (0..chunks)
             .into_par_iter()
             .map(|c| {
                 let first = start + c * BATCH_CHUNK_RUNS;
@@ -182,7 +271,8 @@ pub fn run_campaign(
             .collect::<Vec<_>>()
             .into_iter()
             .flatten()
-            .collect::<Vec<_>>()
+            .collect::<Vec<_>>();
+        (rows, rayon::current_num_threads())
     };
     match options.threads {
         None => Ok(work()),
