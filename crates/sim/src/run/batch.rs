@@ -19,7 +19,8 @@ use crate::{RunResult, Scenario, ScenarioError};
 /// What a batch calls as each run ends: the run's position in the jobs and its outcome.
 type Done<'a> = dyn FnMut(usize, Result<RunResult, ScenarioError>) + 'a;
 
-/// Flies `jobs` (run index and its scenario) of campaign `seed` in lanes (four of
+/// The batch's entry point, and the one place it picks an instruction set: flies `jobs`
+/// (run index and its scenario) of campaign `seed` in lanes (four of
 /// [`F64x4`] where the CPU has AVX2, else two of [`F64x2`]), and hands each run's outcome
 /// to `done` with the run's position in `jobs`, in the order they end.
 pub fn fly_batch(

@@ -5,8 +5,13 @@ use parafoil_dyn::drogue::{
 };
 use serde::Serialize;
 
-#[allow(unused_imports)]
-use super::*;
+#[cfg(doc)]
+use super::{
+    DRIFT_TOLERANCE_M, MEASURED_DESCENT_TIME_S, MEASURED_DRIFT_ABOVE_40KM_M, MEASURED_DRIFT_M,
+    MEASURED_IMPACT_SPEED_M_S, TIME_TOLERANCE_FRACTION,
+    pds::{DriftMeasure, measured_profile_drift_m},
+    replay::probe_lag_corrected_wind,
+};
 
 /// What the replay uses as the wind.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
