@@ -8,11 +8,12 @@
 //! thread count, changes no row of a campaign (tests below and in `tests/`).
 
 use gnc::GncOutput;
-use parafoil_dyn::lane_step::LaneVehicles;
+use parafoil_dyn::lane_step::{AcrossTickLanes, LaneVehicles};
 use parafoil_dyn::lanes::{F64x2, F64x4, Real, per_lane};
-use parafoil_dyn::{Controls, SixDof};
-use titan_env::{EnvSample, LocalEnv, LocalExpansion};
+use parafoil_dyn::{Controls, SixDof, SixDofState};
+use titan_env::LocalEnv;
 
+use super::across::{AcrossTickDynamics, Alone, Starts, across_tick, step_across};
 use super::flight::{Flight, Started, command_of};
 use crate::{RunResult, Scenario, ScenarioError};
 
@@ -89,7 +90,7 @@ fn fly_lanes<T: Real, const N: usize>(jobs: &[(u64, Scenario)], seed: u64, done:
         if together {
             let mut flights = lanes.each_mut().map(|l| &mut l.as_mut().expect("flying").1);
             let batch = vehicles.get_or_insert_with(|| LaneVehicles::new(models(&flights)));
-            advance_together(&mut flights, batch, &mut ended);
+            across_tick(&mut flights, &Lanes(batch), &mut ended);
         } else {
             for (lane, e) in lanes.iter_mut().zip(ended.iter_mut()) {
                 if let Some((_, flight)) = lane {
@@ -106,62 +107,73 @@ fn fly_lanes<T: Real, const N: usize>(jobs: &[(u64, Scenario)], seed: u64, done:
     }
 }
 
-/// [`Flight::advance`] for `N` runs that pair ([`Flight::pairs_with`]): one RK4 step
-/// across a tick for each, their dynamics in the lanes of `T`. Each run's result, if it
-/// ended, in `ended` (which must hold None for every lane).
-#[inline(always)]
-fn advance_together<T: Real, const N: usize>(
-    flights: &mut [&mut Flight<'_, '_, ()>; N],
-    batch: &LaneVehicles<T, N>,
-    ended: &mut [Option<RunResult>; N],
-) {
-    // Lane 0 seeds the arrays (no placeholder values, no Options to unwrap and copy); the
-    // runs are independent, so the order of their steps' starts and ticks does not matter.
-    let start = flights[0].step_start();
-    let mut starts = [start; N];
-    let mut outs = [flights[0].tick_here(&start.1); N];
-    for i in 1..N {
-        starts[i] = flights[i].step_start();
-        outs[i] = flights[i].tick_here(&starts[i].1);
-    }
-    let h = flights[0].plan.step_s;
-    let begun = {
-        let firsts = attached(&starts, flights, |i| flights[i].t);
-        batch.begin_across_tick(
+/// The lanes' dynamics of a step across a tick ([`parafoil_dyn::lane_step`]), for the one
+/// protocol of [`across_tick`]: the vehicle constants of the runs in the lanes.
+struct Lanes<'v, T: Real, const N: usize>(&'v LaneVehicles<T, N>);
+
+impl<T: Real, const N: usize> AcrossTickDynamics<(), N> for Lanes<'_, T, N> {
+    type Half = AcrossTickLanes<T, N>;
+
+    #[inline(always)]
+    fn begin(
+        &self,
+        flights: &[&mut Flight<'_, '_, ()>; N],
+        starts: &Starts<N>,
+        outs: &[GncOutput; N],
+    ) -> Option<Self::Half> {
+        let firsts = attached(starts, flights, |i| flights[i].t);
+        self.0.begin_across_tick(
             models(flights),
             per_lane(&flights[0].state, |i| &flights[i].state),
-            &commands(&outs),
+            &commands(outs),
             per_lane(0.0, |i| flights[i].t),
-            h,
+            flights[0].plan.step_s,
             per_lane(&firsts[0], |i| &firsts[i]),
             per_lane(&starts[0].1, |i| &starts[i].1),
         )
-    };
-    // Borrowed, not moved out: the lanes' half-step state is large.
-    let Some(half) = &begun else {
-        // A step-start density the mass matrix rejects: each run alone, which reports it.
-        for i in 0..N {
-            let next = flights[i].across_tick_alone(&starts[i].0, &starts[i].1, &mut outs[i]);
-            ended[i] = end(flights[i], next, &outs[i]);
-        }
-        return;
-    };
-    let mids = half.midpoints();
-    for i in 0..N {
-        let t_mid = half.midpoint_time_s(i);
-        flights[i].mid_tick(&starts[i].0, &mids[i], t_mid, &mut outs[i]);
     }
-    let next = {
-        let seconds = attached(&starts, flights, |i| half.midpoint_time_s(i));
+
+    #[inline(always)]
+    fn midpoints(half: &Self::Half) -> [SixDofState; N] {
+        half.midpoints()
+    }
+
+    #[inline(always)]
+    fn midpoint_time_s(half: &Self::Half, i: usize) -> f64 {
+        half.midpoint_time_s(i)
+    }
+
+    #[inline(always)]
+    fn finish(
+        &self,
+        half: &Self::Half,
+        flights: &[&mut Flight<'_, '_, ()>; N],
+        starts: &Starts<N>,
+        outs: &[GncOutput; N],
+    ) -> [SixDofState; N] {
+        let seconds = attached(starts, flights, |i| half.midpoint_time_s(i));
         half.finish(
-            batch,
+            self.0,
             models(flights),
             per_lane(&seconds[0], |i| &seconds[i]),
-            &commands(&outs),
+            &commands(outs),
         )
-    };
-    for i in 0..N {
-        ended[i] = end(flights[i], next[i], &outs[i]);
+    }
+
+    /// A step-start density the mass matrix rejects: each run alone, which reports it.
+    fn rejected(
+        &self,
+        flights: &mut [&mut Flight<'_, '_, ()>; N],
+        starts: &Starts<N>,
+        outs: &mut [GncOutput; N],
+    ) -> [SixDofState; N] {
+        let mut next = [SixDofState::nan(); N];
+        for i in 0..N {
+            let mut out = [outs[i]];
+            next[i] = step_across(&mut [&mut *flights[i]], &Alone, &[starts[i]], &mut out)[0];
+            outs[i] = out[0];
+        }
+        next
     }
 }
 
@@ -184,7 +196,7 @@ fn commands<const N: usize>(outs: &[GncOutput; N]) -> [Controls; N] {
 /// Each lane's step-start expansion attached to its perturbation at time `t_s(i)` (s).
 #[inline(always)]
 fn attached<'a, const N: usize>(
-    starts: &[(LocalExpansion, EnvSample); N],
+    starts: &Starts<N>,
     flights: &'a [&mut Flight<'_, '_, ()>; N],
     t_s: impl Fn(usize) -> f64,
 ) -> [LocalEnv<'a>; N] {
@@ -195,15 +207,6 @@ fn attached<'a, const N: usize>(
         *o = attach(i);
     }
     out
-}
-
-/// The end of one run's step: touchdown, divergence or timeout, as [`Flight::advance`] ends.
-fn end(
-    flight: &mut Flight<'_, '_, ()>,
-    next: parafoil_dyn::SixDofState,
-    out: &GncOutput,
-) -> Option<RunResult> {
-    flight.step_end(next, out).or_else(|| flight.timeout())
 }
 
 #[cfg(test)]

@@ -16,13 +16,14 @@ use titan_env::{
     Atmosphere, EnvSample, EnvSampler, Gravity, LocalExpansion, WindPerturbation, frame,
 };
 
+use super::across::{Alone, across_tick};
 use super::descent::{Air, crossing_fraction, descend, drifting_start};
 use super::rng::{Purpose, stream};
 use super::ticker::{Ticker, gnc_config};
 use super::{EventKind, Observer, RunEvent, RunResult, RunStatus, Sample};
 use crate::{Scenario, ScenarioError};
 
-pub(crate) use super::ticker::command_of;
+pub(super) use super::ticker::command_of;
 
 /// Flies one descent of `scenario` with random streams of campaign `seed`, run `run`,
 /// reporting to `observer`.
@@ -49,7 +50,7 @@ pub fn fly<O: Observer + ?Sized>(
 
 /// A run set up by [`Flight::start`]: flying under its parafoil, or already over (a drogue
 /// stage that never reached deployment).
-pub(crate) enum Started<F> {
+pub(super) enum Started<F> {
     Flying(F),
     Ended(RunResult),
 }
@@ -58,18 +59,19 @@ pub(crate) enum Started<F> {
 /// streams it owns, and the GNC with what the run records. [`Flight::advance`] flies one
 /// period (two for a step across a tick); its phases around the dynamics
 /// ([`Flight::step_start`], [`Flight::tick_here`], [`Flight::mid_tick`],
-/// [`Flight::step_end`], [`Flight::timeout`]) are separate so that [`super::batch`] can step
-/// several runs' dynamics together in SIMD lanes between the same phases.
-pub(crate) struct Flight<'s, 'o, O: Observer + ?Sized> {
+/// [`Flight::end_step`]) are separate so that the protocol of a step across a tick
+/// ([`super::across`]) serves one run and several runs stepped together in SIMD lanes
+/// ([`super::batch`]) alike.
+pub(super) struct Flight<'s, 'o, O: Observer + ?Sized> {
     scenario: &'s Scenario,
-    pub(crate) model: SixDof,
-    pub(crate) perturbation: WindPerturbation,
+    pub(super) model: SixDof,
+    pub(super) perturbation: WindPerturbation,
     turbulence_rng: ChaCha8Rng,
     ticker: Ticker<'o, O>,
-    pub(crate) state: SixDofState,
+    pub(super) state: SixDofState,
     /// Simulation time, s.
-    pub(crate) t: f64,
-    pub(crate) plan: StepPlan,
+    pub(super) t: f64,
+    pub(super) plan: StepPlan,
     /// Span of the turbulence draws at a step's start, s: one GNC period across a tick (the
     /// midpoint draws the rest), else the step.
     h_draw: f64,
@@ -80,7 +82,7 @@ pub(crate) struct Flight<'s, 'o, O: Observer + ?Sized> {
 impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
     /// Sets up run `run` of campaign `seed`: random streams, the drogue stage if any, the
     /// trimmed deployment state and the GNC.
-    pub(crate) fn start(
+    pub(super) fn start(
         scenario: &'s Scenario,
         seed: u64,
         run: u64,
@@ -236,9 +238,14 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
 
     /// Flies one GNC period (two across a tick): the tick on the current truth, then the
     /// dynamics to the next tick. Some result when the run ended in it.
-    pub(crate) fn advance(&mut self) -> Option<RunResult> {
+    pub(super) fn advance(&mut self) -> Option<RunResult> {
+        if self.plan.across_tick {
+            let mut ended = [None];
+            across_tick(&mut [self], &Alone, &mut ended);
+            return ended[0].take();
+        }
         let (mut local, here) = self.step_start();
-        let mut out = self.tick_here(&here);
+        let out = self.tick_here(&here);
         for substep in 0..self.plan.substeps {
             let first = if substep == 0 {
                 here
@@ -247,19 +254,15 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
                 local = l;
                 first
             };
-            let next = if self.plan.across_tick {
-                self.across_tick_alone(&local, &first, &mut out)
-            } else {
-                let env_step = local.attach(&self.perturbation, self.t);
-                self.model.step_from(
-                    &self.state,
-                    &command_of(&out),
-                    self.t,
-                    self.plan.step_s,
-                    &env_step,
-                    &first,
-                )
-            };
+            let env_step = local.attach(&self.perturbation, self.t);
+            let next = self.model.step_from(
+                &self.state,
+                &command_of(&out),
+                self.t,
+                self.plan.step_s,
+                &env_step,
+                &first,
+            );
             if let Some(result) = self.step_end(next, &out) {
                 return Some(result);
             }
@@ -269,49 +272,24 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
 
     /// Whether this run and `other` step alike (one step across each tick pair, of the same
     /// length), so that a batch can step them together ([`super::batch`]).
-    pub(crate) fn pairs_with(&self, other: &Self) -> bool {
+    pub(super) fn pairs_with(&self, other: &Self) -> bool {
         self.plan.across_tick && self.plan == other.plan
     }
 
     /// The GNC tick at the step's start on the current truth, in the environment `here`
     /// sampled there.
-    pub(crate) fn tick_here(&mut self, here: &EnvSample) -> GncOutput {
+    pub(super) fn tick_here(&mut self, here: &EnvSample) -> GncOutput {
         self.ticker.tick(self.t, &self.state, here, &self.model)
     }
 
-    /// One RK4 step across a tick for this run alone, from the step's start (expansion
-    /// `local`, sample `first` there, command `out`, replaced by the midpoint tick's): the
-    /// state at the step's end.
-    pub(crate) fn across_tick_alone(
-        &mut self,
-        local: &LocalExpansion,
-        first: &EnvSample,
-        out: &mut GncOutput,
-    ) -> SixDofState {
-        let begun = self.model.begin_across_tick(
-            &self.state,
-            &command_of(out),
-            self.t,
-            self.plan.step_s,
-            &local.attach(&self.perturbation, self.t),
-            first,
-        );
-        match begun {
-            None => SixDofState::nan(),
-            Some(half) => {
-                let t_mid = half.midpoint_time_s();
-                self.mid_tick(local, &half.midpoint(), t_mid, out);
-                half.finish(
-                    &self.model,
-                    &local.attach(&self.perturbation, t_mid),
-                    &command_of(out),
-                )
-            }
-        }
+    /// The end of a step across a tick at `next` (commanded by `out`): the run's result if
+    /// it touched down, diverged or timed out, as [`Flight::advance`] ends a period.
+    pub(super) fn end_step(&mut self, next: SixDofState, out: &GncOutput) -> Option<RunResult> {
+        self.step_end(next, out).or_else(|| self.timeout())
     }
 
     /// The run's result if it is still flying at the scenario's maximum flight time.
-    pub(crate) fn timeout(&mut self) -> Option<RunResult> {
+    fn timeout(&mut self) -> Option<RunResult> {
         let max_time = self.scenario.mission.max_flight_time_s;
         if self.t < max_time {
             return None;
@@ -328,7 +306,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
 
     /// Draws the turbulence over the coming interval and expands the environment about the
     /// current point ([`extend_and_expand`]): the expansion and the sample at the step's start.
-    pub(crate) fn step_start(&mut self) -> (LocalExpansion, EnvSample) {
+    pub(super) fn step_start(&mut self) -> (LocalExpansion, EnvSample) {
         let v_ned = self.state.velocity_ned_m_s();
         extend_and_expand(
             &self.scenario.environment,
@@ -346,7 +324,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
     /// environment `local`), then ticks the GNC, which replaces `out`. No tick on a state that
     /// touched down (the step's end is then below ground and the crossing is interpolated) or
     /// went non-finite (the step's end is then reported as diverged).
-    pub(crate) fn mid_tick(
+    pub(super) fn mid_tick(
         &mut self,
         local: &LocalExpansion,
         mid: &SixDofState,
@@ -376,7 +354,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
     /// Takes the step's end state `next` (commanded by `out`): the run's result if it
     /// diverged or touched down in the step (the crossing interpolated), else None with the
     /// truth and time moved to the step's end.
-    pub(crate) fn step_end(&mut self, next: SixDofState, out: &GncOutput) -> Option<RunResult> {
+    fn step_end(&mut self, next: SixDofState, out: &GncOutput) -> Option<RunResult> {
         let (t, h) = (self.t, self.plan.step_s);
         let speed = next.velocity_body_m_s.norm();
         if !next.is_finite() || speed > 1.0e3 {

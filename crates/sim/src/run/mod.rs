@@ -5,6 +5,7 @@
 //! A run reports to an [`Observer`] ([`Sample`]s at each GNC tick, [`RunEvent`]s) and ends in
 //! a [`RunResult`] with its [`RunStatus`].
 
+mod across;
 pub mod batch;
 pub mod descent;
 pub mod flight;
