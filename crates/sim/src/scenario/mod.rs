@@ -10,6 +10,7 @@ pub mod path;
 mod raw;
 pub mod tables;
 pub mod units;
+mod vehicle_file;
 
 use std::path::{Path, PathBuf};
 
