@@ -130,6 +130,12 @@ pub fn parse_hasi_descent(text: &str, path: &Path) -> Result<Vec<HasiRow>, Valid
             density_kg_m3,
         });
     }
+    at_least_two(rows, path)
+}
+
+/// `rows` if a table of them can be interpolated (two rows at least), else the error naming
+/// the file at `path`.
+fn at_least_two<R>(rows: Vec<R>, path: &Path) -> Result<Vec<R>, ValidateError> {
     if rows.len() < 2 {
         return Err(ValidateError::Table {
             path: path.to_path_buf(),
@@ -210,13 +216,7 @@ pub fn parse_zonal_wind(text: &str, path: &Path) -> Result<Vec<ZonalWindRow>, Va
             error_m_s,
         });
     }
-    if rows.len() < 2 {
-        return Err(ValidateError::Table {
-            path: path.to_path_buf(),
-            message: format!("needs at least 2 rows, found {}", rows.len()),
-        });
-    }
-    Ok(rows)
+    at_least_two(rows, path)
 }
 
 /// The HASI rows as a [`TabulatedAtmosphere`] (density, temperature and pressure): sorted by
