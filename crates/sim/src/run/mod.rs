@@ -1,5 +1,6 @@
 //! One run, from the scenario to its result: the multirate parafoil run loop ([`flight`]),
-//! several runs in SIMD lanes ([`batch`]), the GNC tick and its bookkeeping ([`ticker`]), the
+//! the protocol of a step across a GNC tick that one run and a batch share (`across`),
+//! several runs in SIMD lanes ([`batch`]), the GNC tick and its bookkeeping (`ticker`), the
 //! parachute descent loop ([`descent`]) and the per-run random streams ([`rng`]).
 //!
 //! A run reports to an [`Observer`] ([`Sample`]s at each GNC tick, [`RunEvent`]s) and ends in
