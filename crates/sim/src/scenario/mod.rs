@@ -4,11 +4,13 @@
 //! with line/column errors) -> [`resolve`] -> [`Scenario`] (SI units, radians, model objects
 //! ready for the physics crates).
 
+pub mod dispersion;
 pub mod file;
 pub mod path;
 mod raw;
 pub mod tables;
 pub mod units;
+mod vehicle_file;
 
 use std::path::{Path, PathBuf};
 
@@ -46,9 +48,17 @@ pub const EMBEDDED_SCENARIOS: &[(&str, &str)] = &[
 /// frame at the target.
 #[derive(Debug, Clone)]
 pub struct Scenario {
-    /// The fully resolved file form (every default filled in, table paths absolute):
-    /// what `titan-sim scenario show` prints and what results record.
+    /// The fully resolved file this scenario was built from (every default filled in, table
+    /// paths absolute): what `titan-sim scenario show` prints and what a campaign records.
+    /// For one run's dispersed scenario ([`crate::campaign::draws::apply`]) it stays the
+    /// campaign's nominal file, and [`Scenario::dispersed`] is set: the draws live only in the
+    /// runtime fields below (a scaled wind table has no file form), so readers of `file`
+    /// ([`Scenario::to_yaml`], [`path`]) describe the nominal scenario, and [`path`] refuses a
+    /// dispersed one.
     pub file: ScenarioFile,
+    /// Whether Monte Carlo draws were applied to the runtime fields, so that they differ from
+    /// `file` (which then describes the nominal scenario).
+    pub dispersed: bool,
     /// Atmosphere, gravity and mean wind.
     pub environment: Environment,
     /// The parafoil-payload vehicle (SI, radians).
@@ -59,7 +69,7 @@ pub struct Scenario {
     /// are replaced by the 6-DOF trim at deployment when a run starts).
     pub gnc: gnc::GncConfig,
     /// What a Monte Carlo campaign scatters (validated).
-    pub dispersions: crate::dispersion::DispersionsFile,
+    pub dispersions: dispersion::DispersionsFile,
     /// Target and initial state.
     pub mission: Mission,
     /// Integration settings.
@@ -104,7 +114,7 @@ pub struct DrogueStage {
 pub struct Integration {
     /// Requested RK4 step of the 6-DOF dynamics, s (at most two GNC periods). The run loop
     /// takes two GNC periods per step when this is (up to rounding) two periods, otherwise the
-    /// largest whole fraction of one period not above it ([`crate::runner::StepPlan`]).
+    /// largest whole fraction of one period not above it ([`crate::run::StepPlan`]).
     pub step_s: f64,
 }
 
@@ -144,7 +154,8 @@ impl Scenario {
         resolve(file, base_dir)
     }
 
-    /// The resolved scenario as YAML; parsing it back gives the same scenario.
+    /// The resolved scenario as YAML; parsing it back gives the same scenario (for a
+    /// [`Scenario::dispersed`] one, the nominal scenario it was drawn from).
     pub fn to_yaml(&self) -> String {
         to_yaml(&self.file)
     }
@@ -377,6 +388,7 @@ pub fn resolve(mut file: ScenarioFile, base_dir: Option<&Path>) -> Result<Scenar
     }
     Ok(Scenario {
         file,
+        dispersed: false,
         environment,
         vehicle,
         perturbations,

@@ -7,210 +7,23 @@
 //! noise advance on their own clocks, never on the integration step. Touchdown is found by
 //! interpolating within the step that crosses zero altitude.
 
-use gnc::{Gnc, GncConfig, GncEventKind, GncOutput, Phase, SensorRngs, TruthSample};
+use gnc::{Gnc, GncOutput, SensorRngs};
 use nalgebra::{UnitQuaternion, Vector3};
 use parafoil_dyn::drogue::DrogueParams;
-use parafoil_dyn::point_mass::PointMassParams;
-use parafoil_dyn::{AeroOutput, Controls, SixDof, SixDofState, trim};
+use parafoil_dyn::{Controls, SixDof, SixDofState, trim};
 use rand_chacha::ChaCha8Rng;
-use serde::Serialize;
 use titan_env::{
     Atmosphere, EnvSample, EnvSampler, Gravity, LocalExpansion, WindPerturbation, frame,
 };
 
-use crate::descent::{Air, descend, drifting_start};
-
-use crate::rng::{Purpose, stream};
+use super::across::{Alone, across_tick};
+use super::descent::{Air, crossing_fraction, descend, drifting_start};
+use super::rng::{Purpose, stream};
+use super::ticker::{Ticker, gnc_config};
+use super::{EventKind, Observer, RunEvent, RunResult, RunStatus, Sample};
 use crate::{Scenario, ScenarioError};
 
-/// How a run ended. A physical failure is a status, never an error.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "snake_case")]
-pub enum RunStatus {
-    /// Touched down; the target was reachable.
-    Landed,
-    /// Touched down, but guidance had found the target out of reach and flew to the closest
-    /// reachable point.
-    Unreachable,
-    /// The state became non-finite or unphysical.
-    Diverged,
-    /// Still flying at the scenario's `mission.max_flight_time_s`.
-    Timeout,
-    /// The run could not start (e.g. a dispersed vehicle with no trimmed glide).
-    Error,
-}
-
-impl RunStatus {
-    /// The snake-case name used in files (`landed`, `unreachable`, ...).
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Self::Landed => "landed",
-            Self::Unreachable => "unreachable",
-            Self::Diverged => "diverged",
-            Self::Timeout => "timeout",
-            Self::Error => "error",
-        }
-    }
-}
-
-/// Snake-case name of a guidance phase.
-pub fn phase_name(phase: Phase) -> &'static str {
-    match phase {
-        Phase::Unguided => "unguided",
-        Phase::Homing => "homing",
-        Phase::EnergyManagement => "energy_management",
-        Phase::TerminalApproach => "terminal_approach",
-        Phase::Flare => "flare",
-    }
-}
-
-/// Something that happened during a run, at a simulation time.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RunEvent {
-    /// Simulation time, s since deployment.
-    pub time_s: f64,
-    /// Short machine-readable kind: `deploy`, `phase`, `replan`, `unreachable`, `reachable`,
-    /// `altimeter`, `nav_fix`, `touchdown`, `diverged`, `timeout`.
-    pub kind: &'static str,
-    /// Human-readable detail.
-    pub detail: String,
-}
-
-/// The outcome of one run: one row of a Monte Carlo table.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct RunResult {
-    /// How the run ended.
-    pub status: RunStatus,
-    /// Why, for a failed run.
-    pub reason: Option<String>,
-    /// Landing (or final) point, m north of the target.
-    pub landing_north_m: f64,
-    /// Landing (or final) point, m east of the target.
-    pub landing_east_m: f64,
-    /// Horizontal distance from the target, m.
-    pub miss_m: f64,
-    /// Time from deployment to touchdown (or the end of the run), s.
-    pub flight_time_s: f64,
-    /// Vertical speed at touchdown, m/s (positive down).
-    pub touchdown_vertical_m_s: f64,
-    /// Horizontal ground speed at touchdown, m/s.
-    pub touchdown_horizontal_m_s: f64,
-    /// Deployment point, m north of the target.
-    pub deploy_north_m: f64,
-    /// Deployment point, m east of the target.
-    pub deploy_east_m: f64,
-    /// Deployment altitude, m.
-    pub deploy_altitude_m: f64,
-    /// Mean of |delta_a| commanded over the flight, fraction of full deflection.
-    pub mean_abs_delta_a: f64,
-    /// Total travel of the commanded delta_a, sum of |change|, fractions of full deflection.
-    pub delta_a_travel: f64,
-    /// Fraction of the flight with |delta_a| commanded at the actuator limit.
-    pub delta_a_saturated_fraction: f64,
-    /// Horizontal wind-estimate error at the end, m/s (estimate minus truth, norm).
-    pub final_wind_error_m_s: f64,
-    /// Relative density-estimate error at the end (estimate / truth - 1).
-    pub final_density_error: f64,
-    /// Events in time order.
-    pub events: Vec<RunEvent>,
-}
-
-/// What an observer sees at each GNC tick (and at touchdown). At a tick inside an RK4 step
-/// (a step of two GNC periods, [`StepPlan`]) the state is the step's midpoint estimate, the
-/// one the GNC itself measured ([`parafoil_dyn::AcrossTick::midpoint`]).
-#[derive(Debug, Clone, Copy)]
-pub struct Sample<'a> {
-    /// Simulation time, s.
-    pub time_s: f64,
-    /// Altitude above the reference sphere, m.
-    pub altitude_m: f64,
-    /// 6-DOF truth state.
-    pub state: &'a SixDofState,
-    /// Environment at the vehicle.
-    pub env: &'a EnvSample,
-    /// Aerodynamic forces, moments and air data.
-    pub aero: &'a AeroOutput,
-    /// Commanded deflections held until the next tick.
-    pub command: Controls,
-    /// Guidance phase.
-    pub phase: Phase,
-    /// GNC telemetry (estimates next to truth).
-    pub telemetry: &'a gnc::Telemetry,
-}
-
-/// Receives samples and events of a run; reads, never steers. `()` records nothing.
-pub trait Observer {
-    /// Called at every GNC tick and once at touchdown.
-    fn sample(&mut self, sample: &Sample<'_>);
-    /// Called for every event, in time order.
-    fn event(&mut self, _event: &RunEvent) {}
-    /// Whether the observer uses samples at all; when not, the runner skips building them
-    /// (the aerodynamic breakdown of every tick) in the Monte Carlo hot loop.
-    fn wants_samples(&self) -> bool {
-        true
-    }
-}
-
-impl Observer for () {
-    fn sample(&mut self, _sample: &Sample<'_>) {}
-    fn wants_samples(&self) -> bool {
-        false
-    }
-}
-
-/// Builds the GNC configuration of a scenario: its `gnc` settings, with the planning model's
-/// lift and drag coefficients taken from the 6-DOF trim at deployment.
-fn gnc_config(scenario: &Scenario, model: &SixDof, trim_state: &parafoil_dyn::Trim) -> GncConfig {
-    let mut config = scenario.gnc.clone();
-    config.vehicle =
-        PointMassParams::from_trim(model, trim_state, config.vehicle.buoyancy_volume_m3);
-    config
-}
-
-/// Appends the events the GNC raised during its last tick.
-fn push_gnc_events(gnc: &Gnc, events: &mut Vec<RunEvent>) {
-    for e in gnc.events() {
-        let (kind, detail) = match e.kind {
-            GncEventKind::PhaseChange { from, to } => (
-                "phase",
-                format!("{} -> {}", phase_name(from), phase_name(to)),
-            ),
-            GncEventKind::Replan {
-                reason,
-                predicted_miss_m,
-            } => (
-                "replan",
-                format!("{reason:?}, predicted miss {predicted_miss_m:.0} m"),
-            ),
-            GncEventKind::Unreachable { predicted_miss_m } => (
-                "unreachable",
-                format!("target out of reach, predicted miss {predicted_miss_m:.0} m"),
-            ),
-            GncEventKind::Reachable { predicted_miss_m } => (
-                "reachable",
-                format!("target reachable again, predicted miss {predicted_miss_m:.0} m"),
-            ),
-            GncEventKind::AltimeterLock { locked } => (
-                "altimeter",
-                if locked { "lock acquired" } else { "lock lost" }.to_owned(),
-            ),
-            GncEventKind::NavFixOutage { active } => (
-                "nav_fix",
-                if active {
-                    "outage began"
-                } else {
-                    "fixes resumed"
-                }
-                .to_owned(),
-            ),
-        };
-        events.push(RunEvent {
-            time_s: e.time_s,
-            kind,
-            detail,
-        });
-    }
-}
+pub(super) use super::ticker::command_of;
 
 /// Flies one descent of `scenario` with random streams of campaign `seed`, run `run`,
 /// reporting to `observer`.
@@ -237,7 +50,7 @@ pub fn fly<O: Observer + ?Sized>(
 
 /// A run set up by [`Flight::start`]: flying under its parafoil, or already over (a drogue
 /// stage that never reached deployment).
-pub(crate) enum Started<F> {
+pub(super) enum Started<F> {
     Flying(F),
     Ended(RunResult),
 }
@@ -246,18 +59,19 @@ pub(crate) enum Started<F> {
 /// streams it owns, and the GNC with what the run records. [`Flight::advance`] flies one
 /// period (two for a step across a tick); its phases around the dynamics
 /// ([`Flight::step_start`], [`Flight::tick_here`], [`Flight::mid_tick`],
-/// [`Flight::step_end`], [`Flight::timeout`]) are separate so that [`crate::batch`] can step
-/// several runs' dynamics together in SIMD lanes between the same phases.
-pub(crate) struct Flight<'s, 'o, O: Observer + ?Sized> {
+/// [`Flight::end_step`]) are separate so that the protocol of a step across a tick
+/// ([`super::across`]) serves one run and several runs stepped together in SIMD lanes
+/// ([`super::batch`]) alike.
+pub(super) struct Flight<'s, 'o, O: Observer + ?Sized> {
     scenario: &'s Scenario,
-    pub(crate) model: SixDof,
-    pub(crate) perturbation: WindPerturbation,
+    pub(super) model: SixDof,
+    pub(super) perturbation: WindPerturbation,
     turbulence_rng: ChaCha8Rng,
     ticker: Ticker<'o, O>,
-    pub(crate) state: SixDofState,
+    pub(super) state: SixDofState,
     /// Simulation time, s.
-    pub(crate) t: f64,
-    pub(crate) plan: StepPlan,
+    pub(super) t: f64,
+    pub(super) plan: StepPlan,
     /// Span of the turbulence draws at a step's start, s: one GNC period across a tick (the
     /// midpoint draws the rest), else the step.
     h_draw: f64,
@@ -268,7 +82,7 @@ pub(crate) struct Flight<'s, 'o, O: Observer + ?Sized> {
 impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
     /// Sets up run `run` of campaign `seed`: random streams, the drogue stage if any, the
     /// trimmed deployment state and the GNC.
-    pub(crate) fn start(
+    pub(super) fn start(
         scenario: &'s Scenario,
         seed: u64,
         run: u64,
@@ -315,7 +129,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
                 let start = drifting_start(env, &perturbation, &params, p_start);
                 events.push(RunEvent {
                     time_s: 0.0,
-                    kind: "drogue",
+                    kind: EventKind::Drogue,
                     detail: format!(
                         "drogue descent from {alt_start:.0} m, {:.0} m N, {:.0} m E of the target",
                         p_start.x, p_start.y
@@ -384,7 +198,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
 
         events.push(RunEvent {
             time_s: t_deploy,
-            kind: "deploy",
+            kind: EventKind::Deploy,
             detail: format!(
                 "parafoil deployed at {:.0} m, {:.0} m N, {:.0} m E of the target",
                 alt0, p0.x, p0.y
@@ -424,9 +238,14 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
 
     /// Flies one GNC period (two across a tick): the tick on the current truth, then the
     /// dynamics to the next tick. Some result when the run ended in it.
-    pub(crate) fn advance(&mut self) -> Option<RunResult> {
+    pub(super) fn advance(&mut self) -> Option<RunResult> {
+        if self.plan.across_tick {
+            let mut ended = [None];
+            across_tick(&mut [self], &Alone, &mut ended);
+            return ended[0].take();
+        }
         let (mut local, here) = self.step_start();
-        let mut out = self.tick_here(&here);
+        let out = self.tick_here(&here);
         for substep in 0..self.plan.substeps {
             let first = if substep == 0 {
                 here
@@ -435,19 +254,15 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
                 local = l;
                 first
             };
-            let next = if self.plan.across_tick {
-                self.across_tick_alone(&local, &first, &mut out)
-            } else {
-                let env_step = local.attach(&self.perturbation, self.t);
-                self.model.step_from(
-                    &self.state,
-                    &command_of(&out),
-                    self.t,
-                    self.plan.step_s,
-                    &env_step,
-                    &first,
-                )
-            };
+            let env_step = local.attach(&self.perturbation, self.t);
+            let next = self.model.step_from(
+                &self.state,
+                &command_of(&out),
+                self.t,
+                self.plan.step_s,
+                &env_step,
+                &first,
+            );
             if let Some(result) = self.step_end(next, &out) {
                 return Some(result);
             }
@@ -456,50 +271,25 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
     }
 
     /// Whether this run and `other` step alike (one step across each tick pair, of the same
-    /// length), so that a batch can step them together ([`crate::batch`]).
-    pub(crate) fn pairs_with(&self, other: &Self) -> bool {
+    /// length), so that a batch can step them together ([`super::batch`]).
+    pub(super) fn pairs_with(&self, other: &Self) -> bool {
         self.plan.across_tick && self.plan == other.plan
     }
 
     /// The GNC tick at the step's start on the current truth, in the environment `here`
     /// sampled there.
-    pub(crate) fn tick_here(&mut self, here: &EnvSample) -> GncOutput {
+    pub(super) fn tick_here(&mut self, here: &EnvSample) -> GncOutput {
         self.ticker.tick(self.t, &self.state, here, &self.model)
     }
 
-    /// One RK4 step across a tick for this run alone, from the step's start (expansion
-    /// `local`, sample `first` there, command `out`, replaced by the midpoint tick's): the
-    /// state at the step's end.
-    pub(crate) fn across_tick_alone(
-        &mut self,
-        local: &LocalExpansion,
-        first: &EnvSample,
-        out: &mut GncOutput,
-    ) -> SixDofState {
-        let begun = self.model.begin_across_tick(
-            &self.state,
-            &command_of(out),
-            self.t,
-            self.plan.step_s,
-            &local.attach(&self.perturbation, self.t),
-            first,
-        );
-        match begun {
-            None => SixDofState::nan(),
-            Some(half) => {
-                let t_mid = half.midpoint_time_s();
-                self.mid_tick(local, &half.midpoint(), t_mid, out);
-                half.finish(
-                    &self.model,
-                    &local.attach(&self.perturbation, t_mid),
-                    &command_of(out),
-                )
-            }
-        }
+    /// The end of a step across a tick at `next` (commanded by `out`): the run's result if
+    /// it touched down, diverged or timed out, as [`Flight::advance`] ends a period.
+    pub(super) fn end_step(&mut self, next: SixDofState, out: &GncOutput) -> Option<RunResult> {
+        self.step_end(next, out).or_else(|| self.timeout())
     }
 
     /// The run's result if it is still flying at the scenario's maximum flight time.
-    pub(crate) fn timeout(&mut self) -> Option<RunResult> {
+    fn timeout(&mut self) -> Option<RunResult> {
         let max_time = self.scenario.mission.max_flight_time_s;
         if self.t < max_time {
             return None;
@@ -507,7 +297,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
         let reason = format!("still flying after {max_time:.0} s");
         self.ticker.event(RunEvent {
             time_s: self.t,
-            kind: "timeout",
+            kind: EventKind::Timeout,
             detail: reason.clone(),
         });
         let (p, v) = (self.state.position_ned_m, self.state.velocity_ned_m_s());
@@ -516,7 +306,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
 
     /// Draws the turbulence over the coming interval and expands the environment about the
     /// current point ([`extend_and_expand`]): the expansion and the sample at the step's start.
-    pub(crate) fn step_start(&mut self) -> (LocalExpansion, EnvSample) {
+    pub(super) fn step_start(&mut self) -> (LocalExpansion, EnvSample) {
         let v_ned = self.state.velocity_ned_m_s();
         extend_and_expand(
             &self.scenario.environment,
@@ -534,7 +324,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
     /// environment `local`), then ticks the GNC, which replaces `out`. No tick on a state that
     /// touched down (the step's end is then below ground and the crossing is interpolated) or
     /// went non-finite (the step's end is then reported as diverged).
-    pub(crate) fn mid_tick(
+    pub(super) fn mid_tick(
         &mut self,
         local: &LocalExpansion,
         mid: &SixDofState,
@@ -564,7 +354,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
     /// Takes the step's end state `next` (commanded by `out`): the run's result if it
     /// diverged or touched down in the step (the crossing interpolated), else None with the
     /// truth and time moved to the step's end.
-    pub(crate) fn step_end(&mut self, next: SixDofState, out: &GncOutput) -> Option<RunResult> {
+    fn step_end(&mut self, next: SixDofState, out: &GncOutput) -> Option<RunResult> {
         let (t, h) = (self.t, self.plan.step_s);
         let speed = next.velocity_body_m_s.norm();
         if !next.is_finite() || speed > 1.0e3 {
@@ -579,7 +369,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
             );
             self.ticker.event(RunEvent {
                 time_s: t + h,
-                kind: "diverged",
+                kind: EventKind::Diverged,
                 detail: reason.clone(),
             });
             let (p, v) = (self.state.position_ned_m, self.state.velocity_ned_m_s());
@@ -589,7 +379,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
         let alt_after = frame::altitude_m(&next.position_ned_m);
         if alt_after <= 0.0 {
             // Linear interpolation of the crossing within this step.
-            let f = alt_before / (alt_before - alt_after);
+            let f = crossing_fraction(alt_before, alt_after, 0.0);
             let p = self.state.position_ned_m.lerp(&next.position_ned_m, f);
             let v = self
                 .state
@@ -604,7 +394,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
             let miss = p.x.hypot(p.y);
             self.ticker.event(RunEvent {
                 time_s: t_td,
-                kind: "touchdown",
+                kind: EventKind::Touchdown,
                 detail: format!("landed {miss:.1} m from the target"),
             });
             let td_state = SixDofState {
@@ -709,77 +499,6 @@ impl StepPlan {
     }
 }
 
-/// The GNC and what the run records of its ticks: counters, events, the observer.
-struct Ticker<'o, O: Observer + ?Sized> {
-    gnc: Gnc,
-    sensor_rngs: SensorRngs<ChaCha8Rng>,
-    observer: &'o mut O,
-    events: Vec<RunEvent>,
-    actuator_limit: f64,
-    ticks: u64,
-    sum_abs_da: f64,
-    travel_da: f64,
-    saturated_ticks: u64,
-    last_cmd: Controls,
-}
-
-impl<O: Observer + ?Sized> Ticker<'_, O> {
-    /// One GNC tick at `t` (s) on the truth `state` with the environment `here` there.
-    fn tick(&mut self, t: f64, state: &SixDofState, here: &EnvSample, model: &SixDof) -> GncOutput {
-        let v_ned = state.velocity_ned_m_s();
-        let truth = TruthSample::from_air_velocity(
-            t,
-            state.position_ned_m,
-            v_ned,
-            v_ned - here.wind_ned_m_s,
-            here.density_kg_m3,
-        );
-        let out = self.gnc.tick(&truth, &mut self.sensor_rngs);
-        let command = command_of(&out);
-        self.ticks += 1;
-        self.sum_abs_da += command.delta_a.abs();
-        self.travel_da += (command.delta_a - self.last_cmd.delta_a).abs();
-        if command.delta_a.abs() >= self.actuator_limit - 1e-9 {
-            self.saturated_ticks += 1;
-        }
-        self.last_cmd = command;
-        if self.observer.wants_samples() {
-            let aero = model.aero(state, here);
-            self.observer.sample(&Sample {
-                time_s: t,
-                altitude_m: truth.altitude_m,
-                state,
-                env: here,
-                aero: &aero,
-                command,
-                phase: out.phase,
-                telemetry: &self.gnc.telemetry(),
-            });
-        }
-        let before = self.events.len();
-        push_gnc_events(&self.gnc, &mut self.events);
-        for e in &self.events[before..] {
-            self.observer.event(e);
-        }
-        out
-    }
-
-    /// Records a run event and shows it to the observer.
-    fn event(&mut self, event: RunEvent) {
-        self.observer.event(&event);
-        self.events.push(event);
-    }
-}
-
-/// The deflections a GNC tick commands.
-#[inline]
-pub(crate) fn command_of(out: &GncOutput) -> Controls {
-    Controls {
-        delta_a: out.delta_a,
-        delta_s: out.delta_s,
-    }
-}
-
 /// Extends the turbulence to `t + h_draw` and expands the environment about the step's start
 /// point ([`LocalEnv`]): the later RK4 stages of the step sample that expansion, which is
 /// exact in time and first-order in the stage's displacement of a metre or two. Returns the
@@ -821,29 +540,18 @@ fn extend_and_expand(
 
 /// The result of a run whose drogue stage never reached parafoil deployment.
 fn stage_failure(scenario: &Scenario, reason: &str, mut events: Vec<RunEvent>) -> RunResult {
-    let p = scenario.mission.initial_position_ned_m;
+    let t_end = scenario.mission.max_flight_time_s;
     events.push(RunEvent {
-        time_s: scenario.mission.max_flight_time_s,
-        kind: "timeout",
+        time_s: t_end,
+        kind: EventKind::Timeout,
         detail: reason.to_owned(),
     });
-    RunResult {
-        status: RunStatus::Timeout,
-        reason: Some(reason.to_owned()),
-        landing_north_m: f64::NAN,
-        landing_east_m: f64::NAN,
-        miss_m: f64::NAN,
-        flight_time_s: scenario.mission.max_flight_time_s,
-        touchdown_vertical_m_s: f64::NAN,
-        touchdown_horizontal_m_s: f64::NAN,
-        deploy_north_m: p.x,
-        deploy_east_m: p.y,
-        deploy_altitude_m: f64::NAN,
-        mean_abs_delta_a: 0.0,
-        delta_a_travel: 0.0,
-        delta_a_saturated_fraction: 0.0,
-        final_wind_error_m_s: f64::NAN,
-        final_density_error: f64::NAN,
+    RunResult::not_flown(
+        scenario,
+        RunStatus::Timeout,
+        reason.to_owned(),
+        t_end,
+        f64::NAN,
         events,
-    }
+    )
 }
