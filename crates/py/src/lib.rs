@@ -12,7 +12,7 @@ use pyo3::types::{PyDict, PyList};
 
 use titan_sim::mc::{CampaignOptions, Outcome, run_campaign, summarize, timing};
 use titan_sim::output::{run_columns, run_fields};
-use titan_sim::record::TrajectoryBuffer;
+use titan_sim::record::{ColumnData, TrajectoryBuffer};
 use titan_sim::runner::RunStatus;
 use titan_sim::scenario::path;
 
@@ -165,12 +165,22 @@ fn env_profile<'py>(
     Ok(out)
 }
 
-fn matrix<'py, const N: usize>(py: Python<'py>, rows: &[[f64; N]]) -> Bound<'py, PyArray2<f64>> {
-    let flat: Vec<f64> = rows.iter().flatten().copied().collect();
-    // The shape always matches the data, so the reshape cannot fail.
-    flat.to_pyarray(py)
-        .reshape([rows.len(), N])
-        .expect("shape matches the data")
+/// A trajectory buffer column as numpy: a 1-D array for one value per tick, (ticks, width)
+/// for a vector per tick; a list of str for text.
+fn buffer_column<'py>(py: Python<'py>, data: &ColumnData) -> PyResult<Bound<'py, PyAny>> {
+    match data {
+        ColumnData::Numbers { width: 1, values } => Ok(values.to_pyarray(py).into_any()),
+        ColumnData::Numbers { width, values } => {
+            let rows = values.len() / width;
+            // The buffer holds `width` values per tick, so the reshape cannot fail.
+            let matrix: Bound<'py, PyArray2<f64>> = values
+                .to_pyarray(py)
+                .reshape([rows, *width])
+                .expect("shape matches the data");
+            Ok(matrix.into_any())
+        }
+        ColumnData::Text(texts) => Ok(PyList::new(py, texts)?.into_any()),
+    }
 }
 
 /// Flies one case (GIL released) and returns `(arrays, summary)`: a dict of numpy arrays of
@@ -190,24 +200,9 @@ fn _run<'py>(
         })
         .map_err(to_py_err)?;
     let d = PyDict::new(py);
-    d.set_item("time_s", buf.time_s.to_pyarray(py))?;
-    d.set_item("position_ned_m", matrix(py, &buf.position_ned_m))?;
-    d.set_item("altitude_m", buf.altitude_m.to_pyarray(py))?;
-    d.set_item("velocity_ned_m_s", matrix(py, &buf.velocity_ned_m_s))?;
-    d.set_item("euler_rad", matrix(py, &buf.euler_rad))?;
-    d.set_item("rates_body_rad_s", matrix(py, &buf.rates_body_rad_s))?;
-    d.set_item("airspeed_m_s", buf.airspeed_m_s.to_pyarray(py))?;
-    d.set_item("alpha_rad", buf.alpha_rad.to_pyarray(py))?;
-    d.set_item("beta_rad", buf.beta_rad.to_pyarray(py))?;
-    d.set_item("command", matrix(py, &buf.command))?;
-    d.set_item("deflection", matrix(py, &buf.deflection))?;
-    d.set_item("phase", PyList::new(py, &buf.phase)?)?;
-    d.set_item("density_kg_m3", buf.density_kg_m3.to_pyarray(py))?;
-    d.set_item("density_est_kg_m3", buf.density_est_kg_m3.to_pyarray(py))?;
-    d.set_item("wind_ned_m_s", matrix(py, &buf.wind_ned_m_s))?;
-    d.set_item("wind_est_ned_m_s", matrix(py, &buf.wind_est_ned_m_s))?;
-    d.set_item("position_est_ned_m", matrix(py, &buf.position_est_ned_m))?;
-    d.set_item("heading_cmd_rad", buf.heading_cmd_rad.to_pyarray(py))?;
+    for (column, data) in buf.columns() {
+        d.set_item(column.key, buffer_column(py, data)?)?;
+    }
     let summary =
         serde_json::to_value(&result).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
     Ok((d, json_to_py(py, &summary)?))

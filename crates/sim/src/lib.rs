@@ -15,7 +15,6 @@ pub mod mc;
 pub mod output;
 pub mod profile;
 pub mod record;
-pub mod record_mcap;
 pub mod rng;
 pub mod runner;
 pub mod scenario;
@@ -25,6 +24,10 @@ pub mod validate;
 
 pub use error::ScenarioError;
 pub use profile::{EnvRow, env_profile};
+/// The former path of the MCAP recorder and reader, kept for the CLI's integration tests
+/// (`tests/cli_mcap.rs`); new code names `record`.
+#[doc(hidden)]
+pub use record as record_mcap;
 pub use runner::{Observer, RunEvent, RunResult, RunStatus, Sample, fly};
 pub use scenario::{Scenario, ScenarioFile};
 pub use trim::{ModeReport, TrimReport, trim_report};

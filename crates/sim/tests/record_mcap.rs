@@ -6,11 +6,10 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use serde_json::Value;
-use titan_sim::record::CsvTrajectory;
-use titan_sim::record_mcap::{self, McapRecorder, TABLES};
+use titan_sim::record::{self, ColumnData, CsvTrajectory, McapRecorder, TABLES, TrajectoryBuffer};
 use titan_sim::{Observer, RunEvent, RunResult, Scenario, fly};
 
-/// A short descent (2.5 km, about 520 s) so each test flies in well under a second.
+/// A short descent (from 2.5 km) so that each test flies quickly.
 const SHORT: &str = "name: short
 mission:
   initial: {north_m: -1500, east_m: -1000, altitude_m: 2500, airspeed_m_s: 9, heading_deg: 30}
@@ -368,6 +367,57 @@ fn decoded_state_agrees_with_the_csv_trajectory() {
 }
 
 #[test]
+fn buffer_holds_the_csv_trajectory_in_si_units() {
+    let scenario = short();
+    let dir = tempfile::tempdir().unwrap();
+    let csv = dir.path().join("case.csv");
+    let mut obs = (
+        CsvTrajectory::create(&csv).unwrap(),
+        TrajectoryBuffer::default(),
+    );
+    fly(&scenario, 1, 0, &mut obs).unwrap();
+    let (c, buf) = obs;
+    c.finish().unwrap();
+    let (header, rows) = read_csv(&csv);
+    assert_eq!(buf.len(), rows.len());
+    let col = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let numbers = |key: &str| match buf.column(key) {
+        Some(ColumnData::Numbers { width, values }) => (*width, values.clone()),
+        other => panic!("{key}: {other:?}"),
+    };
+    // (buffer key, vector component, CSV column, SI -> CSV unit, CSV resolution).
+    let deg = f64::to_degrees;
+    let same = |x: f64| x;
+    let checks: [(&str, usize, &str, fn(f64) -> f64, f64); 8] = [
+        ("time_s", 0, "time_s", same, 0.005),
+        ("position_ned_m", 2, "down_m", same, 5e-4),
+        ("euler_rad", 2, "yaw_deg", deg, 5e-4),
+        ("euler_rad", 2, "heading_deg", deg, 5e-4),
+        ("rates_body_rad_s", 0, "p_deg_s", deg, 5e-4),
+        ("command", 1, "delta_s_cmd", same, 5e-5),
+        ("wind_est_ned_m_s", 1, "wind_est_east_m_s", same, 5e-5),
+        ("position_est_ned_m", 0, "nav_north_m", same, 5e-4),
+    ];
+    for (key, k, name, unit, tol) in checks {
+        let (width, values) = numbers(key);
+        assert_eq!(values.len(), width * rows.len(), "{key}");
+        for (i, row) in rows.iter().enumerate() {
+            let want: f64 = row[col(name)].parse().unwrap();
+            let got = unit(values[i * width + k]);
+            assert!(
+                (got - want).abs() <= tol + 1e-9,
+                "{key}[{k}] row {i}: {got} vs {name} {want}"
+            );
+        }
+    }
+    let Some(ColumnData::Text(phases)) = buf.column("phase") else {
+        panic!("phase is text");
+    };
+    let csv_phases: Vec<&str> = rows.iter().map(|r| r[col("phase")].as_str()).collect();
+    assert_eq!(phases, &csv_phases);
+}
+
+#[test]
 fn events_are_foxglove_logs_at_their_times() {
     let f = fly_recorded(&[10.0]);
     let msgs = read_all(&f.mcaps[0].1);
@@ -504,8 +554,8 @@ fn path_points_average_half_a_second_when_the_rate_does_not_divide_it() {
 
 #[test]
 fn size_extrapolated_to_a_40_km_descent_stays_under_50_mb() {
-    // Bytes per recorded tick of the short run times the ticks of a 5300 s descent at 10 Hz
-    // (the full default scenario measured 33 MB; the bound leaves room for its entropy).
+    // Bytes per recorded tick of the short run times the ticks of a 5300 s descent at 10 Hz;
+    // the bound leaves room for the longer flight's less compressible signals.
     let f = fly_recorded(&[10.0]);
     let bytes = std::fs::metadata(&f.mcaps[0].1).unwrap().len() as f64;
     let ticks = f.result.flight_time_s * 10.0;
@@ -597,7 +647,7 @@ fn a_folder_removed_during_the_run_fails_finish_without_a_file() {
 fn inspect_reports_counts_and_times_from_the_index() {
     let f = fly_recorded(&[10.0]);
     let path = &f.mcaps[0].1;
-    let info = record_mcap::inspect(path).unwrap();
+    let info = record::inspect(path).unwrap();
     assert!(info.indexed);
     let msgs = read_all(path);
     assert_eq!(info.message_count, msgs.len() as u64);
@@ -619,10 +669,10 @@ fn inspect_reports_counts_and_times_from_the_index() {
         Some((f.result.flight_time_s * 1e9).round() as u64)
     );
     // The reader helper decodes the same messages.
-    let state = record_mcap::read_json_messages(path, "/truth/state").unwrap();
+    let state = record::read_json_messages(path, "/truth/state").unwrap();
     assert_eq!(state.len(), on(&msgs, "/truth/state").len());
     // Not an MCAP file: an error naming the file.
     std::fs::write(&f.csv, b"not mcap").unwrap();
-    let err = record_mcap::inspect(&f.csv).expect_err("not MCAP");
+    let err = record::inspect(&f.csv).expect_err("not MCAP");
     assert!(err.to_string().contains("case.csv"), "{err}");
 }

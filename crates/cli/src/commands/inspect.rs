@@ -3,7 +3,7 @@
 use std::io::Write;
 
 use anyhow::Result;
-use titan_sim::record_mcap::{McapInfo, inspect};
+use titan_sim::record::{McapInfo, inspect};
 
 use crate::cli::InspectArgs;
 use crate::input::BadInput;

@@ -5,8 +5,7 @@ use std::io::Write;
 use std::path::Path;
 
 use anyhow::Result;
-use titan_sim::record::CsvTrajectory;
-use titan_sim::record_mcap::McapRecorder;
+use titan_sim::record::{CsvTrajectory, McapRecorder};
 use titan_sim::{RunResult, Scenario, fly};
 
 use crate::cli::{McapArgs, RunArgs};
