@@ -5,7 +5,7 @@ use std::path::Path;
 use predicates::prelude::*;
 use serde_json::Value;
 use titan_sim::Scenario;
-use titan_sim::record_mcap::read_json_messages;
+use titan_sim::record::read_json_messages;
 
 mod common;
 use common::{scenario, titan_sim};

@@ -15,7 +15,6 @@ pub mod campaign;
 pub mod error;
 pub mod profile;
 pub mod record;
-pub mod record_mcap;
 pub mod run;
 pub mod scenario;
 pub mod trim;
@@ -27,9 +26,3 @@ pub use run::{EventKind, Observer, RunEvent, RunResult, RunStatus, Sample, fly, 
 pub use scenario::{Scenario, ScenarioFile};
 pub use trim::{ModeReport, TrimReport, trim_report};
 
-/// The run types under their former path, for code written before [`run`]: use
-/// `titan_sim::run` (or the root re-exports) in new code.
-#[doc(hidden)]
-pub mod runner {
-    pub use crate::run::*;
-}
