@@ -10,19 +10,18 @@
 //! With white altimeter noise the filter keeps a fraction (1 - beta) / (1 + beta) of the noise
 //! variance (beta = 0.8: 1/9, a third of the 1-sigma).
 
+use titan_env::{Atmosphere, Exponential};
+
 use crate::error::{GncError, in_range, positive};
 
-/// The onboard density model the estimator (and the planner) evaluates.
+/// The onboard density model the estimator (and the planner) evaluates: the GNC's own
+/// configuration, never the run's atmosphere.
 #[derive(Debug, Clone, PartialEq)]
 pub enum DensityModel {
-    /// `rho0 exp(-h / H)`. Default: the corrected paper eq. 2, rho0 = 5.43 kg/m^3 and
-    /// H = 1000 / 0.0512 m = 19.53 km (PHYSICS.md correction 1).
-    Exponential {
-        /// Density at zero altitude, kg/m^3.
-        surface_density_kg_m3: f64,
-        /// Scale height, m.
-        scale_height_m: f64,
-    },
+    /// titan-env's exponential profile `rho0 exp(-h / H)`, evaluated by titan-env. Default: the
+    /// corrected paper eq. 2, rho0 = 5.43 kg/m^3 and H = 1000 / 0.0512 m = 19.53 km (PHYSICS.md
+    /// correction 1; titan-env's own default rounds H to 19.5 km).
+    Exponential(Exponential),
     /// Log-linear interpolation in a table (altitudes strictly increasing, m; densities > 0,
     /// kg/m^3); beyond the ends the end segments are extrapolated.
     Table {
@@ -35,10 +34,10 @@ pub enum DensityModel {
 
 impl Default for DensityModel {
     fn default() -> Self {
-        Self::Exponential {
-            surface_density_kg_m3: 5.43,
+        Self::Exponential(Exponential {
+            rho0_kg_m3: 5.43,
             scale_height_m: 1000.0 / 0.0512,
-        }
+        })
     }
 }
 
@@ -46,10 +45,7 @@ impl DensityModel {
     /// Density at altitude `altitude_m` (m), kg/m^3. Allocation-free.
     pub fn density_kg_m3(&self, altitude_m: f64) -> f64 {
         match self {
-            Self::Exponential {
-                surface_density_kg_m3,
-                scale_height_m,
-            } => surface_density_kg_m3 * titan_env::fastmath::exp(-altitude_m / scale_height_m),
+            Self::Exponential(e) => e.density_kg_m3(altitude_m),
             Self::Table {
                 altitudes_m,
                 densities_kg_m3,
@@ -66,7 +62,8 @@ impl DensityModel {
     /// `altitude_m` (m): `1 / H` of the exponential model, the log-slope of the table segment.
     pub fn inverse_scale_height(&self, altitude_m: f64) -> f64 {
         match self {
-            Self::Exponential { scale_height_m, .. } => 1.0 / scale_height_m,
+            // Without the density titan-env's `density_and_log_slope` would also evaluate.
+            Self::Exponential(e) => 1.0 / e.scale_height_m,
             Self::Table {
                 altitudes_m,
                 densities_kg_m3,
@@ -81,15 +78,10 @@ impl DensityModel {
     /// Checks the parameters; `field` paths are under `density.model`.
     pub fn validate(&self) -> Result<(), GncError> {
         match self {
-            Self::Exponential {
-                surface_density_kg_m3,
-                scale_height_m,
-            } => {
-                positive(
-                    "density.model.surface_density_kg_m3",
-                    *surface_density_kg_m3,
-                )?;
-                positive("density.model.scale_height_m", *scale_height_m)
+            // The checks of `titan_env::Exponential::new`, reported under their field paths.
+            Self::Exponential(e) => {
+                positive("density.model.rho0_kg_m3", e.rho0_kg_m3)?;
+                positive("density.model.scale_height_m", e.scale_height_m)
             }
             Self::Table {
                 altitudes_m,

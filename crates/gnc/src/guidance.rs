@@ -40,6 +40,7 @@
 use std::f64::consts::FRAC_PI_2;
 
 use parafoil_dyn::point_mass::{PointMassParams, SteadyGlide, spherical_gravity_m_s2};
+use titan_env::LogisticZonal;
 use titan_env::constants::MEAN_RADIUS_M;
 use titan_env::fastmath as fm;
 
@@ -63,23 +64,21 @@ pub enum Phase {
     Flare,
 }
 
-/// A-priori shape of the wind profile used for planning below (and above) the current altitude.
+/// A-priori shape of the wind profile used for planning below (and above) the current altitude:
+/// part of the GNC's configuration (the nominal design), never the run's wind.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum WindPrior {
     /// The current estimate at every altitude.
     Constant,
-    /// Logistic mean profile `W(h) = w300 / (1 + exp((z0 - h) / L))` blowing toward
-    /// `toward_azimuth_rad` (rad from north; pi/2 = eastward), corrected near the current altitude
-    /// by the difference between estimate and profile (see [`PlanningWind`]). Default: the
-    /// PHYSICS.md fit to the Huygens winds, 46.5 m/s, 45.2 km, 10.7 km, eastward.
+    /// titan-env's logistic mean profile `W(h) = w300 / (1 + exp((z0 - h) / L))`
+    /// ([`LogisticZonal`]) turned to blow toward `toward_azimuth_rad`, corrected near the current
+    /// altitude by the difference between estimate and profile (see [`PlanningWind`]). Default:
+    /// [`LogisticZonal::default`] (the PHYSICS.md fit to the Huygens winds, 46.5 m/s, 45.2 km,
+    /// 10.7 km), eastward.
     Logistic {
-        /// Asymptotic speed W300, m/s.
-        w300_m_s: f64,
-        /// Reference altitude z0, m.
-        z0_m: f64,
-        /// Length scale L, m.
-        scale_m: f64,
-        /// Direction the wind blows toward, rad from north toward east.
+        /// The profile's speed along its direction.
+        profile: LogisticZonal,
+        /// Direction the wind blows toward, rad from north toward east (pi/2 = eastward).
         toward_azimuth_rad: f64,
     },
 }
@@ -87,9 +86,7 @@ pub enum WindPrior {
 impl Default for WindPrior {
     fn default() -> Self {
         Self::Logistic {
-            w300_m_s: 46.5,
-            z0_m: 45_200.0,
-            scale_m: 10_700.0,
+            profile: LogisticZonal::default(),
             toward_azimuth_rad: FRAC_PI_2,
         }
     }
@@ -98,19 +95,27 @@ impl Default for WindPrior {
 impl WindPrior {
     /// Prior wind speed along its direction, m/s, and its altitude derivative, 1/s, at altitude
     /// `altitude_m` (m): one exponential.
+    ///
+    /// The logistic is evaluated here in its direct form rather than by
+    /// [`LogisticZonal::eastward_and_gradient`], whose overflow-safe form (the sigmoid from
+    /// `exp(-|x|)`) rounds differently: the planner's decisions, and so every guided run,
+    /// depend on these bits. Its exponential overflows only ~7500 km below the surface.
     #[inline]
     fn speed(&self, altitude_m: f64) -> (f64, f64) {
         match *self {
             Self::Constant => (0.0, 0.0),
             Self::Logistic {
-                w300_m_s,
-                z0_m,
-                scale_m,
+                profile:
+                    LogisticZonal {
+                        w300_m_s,
+                        z0_m,
+                        scale_length_m,
+                    },
                 ..
             } => {
-                let x = fm::exp((z0_m - altitude_m) / scale_m);
+                let x = fm::exp((z0_m - altitude_m) / scale_length_m);
                 let w = w300_m_s / (1.0 + x);
-                (w, w * x / (scale_m * (1.0 + x)))
+                (w, w * x / (scale_length_m * (1.0 + x)))
             }
         }
     }
@@ -537,21 +542,23 @@ impl GuidanceConfig {
             self.glide_integration_spacing_m,
         )?;
         if let WindPrior::Logistic {
-            w300_m_s,
-            z0_m,
-            scale_m,
+            profile,
             toward_azimuth_rad,
         } = self.wind_prior
         {
-            non_negative("guidance.wind_prior.w300_m_s", w300_m_s)?;
+            // Stricter than `LogisticZonal::new`: a prior blows one way and stays finite.
+            non_negative("guidance.wind_prior.profile.w300_m_s", profile.w300_m_s)?;
             in_range(
-                "guidance.wind_prior.z0_m",
-                z0_m,
+                "guidance.wind_prior.profile.z0_m",
+                profile.z0_m,
                 -1e6,
                 1e6,
                 "must be finite (|z0| <= 1e6 m)",
             )?;
-            positive("guidance.wind_prior.scale_m", scale_m)?;
+            positive(
+                "guidance.wind_prior.profile.scale_length_m",
+                profile.scale_length_m,
+            )?;
             in_range(
                 "guidance.wind_prior.toward_azimuth_rad",
                 toward_azimuth_rad,
@@ -1129,5 +1136,27 @@ impl Weave {
     ) -> f64 {
         let off = Self::offset(model, north_m, east_m, altitude_m);
         self.steer(model.config, north_m, east_m, &off)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn logistic_prior_is_titan_envs_profile() {
+        // The same function as titan-env's `LogisticZonal`, rounded its own way: far from the
+        // reference altitude (the offset faded to nothing) the planned wind is the profile.
+        let prior = WindPrior::default();
+        let profile = LogisticZonal::default();
+        let wind = PlanningWind::new(prior, [0.0, 0.0], 200_000.0, 1.0);
+        for i in 0..=60 {
+            let h = 1000.0 * f64::from(i);
+            let (w, dw) = wind.wind_and_gradient_ne(h);
+            let (e, de) = profile.eastward_and_gradient(h);
+            assert!((w[1] / e - 1.0).abs() < 1e-14, "{h} m: {} vs {e}", w[1]);
+            assert!((dw[1] / de - 1.0).abs() < 1e-13, "{h} m: {} vs {de}", dw[1]);
+            assert!(w[0].abs() < 1e-15 * e && dw[0].abs() < 1e-15 * de);
+        }
     }
 }
