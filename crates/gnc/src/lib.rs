@@ -36,8 +36,8 @@
 //!   angle and airspeed in straight flight ([`calibration`]), absorbing trim and model errors.
 //! * The planning wind is the current estimate blended into an a-priori profile (default the
 //!   logistic Huygens fit) with an altitude correlation length ([`PlanningWind`]).
-//! * Cost: a 5500 s descent at 10 Hz takes ~10-15 ms of GNC CPU (about 10 plans of ~0.4 ms; the
-//!   glide-distance integral of the excess is evaluated on a schedule, not every tick).
+//! * Cost: plans are made only while homing, and the glide-distance integral of the excess is
+//!   evaluated on a schedule, not every tick (`examples/plan_cost.rs` measures a plan).
 //!
 //! ```
 //! use gnc::{Gnc, GncConfig, Phase, SensorRngs, TruthSample};

@@ -1,0 +1,257 @@
+//! The top-level GNC loop the runner calls at the GNC rate: sensors -> navigation, wind and
+//! density estimators -> planner (only while homing: on a clock, on arrival at the terminal
+//! entry distance, and on wind-estimate or tracking errors while the loiter decision is close)
+//! -> phase logic (the excess glide distance on its schedule) -> guidance laws (at the
+//! guidance rate, extrapolated in between) -> heading controller (every tick). Guidance sees
+//! only estimates; the truth handed in feeds the sensors and the telemetry's "true" columns,
+//! nothing else.
+//!
+//! Per tick the loop does not allocate, except when it replans (and then only while the plan's
+//! waypoint buffer grows beyond its largest size so far).
+//!
+//! The parts: [`config`] (the complete configuration), [`events`] (what a tick reports),
+//! [`telemetry`] (the commands and the logged estimates), and the loop's stages as `impl Gnc`
+//! blocks: replanning (`replan.rs`) and phase logic with the guidance laws (`guide.rs`).
+
+pub mod config;
+pub mod events;
+mod guide;
+mod replan;
+pub mod telemetry;
+
+use parafoil_dyn::point_mass::PointMassParams;
+use rand::Rng;
+
+pub use config::{GncConfig, GncMode};
+pub use events::{GncEvent, GncEventKind, ReplanReason};
+pub use telemetry::{GncOutput, Telemetry};
+
+use crate::calibration::GlideCalibration;
+use crate::controller::HeadingController;
+use crate::density_estimator::DensityEstimator;
+use crate::error::GncError;
+use crate::guidance::{Loiter, Phase, PlanningWind, Weave, WeaveOffset};
+use crate::navigation::NavFilter;
+use crate::planner::{EnergyPattern, Plan, Planner, Waypoint};
+use crate::sensors::{Measurements, SensorRngs, Sensors, TruthSample};
+use crate::wind_estimator::WindEstimator;
+
+/// The GNC system of one run.
+#[derive(Debug, Clone)]
+pub struct Gnc {
+    config: GncConfig,
+    sensors: Sensors,
+    nav: NavFilter,
+    wind: WindEstimator,
+    density: DensityEstimator,
+    planner: Planner,
+    plan: Plan,
+    controller: HeadingController,
+    calibration: GlideCalibration,
+    planning_params: PointMassParams,
+    last_delta_a: f64,
+    phase: Phase,
+    loiter: Option<Loiter>,
+    pattern: EnergyPattern,
+    weave: Option<Weave>,
+    flare_course_rad: f64,
+    last_time_s: Option<f64>,
+    last_plan_time_s: f64,
+    planned: bool,
+    plan_wind: Option<PlanningWind>,
+    base_wind: PlanningWind,
+    loiter_radius_m: f64,
+    next_loiter_radius_s: f64,
+    plan_distance_m: f64,
+    next_energy_check_s: f64,
+    excess_m: f64,
+    weave_offset: Option<WeaveOffset>,
+    next_weave_update_s: f64,
+    carrot: Option<Waypoint>,
+    next_guidance_s: f64,
+    last_guidance_s: Option<f64>,
+    held_course_cmd_rad: f64,
+    held_heading_cmd_rad: f64,
+    guidance_rate_rad_s: f64,
+    track_index: usize,
+    unreachable: bool,
+    altimeter_locked: bool,
+    last_fix_time_s: Option<f64>,
+    fix_outage: bool,
+    events: Vec<GncEvent>,
+    telemetry: Telemetry,
+}
+
+impl Gnc {
+    /// A GNC system with a validated configuration.
+    pub fn new(config: GncConfig) -> Result<Self, GncError> {
+        config.validate()?;
+        let sensors = Sensors::new(config.sensors)?;
+        let nav = NavFilter::new(
+            config.navigation,
+            config.sensors.velocity_sigma_m_s,
+            config.sensors.nav_fix.sigma_m,
+        )?;
+        let wind = WindEstimator::new(config.wind)?;
+        let density = DensityEstimator::new(config.density.clone())?;
+        let controller = HeadingController::new(config.control)?;
+        let calibration = GlideCalibration::new(
+            config.calibration,
+            config.vehicle,
+            config.density.model.clone(),
+        )?;
+        let planning_params = calibration.params();
+        let base_wind = PlanningWind::new(
+            config.guidance.wind_prior,
+            [0.0; 2],
+            0.0,
+            config.guidance.wind_correlation_length_m,
+        );
+        let phase = match config.mode {
+            GncMode::Guided => Phase::Homing,
+            GncMode::Off { .. } => Phase::Unguided,
+        };
+        Ok(Self {
+            config,
+            sensors,
+            nav,
+            wind,
+            density,
+            planner: Planner::new(),
+            plan: Plan::default(),
+            controller,
+            calibration,
+            planning_params,
+            last_delta_a: 0.0,
+            phase,
+            loiter: None,
+            pattern: EnergyPattern::None,
+            weave: None,
+            flare_course_rad: 0.0,
+            last_time_s: None,
+            last_plan_time_s: f64::NEG_INFINITY,
+            planned: false,
+            plan_wind: None,
+            base_wind,
+            loiter_radius_m: f64::NAN,
+            next_loiter_radius_s: f64::NEG_INFINITY,
+            plan_distance_m: f64::INFINITY,
+            next_energy_check_s: f64::NEG_INFINITY,
+            excess_m: f64::NAN,
+            weave_offset: None,
+            next_weave_update_s: f64::NEG_INFINITY,
+            carrot: None,
+            next_guidance_s: f64::NEG_INFINITY,
+            last_guidance_s: None,
+            held_course_cmd_rad: 0.0,
+            held_heading_cmd_rad: 0.0,
+            guidance_rate_rad_s: 0.0,
+            track_index: 0,
+            unreachable: false,
+            altimeter_locked: false,
+            last_fix_time_s: None,
+            fix_outage: false,
+            events: Vec::with_capacity(16),
+            telemetry: Telemetry::default(),
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &GncConfig {
+        &self.config
+    }
+
+    /// Period between ticks, s (1 / rate_hz).
+    pub fn period_s(&self) -> f64 {
+        1.0 / self.config.rate_hz
+    }
+
+    /// Current phase.
+    pub fn phase(&self) -> Phase {
+        self.phase
+    }
+
+    /// Events of the latest tick, in order.
+    pub fn events(&self) -> &[GncEvent] {
+        &self.events
+    }
+
+    /// The current plan.
+    pub fn plan(&self) -> &Plan {
+        &self.plan
+    }
+
+    /// Waypoints of the current plan.
+    pub fn waypoints(&self) -> &[Waypoint] {
+        &self.plan.waypoints
+    }
+
+    /// The loiter being flown or planned, if any.
+    pub fn loiter(&self) -> Option<&Loiter> {
+        self.loiter.as_ref()
+    }
+
+    fn push(&mut self, time_s: f64, kind: GncEventKind) {
+        self.events.push(GncEvent { time_s, kind });
+    }
+
+    /// One GNC cycle: measure `truth` with noise from `rngs`, update the estimators, replan if
+    /// due, and return the commands. Call at [`Gnc::period_s`] intervals (the loop adapts to the
+    /// actual time step).
+    pub fn tick<R: Rng>(&mut self, truth: &TruthSample, rngs: &mut SensorRngs<R>) -> GncOutput {
+        self.events.clear();
+        let t = truth.time_s;
+        let dt = self.last_time_s.map_or(0.0, |t0| (t - t0).max(0.0));
+        self.last_time_s = Some(t);
+
+        let m = self.sensors.measure(truth, rngs);
+        self.nav
+            .update(&m, &truth.position_ned_m, &mut rngs.nav_fix);
+        self.wind.update(&m);
+        self.density
+            .update(m.altimeter_m.unwrap_or_else(|| self.nav.altitude_m()));
+        self.sensor_events(&m);
+        let h_est = self.nav.altitude_m();
+        let climb = titan_env::frame::climb_rate_m_s(&self.nav.position_ned(), &m.velocity_ned_m_s);
+        self.calibration
+            .update(&m, self.last_delta_a, h_est, climb, dt);
+        self.planning_params = self.calibration.params();
+
+        let (delta_a, delta_s, course_cmd, heading_cmd, excess) = match self.config.mode {
+            GncMode::Off { delta_a, delta_s } => (delta_a, delta_s, f64::NAN, f64::NAN, f64::NAN),
+            GncMode::Guided => self.guide(&m, dt),
+        };
+
+        self.last_delta_a = delta_a;
+        self.fill_telemetry(truth, &m, delta_a, delta_s, course_cmd, heading_cmd, excess);
+        GncOutput {
+            delta_a,
+            delta_s,
+            phase: self.phase,
+            unreachable: self.unreachable,
+        }
+    }
+
+    fn sensor_events(&mut self, m: &Measurements) {
+        let t = m.time_s;
+        let locked = m.altimeter_m.is_some();
+        if locked != self.altimeter_locked {
+            self.altimeter_locked = locked;
+            self.push(t, GncEventKind::AltimeterLock { locked });
+        }
+        let period = 1.0 / self.config.sensors.nav_fix.rate_hz;
+        if m.nav_fix_ned_m.is_some() {
+            self.last_fix_time_s = Some(t);
+            if self.fix_outage {
+                self.fix_outage = false;
+                self.push(t, GncEventKind::NavFixOutage { active: false });
+            }
+        } else if !self.fix_outage {
+            let since = self.last_fix_time_s.map_or(f64::INFINITY, |tf| t - tf);
+            if since > 1.5 * period + 1e-9 {
+                self.fix_outage = true;
+                self.push(t, GncEventKind::NavFixOutage { active: true });
+            }
+        }
+    }
+}

@@ -1,0 +1,180 @@
+//! The commands of one tick and the telemetry: estimates next to their truths, and the
+//! guidance internals, for logging.
+
+use nalgebra::Vector3;
+
+use super::Gnc;
+use crate::angles::norm2;
+use crate::guidance::Phase;
+use crate::planner::Waypoint;
+use crate::sensors::{Measurements, TruthSample};
+
+/// Commands of one tick.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GncOutput {
+    /// Asymmetric brake command, fraction of full deflection in [-1, 1]; positive turns right.
+    pub delta_a: f64,
+    /// Symmetric brake command, fraction of full deflection in [0, 1].
+    pub delta_s: f64,
+    /// Current phase.
+    pub phase: Phase,
+    /// Whether the current plan finds the target out of reach.
+    pub unreachable: bool,
+}
+
+/// Estimates next to their truths, and the guidance internals, for logging.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Telemetry {
+    /// Time, s.
+    pub time_s: f64,
+    /// Phase.
+    pub phase: Phase,
+    /// Estimated position, m (target NED).
+    pub position_est_ned_m: Vector3<f64>,
+    /// True position, m (target NED).
+    pub position_true_ned_m: Vector3<f64>,
+    /// Estimated altitude, m.
+    pub altitude_est_m: f64,
+    /// True altitude, m.
+    pub altitude_true_m: f64,
+    /// 1-sigma of the navigation estimate (north, east, altitude), m.
+    pub nav_sigma_m: [f64; 3],
+    /// Measured ground velocity, m/s NED.
+    pub velocity_meas_ned_m_s: Vector3<f64>,
+    /// Latest raw eq. 9 wind sample, m/s NED.
+    pub wind_sample_ned_m_s: Vector3<f64>,
+    /// Wind estimate, m/s NED.
+    pub wind_est_ned_m_s: Vector3<f64>,
+    /// True wind, m/s NED.
+    pub wind_true_ned_m_s: Vector3<f64>,
+    /// Density estimate, kg/m^3.
+    pub density_est_kg_m3: f64,
+    /// True density, kg/m^3 (as handed in; NaN if unknown).
+    pub density_true_kg_m3: f64,
+    /// Commanded air heading, rad.
+    pub heading_cmd_rad: f64,
+    /// Measured air heading, rad.
+    pub heading_meas_rad: f64,
+    /// True air heading, rad.
+    pub heading_true_rad: f64,
+    /// Commanded ground course, rad.
+    pub course_cmd_rad: f64,
+    /// Estimated distance to the target, m.
+    pub distance_est_m: f64,
+    /// True distance to the target, m.
+    pub distance_true_m: f64,
+    /// Excess glide distance from the estimates, m: the latest evaluation, made on its schedule
+    /// (while homing or loitering a lower bound as long as that clears the loiter-exit margin;
+    /// in the terminal approach the weave's straight-line excess, NaN where the weave has ended).
+    pub energy_excess_m: f64,
+    /// The point the controller homes on while homing (loiter centre or target; altitude: the
+    /// current one), else None.
+    pub carrot: Option<Waypoint>,
+    /// Whether the altimeter had lock this tick.
+    pub altimeter_locked: bool,
+    /// Whether a TRN fix arrived this tick.
+    pub nav_fix_received: bool,
+    /// Plans made so far.
+    pub plan_count: u32,
+    /// Glide ratio the planner uses (calibrated when enabled).
+    pub planning_glide_ratio: f64,
+    /// Straight-flight samples accepted by the glide calibration.
+    pub calibration_samples: u64,
+    /// Commanded asymmetric brake.
+    pub delta_a: f64,
+    /// Commanded symmetric brake.
+    pub delta_s: f64,
+}
+
+impl Default for Telemetry {
+    fn default() -> Self {
+        let nan3 = Vector3::from_element(f64::NAN);
+        Self {
+            time_s: f64::NAN,
+            phase: Phase::Unguided,
+            position_est_ned_m: nan3,
+            position_true_ned_m: nan3,
+            altitude_est_m: f64::NAN,
+            altitude_true_m: f64::NAN,
+            nav_sigma_m: [f64::NAN; 3],
+            velocity_meas_ned_m_s: nan3,
+            wind_sample_ned_m_s: nan3,
+            wind_est_ned_m_s: nan3,
+            wind_true_ned_m_s: nan3,
+            density_est_kg_m3: f64::NAN,
+            density_true_kg_m3: f64::NAN,
+            heading_cmd_rad: f64::NAN,
+            heading_meas_rad: f64::NAN,
+            heading_true_rad: f64::NAN,
+            course_cmd_rad: f64::NAN,
+            distance_est_m: f64::NAN,
+            distance_true_m: f64::NAN,
+            energy_excess_m: f64::NAN,
+            carrot: None,
+            altimeter_locked: false,
+            nav_fix_received: false,
+            plan_count: 0,
+            planning_glide_ratio: f64::NAN,
+            calibration_samples: 0,
+            delta_a: 0.0,
+            delta_s: 0.0,
+        }
+    }
+}
+
+impl Gnc {
+    /// Telemetry of the latest tick (all defaults before the first). The estimator-derived
+    /// fields are computed here, from the estimators' state after that tick (unchanged until
+    /// the next), so that a loop nobody records does not pay their square roots every tick.
+    pub fn telemetry(&self) -> Telemetry {
+        let mut tel = self.telemetry;
+        if self.last_time_s.is_none() {
+            return tel;
+        }
+        let pe = self.nav.position_ned();
+        tel.position_est_ned_m = pe;
+        tel.altitude_est_m = self.nav.altitude_m();
+        tel.nav_sigma_m = self.nav.sigma_m();
+        tel.wind_sample_ned_m_s = self.wind.last_sample();
+        tel.wind_est_ned_m_s = self.wind.estimate();
+        tel.density_est_kg_m3 = self.density.density_kg_m3();
+        tel.distance_est_m = norm2(pe.x, pe.y);
+        tel.distance_true_m = norm2(tel.position_true_ned_m.x, tel.position_true_ned_m.y);
+        tel.planning_glide_ratio = self.planning_params.cl / self.planning_params.cd;
+        tel.calibration_samples = self.calibration.samples();
+        tel
+    }
+
+    /// Records what [`Gnc::telemetry`] needs of this tick's inputs (the rest it derives from
+    /// the estimators when asked).
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn fill_telemetry(
+        &mut self,
+        truth: &TruthSample,
+        m: &Measurements,
+        delta_a: f64,
+        delta_s: f64,
+        course_cmd: f64,
+        heading_cmd: f64,
+        excess: f64,
+    ) {
+        let tel = &mut self.telemetry;
+        tel.time_s = truth.time_s;
+        tel.phase = self.phase;
+        tel.position_true_ned_m = truth.position_ned_m;
+        tel.altitude_true_m = truth.altitude_m;
+        tel.velocity_meas_ned_m_s = m.velocity_ned_m_s;
+        tel.wind_true_ned_m_s = truth.wind_ned();
+        tel.density_true_kg_m3 = truth.density_kg_m3;
+        tel.heading_cmd_rad = heading_cmd;
+        tel.heading_meas_rad = m.heading_rad;
+        tel.heading_true_rad = truth.heading_rad;
+        tel.course_cmd_rad = course_cmd;
+        tel.energy_excess_m = excess;
+        tel.carrot = self.carrot;
+        tel.altimeter_locked = m.altimeter_m.is_some();
+        tel.nav_fix_received = m.nav_fix_ned_m.is_some();
+        tel.delta_a = delta_a;
+        tel.delta_s = delta_s;
+    }
+}
