@@ -244,7 +244,7 @@ fn excess_after_a_u_turn_matches_the_dynamic_point_mass() {
     let past = lp.x * heading.cos() + lp.y * heading.sin();
     // Without the turn the vehicle would glide straight at the target.
     let straight = model.glide_distance_m(h0, -std::f64::consts::FRAC_PI_2) - e0;
-    // The former allowance: R (dpsi - sin dpsi) at the bank-limited radius.
+    // The geometric allowance: R (dpsi - sin dpsi) at the bank-limited radius.
     let s0 = model.steady(h0);
     let g0 = params.effective_gravity_m_s2(
         density.density_kg_m3(h0),
