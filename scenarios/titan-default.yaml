@@ -6,7 +6,7 @@
 name: titan-default
 
 environment:
-  # Corrected Yelle exponential fit (PHYSICS.md correction 1): rho = 5.43 exp(-h / 19.5 km).
+  # Corrected Yelle exponential fit (docs/physics.md correction 1): rho = 5.43 exp(-h / 19.5 km).
   # Alternatives: `model: huygens` (built-in HASI table) or `model: table` with `file: x.csv`.
   atmosphere:
     model: exponential
@@ -18,7 +18,7 @@ environment:
     gm_m3_s2: 8.978137e12
     radius_m: 2574760.0
   wind:
-    # Corrected Lorenz logistic zonal profile (PHYSICS.md correction 2), blowing toward the east,
+    # Corrected Lorenz logistic zonal profile (docs/physics.md correction 2), blowing toward the east,
     # fitted to the Huygens Doppler winds below 60 km: W(40 km) = 17.7 m/s, W(10 km) = 1.67 m/s.
     profile:
       model: logistic
@@ -26,7 +26,7 @@ environment:
       z0_m: 45200.0
       scale_length_m: 10700.0
     meridional_m_s: 0.0
-    # Seeded perturbations (PHYSICS.md section 6); `titan-sim env` shows the mean wind only.
+    # Seeded perturbations (docs/physics.md section 6); `titan-sim env` shows the mean wind only.
     perturbations:
       large_scale:
         enabled: true
@@ -48,7 +48,7 @@ environment:
       gusts: []
 
 vehicle:
-  # Paper Table 4 (with Table 1's derived quantities) and PHYSICS.md corrections 5, 6.
+  # Paper Table 4 (with Table 1's derived quantities) and docs/physics.md corrections 5, 6.
   canopy:
     span_m: 3.07
     chord_m: 1.02
@@ -112,7 +112,7 @@ mission:
     heading_deg: 45.0
   max_flight_time_s: 20000.0
   # The Huygens-like baseline (`titan-sim mc --baseline`): the same deployment under an
-  # unguided parachute with Huygens' stabilizer mass per drag area (PHYSICS.md section 5).
+  # unguided parachute with Huygens' stabilizer mass per drag area (docs/physics.md section 5).
   baseline_mass_per_drag_area_kg_m2: 41.6
 
 gnc:

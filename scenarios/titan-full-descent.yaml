@@ -2,7 +2,7 @@
 #
 # An unguided drogue (Huygens-stabilizer-like, m / CdA = 41.6 kg/m^2) falls fast through the
 # windy upper atmosphere; at 40 km the parafoil opens and GNC steers it to the target.
-# Atmosphere and winds are the Huygens measurements (PHYSICS.md section 4: HASI densities and
+# Atmosphere and winds are the Huygens measurements (docs/physics.md section 4: HASI densities and
 # the Doppler zonal winds, built in), so the drogue drifts ~99 km east between 140 and 40 km.
 # The entry point is placed 129 km west and 30 km south of the target, so that the parafoil
 # opens about 30 km upwind and 30 km crosswind of it, as in the paper's 40 km case.

@@ -46,7 +46,7 @@ fn env_json_has_documented_keys_and_physics_values() {
     ] {
         assert!(rows[0].get(key).is_some(), "missing {key}");
     }
-    // PHYSICS.md corrections 1-2 and section 3: rho = 5.43 exp(-h / 19.5 km);
+    // docs/physics.md corrections 1-2 and section 3: rho = 5.43 exp(-h / 19.5 km);
     // g = GM / (R + h)^2 = 1.3543 / 1.3132 m/s^2 at 0 / 40 km; W(40 km) = 17.7 m/s east.
     assert!((num(&rows[0], "density_kg_m3") - 5.43).abs() < 1e-9);
     let rho40 = 5.43 * (-40_000.0_f64 / 19_500.0).exp();
@@ -76,7 +76,7 @@ fn env_with_huygens_table_has_temperature_and_pressure() {
         "environment:\n  atmosphere:\n    model: huygens\n  wind:\n    profile:\n      model: huygens\n",
     );
     let rows = env_json(&[path.to_str().unwrap(), "--alt", "0,40000"]);
-    // PHYSICS.md section 4: HASI 5.345 kg/m^3, 93.5 K at the surface; 0.6927 kg/m^3, 70.5 K,
+    // docs/physics.md section 4: HASI 5.345 kg/m^3, 93.5 K at the surface; 0.6927 kg/m^3, 70.5 K,
     // +17.6 m/s zonal at 40 km (table rows are reproduced exactly).
     assert!((num(&rows[0], "density_kg_m3") - 5.345).abs() < 1e-9);
     assert!((num(&rows[0], "temperature_k") - 93.5).abs() < 1e-9);

@@ -55,14 +55,14 @@ fn huygens_replay_meets_the_acceptance() {
     // Bird et al. 2005: 165.8 km east from 144 km to impact; acceptance within 3 km.
     let drift = num(&r, "drift_m");
     assert!((drift - 165_800.0).abs() <= 3_000.0, "drift {drift} m");
-    // PHYSICS.md section 5: ~141 km of it above 40 km (a rounded figure: 3 km).
+    // docs/physics.md section 5: ~141 km of it above 40 km (a rounded figure: 3 km).
     let above = num(&r, "drift_above_40km_m");
     assert!(
         (above - 141_000.0).abs() <= 3_000.0,
         "drift above 40 km {above} m"
     );
     assert_eq!(r["passed"], Value::Bool(true));
-    // PHYSICS.md section 5: 50.6, 12.6, 5.6, 4.7 m/s at 140, 40, 10, 1 km (published to 2-3
+    // docs/physics.md section 5: 50.6, 12.6, 5.6, 4.7 m/s at 140, 40, 10, 1 km (published to 2-3
     // digits; the drag-area model should reproduce them within 3%).
     let rates = r["rates"].as_array().expect("rates");
     assert_eq!(rates.len(), 4);
@@ -79,7 +79,7 @@ fn huygens_replay_meets_the_acceptance() {
             "rate at {z} m: {sim} vs {published}"
         );
     }
-    // Impact at ~4.5 m/s (PHYSICS.md section 5), to 0.2 m/s.
+    // Impact at ~4.5 m/s (docs/physics.md section 5), to 0.2 m/s.
     assert!((num(&r, "impact_vertical_speed_m_s") - 4.5).abs() < 0.2);
     // Halving the step must not matter at the scale of the tolerances (0.1 s, 1 m).
     let check = &r["step_check"];

@@ -1,6 +1,6 @@
 """Tests of the Python bindings: scenarios and environment profiles.
 
-Expected values come from PHYSICS.md (corrections 1-2, section 3) and match the CLI tests.
+Expected values come from docs/physics.md (corrections 1-2, section 3) and match the CLI tests.
 """
 
 import json

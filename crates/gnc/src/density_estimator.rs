@@ -19,7 +19,7 @@ use crate::error::{GncError, in_range, positive};
 #[derive(Debug, Clone, PartialEq)]
 pub enum DensityModel {
     /// titan-env's exponential profile `rho0 exp(-h / H)`, evaluated by titan-env. Default: the
-    /// corrected paper eq. 2, rho0 = 5.43 kg/m^3 and H = 1000 / 0.0512 m = 19.53 km (PHYSICS.md
+    /// corrected paper eq. 2, rho0 = 5.43 kg/m^3 and H = 1000 / 0.0512 m = 19.53 km (docs/physics.md
     /// correction 1; titan-env's own default rounds H to 19.5 km).
     Exponential(Exponential),
     /// Log-linear interpolation in a table (altitudes strictly increasing, m; densities > 0,
@@ -213,7 +213,7 @@ mod tests {
 
     #[test]
     fn default_model_is_corrected_eq_2() {
-        // 5.43 exp(-0.0512 * 40) = 0.7019 kg/m^3 (PHYSICS.md: within ~11% of Huygens' 0.6927).
+        // 5.43 exp(-0.0512 * 40) = 0.7019 kg/m^3 (docs/physics.md: within ~11% of Huygens' 0.6927).
         let m = DensityModel::default();
         assert!((m.density_kg_m3(40_000.0) - 5.43 * (-2.048f64).exp()).abs() < 1e-12);
         assert!((m.density_kg_m3(40_000.0) / 0.6927 - 1.0).abs() < 0.11);

@@ -96,7 +96,7 @@ pub fn air_velocity(v: f64, gamma: f64, chi: f64) -> Vector3<f64> {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AltimeterConfig {
     /// Highest altitude with lock, m. Default 34 km: Huygens' altimeter held lock from 34 km
-    /// (designed for 60 km; PHYSICS.md correction 8).
+    /// (designed for 60 km; docs/physics.md correction 8).
     pub max_range_m: f64,
     /// Lowest altitude with lock, m. Default 150 m (Huygens' lower limit); 0 keeps it to the
     /// ground.

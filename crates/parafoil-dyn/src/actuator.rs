@@ -2,7 +2,7 @@
 //!
 //! # Convention
 //!
-//! Deflections are fractions of the full trailing-edge pull delta_max = 0.16 m (PHYSICS.md
+//! Deflections are fractions of the full trailing-edge pull delta_max = 0.16 m (docs/physics.md
 //! note 9). The two lines are pulled by two winches: `left` and `right`, each in
 //! [0, max_deflection]. The control pair of paper eq. 6 is
 //!

@@ -1,6 +1,6 @@
 //! Apparent (added) mass and inertia of the inflated canopy, Lissaman & Brown (1993).
 //!
-//! Paper eq. 5 with the corrections of PHYSICS.md section 2: a* = a/b, t* = t/c, AR = b/c,
+//! Paper eq. 5 with the corrections of docs/physics.md section 2: a* = a/b, t* = t/c, AR = b/c,
 //! a = arc height (0.164 m, note 6), t = absolute thickness (note 5). Every term is linear in the
 //! air density, so the formulas are evaluated once per vehicle with rho = 1 ("shape factors",
 //! units m^3 for the masses and m^5 for the inertias) and scaled by the local density.
@@ -103,7 +103,7 @@ mod tests {
 
     #[test]
     fn munk_moment_magnitude_matches_physics_md() {
-        // PHYSICS.md section 2: the steady Munk moment (C - A) V^2 sin(alpha) cos(alpha),
+        // docs/physics.md section 2: the steady Munk moment (C - A) V^2 sin(alpha) cos(alpha),
         // normalised by q S c, is dCm ~ 0.38 at alpha = 20 deg. Independent of rho and V.
         let p = CanopyParams::default();
         let s = ApparentMassShape::lissaman_brown(&p);

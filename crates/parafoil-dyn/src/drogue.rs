@@ -10,7 +10,7 @@
 //!
 //! so in still air the descent settles at the terminal speed `sqrt(2 m g' / (rho C_D A))`, and the
 //! model is fully described by the mass per drag area `m / (C_D A)`: Huygens flew ~7.1 kg/m^2 under
-//! its main canopy and ~41.6 kg/m^2 under the stabilizer (PHYSICS.md section 5).
+//! its main canopy and ~41.6 kg/m^2 under the stabilizer (docs/physics.md section 5).
 
 use nalgebra::Vector3;
 use thiserror::Error;
@@ -42,9 +42,9 @@ pub struct DrogueParams {
     pub buoyancy_volume_m3: f64,
 }
 
-/// Huygens' mass per drag area under its main canopy, kg/m^2 (PHYSICS.md section 5).
+/// Huygens' mass per drag area under its main canopy, kg/m^2 (docs/physics.md section 5).
 pub const HUYGENS_MAIN_MASS_PER_DRAG_AREA_KG_M2: f64 = 7.1;
-/// Huygens' mass per drag area under its stabilizer (drogue), kg/m^2 (PHYSICS.md section 5).
+/// Huygens' mass per drag area under its stabilizer (drogue), kg/m^2 (docs/physics.md section 5).
 pub const HUYGENS_STABILIZER_MASS_PER_DRAG_AREA_KG_M2: f64 = 41.6;
 
 fn check(field: &'static str, value: f64, allow_zero: bool) -> Result<(), DrogueError> {

@@ -1,7 +1,7 @@
 //! Plain parameter structs of the parafoil-payload vehicle, with the paper's values as defaults.
 //!
 //! Sources: paper Table 1 (design ratios), Table 2 (extra drag), Table 3 (aerodynamic
-//! coefficients, the NPS "Snowflake" set, PHYSICS.md note 9) and Table 4 (dimensions).
+//! coefficients, the NPS "Snowflake" set, docs/physics.md note 9) and Table 4 (dimensions).
 //! These types carry no serde: the scenario crate maps its own file types onto them, and
 //! [`crate::Vehicle::new`] validates them.
 
@@ -14,10 +14,10 @@ pub struct CanopyParams {
     pub span_m: f64,
     /// Mean aerodynamic chord c, m (Table 4: 1.02 m).
     pub chord_m: f64,
-    /// Absolute profile thickness t, m (Table 4: 0.075 m; PHYSICS.md note 5: t* = t/c).
+    /// Absolute profile thickness t, m (Table 4: 0.075 m; docs/physics.md note 5: t* = t/c).
     pub thickness_m: f64,
     /// Arc height a, m, used only by the Lissaman & Brown apparent-mass formulas
-    /// (Table 4: 0.164 m; PHYSICS.md note 6 explains why it is not R (1 - cos eps)).
+    /// (Table 4: 0.164 m; docs/physics.md note 6 explains why it is not R (1 - cos eps)).
     pub arc_height_m: f64,
     /// Suspension-line length R from the canopy to the confluence point, m (Table 4: 1.84 m).
     pub line_length_m: f64,
@@ -80,7 +80,7 @@ impl Default for PayloadParams {
 /// Canopy aerodynamic coefficients of paper eq. 6 (Table 3) and extra drags (Table 2).
 ///
 /// Angles in the coefficient polynomials are in radians; `delta_a` and `delta_s` are fractions
-/// of full trailing-edge deflection (PHYSICS.md note 9: 1.0 = 0.16 m pull). All moment
+/// of full trailing-edge deflection (docs/physics.md note 9: 1.0 = 0.16 m pull). All moment
 /// coefficients refer to the canopy frame (body frame rotated by the rigging angle).
 #[derive(Debug, Clone, Copy, PartialEq)]
 #[allow(missing_docs)] // each field is the coefficient of the same name in Table 3
@@ -169,7 +169,7 @@ impl AeroCoefficients {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ActuatorParams {
     /// Largest trailing-edge deflection of either side, as a fraction of the full deflection
-    /// delta_max = 0.16 m (PHYSICS.md note 9); in (0, 1], default 1.0.
+    /// delta_max = 0.16 m (docs/physics.md note 9); in (0, 1], default 1.0.
     pub max_deflection: f64,
     /// Largest deflection rate, fractions of full deflection per second (default 1.0/s: a
     /// 0.16 m/s line-reel speed). `f64::INFINITY` disables the rate limit.
@@ -200,7 +200,7 @@ pub struct VehicleParams {
     pub aero: AeroCoefficients,
     /// Trailing-edge actuators.
     pub actuator: ActuatorParams,
-    /// Keep the steady Munk moment v_r x (M_a v_r) in the equations of motion (PHYSICS.md
+    /// Keep the steady Munk moment v_r x (M_a v_r) in the equations of motion (docs/physics.md
     /// section 2). Default `false`: Table 3's C_m comes from flight identification and already
     /// contains it (Barrows 2002). Only with `true` is the model energy-conserving in free
     /// motion (the full Kirchhoff form).
@@ -371,7 +371,7 @@ mod tests {
     fn defaults_are_valid_and_match_table_4() {
         let p = VehicleParams::default();
         p.validate().unwrap();
-        // Switch defaults documented on the fields (PHYSICS.md section 2).
+        // Switch defaults documented on the fields (docs/physics.md section 2).
         assert!(p.enclosed_air && !p.munk_moment);
         // Table 4: m_p = 1.4 kg is sigma S = 0.45 kg/m^2 * 3.07 m * 1.02 m = 1.409 kg.
         assert!((p.canopy.mass_kg - 0.45 * 3.07 * 1.02).abs() < 0.01);

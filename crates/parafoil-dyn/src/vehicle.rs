@@ -14,7 +14,7 @@
 //!   l_ha + h_s / 2 below Q.
 //! * The canopy frame is the body frame rotated by the rigging angle mu about y (positive nose
 //!   up; Table 4's -12 deg pitches the leading edge down). The canopy aerodynamic centre, the
-//!   apparent-mass centre (Lissaman & Brown's single reference point, PHYSICS.md section 2) and
+//!   apparent-mass centre (Lissaman & Brown's single reference point, docs/physics.md section 2) and
 //!   the canopy's own mass centre are all taken at K; the paper gives no chordwise offset
 //!   (its x_pa) and none is modelled.
 //! * B is the mass centre of the solid parts (canopy shell and payload). The enclosed air is
@@ -368,7 +368,7 @@ impl Vehicle {
         self.apparent_inertia_unit_m5 * density_kg_m3
     }
 
-    /// Mass ratio m / (rho S^(3/2)) with the solid mass (PHYSICS.md note 3: ~6.7 at Titan's
+    /// Mass ratio m / (rho S^(3/2)) with the solid mass (docs/physics.md note 3: ~6.7 at Titan's
     /// surface for the paper's vehicle).
     #[inline]
     pub fn mass_ratio(&self, density_kg_m3: f64) -> f64 {
@@ -443,7 +443,7 @@ mod tests {
 
     #[test]
     fn mass_ratio_near_physics_md_value() {
-        // PHYSICS.md note 3: 6.7 with m = 201.4 kg, S = b c, at the surface (5.43 kg/m^3).
+        // docs/physics.md note 3: 6.7 with m = 201.4 kg, S = b c, at the surface (5.43 kg/m^3).
         let v = Vehicle::new(&VehicleParams::default()).unwrap();
         assert!(
             (v.mass_ratio(5.43) - 6.7).abs() < 0.1,

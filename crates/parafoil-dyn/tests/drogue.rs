@@ -12,7 +12,7 @@ fn gravity(alt_m: f64) -> f64 {
     GM_M3_S2 / (MEAN_RADIUS_M + alt_m).powi(2)
 }
 
-/// Huygens/HASI densities of PHYSICS.md section 4, (altitude m, kg/m^3), interpolated
+/// Huygens/HASI densities of docs/physics.md section 4, (altitude m, kg/m^3), interpolated
 /// log-linearly (the atmosphere is close to exponential between table rows).
 const HUYGENS_RHO: [(f64, f64); 11] = [
     (0.0, 5.345),
@@ -106,7 +106,7 @@ fn huygens_stabilizer_descent_rates_are_reproduced() {
     // m/(CdA) = 41.6 kg/m^2 (stabilizer) in the HASI densities. Hand calculation of the terminal
     // speed sqrt(2 g m/(CdA) / rho): 10 km (rho 3.525, g 1.34377) -> 5.632 m/s; 1 km (rho 5.1375
     // log-interpolated, g 1.35324) -> 4.681 m/s; 40 km (rho 0.6927) -> 12.56 m/s. Huygens measured
-    // 5.6, 4.7 and 12.6 m/s (PHYSICS.md section 5). Tolerance 3%: the measured rates carry two
+    // 5.6, 4.7 and 12.6 m/s (docs/physics.md section 5). Tolerance 3%: the measured rates carry two
     // significant digits, m/(CdA) was only "nearly constant", and the table is interpolated; the
     // quasi-steady lag of the falling probe in thickening air is well under 0.1% at these speeds.
     let p =
@@ -124,7 +124,7 @@ fn huygens_stabilizer_descent_rates_are_reproduced() {
 #[test]
 fn huygens_main_canopy_descent_rate_at_140_km() {
     // Main canopy, m/(CdA) = 7.1 kg/m^2, at 140 km (rho 0.00682, g 1.2183): hand calculation
-    // 50.36 m/s against the measured 50.6 m/s (PHYSICS.md section 5); 3% as above (the fall
+    // 50.36 m/s against the measured 50.6 m/s (docs/physics.md section 5); 3% as above (the fall
     // starts at the local terminal speed 500 m higher, so the lag of ~20 s adds under 1%).
     let p = DrogueParams::from_mass_per_drag_area(200.0, HUYGENS_MAIN_MASS_PER_DRAG_AREA_KG_M2)
         .unwrap();

@@ -1,6 +1,6 @@
 //! Free motion: no aerodynamic forces, no gravity, uniform density and still air.
 //!
-//! Invariants (Kirchhoff/Lamb, PHYSICS.md section 2): for a body in an ideal fluid at rest,
+//! Invariants (Kirchhoff/Lamb, docs/physics.md section 2): for a body in an ideal fluid at rest,
 //! with no external load, the total linear momentum (body plus the fluid's apparent impulse)
 //! and the total angular momentum about a fixed point are constant in the inertial (NED)
 //! frame, and so is the total kinetic energy 1/2 [v; w]^T M6 [v; w]. The derivative computes the

@@ -13,7 +13,7 @@ fn densities() -> impl Iterator<Item = f64> {
 
 #[test]
 fn apparent_mass_scales_linearly_with_density() {
-    // PHYSICS.md section 2: every Lissaman & Brown term is linear in rho.
+    // docs/physics.md section 2: every Lissaman & Brown term is linear in rho.
     let v = vehicle();
     let m1 = v.apparent_mass_kg(1.0);
     let j1 = v.apparent_inertia_kg_m2(1.0);
@@ -55,7 +55,7 @@ fn mass_matrix_is_symmetric_positive_definite_over_titan_densities() {
 #[test]
 fn surface_values_match_physics_md() {
     let v = vehicle();
-    // PHYSICS.md note 3: m / (rho S^1.5) ~ 6.7 at the surface with m = 201.4 kg, S = b c.
+    // docs/physics.md note 3: m / (rho S^1.5) ~ 6.7 at the surface with m = 201.4 kg, S = b c.
     // Hand: 201.4 / (5.43 * 3.1314^1.5) = 6.69. Tolerance 2%.
     let mr = v.mass_ratio(5.43);
     assert!((mr - 6.7).abs() < 0.02 * 6.7, "mass ratio {mr}");

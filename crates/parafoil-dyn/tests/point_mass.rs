@@ -7,7 +7,7 @@ use parafoil_dyn::point_mass::{
 use titan_env::EnvSample;
 use titan_env::constants::MEAN_RADIUS_M;
 
-/// Surface density measured by HASI, kg/m^3 (PHYSICS.md section 3).
+/// Surface density measured by HASI, kg/m^3 (docs/physics.md section 3).
 const RHO0: f64 = 5.345;
 
 fn uniform(
@@ -42,7 +42,7 @@ fn steady_glide_matches_hand_calculation_and_integration_settles_on_it() {
     let p = PointMassParams::default();
     let g = spherical_gravity_m_s2(MEAN_RADIUS_M);
     let sg = p.steady_glide(RHO0, g).unwrap();
-    // Hand calculation (python, PHYSICS.md constants): g = 1.354293 m/s^2,
+    // Hand calculation (python, docs/physics.md constants): g = 1.354293 m/s^2,
     // g' = g (1 - 5.345 * 0.125 / 201.4) = 1.349801, V = sqrt(2 m g' / (rho S sqrt(CL^2+CD^2)))
     // = 7.22664 m/s, sink = V sin(atan(0.37/0.5)) = 4.29872 m/s.
     assert!((sg.airspeed_m_s - 7.22664).abs() < 1e-4, "{sg:?}");

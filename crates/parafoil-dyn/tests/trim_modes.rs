@@ -50,7 +50,7 @@ fn airspeed_scales_as_inverse_sqrt_density() {
     // Hand check: in a straight glide no inertial term acts, so alpha is set by the moment
     // balance alone and V = sqrt(2 W / (rho S C_R)): V_40 / V_0 = sqrt(rho_0 g_40 / (rho_40 g_0))
     // up to the payload buoyancy (rho V_s = 0.68 kg of 201.4 at the surface, 0.09 kg at 40 km),
-    // which shifts the ratio by 0.15%. Densities: Huygens at 0 and 40 km (PHYSICS.md section
+    // which shifts the ratio by 0.15%. Densities: Huygens at 0 and 40 km (docs/physics.md section
     // 4), gravity 1.3543 and 1.3132 m/s^2 (section 3). Tolerance 0.5%.
     let m = model();
     let (rho0, rho40) = (5.345, 0.6927);

@@ -1,6 +1,6 @@
 //! Galilean invariance: a uniform, constant wind shifts the ground track by W t and leaves the
 //! air-relative motion unchanged (every term of the equations of motion sees either the
-//! air-relative velocity or the time derivative of the ground velocity, PHYSICS.md section 2).
+//! air-relative velocity or the time derivative of the ground velocity, docs/physics.md section 2).
 
 mod common;
 

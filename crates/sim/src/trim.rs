@@ -58,7 +58,7 @@ pub struct TrimReport {
     pub turn_rate_deg_s: f64,
     /// Turn radius, m (`None` for a straight glide).
     pub turn_radius_m: Option<f64>,
-    /// Apparent-mass ratio m / (rho S^1.5), dimensionless (PHYSICS.md correction 3).
+    /// Apparent-mass ratio m / (rho S^1.5), dimensionless (docs/physics.md correction 3).
     pub mass_ratio: f64,
     /// Residual of the trim (largest acceleration at the solution), m/s^2 or rad/s^2.
     pub residual: f64,

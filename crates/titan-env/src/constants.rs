@@ -1,4 +1,4 @@
-//! Titan constants (PHYSICS.md section 3), defined once for the whole workspace.
+//! Titan constants (docs/physics.md section 3), defined once for the whole workspace.
 
 /// Titan's gravitational parameter GM, m^3/s^2 (JPL SSD: 8978.137 km^3/s^2).
 pub const GM_M3_S2: f64 = 8.978_137e12;

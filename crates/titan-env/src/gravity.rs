@@ -1,4 +1,4 @@
-//! Titan gravity: inverse-square point mass (PHYSICS.md section 3) or a constant for tests.
+//! Titan gravity: inverse-square point mass (docs/physics.md section 3) or a constant for tests.
 
 use nalgebra::Vector3;
 
@@ -29,7 +29,7 @@ pub trait Gravity {
 /// Point-mass gravity `g = GM / (R + alt)^2`.
 ///
 /// Default: JPL SSD GM and mean radius from [`crate::constants`], giving 1.3543 m/s^2 at the
-/// surface, 1.3132 at 40 km and 1.2093 at 150 km (PHYSICS.md section 3). Titan's J2 (~3e-5)
+/// surface, 1.3132 at 40 km and 1.2093 at 150 km (docs/physics.md section 3). Titan's J2 (~3e-5)
 /// changes g by well under 0.1% and is ignored.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct InverseSquare {
@@ -148,7 +148,7 @@ mod tests {
 
     #[test]
     fn titan_gravity_matches_physics_md() {
-        // PHYSICS.md section 3: 1.3543 (surface), 1.3132 (40 km), 1.2093 (150 km) m/s^2.
+        // docs/physics.md section 3: 1.3543 (surface), 1.3132 (40 km), 1.2093 (150 km) m/s^2.
         let g = GravityModel::default();
         for (alt, expected) in [(0.0, 1.3543), (40_000.0, 1.3132), (150_000.0, 1.2093)] {
             let got = g.gravity_m_s2(alt);

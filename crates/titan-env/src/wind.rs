@@ -1,5 +1,5 @@
-//! Mean wind profiles: the corrected Lorenz logistic (PHYSICS.md correction 2) and tabulated
-//! profiles such as the Huygens Doppler winds (PHYSICS.md section 4).
+//! Mean wind profiles: the corrected Lorenz logistic (docs/physics.md correction 2) and tabulated
+//! profiles such as the Huygens Doppler winds (docs/physics.md section 4).
 //!
 //! Winds are expressed in the target NED axes (x north, y east, z down). The mean winds are
 //! horizontal; their vertical component is zero.
@@ -30,9 +30,9 @@ pub trait WindField {
 }
 
 /// Eastward logistic zonal wind `W = W300 / (1 + exp((z0 - z) / L))` (Lorenz et al. form with
-/// the sign of PHYSICS.md correction 2).
+/// the sign of docs/physics.md correction 2).
 ///
-/// Defaults are the PHYSICS.md fit to the Huygens Doppler winds 0-60 km: W300 = 46.5 m/s,
+/// Defaults are the docs/physics.md fit to the Huygens Doppler winds 0-60 km: W300 = 46.5 m/s,
 /// z0 = 45.2 km, L = 10.7 km (W(40 km) = 17.7, W(10 km) = 1.67, W(5 km) = 1.06 m/s). It cannot
 /// represent the 60-100 km reversal layer; use [`TabulatedWind::huygens_zonal`] above 45 km.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -87,7 +87,7 @@ impl LogisticZonal {
 }
 
 impl Default for LogisticZonal {
-    /// PHYSICS.md section 1 fit: 46.5 m/s, 45 200 m, 10 700 m.
+    /// docs/physics.md section 1 fit: 46.5 m/s, 45 200 m, 10 700 m.
     fn default() -> Self {
         Self {
             w300_m_s: 46.5,
@@ -169,7 +169,7 @@ impl TabulatedWind {
         Ok(Self { rows, slopes })
     }
 
-    /// The Huygens Doppler Wind Experiment zonal profile as tabulated in PHYSICS.md section 4
+    /// The Huygens Doppler Wind Experiment zonal profile as tabulated in docs/physics.md section 4
     /// (0-140 km; the 10 km row is skipped because DWE has no data from 4.6 to 13.1 km).
     /// Northward component 0.
     pub fn huygens_zonal() -> Self {
@@ -305,7 +305,7 @@ mod tests {
 
     #[test]
     fn logistic_matches_physics_md_values() {
-        // PHYSICS.md section 1: W(40 km) = 17.7, W(10 km) = 1.67, W(5 km) = 1.06 m/s.
+        // docs/physics.md section 1: W(40 km) = 17.7, W(10 km) = 1.67, W(5 km) = 1.06 m/s.
         let w = LogisticZonal::default();
         for (z, expected) in [(40_000.0, 17.7), (10_000.0, 1.67), (5_000.0, 1.06)] {
             let got = w.wind_ned_m_s(z);

@@ -84,7 +84,7 @@ fn builtin_table_interpolates_within_3_percent_of_hasi() {
             m.p_pa
         );
         // Temperature is linear between rows: close to the profile in the troposphere (below
-        // the ~44 km tropopause, PHYSICS.md section 3) within 1.5 K; across the tropopause the
+        // the ~44 km tropopause, docs/physics.md section 3) within 1.5 K; across the tropopause the
         // 40-60 km interpolation is 2.2 K warm at 50 km, so 3 K there.
         let tol = if z < 44_000.0 { 1.5 } else { 3.0 };
         assert!((t - m.t_k).abs() < tol, "z {z}: T {t} vs {}", m.t_k);
@@ -95,7 +95,7 @@ fn builtin_table_interpolates_within_3_percent_of_hasi() {
 fn builtin_rows_match_hasi_samples() {
     let hasi = read_hasi();
     // Each built-in row against the nearest HASI sample (within ~150 m of the row altitude):
-    // density and pressure within 1%, temperature within 0.5 K. PHYSICS.md rounds to 4 digits.
+    // density and pressure within 1%, temperature within 0.5 K. docs/physics.md rounds to 4 digits.
     for r in TabulatedAtmosphere::huygens().rows() {
         let m = nearest(&hasi, r.altitude_m);
         assert!((m.alt_m - r.altitude_m).abs() < 150.0);
@@ -120,7 +120,7 @@ fn builtin_rows_match_hasi_samples() {
 #[test]
 fn exponential_within_11_percent_of_hasi_to_45_km() {
     let hasi = read_hasi();
-    // PHYSICS.md section 4: "within about 11% of Huygens up to 45 km" (max 10.9% near 19 km).
+    // docs/physics.md section 4: "within about 11% of Huygens up to 45 km" (max 10.9% near 19 km).
     let m = Exponential::default();
     let mut checked = 0;
     for r in hasi.iter().filter(|r| r.alt_m <= 45_000.0) {
@@ -146,7 +146,7 @@ fn huygens_zonal_table_matches_dwe_product() {
         })
         .collect();
     let table = TabulatedWind::huygens_zonal();
-    // PHYSICS.md's values are smoothed (40 km falls in a 39.4-40.7 km gap of the product, and
+    // docs/physics.md's values are smoothed (40 km falls in a 39.4-40.7 km gap of the product, and
     // the samples vary by several m/s within 1 km at 80-120 km), so each built-in row must lie
     // within the range of the DWE samples within 1 km of its altitude, widened by 0.3 m/s.
     for r in table.rows() {

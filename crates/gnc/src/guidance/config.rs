@@ -119,7 +119,7 @@ pub struct GuidanceConfig {
     /// Wind-profile prior for planning (default: logistic Huygens fit).
     pub wind_prior: WindPrior,
     /// Altitude correlation length of the estimate-minus-prior wind offset, m (default 3000, the
-    /// correlation length of Titan's large-scale perturbations, PHYSICS.md section 6).
+    /// correlation length of Titan's large-scale perturbations, docs/physics.md section 6).
     pub wind_correlation_length_m: f64,
 }
 

@@ -15,7 +15,7 @@ pub enum WindPrior {
     /// titan-env's logistic mean profile `W(h) = w300 / (1 + exp((z0 - h) / L))`
     /// ([`LogisticZonal`]) turned to blow toward `toward_azimuth_rad`, corrected near the current
     /// altitude by the difference between estimate and profile (see [`PlanningWind`]). Default:
-    /// [`LogisticZonal::default`] (the PHYSICS.md fit to the Huygens winds, 46.5 m/s, 45.2 km,
+    /// [`LogisticZonal::default`] (the docs/physics.md fit to the Huygens winds, 46.5 m/s, 45.2 km,
     /// 10.7 km), eastward.
     Logistic {
         /// The profile's speed along its direction.
@@ -78,7 +78,7 @@ impl WindPrior {
 
 /// The horizontal wind assumed by the planner at every altitude: the prior profile plus the
 /// difference between the current estimate and the prior at the current altitude, that
-/// difference fading with altitude separation over the correlation length (PHYSICS.md section 6:
+/// difference fading with altitude separation over the correlation length (docs/physics.md section 6:
 /// perturbations are altitude-correlated over a few km). With [`WindPrior::Constant`] it is
 /// the estimate everywhere. Vertical wind is not planned for.
 #[derive(Debug, Clone, Copy, PartialEq)]

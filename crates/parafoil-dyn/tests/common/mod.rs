@@ -7,11 +7,11 @@ use titan_env::constants::GM_M3_S2;
 use titan_env::frame::{altitude_m, centre_ned_m};
 use titan_env::{EnvSample, EnvSampler};
 
-/// Surface density of the corrected exponential atmosphere, kg/m^3 (PHYSICS.md note 1).
+/// Surface density of the corrected exponential atmosphere, kg/m^3 (docs/physics.md note 1).
 pub const RHO0: f64 = 5.43;
-/// Its scale height, m (PHYSICS.md note 1: 19.5 km).
+/// Its scale height, m (docs/physics.md note 1: 19.5 km).
 pub const SCALE_HEIGHT_M: f64 = 19_500.0;
-/// Titan surface gravity GM/R^2, m/s^2 (PHYSICS.md section 3).
+/// Titan surface gravity GM/R^2, m/s^2 (docs/physics.md section 3).
 pub const G0: f64 = 1.3543;
 
 /// Exponential density rho = 5.43 exp(-h / 19.5 km) with inverse-square gravity toward Titan's

@@ -1,4 +1,4 @@
-//! Landing-dispersion statistics as EDL teams report them (PHYSICS.md section 7).
+//! Landing-dispersion statistics as EDL teams report them (docs/physics.md section 7).
 
 use nalgebra::{Matrix2, SymmetricEigen, Vector2};
 use serde::Serialize;
@@ -173,7 +173,7 @@ mod tests {
     fn ellipses_of_a_known_gaussian() {
         let s = landing_stats(&gaussian(100_000)).unwrap();
         let e99 = s.ellipses[3];
-        // PHYSICS.md section 7: k(99%) = 3.0349; 99% +- 0.5% of the samples inside.
+        // docs/physics.md section 7: k(99%) = 3.0349; 99% +- 0.5% of the samples inside.
         assert!((e99.k - 3.0349).abs() < 1e-4);
         assert!(
             (e99.fraction_inside - 0.99).abs() < 0.005,

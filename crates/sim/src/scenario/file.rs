@@ -85,7 +85,7 @@ impl Default for EnvironmentFile {
     try_from = "raw::AtmosphereRaw"
 )]
 pub enum AtmosphereFile {
-    /// `rho0 * exp(-h / H)`; defaults are the corrected Yelle fit (PHYSICS.md correction 1).
+    /// `rho0 * exp(-h / H)`; defaults are the corrected Yelle fit (docs/physics.md correction 1).
     Exponential {
         /// Density at zero altitude, kg/m^3 (default 5.43).
         rho0_kg_m3: Positive,
@@ -160,7 +160,7 @@ pub struct WindFile {
     pub profile: WindProfileFile,
     /// Constant northward (meridional) component added at every altitude, m/s.
     pub meridional_m_s: Finite,
-    /// Seeded perturbations of the mean wind (PHYSICS.md section 6). `titan-sim env` shows the
+    /// Seeded perturbations of the mean wind (docs/physics.md section 6). `titan-sim env` shows the
     /// mean wind only; runs draw these from their own random streams.
     pub perturbations: PerturbationsFile,
 }
@@ -175,7 +175,7 @@ impl Default for WindFile {
     }
 }
 
-/// `environment.wind.perturbations:` the three-layer model of PHYSICS.md section 6.
+/// `environment.wind.perturbations:` the three-layer model of docs/physics.md section 6.
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PerturbationsFile {
@@ -187,7 +187,7 @@ pub struct PerturbationsFile {
     pub gusts: Vec<GustFile>,
 }
 
-/// `perturbations.large_scale:` (defaults: titan-env `LargeScaleConfig`, from PHYSICS.md section 6).
+/// `perturbations.large_scale:` (defaults: titan-env `LargeScaleConfig`, from docs/physics.md section 6).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LargeScaleFile {
@@ -283,7 +283,7 @@ pub enum WindProfileFile {
     /// No mean wind.
     Calm,
     /// Corrected Lorenz logistic zonal wind (eastward), `W300 / (1 + exp((z0 - z) / L))`
-    /// (PHYSICS.md correction 2; defaults from the fit to the Huygens Doppler winds).
+    /// (docs/physics.md correction 2; defaults from the fit to the Huygens Doppler winds).
     Logistic {
         /// Asymptotic wind speed aloft, m/s (default 46.5).
         w300_m_s: Finite,
@@ -292,7 +292,7 @@ pub enum WindProfileFile {
         /// Length scale L, m (default 10 700).
         scale_length_m: Positive,
     },
-    /// Built-in Huygens Doppler zonal winds (PHYSICS.md section 4), linear between rows.
+    /// Built-in Huygens Doppler zonal winds (docs/physics.md section 4), linear between rows.
     Huygens,
     /// Table read from a CSV file with columns `altitude_m,north_m_s,east_m_s`.
     Table {
@@ -337,7 +337,7 @@ pub struct MissionFile {
     /// A run that has not touched down after this long stops with status `timeout`, s.
     pub max_flight_time_s: Positive,
     /// Mass per drag area m / (C_D A) of the unguided parachute flown by the Huygens-like
-    /// baseline (`titan-sim mc --baseline`), kg/m^2 (41.6: Huygens' stabilizer, PHYSICS.md
+    /// baseline (`titan-sim mc --baseline`), kg/m^2 (41.6: Huygens' stabilizer, docs/physics.md
     /// section 5).
     pub baseline_mass_per_drag_area_kg_m2: Positive,
 }

@@ -17,7 +17,7 @@ pub struct VehicleFile {
     pub aero: AeroFile,
     /// Control-line actuators.
     pub actuator: ActuatorFile,
-    /// Include the steady Munk moment of the apparent mass (PHYSICS.md section 2; default off).
+    /// Include the steady Munk moment of the apparent mass (docs/physics.md section 2; default off).
     pub munk_moment: bool,
     /// Include the air enclosed in the inflated canopy in the mass and inertia (default on).
     pub enclosed_air: bool,
@@ -44,9 +44,9 @@ pub struct CanopyFile {
     pub span_m: Positive,
     /// Chord c, m (1.02).
     pub chord_m: Positive,
-    /// Absolute thickness t, m (0.075; PHYSICS.md correction 5).
+    /// Absolute thickness t, m (0.075; docs/physics.md correction 5).
     pub thickness_m: Positive,
-    /// Arc height a used by the apparent-mass formulas, m (0.164; PHYSICS.md correction 6).
+    /// Arc height a used by the apparent-mass formulas, m (0.164; docs/physics.md correction 6).
     pub arc_height_m: Positive,
     /// Line length R from canopy to confluence point, m (1.84).
     pub line_length_m: Positive,
@@ -106,7 +106,7 @@ impl Default for PayloadFile {
 
 /// `vehicle.aero:`: the coefficients of paper eq. 6 (Table 3, the NPS "Snowflake" set, and the
 /// additional drag of Table 2). Derivatives are per radian; control derivatives are per unit
-/// deflection fraction (PHYSICS.md correction 9).
+/// deflection fraction (docs/physics.md correction 9).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 #[allow(missing_docs)]

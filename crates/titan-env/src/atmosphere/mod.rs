@@ -1,4 +1,4 @@
-//! Titan atmosphere models: the corrected exponential fit and tabulated profiles (PHYSICS.md
+//! Titan atmosphere models: the corrected exponential fit and tabulated profiles (docs/physics.md
 //! sections 1 and 4).
 
 use crate::error::{EnvError, check_positive};
@@ -26,7 +26,7 @@ pub trait Atmosphere {
 
 /// Exponential density profile `rho = rho0 exp(-alt / H)`.
 ///
-/// The default is the paper's eq. 2 with PHYSICS.md correction 1: 5.43 kg/m^3 and a 19.5 km
+/// The default is the paper's eq. 2 with docs/physics.md correction 1: 5.43 kg/m^3 and a 19.5 km
 /// scale height (0.0512 per km, a fit to Huygens densities 0-60 km). It is within ~11% of
 /// Huygens up to 45 km and poor above; prefer [`TabulatedAtmosphere::huygens`] there.
 /// No temperature or pressure. Below the surface the density keeps growing with the formula.
@@ -52,7 +52,7 @@ impl Exponential {
 }
 
 impl Default for Exponential {
-    /// Corrected Yelle fit of PHYSICS.md correction 1: 5.43 kg/m^3, H = 19 500 m.
+    /// Corrected Yelle fit of docs/physics.md correction 1: 5.43 kg/m^3, H = 19 500 m.
     fn default() -> Self {
         Self {
             rho0_kg_m3: 5.43,
@@ -163,7 +163,7 @@ mod tests {
 
     #[test]
     fn exponential_matches_formula() {
-        // Hand calculation of 5.43 exp(-z / 19.5 km) (PHYSICS.md correction 1).
+        // Hand calculation of 5.43 exp(-z / 19.5 km) (docs/physics.md correction 1).
         let m = Exponential::default();
         assert_eq!(m.density_kg_m3(0.0), 5.43);
         let at_h = 5.43 / std::f64::consts::E; // 1.99760 at one scale height
@@ -184,7 +184,7 @@ mod tests {
 
     #[test]
     fn exponential_within_11_percent_of_huygens_rows_to_40_km() {
-        // PHYSICS.md section 4: "within about 11% of Huygens up to 45 km".
+        // docs/physics.md section 4: "within about 11% of Huygens up to 45 km".
         let m = Exponential::default();
         for r in TabulatedAtmosphere::huygens().rows() {
             if r.altitude_m <= 45_000.0 {

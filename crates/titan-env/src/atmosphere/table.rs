@@ -254,7 +254,7 @@ impl TabulatedAtmosphere {
         })
     }
 
-    /// The Huygens/HASI descent profile at 0-140 km (PHYSICS.md section 4): density (kg/m^3)
+    /// The Huygens/HASI descent profile at 0-140 km (docs/physics.md section 4): density (kg/m^3)
     /// and temperature (K) as tabulated there, pressure (Pa) read off the same product.
     ///
     /// Pressures come from the PDS product HASI_L4_ATMO_PROFILE_DESCEN (data set

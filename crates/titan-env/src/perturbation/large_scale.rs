@@ -24,24 +24,24 @@ const MAX_LARGE_SCALE_NODES: usize = 1_000_000;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LargeScaleConfig {
     /// Standard deviation of each horizontal component aloft, m/s. Default 2.0
-    /// (PHYSICS.md section 6: 1-5 m/s aloft; the lower end, as the paper's meridional
+    /// (docs/physics.md section 6: 1-5 m/s aloft; the lower end, as the paper's meridional
     /// "disturbance" is 1-2 m/s).
     pub sigma_aloft_m_s: f64,
     /// Standard deviation of each horizontal component in the lowest layer, m/s. Default 0.75
-    /// (PHYSICS.md section 6: 0.5-1 m/s in the lowest 5 km).
+    /// (docs/physics.md section 6: 0.5-1 m/s in the lowest 5 km).
     pub sigma_low_m_s: f64,
-    /// Top of the low layer, m. Default 5000 (PHYSICS.md section 6: "lowest 5 km").
+    /// Top of the low layer, m. Default 5000 (docs/physics.md section 6: "lowest 5 km").
     pub low_layer_top_m: f64,
     /// Depth over which sigma ramps from the low to the aloft value, m. Default 5000
     /// (a choice: a smooth ramp over one layer depth, so sigma has no step).
     pub transition_depth_m: f64,
-    /// Correlation length in altitude, m. Default 3000 (PHYSICS.md section 6: "a few km").
+    /// Correlation length in altitude, m. Default 3000 (docs/physics.md section 6: "a few km").
     pub correlation_length_m: f64,
     /// Spacing of the altitude grid, m. Default 500 (a sixth of the correlation length, so
     /// linear interpolation barely smooths the process).
     pub grid_spacing_m: f64,
     /// Altitude up to which the profile is drawn, m; the top node is held above. Default
-    /// 200 000 (above the ~155 km start of a Huygens-like descent, PHYSICS.md section 5).
+    /// 200 000 (above the ~155 km start of a Huygens-like descent, docs/physics.md section 5).
     pub top_altitude_m: f64,
 }
 

@@ -1,4 +1,4 @@
-//! Wind perturbations beyond the mean profile: the three seeded layers of PHYSICS.md section 6
+//! Wind perturbations beyond the mean profile: the three seeded layers of docs/physics.md section 6
 //! ("gust models extrapolated from Mars").
 //!
 //! 1. Large scale ([`LargeScaleConfig`]): altitude-correlated random offsets of the zonal and
@@ -41,7 +41,7 @@ pub struct PerturbationConfig {
 }
 
 impl Default for PerturbationConfig {
-    /// Both random layers with their PHYSICS.md defaults, no discrete gusts (PHYSICS.md calls
+    /// Both random layers with their docs/physics.md defaults, no discrete gusts (docs/physics.md calls
     /// them optional).
     fn default() -> Self {
         Self {

@@ -18,7 +18,7 @@ pub(super) const SAMPLE_EDGE_TOLERANCE: f64 = 1e-6;
 /// Dryden-like turbulence, one first-order autoregressive (AR(1)) process per NED axis.
 ///
 /// Each axis carries a unit-variance process `x[k+1] = a x[k] + sqrt(1 - a^2) n[k]` with
-/// `a = exp(-V dt / L)` (PHYSICS.md section 6; `V` the air-relative speed, `L` the axis' length
+/// `a = exp(-V dt / L)` (docs/physics.md section 6; `V` the air-relative speed, `L` the axis' length
 /// scale at the current altitude, `n` standard normal), advanced on its own fixed clock
 /// `sample_interval_s`; the turbulence is `sigma(alt) * x`. For a constant sigma this is exactly
 /// `u[k+1] = a u[k] + sigma sqrt(1 - a^2) n[k]`; scaling a unit process keeps the variance
@@ -42,10 +42,10 @@ pub struct TurbulenceConfig {
     /// independent of the integration step; 10 samples per second resolve a 5 m/s descent
     /// through eddies of a few metres).
     pub sample_interval_s: f64,
-    /// Depth of the surface boundary layer, m. Default 300 (PHYSICS.md section 6).
+    /// Depth of the surface boundary layer, m. Default 300 (docs/physics.md section 6).
     pub boundary_layer_depth_m: f64,
     /// Standard deviation in the boundary layer, m/s, each axis. Default 0.1
-    /// (PHYSICS.md section 6, Lorenz 2017 from Huygens).
+    /// (docs/physics.md section 6, Lorenz 2017 from Huygens).
     pub sigma_boundary_m_s: f64,
     /// Standard deviation above twice the boundary-layer depth, m/s, each axis. Default 0.3:
     /// no Titan measurement constrains it; three times the boundary value is a modest choice

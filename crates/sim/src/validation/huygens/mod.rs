@@ -1,4 +1,4 @@
-//! Validation against Huygens' own descent (PHYSICS.md sections 4-5): readers for the public
+//! Validation against Huygens' own descent (docs/physics.md sections 4-5): readers for the public
 //! PDS products in `data/huygens/` (built into the binary, [`embedded_huygens`], or read from
 //! a folder, [`load_huygens`]) and a replay of the parachute descent through the measured
 //! atmosphere and winds, compared with what the probe did.
@@ -54,14 +54,14 @@ pub const HASI_DESCENT_FILE: &str = "HASI_L4_ATMO_PROFILE_DESCEN.TAB";
 /// File name of the DWE zonal wind profile in the Huygens data folder.
 pub const ZONAL_WIND_FILE: &str = "ZONALWIND.TAB";
 
-/// Measured parachute descent time from T0 to impact, s (data README: 8869.8 s; PHYSICS.md
+/// Measured parachute descent time from T0 to impact, s (data README: 8869.8 s; docs/physics.md
 /// section 5 rounds it to 8870 s).
 pub const MEASURED_DESCENT_TIME_S: f64 = 8869.8;
 /// Measured eastward drift from the first wind sample (144 km) to impact, m (Bird et al. 2005).
 pub const MEASURED_DRIFT_M: f64 = 165_800.0;
-/// Measured eastward drift from 144 km down to 40 km, m (PHYSICS.md section 5: ~141 km).
+/// Measured eastward drift from 144 km down to 40 km, m (docs/physics.md section 5: ~141 km).
 pub const MEASURED_DRIFT_ABOVE_40KM_M: f64 = 141_000.0;
-/// Altitudes (m) of the published descent rates, with the rates (m/s, down) of PHYSICS.md
+/// Altitudes (m) of the published descent rates, with the rates (m/s, down) of docs/physics.md
 /// section 5.
 pub const MEASURED_DESCENT_RATES: [(f64, f64); 4] = [
     (140_000.0, 50.6),
@@ -69,7 +69,7 @@ pub const MEASURED_DESCENT_RATES: [(f64, f64); 4] = [
     (10_000.0, 5.6),
     (1_000.0, 4.7),
 ];
-/// Measured impact speed, m/s (PHYSICS.md section 5: ~4.5 m/s).
+/// Measured impact speed, m/s (docs/physics.md section 5: ~4.5 m/s).
 pub const MEASURED_IMPACT_SPEED_M_S: f64 = 4.5;
 /// Acceptance: the simulated descent time within this fraction of [`MEASURED_DESCENT_TIME_S`].
 pub const TIME_TOLERANCE_FRACTION: f64 = 0.02;

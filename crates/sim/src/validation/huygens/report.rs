@@ -57,7 +57,7 @@ pub struct ReplayConfig {
 }
 
 impl Default for ReplayConfig {
-    /// PHYSICS.md section 5: 7.1 kg/m^2 until T0 + 900 s, then 41.6 kg/m^2; 200 kg; 0.2 s step.
+    /// docs/physics.md section 5: 7.1 kg/m^2 until T0 + 900 s, then 41.6 kg/m^2; 200 kg; 0.2 s step.
     fn default() -> Self {
         Self {
             mass_kg: 200.0,
@@ -93,7 +93,7 @@ pub struct RateComparison {
     pub altitude_m: f64,
     /// Simulated descent rate, m/s (positive down).
     pub simulated_m_s: f64,
-    /// Published rate (PHYSICS.md section 5), m/s.
+    /// Published rate (docs/physics.md section 5), m/s.
     pub published_m_s: f64,
     /// Rate from the HASI time and altitude columns ([`hasi_descent_rate_m_s`]), m/s.
     pub hasi_m_s: Option<f64>,

@@ -347,7 +347,7 @@ fn replay_matches_huygens_and_the_step_is_converged() {
     );
     assert!(r.drift_error_m.abs() <= 3_000.0, "{}", r.drift_error_m);
     assert!(r.passed);
-    // The main canopy is released at T0 + 900 s near 111 km (PHYSICS.md section 5).
+    // The main canopy is released at T0 + 900 s near 111 km (docs/physics.md section 5).
     assert!((r.switch_altitude_m - 111_000.0).abs() < 1_000.0);
     // The replay follows the HASI timeline: within 30 s at every published altitude.
     for rate in &r.rates {
