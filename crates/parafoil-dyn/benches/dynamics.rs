@@ -299,7 +299,6 @@ fn rk4_across_tick_two_vehicles_in_lanes(bencher: divan::Bencher) {
         });
         let half = batch
             .begin_across_tick(
-                [&model, &model],
                 [&s[0], &s[1]],
                 &c1,
                 [12.34; 2],
@@ -309,7 +308,7 @@ fn rk4_across_tick_two_vehicles_in_lanes(bencher: divan::Bencher) {
             )
             .unwrap();
         black_box(half.midpoints());
-        half.finish(&batch, [&model, &model], [&around[0], &around[1]], &c2)
+        half.finish(&batch, [&around[0], &around[1]], &c2)
     });
 }
 
@@ -343,7 +342,6 @@ fn rk4_across_tick_four_vehicles_in_lanes_avx2(bencher: divan::Bencher) {
     #[target_feature(enable = "avx2")]
     fn steps(
         batch: &VehicleBatch<F64x4, 4>,
-        model: &SixDof,
         view: &titan_env::EnvView<'_>,
         s: &[parafoil_dyn::SixDofState; 4],
         c1: &[Controls; 4],
@@ -362,7 +360,6 @@ fn rk4_across_tick_four_vehicles_in_lanes_avx2(bencher: divan::Bencher) {
         }
         let half = batch
             .begin_across_tick(
-                [model; 4],
                 [&s[0], &s[1], &s[2], &s[3]],
                 c1,
                 [12.34; 4],
@@ -372,17 +369,12 @@ fn rk4_across_tick_four_vehicles_in_lanes_avx2(bencher: divan::Bencher) {
             )
             .unwrap();
         black_box(half.midpoints());
-        half.finish(
-            batch,
-            [model; 4],
-            [&around[0], &around[1], &around[2], &around[3]],
-            c2,
-        )
+        half.finish(batch, [&around[0], &around[1], &around[2], &around[3]], c2)
     }
 
     bencher.bench_local(|| {
         // SAFETY: the CPU has AVX2, checked above.
-        unsafe { steps(&batch, &model, black_box(&view), black_box(&s), &c1, &c2) }
+        unsafe { steps(&batch, black_box(&view), black_box(&s), &c1, &c2) }
     });
 }
 

@@ -20,7 +20,7 @@
 //! than the structured forms of the derivative, so the conservation tests compare two
 //! independent codings.
 
-use nalgebra::{Quaternion, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{Quaternion, Vector3, Vector6};
 use titan_env::{EnvSample, EnvSampler};
 
 use crate::actuator::Controls;
@@ -29,6 +29,8 @@ use crate::equations::{StageEnv, StageState, derivative, rotation_body_to_ned};
 use crate::error::DynError;
 use crate::mass_matrix::{MassMatrix, MassModel};
 use crate::params::VehicleParams;
+use crate::real::{Real, per_lane};
+pub use crate::state::SixDofState;
 use crate::stepper::{HalfStep, VehicleBatch};
 use crate::vehicle::Vehicle;
 use crate::vehicle_constants::VehicleConstants;
@@ -43,96 +45,6 @@ use crate::vehicle_constants::VehicleConstants;
 ///   for the attitude motion the sensors see.
 /// * It divides the 10 Hz GNC period.
 pub const DEFAULT_STEP_S: f64 = 0.05;
-
-/// The 6-DOF state of the parafoil-payload system.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SixDofState {
-    /// Position of the solid mass centre B, NED frame at the target, m.
-    pub position_ned_m: Vector3<f64>,
-    /// Ground-relative velocity of B, body frame (FRD), m/s.
-    pub velocity_body_m_s: Vector3<f64>,
-    /// Attitude: rotation from the body frame to NED (unit quaternion).
-    pub attitude: UnitQuaternion<f64>,
-    /// Angular velocity of the body relative to NED, body frame [p, q, r], rad/s.
-    pub rates_body_rad_s: Vector3<f64>,
-    /// Actual trailing-edge deflections (fractions of full deflection; [`crate::actuator`]).
-    pub deflection: Controls,
-}
-
-impl SixDofState {
-    /// State at `position_ned_m` (m, NED) with ground velocity `velocity_body_m_s` (m/s, body),
-    /// attitude from Euler angles `roll_rad`, `pitch_rad`, `yaw_rad` (rad, ZYX), zero rates and
-    /// neutral deflection.
-    pub fn from_euler(
-        position_ned_m: Vector3<f64>,
-        velocity_body_m_s: Vector3<f64>,
-        roll_rad: f64,
-        pitch_rad: f64,
-        yaw_rad: f64,
-    ) -> Self {
-        Self {
-            position_ned_m,
-            velocity_body_m_s,
-            attitude: UnitQuaternion::from_euler_angles(roll_rad, pitch_rad, yaw_rad),
-            rates_body_rad_s: Vector3::zeros(),
-            deflection: Controls::NEUTRAL,
-        }
-    }
-
-    /// Ground-relative velocity of B in NED, m/s.
-    #[inline]
-    pub fn velocity_ned_m_s(&self) -> Vector3<f64> {
-        self.attitude * self.velocity_body_m_s
-    }
-
-    /// Euler angles (roll, pitch, yaw), rad, ZYX convention, body to NED.
-    #[inline]
-    pub fn euler_angles(&self) -> (f64, f64, f64) {
-        self.attitude.euler_angles()
-    }
-
-    /// True if every component is finite.
-    #[inline]
-    pub fn is_finite(&self) -> bool {
-        // Each component times zero is 0 when finite and NaN otherwise, and a sum with a NaN
-        // term is NaN: one test of the sum checks all 16 (a plain sum could overflow to
-        // infinity from finite terms).
-        let zeroed = |x: f64| x * 0.0;
-        let sum = self.position_ned_m.iter().map(|&x| zeroed(x)).sum::<f64>()
-            + self
-                .velocity_body_m_s
-                .iter()
-                .map(|&x| zeroed(x))
-                .sum::<f64>()
-            + self.attitude.coords.iter().map(|&x| zeroed(x)).sum::<f64>()
-            + self
-                .rates_body_rad_s
-                .iter()
-                .map(|&x| zeroed(x))
-                .sum::<f64>()
-            + zeroed(self.deflection.delta_a)
-            + zeroed(self.deflection.delta_s);
-        sum == 0.0
-    }
-
-    /// Every component NaN: what a step returns when it cannot be taken (a step-start density
-    /// that is negative or not finite).
-    pub fn nan() -> Self {
-        let n = Vector3::repeat(f64::NAN);
-        Self {
-            position_ned_m: n,
-            velocity_body_m_s: n,
-            attitude: UnitQuaternion::new_unchecked(Quaternion::new(
-                f64::NAN,
-                f64::NAN,
-                f64::NAN,
-                f64::NAN,
-            )),
-            rates_body_rad_s: n,
-            deflection: Controls::new(f64::NAN, f64::NAN),
-        }
-    }
-}
 
 /// Time derivative of the integrated part of [`SixDofState`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -179,12 +91,9 @@ fn stack(a: &Vector3<f64>, b: &Vector3<f64>) -> Vector6<f64> {
 #[derive(Debug, Clone, PartialEq)]
 pub struct SixDof {
     vehicle: Vehicle,
-    /// The step the actuator lag factor is cached for, s ([`DEFAULT_STEP_S`] unless set with
-    /// [`SixDof::with_step_s`]).
-    cached_step_s: f64,
-    /// Actuator lag factor exp(-cached_step_s / tau): the common step needs no exp.
-    cached_step_decay: f64,
-    /// The vehicle's constants and mass model as the stepper reads them: a batch of one.
+    /// The vehicle's constants, mass model and actuator as the stepper reads them (a batch of
+    /// one), with the actuator lag factor cached for steps of [`DEFAULT_STEP_S`] unless set
+    /// with [`SixDof::with_step_s`]: the common step needs no exp.
     single: VehicleBatch<f64, 1>,
 }
 
@@ -197,10 +106,14 @@ impl SixDof {
     fn with_cached_step(vehicle: Vehicle, step_s: f64) -> Self {
         let cached_step_decay = vehicle.params().actuator.decay(step_s);
         Self {
-            single: VehicleBatch::single(VehicleConstants::of(&vehicle), MassModel::of(&vehicle)),
+            single: VehicleBatch::single(
+                VehicleConstants::of(&vehicle),
+                MassModel::of(&vehicle),
+                vehicle.params().actuator,
+                step_s,
+                cached_step_decay,
+            ),
             vehicle,
-            cached_step_s: step_s,
-            cached_step_decay,
         }
     }
 
@@ -343,7 +256,7 @@ impl SixDof {
     ) -> SixDofState {
         match self
             .single
-            .step([self], [state], &[*command], [t_s], dt_s, [env], [first])
+            .step([state], &[*command], [t_s], dt_s, [env], [first])
         {
             Some([next]) => next,
             None => SixDofState::nan(),
@@ -408,7 +321,6 @@ impl SixDof {
         first: &EnvSample,
     ) -> Option<AcrossTick> {
         let half = self.single.begin_across_tick(
-            [self],
             [state],
             &[*command],
             [t_s],
@@ -417,16 +329,6 @@ impl SixDof {
             [first],
         )?;
         Some(AcrossTick { half })
-    }
-
-    /// Actuator lag factor over `dt_s` (s), from the cache for the cached step.
-    #[inline]
-    pub(crate) fn decay(&self, dt_s: f64) -> f64 {
-        if dt_s == self.cached_step_s {
-            self.cached_step_decay
-        } else {
-            self.vehicle.params().actuator.decay(dt_s)
-        }
     }
 
     /// Total kinetic energy (rigid parts plus fluid) of `state` at density `density_kg_m3`
@@ -466,6 +368,14 @@ impl SixDof {
     }
 }
 
+impl<T: Real, const N: usize> VehicleBatch<T, N> {
+    /// The batch of `models`, lane `i` flying `models[i]`. Panics if `N` is not the lane
+    /// count of `T` (a programming error, not an input).
+    pub fn new(models: [&SixDof; N]) -> Self {
+        Self::pack(per_lane(&models[0].single, |i| &models[i].single))
+    }
+}
+
 /// The first half of an RK4 step across a control tick ([`SixDof::begin_across_tick`]):
 /// the first two stages, evaluated before the command for the second half is known.
 #[derive(Debug, Clone, Copy)]
@@ -500,9 +410,7 @@ impl AcrossTick {
         second_half: &E,
         command: &Controls,
     ) -> SixDofState {
-        let [next] = self
-            .half
-            .finish(&model.single, [model], [second_half], &[*command]);
+        let [next] = self.half.finish(&model.single, [second_half], &[*command]);
         next
     }
 }
@@ -510,6 +418,7 @@ impl AcrossTick {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::UnitQuaternion;
     use titan_env::UniformEnv;
 
     #[test]

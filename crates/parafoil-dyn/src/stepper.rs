@@ -19,12 +19,14 @@
 
 use titan_env::{EnvSample, EnvSampler};
 
+use crate::actuator::Controls;
 use crate::equations::{StageEnv, StageRates, StageState, derivative, rotation_body_to_ned};
 use crate::mass_matrix::{MassAtDensity, MassModel, valid_density};
+use crate::params::ActuatorParams;
 use crate::real::{M3, Real, V3, per_lane};
 use crate::rk4::{Integrable, Rk4Midpoint, Stage};
+use crate::state::SixDofState;
 use crate::vehicle_constants::VehicleConstants;
-use crate::{Controls, SixDof, SixDofState};
 
 /// The integrated state of a stage, per lane ([`crate::SixDofState`] without the deflection):
 /// NED position (m), body velocity (m/s), attitude quaternion `[x, y, z, w]` (possibly off
@@ -107,18 +109,34 @@ impl<T: Real> Integrable for Kinematics<T> {
     }
 }
 
-/// The vehicle constants of one batch, packed once: lane `i` flies `models[i]` of
-/// [`VehicleBatch::new`], and every call takes those models again (for their actuators).
+/// The vehicles of one batch, packed once: lane `i` flies the vehicle of lane `i` of
+/// [`VehicleBatch::pack`] (or of `models[i]`, [`VehicleBatch::new`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct VehicleBatch<T, const N: usize> {
     constants: VehicleConstants<T>,
     mass: MassModel<T>,
+    /// Each lane's actuator.
+    actuators: [ActuatorParams; N],
+    /// The step each lane's actuator lag factor is cached for, s, and the factor.
+    cached_decay: [(f64, f64); N],
 }
 
 impl VehicleBatch<f64, 1> {
-    /// The batch of one vehicle, from its constants and mass model.
-    pub(crate) fn single(constants: VehicleConstants<f64>, mass: MassModel<f64>) -> Self {
-        Self { constants, mass }
+    /// The batch of one vehicle: its constants, mass model and actuator, with the actuator's
+    /// lag factor `decay` over steps of `step_s` (s).
+    pub(crate) fn single(
+        constants: VehicleConstants<f64>,
+        mass: MassModel<f64>,
+        actuator: ActuatorParams,
+        step_s: f64,
+        decay: f64,
+    ) -> Self {
+        Self {
+            constants,
+            mass,
+            actuators: [actuator],
+            cached_decay: [(step_s, decay)],
+        }
     }
 
     /// The vehicle's constants.
@@ -133,13 +151,26 @@ impl VehicleBatch<f64, 1> {
 }
 
 impl<T: Real, const N: usize> VehicleBatch<T, N> {
-    /// The batch of `models`, lane `i` flying `models[i]`. Panics if `N` is not the lane
-    /// count of `T` (a programming error, not an input).
-    pub fn new(models: [&SixDof; N]) -> Self {
-        assert_eq!(N, T::LANES, "one model per lane");
+    /// The batch of `singles`, lane `i` flying the vehicle of `singles[i]`. Panics if `N` is
+    /// not the lane count of `T` (a programming error, not an input).
+    pub fn pack(singles: [&VehicleBatch<f64, 1>; N]) -> Self {
+        assert_eq!(N, T::LANES, "one vehicle per lane");
         Self {
-            constants: VehicleConstants::pack(|i| models[i].constants()),
-            mass: MassModel::pack(|i| models[i].mass_model()),
+            constants: VehicleConstants::pack(|i| &singles[i].constants),
+            mass: MassModel::pack(|i| &singles[i].mass),
+            actuators: per_lane(singles[0].actuators[0], |i| singles[i].actuators[0]),
+            cached_decay: per_lane(singles[0].cached_decay[0], |i| singles[i].cached_decay[0]),
+        }
+    }
+
+    /// Lane `i`'s actuator lag factor over `dt_s` (s), from the cache for the cached step.
+    #[inline(always)]
+    fn decay(&self, i: usize, dt_s: f64) -> f64 {
+        let (step_s, decay) = self.cached_decay[i];
+        if dt_s == step_s {
+            decay
+        } else {
+            self.actuators[i].decay(dt_s)
         }
     }
 
@@ -215,7 +246,7 @@ impl<T: Real, const N: usize> VehicleBatch<T, N> {
     }
 
     /// One RK4 step of `dt_s` (s) for every lane under one command each: lane `i` steps
-    /// `states[i]` of `models[i]` from `t_s[i]` (s) with `commands[i]` (fractions of full
+    /// `states[i]` of lane `i`'s vehicle from `t_s[i]` (s) with `commands[i]` (fractions of full
     /// deflection), sampling `env[i]` at each stage's time, position and NED velocity;
     /// `first[i]` must be `env[i]`'s sample at the step's start. None if any lane's
     /// step-start density is negative or not finite.
@@ -223,7 +254,6 @@ impl<T: Real, const N: usize> VehicleBatch<T, N> {
     #[inline(always)]
     pub fn step<E: EnvSampler + ?Sized>(
         &self,
-        models: [&SixDof; N],
         states: [&SixDofState; N],
         commands: &[Controls; N],
         t_s: [f64; N],
@@ -234,9 +264,8 @@ impl<T: Real, const N: usize> VehicleBatch<T, N> {
         let mass = self.mass_at_start(&first)?;
         let d_start: [Controls; N] = per_lane(Controls::NEUTRAL, |i| states[i].deflection);
         let d_end: [Controls; N] = per_lane(Controls::NEUTRAL, |i| {
-            let decay = models[i].decay(dt_s);
-            let actuator = &models[i].vehicle().params().actuator;
-            actuator.advance_with_decay(&d_start[i], &commands[i], dt_s, decay)
+            let decay = self.decay(i, dt_s);
+            self.actuators[i].advance_with_decay(&d_start[i], &commands[i], dt_s, decay)
         });
         let inv_dt = if dt_s != 0.0 { 1.0 / dt_s } else { 0.0 };
         // Each lane's deflection at `stage`: linear between the step's ends.
@@ -260,7 +289,7 @@ impl<T: Real, const N: usize> VehicleBatch<T, N> {
     }
 
     /// The first half of an RK4 step across a control tick for every lane: lane `i` steps
-    /// `states[i]` of `models[i]` from `t_s[i]` (s) by `dt_s` (s, the same for all lanes)
+    /// `states[i]` of lane `i`'s vehicle from `t_s[i]` (s) by `dt_s` (s, the same for all lanes)
     /// with `commands[i]` until the midpoint, sampling `first_half[i]` (`first[i]` must be its
     /// sample at the step's start). None if any lane's step-start density is negative or not
     /// finite (step those lanes alone: their results are then non-finite).
@@ -268,7 +297,6 @@ impl<T: Real, const N: usize> VehicleBatch<T, N> {
     #[inline(always)]
     pub fn begin_across_tick<E: EnvSampler + ?Sized>(
         &self,
-        models: [&SixDof; N],
         states: [&SixDofState; N],
         commands: &[Controls; N],
         t_s: [f64; N],
@@ -278,9 +306,9 @@ impl<T: Real, const N: usize> VehicleBatch<T, N> {
     ) -> Option<HalfStep<T, N>> {
         let mass = self.mass_at_start(&first)?;
         let half = 0.5 * dt_s;
-        let decay: [f64; N] = per_lane(0.0, |i| models[i].decay(half));
+        let decay: [f64; N] = per_lane(0.0, |i| self.decay(i, half));
         let d_mid: [Controls; N] = per_lane(Controls::NEUTRAL, |i| {
-            let actuator = &models[i].vehicle().params().actuator;
+            let actuator = &self.actuators[i];
             actuator.advance_with_decay(&states[i].deflection, &commands[i], half, decay[i])
         });
         let d_start: [Controls; N] = per_lane(Controls::NEUTRAL, |i| states[i].deflection);
@@ -334,19 +362,18 @@ impl<T: Real, const N: usize> HalfStep<T, N> {
     }
 
     /// Completes every lane's step: lane `i` with `commands[i]` over the second half and the
-    /// environment `second_half[i]` for the last two stages. `batch` and `models` must be
-    /// those that began the steps.
+    /// environment `second_half[i]` for the last two stages. `batch` must be the one that
+    /// began the steps.
     #[inline(always)]
     pub fn finish<E: EnvSampler + ?Sized>(
         &self,
         batch: &VehicleBatch<T, N>,
-        models: [&SixDof; N],
         second_half: [&E; N],
         commands: &[Controls; N],
     ) -> [SixDofState; N] {
         let half = 0.5 * self.rk4.dt_s();
         let d_end: [Controls; N] = per_lane(Controls::NEUTRAL, |i| {
-            let actuator = &models[i].vehicle().params().actuator;
+            let actuator = &batch.actuators[i];
             actuator.advance_with_decay(&self.d_mid[i], &commands[i], half, self.decay[i])
         });
         let next = self.rk4.finish(|stage, k| {
@@ -374,7 +401,7 @@ impl<T: Real, const N: usize> HalfStep<T, N> {
 mod tests {
     use super::*;
     use crate::real::F64x2;
-    use crate::trim;
+    use crate::{SixDof, trim};
     use nalgebra::{UnitQuaternion, Vector3};
 
     /// The lane tests' two different vehicles, at the runner's 0.1 s actuator period.
@@ -437,7 +464,6 @@ mod tests {
             });
             let half = batch
                 .begin_across_tick(
-                    [&m[0], &m[1]],
                     [&states[0], &states[1]],
                     &c1,
                     t,
@@ -447,7 +473,7 @@ mod tests {
                 )
                 .unwrap();
             let mids = half.midpoints();
-            states = half.finish(&batch, [&m[0], &m[1]], [&envs[1], &envs[0]], &c2);
+            states = half.finish(&batch, [&envs[1], &envs[0]], &c2);
             for i in 0..2 {
                 let f =
                     envs[i].sample(t[i], &alone[i].position_ned_m, &alone[i].velocity_ned_m_s());
@@ -482,28 +508,12 @@ mod tests {
         let c = [Controls::NEUTRAL; 2];
         assert!(
             batch
-                .begin_across_tick(
-                    [&m[0], &m[1]],
-                    [&s, &s],
-                    &c,
-                    [0.0; 2],
-                    0.2,
-                    [&env, &env],
-                    [&good, &bad]
-                )
+                .begin_across_tick([&s, &s], &c, [0.0; 2], 0.2, [&env, &env], [&good, &bad])
                 .is_none()
         );
         assert!(
             batch
-                .begin_across_tick(
-                    [&m[0], &m[1]],
-                    [&s, &s],
-                    &c,
-                    [0.0; 2],
-                    0.2,
-                    [&env, &env],
-                    [&good, &good]
-                )
+                .begin_across_tick([&s, &s], &c, [0.0; 2], 0.2, [&env, &env], [&good, &good])
                 .is_some()
         );
     }

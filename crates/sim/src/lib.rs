@@ -25,4 +25,3 @@ pub use profile::{EnvRow, env_profile};
 pub use run::{EventKind, Observer, RunEvent, RunResult, RunStatus, Sample, fly, phase_name};
 pub use scenario::{Scenario, ScenarioFile};
 pub use trim::{ModeReport, TrimReport, trim_report};
-

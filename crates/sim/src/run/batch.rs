@@ -8,9 +8,9 @@
 //! thread count, changes no row of a campaign (tests below and in `tests/`).
 
 use gnc::GncOutput;
-use parafoil_dyn::{HalfStep, VehicleBatch};
 use parafoil_dyn::real::{F64x2, F64x4, Real, per_lane};
 use parafoil_dyn::{Controls, SixDof, SixDofState};
+use parafoil_dyn::{HalfStep, VehicleBatch};
 use titan_env::LocalEnv;
 
 use super::across::{AcrossTickDynamics, Alone, Starts, across_tick, step_across};
@@ -123,7 +123,6 @@ impl<T: Real, const N: usize> AcrossTickDynamics<(), N> for Lanes<'_, T, N> {
     ) -> Option<Self::Half> {
         let firsts = attached(starts, flights, |i| flights[i].t);
         self.0.begin_across_tick(
-            models(flights),
             per_lane(&flights[0].state, |i| &flights[i].state),
             &commands(outs),
             per_lane(0.0, |i| flights[i].t),
@@ -154,7 +153,6 @@ impl<T: Real, const N: usize> AcrossTickDynamics<(), N> for Lanes<'_, T, N> {
         let seconds = attached(starts, flights, |i| half.midpoint_time_s(i));
         half.finish(
             self.0,
-            models(flights),
             per_lane(&seconds[0], |i| &seconds[i]),
             &commands(outs),
         )
