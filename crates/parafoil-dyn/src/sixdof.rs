@@ -137,6 +137,12 @@ impl SixDof {
         &self.vehicle
     }
 
+    /// The model as the stepper flies it: the batch of one `f64` lane.
+    #[inline]
+    pub fn as_batch(&self) -> &VehicleBatch<f64, 1> {
+        &self.single
+    }
+
     /// The vehicle's mass properties as [`SixDof::mass_matrix`] builds on them
     /// ([`MassModel::pack`] combines several models' into lanes).
     #[inline]

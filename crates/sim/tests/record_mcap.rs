@@ -385,10 +385,11 @@ fn buffer_holds_the_csv_trajectory_in_si_units() {
         Some(ColumnData::Numbers { width, values }) => (*width, values.clone()),
         other => panic!("{key}: {other:?}"),
     };
-    // (buffer key, vector component, CSV column, SI -> CSV unit, CSV resolution).
+    /// Buffer key, vector component, CSV column, SI -> CSV unit, CSV resolution.
+    type Check<'a> = (&'a str, usize, &'a str, fn(f64) -> f64, f64);
     let deg = f64::to_degrees;
     let same = |x: f64| x;
-    let checks: [(&str, usize, &str, fn(f64) -> f64, f64); 8] = [
+    let checks: [Check<'_>; 8] = [
         ("time_s", 0, "time_s", same, 0.005),
         ("position_ned_m", 2, "down_m", same, 5e-4),
         ("euler_rad", 2, "yaw_deg", deg, 5e-4),

@@ -1,13 +1,13 @@
-//! The run protocol of one RK4 step across a GNC tick, written once: for one run
-//! ([`Alone`], from [`Flight::advance`]) and for several runs whose dynamics step together
-//! in SIMD lanes ([`super::batch`]). Only the dynamics differ ([`AcrossTickDynamics`]); the
-//! run's phases around them (the step's start and tick, the midpoint tick, the step's end)
-//! are [`Flight`]'s own.
+//! The run protocol of one RK4 step across a GNC tick, written once for `N` runs whose
+//! vehicles step together in the lanes of a [`VehicleBatch`]: one run ([`Flight::advance`])
+//! is the batch of one `f64` lane, a Monte Carlo batch ([`super::batch`]) four or two lanes.
+//! The run's phases around the dynamics (the step's start and tick, the midpoint tick, the
+//! step's end) are [`Flight`]'s own.
 
 use gnc::GncOutput;
-use parafoil_dyn::SixDofState;
-use parafoil_dyn::sixdof::AcrossTick;
-use titan_env::{EnvSample, LocalExpansion};
+use parafoil_dyn::real::{Real, per_lane};
+use parafoil_dyn::{Controls, SixDofState, VehicleBatch};
+use titan_env::{EnvSample, LocalEnv, LocalExpansion};
 
 use super::flight::{Flight, command_of};
 use super::{Observer, RunResult};
@@ -16,58 +16,18 @@ use super::{Observer, RunResult};
 /// ([`Flight::step_start`]).
 pub(super) type Starts<const N: usize> = [(LocalExpansion, EnvSample); N];
 
-/// The dynamics of one RK4 step across a tick for `N` runs, between the runs' phases.
-pub(super) trait AcrossTickDynamics<O: Observer + ?Sized, const N: usize> {
-    /// The lanes' step up to its midpoint.
-    type Half;
-
-    /// Begins every lane's step from its start (`starts`) with the commands `outs` of the
-    /// ticks there; None if the step cannot begin (a step-start density the mass matrix
-    /// rejects).
-    fn begin(
-        &self,
-        flights: &[&mut Flight<'_, '_, O>; N],
-        starts: &Starts<N>,
-        outs: &[GncOutput; N],
-    ) -> Option<Self::Half>;
-
-    /// Each lane's state at the midpoint.
-    fn midpoints(half: &Self::Half) -> [SixDofState; N];
-
-    /// Lane `i`'s midpoint time, s.
-    fn midpoint_time_s(half: &Self::Half, i: usize) -> f64;
-
-    /// Completes every lane's step with the commands `outs` of the midpoint ticks: the
-    /// states at the step's end.
-    fn finish(
-        &self,
-        half: &Self::Half,
-        flights: &[&mut Flight<'_, '_, O>; N],
-        starts: &Starts<N>,
-        outs: &[GncOutput; N],
-    ) -> [SixDofState; N];
-
-    /// The states at the step's end when it could not begin (`outs` as for the midpoint).
-    fn rejected(
-        &self,
-        flights: &mut [&mut Flight<'_, '_, O>; N],
-        starts: &Starts<N>,
-        outs: &mut [GncOutput; N],
-    ) -> [SixDofState; N];
-}
-
 /// One period of `N` runs that step across a tick alike ([`Flight::pairs_with`]): each
-/// run's step start and tick, the step through `dynamics`, each run's end (touchdown,
-/// divergence or timeout). Each run's result, if it ended, in `ended` (which must hold None
-/// for every lane).
+/// run's step start and tick, the step of their vehicles `batch` (lane `i` flying run `i`),
+/// each run's end (touchdown, divergence or timeout). Each run's result, if it ended, in
+/// `ended` (which must hold None for every lane).
 #[inline(always)]
-pub(super) fn across_tick<O, D, const N: usize>(
+pub(super) fn across_tick<O, T, const N: usize>(
     flights: &mut [&mut Flight<'_, '_, O>; N],
-    dynamics: &D,
+    batch: &VehicleBatch<T, N>,
     ended: &mut [Option<RunResult>; N],
 ) where
     O: Observer + ?Sized,
-    D: AcrossTickDynamics<O, N>,
+    T: Real,
 {
     // Lane 0 seeds the arrays (no placeholder values, no Options to unwrap and copy); the
     // runs are independent, so the order of their steps' starts and ticks does not matter.
@@ -78,96 +38,97 @@ pub(super) fn across_tick<O, D, const N: usize>(
         starts[i] = flights[i].step_start();
         outs[i] = flights[i].tick_here(&starts[i].1);
     }
-    let next = step_across(flights, dynamics, &starts, &mut outs);
+    let next = step_across(flights, batch, &starts, &mut outs);
     for i in 0..N {
         ended[i] = flights[i].end_step(next[i], &outs[i]);
     }
 }
 
-/// The dynamics of the step across a tick with the midpoint ticks between its halves, which
+/// The dynamics of the step across a tick, with the midpoint ticks between its halves, which
 /// replace `outs`: the states at the step's end.
 #[inline(always)]
-pub(super) fn step_across<O, D, const N: usize>(
+fn step_across<O, T, const N: usize>(
     flights: &mut [&mut Flight<'_, '_, O>; N],
-    dynamics: &D,
+    batch: &VehicleBatch<T, N>,
     starts: &Starts<N>,
     outs: &mut [GncOutput; N],
 ) -> [SixDofState; N]
 where
     O: Observer + ?Sized,
-    D: AcrossTickDynamics<O, N>,
+    T: Real,
 {
-    // Borrowed, not moved out: the lanes' half-step state is large.
-    let begun = dynamics.begin(flights, starts, outs);
-    let Some(half) = &begun else {
-        return dynamics.rejected(flights, starts, outs);
+    let begun = {
+        let firsts = attached(starts, flights, |i| flights[i].t);
+        batch.begin_across_tick(
+            per_lane(&flights[0].state, |i| &flights[i].state),
+            &commands(outs),
+            per_lane(0.0, |i| flights[i].t),
+            flights[0].plan.step_s,
+            per_lane(&firsts[0], |i| &firsts[i]),
+            per_lane(&starts[0].1, |i| &starts[i].1),
+        )
     };
-    let mids = D::midpoints(half);
+    // Borrowed, not moved out: the lanes' half-step state is large.
+    let Some(half) = &begun else {
+        return rejected(flights, starts, outs);
+    };
+    let mids = half.midpoints();
     for i in 0..N {
-        let t_mid = D::midpoint_time_s(half, i);
+        let t_mid = half.midpoint_time_s(i);
         flights[i].mid_tick(&starts[i].0, &mids[i], t_mid, &mut outs[i]);
     }
-    dynamics.finish(half, flights, starts, outs)
+    let seconds = attached(starts, flights, |i| half.midpoint_time_s(i));
+    half.finish(
+        batch,
+        per_lane(&seconds[0], |i| &seconds[i]),
+        &commands(outs),
+    )
 }
 
-/// One run's own dynamics ([`parafoil_dyn::SixDof::begin_across_tick`]).
-pub(super) struct Alone;
-
-impl<O: Observer + ?Sized> AcrossTickDynamics<O, 1> for Alone {
-    type Half = AcrossTick;
-
-    #[inline(always)]
-    fn begin(
-        &self,
-        flights: &[&mut Flight<'_, '_, O>; 1],
-        starts: &Starts<1>,
-        outs: &[GncOutput; 1],
-    ) -> Option<AcrossTick> {
-        let (f, (local, first)) = (&flights[0], &starts[0]);
-        f.model.begin_across_tick(
-            &f.state,
-            &command_of(&outs[0]),
-            f.t,
-            f.plan.step_s,
-            &local.attach(&f.perturbation, f.t),
-            first,
-        )
+/// The step when a lane's step-start density is one the mass matrix rejects: one run alone
+/// diverges (a non-finite end state, which [`Flight::end_step`] reports); of several, each
+/// is stepped alone, so that only the bad one diverges.
+#[cold]
+#[inline(never)]
+fn rejected<O: Observer + ?Sized, const N: usize>(
+    flights: &mut [&mut Flight<'_, '_, O>; N],
+    starts: &Starts<N>,
+    outs: &mut [GncOutput; N],
+) -> [SixDofState; N] {
+    let mut next = [SixDofState::nan(); N];
+    if N > 1 {
+        for i in 0..N {
+            let alone = *flights[i].model.as_batch();
+            let mut out = [outs[i]];
+            next[i] = step_across(&mut [&mut *flights[i]], &alone, &[starts[i]], &mut out)[0];
+            outs[i] = out[0];
+        }
     }
+    next
+}
 
-    #[inline(always)]
-    fn midpoints(half: &AcrossTick) -> [SixDofState; 1] {
-        [half.midpoint()]
-    }
+// The per-lane arguments of a step, built with `per_lane` and as references where a value is
+// large: `array::map` and `from_fn` were not inlined in the batch, and copied whole states
+// and samples.
 
-    #[inline(always)]
-    fn midpoint_time_s(half: &AcrossTick, _i: usize) -> f64 {
-        half.midpoint_time_s()
-    }
+/// Each lane's command for the next (half) step.
+#[inline(always)]
+fn commands<const N: usize>(outs: &[GncOutput; N]) -> [Controls; N] {
+    per_lane(Controls::NEUTRAL, |i| command_of(&outs[i]))
+}
 
-    #[inline(always)]
-    fn finish(
-        &self,
-        half: &AcrossTick,
-        flights: &[&mut Flight<'_, '_, O>; 1],
-        starts: &Starts<1>,
-        outs: &[GncOutput; 1],
-    ) -> [SixDofState; 1] {
-        let f = &flights[0];
-        [half.finish(
-            &f.model,
-            &starts[0].0.attach(&f.perturbation, half.midpoint_time_s()),
-            &command_of(&outs[0]),
-        )]
+/// Each lane's step-start expansion attached to its perturbation at time `t_s(i)` (s).
+#[inline(always)]
+fn attached<'a, O: Observer + ?Sized, const N: usize>(
+    starts: &Starts<N>,
+    flights: &'a [&mut Flight<'_, '_, O>; N],
+    t_s: impl Fn(usize) -> f64,
+) -> [LocalEnv<'a>; N] {
+    // Lane 0 seeds the array and is not attached a second time.
+    let attach = |i: usize| starts[i].0.attach(&flights[i].perturbation, t_s(i));
+    let mut out = [attach(0); N];
+    for (i, o) in out.iter_mut().enumerate().skip(1) {
+        *o = attach(i);
     }
-
-    /// A run whose step cannot begin diverges: a non-finite end state, which
-    /// [`Flight::end_step`] reports.
-    fn rejected(
-        &self,
-        _flights: &mut [&mut Flight<'_, '_, O>; 1],
-        _starts: &Starts<1>,
-        _outs: &mut [GncOutput; 1],
-    ) -> [SixDofState; 1] {
-        [SixDofState::nan()]
-    }
+    out
 }

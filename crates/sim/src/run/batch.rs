@@ -7,14 +7,11 @@
 //! batch is bit-identical to the same run flown alone ([`crate::fly`]): batching, like the
 //! thread count, changes no row of a campaign (tests below and in `tests/`).
 
-use gnc::GncOutput;
 use parafoil_dyn::real::{F64x2, F64x4, Real, per_lane};
-use parafoil_dyn::{Controls, SixDof, SixDofState};
-use parafoil_dyn::{HalfStep, VehicleBatch};
-use titan_env::LocalEnv;
+use parafoil_dyn::{SixDof, VehicleBatch};
 
-use super::across::{AcrossTickDynamics, Alone, Starts, across_tick, step_across};
-use super::flight::{Flight, Started, command_of};
+use super::across::across_tick;
+use super::flight::{Flight, Started};
 use crate::{RunResult, Scenario, ScenarioError};
 
 /// What a batch calls as each run ends: the run's position in the jobs and its outcome.
@@ -90,7 +87,7 @@ fn fly_lanes<T: Real, const N: usize>(jobs: &[(u64, Scenario)], seed: u64, done:
         if together {
             let mut flights = lanes.each_mut().map(|l| &mut l.as_mut().expect("flying").1);
             let batch = vehicles.get_or_insert_with(|| VehicleBatch::new(models(&flights)));
-            across_tick(&mut flights, &Lanes(batch), &mut ended);
+            across_tick(&mut flights, batch, &mut ended);
         } else {
             for (lane, e) in lanes.iter_mut().zip(ended.iter_mut()) {
                 if let Some((_, flight)) = lane {
@@ -107,104 +104,10 @@ fn fly_lanes<T: Real, const N: usize>(jobs: &[(u64, Scenario)], seed: u64, done:
     }
 }
 
-/// The lanes' dynamics of a step across a tick ([`parafoil_dyn::stepper`]), for the one
-/// protocol of [`across_tick`]: the vehicle constants of the runs in the lanes.
-struct Lanes<'v, T: Real, const N: usize>(&'v VehicleBatch<T, N>);
-
-impl<T: Real, const N: usize> AcrossTickDynamics<(), N> for Lanes<'_, T, N> {
-    type Half = HalfStep<T, N>;
-
-    #[inline(always)]
-    fn begin(
-        &self,
-        flights: &[&mut Flight<'_, '_, ()>; N],
-        starts: &Starts<N>,
-        outs: &[GncOutput; N],
-    ) -> Option<Self::Half> {
-        let firsts = attached(starts, flights, |i| flights[i].t);
-        self.0.begin_across_tick(
-            per_lane(&flights[0].state, |i| &flights[i].state),
-            &commands(outs),
-            per_lane(0.0, |i| flights[i].t),
-            flights[0].plan.step_s,
-            per_lane(&firsts[0], |i| &firsts[i]),
-            per_lane(&starts[0].1, |i| &starts[i].1),
-        )
-    }
-
-    #[inline(always)]
-    fn midpoints(half: &Self::Half) -> [SixDofState; N] {
-        half.midpoints()
-    }
-
-    #[inline(always)]
-    fn midpoint_time_s(half: &Self::Half, i: usize) -> f64 {
-        half.midpoint_time_s(i)
-    }
-
-    #[inline(always)]
-    fn finish(
-        &self,
-        half: &Self::Half,
-        flights: &[&mut Flight<'_, '_, ()>; N],
-        starts: &Starts<N>,
-        outs: &[GncOutput; N],
-    ) -> [SixDofState; N] {
-        let seconds = attached(starts, flights, |i| half.midpoint_time_s(i));
-        half.finish(
-            self.0,
-            per_lane(&seconds[0], |i| &seconds[i]),
-            &commands(outs),
-        )
-    }
-
-    /// A step-start density the mass matrix rejects: each run alone, which reports it.
-    fn rejected(
-        &self,
-        flights: &mut [&mut Flight<'_, '_, ()>; N],
-        starts: &Starts<N>,
-        outs: &mut [GncOutput; N],
-    ) -> [SixDofState; N] {
-        let mut next = [SixDofState::nan(); N];
-        for i in 0..N {
-            let mut out = [outs[i]];
-            next[i] = step_across(&mut [&mut *flights[i]], &Alone, &[starts[i]], &mut out)[0];
-            outs[i] = out[0];
-        }
-        next
-    }
-}
-
-// The per-lane arguments of a batch step, built with `per_lane` and as references where a
-// value is large: `array::map` and `from_fn` were not inlined here, and copied whole states
-// and samples.
-
 /// Each lane's model.
 #[inline(always)]
 fn models<'a, const N: usize>(flights: &'a [&mut Flight<'_, '_, ()>; N]) -> [&'a SixDof; N] {
     per_lane(&flights[0].model, |i| &flights[i].model)
-}
-
-/// Each lane's command for the next (half) step.
-#[inline(always)]
-fn commands<const N: usize>(outs: &[GncOutput; N]) -> [Controls; N] {
-    per_lane(Controls::NEUTRAL, |i| command_of(&outs[i]))
-}
-
-/// Each lane's step-start expansion attached to its perturbation at time `t_s(i)` (s).
-#[inline(always)]
-fn attached<'a, const N: usize>(
-    starts: &Starts<N>,
-    flights: &'a [&mut Flight<'_, '_, ()>; N],
-    t_s: impl Fn(usize) -> f64,
-) -> [LocalEnv<'a>; N] {
-    // Lane 0 seeds the array and is not attached a second time.
-    let attach = |i: usize| starts[i].0.attach(&flights[i].perturbation, t_s(i));
-    let mut out = [attach(0); N];
-    for (i, o) in out.iter_mut().enumerate().skip(1) {
-        *o = attach(i);
-    }
-    out
 }
 
 #[cfg(test)]

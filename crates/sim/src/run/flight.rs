@@ -16,7 +16,7 @@ use titan_env::{
     Atmosphere, EnvSample, EnvSampler, Gravity, LocalExpansion, WindPerturbation, frame,
 };
 
-use super::across::{Alone, across_tick};
+use super::across::across_tick;
 use super::descent::{Air, crossing_fraction, descend, drifting_start};
 use super::rng::{Purpose, stream};
 use super::ticker::{Ticker, gnc_config};
@@ -237,11 +237,15 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
     }
 
     /// Flies one GNC period (two across a tick): the tick on the current truth, then the
-    /// dynamics to the next tick. Some result when the run ended in it.
+    /// dynamics to the next tick. Some result when the run ended in it. Inlined so that a
+    /// campaign driver compiled for a wider instruction set flies its lone runs in it too.
+    #[inline(always)]
     pub(super) fn advance(&mut self) -> Option<RunResult> {
         if self.plan.across_tick {
             let mut ended = [None];
-            across_tick(&mut [self], &Alone, &mut ended);
+            // A copy: the flight is borrowed mutably beside it.
+            let alone = *self.model.as_batch();
+            across_tick(&mut [self], &alone, &mut ended);
             return ended[0].take();
         }
         let (mut local, here) = self.step_start();
