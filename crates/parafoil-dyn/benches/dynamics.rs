@@ -313,7 +313,7 @@ fn rk4_across_tick_two_vehicles_in_lanes(bencher: divan::Bencher) {
 }
 
 /// Four vehicles' RK4 steps across a GNC tick in the four lanes of one `F64x4`, compiled for
-/// AVX2 as the Monte Carlo's batches are (`titan_sim::batch`): what four runs pay per step
+/// AVX2 as the Monte Carlo's batches are (`titan_sim::run::batch`): what four runs pay per step
 /// together. Divide by four for the cost per vehicle-step; compare four times
 /// `rk4_across_tick_two_vehicles` / 2. Skipped (returns at once) without AVX2.
 #[cfg(target_arch = "x86_64")]
