@@ -218,6 +218,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
             travel_da: 0.0,
             saturated_ticks: 0,
             last_cmd: Controls::NEUTRAL,
+            unreachable: None,
         };
         Ok(Started::Flying(Self {
             scenario,
@@ -464,6 +465,8 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
             delta_a_saturated_fraction: ticker.saturated_ticks as f64 / n,
             final_wind_error_m_s: wind_err.x.hypot(wind_err.y),
             final_density_error: tel.density_est_kg_m3 / tel.density_true_kg_m3 - 1.0,
+            gnc_unreachable: ticker.unreachable.is_some(),
+            gnc_predicted_miss_m: ticker.unreachable.unwrap_or(f64::NAN),
             events,
         }
     }

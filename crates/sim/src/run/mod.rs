@@ -164,6 +164,12 @@ pub struct RunResult {
     pub final_wind_error_m_s: f64,
     /// Relative density-estimate error at the end (estimate / truth - 1).
     pub final_density_error: f64,
+    /// Whether the GNC judged the target out of reach when the run ended (from its own
+    /// estimates: the last plan found no path that reaches it).
+    pub gnc_unreachable: bool,
+    /// The miss the GNC predicted when it last judged the target out of reach, m (NaN when it
+    /// judged the target reachable at the end).
+    pub gnc_predicted_miss_m: f64,
     /// Events in time order.
     pub events: Vec<RunEvent>,
 }
@@ -198,6 +204,8 @@ impl RunResult {
             delta_a_saturated_fraction: 0.0,
             final_wind_error_m_s: f64::NAN,
             final_density_error: f64::NAN,
+            gnc_unreachable: false,
+            gnc_predicted_miss_m: f64::NAN,
             events,
         }
     }

@@ -23,9 +23,15 @@ pub(super) fn gnc_config(
     config
 }
 
-/// Appends the events the GNC raised during its last tick.
-fn push_gnc_events(gnc: &Gnc, events: &mut Vec<RunEvent>) {
+/// Appends the events the GNC raised during its last tick, and keeps `unreachable` (the
+/// predicted miss while the GNC judges the target out of reach) up to date.
+fn push_gnc_events(gnc: &Gnc, events: &mut Vec<RunEvent>, unreachable: &mut Option<f64>) {
     for e in gnc.events() {
+        match e.kind {
+            GncEventKind::Unreachable { predicted_miss_m } => *unreachable = Some(predicted_miss_m),
+            GncEventKind::Reachable { .. } => *unreachable = None,
+            _ => {}
+        }
         let (kind, detail) = match e.kind {
             GncEventKind::PhaseChange { from, to } => (
                 EventKind::Phase,
@@ -80,6 +86,8 @@ pub(super) struct Ticker<'o, O: Observer + ?Sized> {
     pub(super) travel_da: f64,
     pub(super) saturated_ticks: u64,
     pub(super) last_cmd: Controls,
+    /// The predicted miss, m, while the GNC judges the target out of reach.
+    pub(super) unreachable: Option<f64>,
 }
 
 impl<O: Observer + ?Sized> Ticker<'_, O> {
@@ -122,7 +130,7 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
             });
         }
         let before = self.events.len();
-        push_gnc_events(&self.gnc, &mut self.events);
+        push_gnc_events(&self.gnc, &mut self.events, &mut self.unreachable);
         for e in &self.events[before..] {
             self.observer.event(e);
         }
