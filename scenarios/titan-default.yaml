@@ -65,15 +65,18 @@ vehicle:
     mass_kg: 200.0
     drag_coefficient: 0.4
     harness_length_m: 1.0
-  # Paper Table 3 (the NPS "Snowflake" set) and Table 2's extra drag; per radian, and per unit
-  # deflection fraction for the controls (full deflection = 0.16 m trailing-edge pull).
+  # Paper Table 3 (the NPS "Snowflake" set), the coefficients "used in the simulations"; per
+  # radian, and per unit deflection fraction for the controls (full deflection = 0.16 m
+  # trailing-edge pull). Table 2's inlet (0.07), line (0.019) and roughness (0.004) drag are
+  # build-up terms for a panel-method polar, already inside Table 3's flight-identified C_D0
+  # (docs/physics.md correction 10): set them here only over such a polar.
   aero:
     c_drag_0: 0.25
     c_drag_alpha2: 0.12
     c_drag_delta_s: 0.1
-    c_drag_inlet: 0.07
-    c_drag_lines: 0.019
-    c_drag_roughness: 0.004
+    c_drag_inlet: 0.0
+    c_drag_lines: 0.0
+    c_drag_roughness: 0.0
     c_side_beta: -0.23
     c_lift_0: 0.091
     c_lift_alpha: 0.9
@@ -115,19 +118,54 @@ mission:
   # unguided parachute with Huygens' stabilizer mass per drag area (docs/physics.md section 5).
   baseline_mass_per_drag_area_kg_m2: 41.6
 
+# The flight computer's design: all the GNC knows besides its measurements. Its planning model
+# is the nominal vehicle's trim at the nominal deployment altitude (never a run's dispersed
+# vehicle); it learns the real glide in flight.
 gnc:
   # `off` holds off_delta_a / off_delta_s: the unguided comparison.
   mode: guided
   off_delta_a: 0.0
   off_delta_s: 0.0
   rate_hz: 10.0
+  # The sensor suite as designed: the hardware each run flies (before the dispersions below)
+  # and, without its biases, the models the GNC's filters assume. Representative values: the
+  # paper gives none for velocity and air data (docs/physics.md, sensors).
+  sensors:
+    velocity_sigma_m_s: 0.1       # IMU-aided ground velocity, per NED axis
+    airspeed_sigma_m_s: 0.2
+    flight_path_sigma_deg: 0.5
+    heading_sigma_deg: 1.0
+    altimeter:                    # Huygens: lock from 34 km to 150 m (correction 8), error 2.4%
+      max_range_m: 34000.0
+      min_range_m: 150.0
+      relative_sigma_high: 0.05   # paper eq. 12: 2-5% of the indicated height
+      relative_sigma_low: 0.02
+      switch_altitude_m: 5000.0
+      relative_bias: 0.0
+    nav_fix:                      # terrain-relative navigation (TRN)
+      rate_hz: 1.0
+      sigma_m: 15.0
+      bias_north_m: 0.0
+      bias_east_m: 0.0
+      max_altitude_m: 40000.0     # the paper: a descent camera sees the surface up to 40 km
+      latency_s: 0.0
+      outage_windows_s: []        # [[start, end], ...] s after deployment
+      outage_probability: 0.0
+    handover:                     # entry navigation's error at parafoil deployment, 1-sigma
+      position_sigma_m: 100.0
+      altitude_sigma_m: 100.0
+  # The planner's a-priori wind profile: `nominal` (this scenario's own mean logistic profile),
+  # `{model: logistic, w300_m_s, z0_m, scale_length_m[, toward_deg]}` or `{model: none}`.
+  wind_prior:
+    model: nominal
 
 # What `titan-sim mc` scatters from run to run (each quantity from its own random stream).
 # Distributions: {model: fixed, value}, {model: uniform, min, max},
 # {model: normal, mean, sigma[, min][, max]}. Offsets add; `_scale` factors multiply.
 # Also available: deploy_altitude_m, deploy_heading_deg, deploy_airspeed_m_s, wind_z0_scale,
-# wind_length_scale, turbulence_scale, payload_mass_scale, lift_scale, drag_scale,
-# sensor_noise_scale.
+# wind_length_scale, turbulence_scale, sensor_noise_scale, altimeter_bias (relative),
+# nav_fix_bias_m (north and east each). Dispersions change the truth only: the GNC flies the
+# nominal design.
 dispersions:
   # The paper's Monte Carlo: deployment points on a 5 km disk about the nominal one.
   deploy_position:
@@ -149,6 +187,20 @@ dispersions:
     sigma: 0.03
     min: 0.85
     max: 1.15
+  # A vehicle not yet flown on Titan: Table 3 is another canopy's flight-identified set
+  # (docs/physics.md correction 9), the payload mass is a design estimate.
+  lift_scale:
+    model: uniform
+    min: 0.9
+    max: 1.1
+  drag_scale:
+    model: uniform
+    min: 0.9
+    max: 1.1
+  payload_mass_scale:
+    model: uniform
+    min: 0.95
+    max: 1.05
 
 integration:
   # One RK4 step per two GNC ticks, the second tick at the step's midpoint (at most two GNC

@@ -16,8 +16,16 @@
 //! `dV/dt = V climb / (2 H)`, which makes its glide ~0.5% shallower at 30 km; descending through
 //! the mean wind shear flatters (downwind) or steepens (upwind) it by `(dW/dh) V cos(a) / g`
 //! (~0.8% at 30 km). The deceleration is removed from each sample
-//! (`C_D / C_L = (-g' sin(gamma) - dV/dt) / (g' cos(gamma))`), and samples are taken only below
-//! `max_altitude_m` (default 12 km), where the shear term is under ~0.15%.
+//! (`C_D / C_L = (-g' sin(gamma) - dV/dt) / (g' cos(gamma))`). Samples are taken from
+//! deployment on (below `max_altitude_m`, default 100 km): the shear term is a small bias
+//! against the +-10-20% by which a vehicle not yet flown may miss its nominal glide, and the
+//! planner needs the real glide from the first plans.
+//!
+//! The density in `C_R` is the onboard model at the navigation altitude, the density the
+//! planner flies: an error of the onboard model is then absorbed into the calibrated force
+//! coefficient. (The density estimator of paper eq. 12 outputs the same model at a filtered
+//! altimeter altitude; it carries no information beyond the altitude, and an altimeter bias
+//! would make it disagree with the planner.)
 
 use parafoil_dyn::point_mass::{PointMassParams, spherical_gravity_m_s2};
 use titan_env::constants::MEAN_RADIUS_M;
@@ -39,7 +47,8 @@ pub struct GlideCalibrationConfig {
     pub settle_s: f64,
     /// Bound on the relative correction of the glide ratio and of C_R (default 0.3).
     pub max_correction: f64,
-    /// Samples are taken only below this estimated altitude, m (default 12000).
+    /// Samples are taken only below this estimated altitude, m (default 100000: from
+    /// deployment on).
     pub max_altitude_m: f64,
 }
 
@@ -51,7 +60,7 @@ impl Default for GlideCalibrationConfig {
             max_abs_delta_a: 0.1,
             settle_s: 5.0,
             max_correction: 0.3,
-            max_altitude_m: 12_000.0,
+            max_altitude_m: 100_000.0,
         }
     }
 }

@@ -9,9 +9,11 @@
 //!           ─► real-time guidance laws (2 Hz) ─► heading controller (eq. 14, 10 Hz) ─► delta_a, delta_s
 //! ```
 //!
-//! The runner builds a [`Gnc`] from a [`GncConfig`] (plain structs with documented defaults)
-//! and calls [`Gnc::tick`] at [`Gnc::period_s`] with a [`TruthSample`] and the sensors' random
-//! streams ([`SensorRngs`]). Guidance and control see only estimates.
+//! The runner builds a [`Gnc`] from a [`GncConfig`] (plain structs with documented defaults:
+//! the nominal design, the sensor models assumed, the priors), measures the truth with the
+//! run's own [`Sensors`] (the hardware flown, with noise from [`SensorRngs`]) and calls
+//! [`Gnc::tick`] at [`Gnc::period_s`] with the [`Measurements`]. Nothing else of the truth
+//! reaches the GNC; guidance and control see only estimates.
 //!
 //! Frames and units: SI; angles in radians; positions in the NED frame at the target (x north,
 //! y east, z down), altitudes above Titan's reference sphere. The target is the NED origin.
@@ -40,12 +42,13 @@
 //!   evaluated on a schedule, not every tick (`examples/plan_cost.rs` measures a plan).
 //!
 //! ```
-//! use gnc::{Gnc, GncConfig, Phase, SensorRngs, TruthSample};
+//! use gnc::{Gnc, GncConfig, Phase, SensorConfig, SensorRngs, Sensors, TruthSample};
 //! use nalgebra::Vector3;
 //! use rand::SeedableRng;
 //! use rand_chacha::ChaCha8Rng;
 //!
 //! let mut gnc = Gnc::new(GncConfig::default()).unwrap();
+//! let mut sensors = Sensors::new(SensorConfig::default()).unwrap();
 //! let mut rngs = SensorRngs {
 //!     velocity: ChaCha8Rng::seed_from_u64(1),
 //!     air_data: ChaCha8Rng::seed_from_u64(2),
@@ -56,7 +59,7 @@
 //! let v_air = Vector3::new(9.0, 0.0, 5.0);
 //! let truth = TruthSample::from_air_velocity(
 //!     0.0, Vector3::new(-5000.0, 0.0, -8000.0), v_air, v_air, 3.0);
-//! let out = gnc.tick(&truth, &mut rngs);
+//! let out = gnc.tick(&sensors.measure(&truth, &mut rngs));
 //! assert!(out.delta_a.abs() <= 1.0 && !out.unreachable);
 //! assert!(gnc.waypoints().len() > 10);
 //! assert!(out.phase >= Phase::Homing);
@@ -88,7 +91,8 @@ pub use navigation::{NavConfig, NavFilter};
 pub use planner::{EnergyPattern, Plan, PlanStart, Planner, Waypoint, choose_pattern};
 pub use quasi_steady::QuasiSteadyState;
 pub use sensors::{
-    AltimeterConfig, Measurements, NavFixConfig, SensorConfig, SensorRngs, Sensors, TruthSample,
+    AltimeterConfig, HandoverConfig, Measurements, NavFixConfig, NavHandover, SensorConfig,
+    SensorRngs, Sensors, TruthSample,
 };
 pub use system::{
     Gnc, GncConfig, GncEvent, GncEventKind, GncMode, GncOutput, ReplanReason, Telemetry,

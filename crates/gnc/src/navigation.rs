@@ -8,20 +8,18 @@
 //! axis and the velocity drives each channel separately.
 
 use nalgebra::Vector3;
-use rand::Rng;
-use rand_distr::{Distribution, StandardNormal};
 use titan_env::constants::MEAN_RADIUS_M;
 
 use crate::error::{GncError, non_negative, positive};
-use crate::sensors::Measurements;
+use crate::sensors::{AltimeterConfig, Measurements, SensorConfig};
 
 /// Navigation-filter settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NavConfig {
-    /// 1-sigma error of the initial horizontal position handed over by the entry navigation, m
-    /// per axis (default 100).
+    /// Assumed 1-sigma error of the initial horizontal position handed over by the entry
+    /// navigation, m per axis (default 100).
     pub initial_position_sigma_m: f64,
-    /// 1-sigma error of the initial altitude, m (default 100).
+    /// Assumed 1-sigma error of the initial altitude, m (default 100).
     pub initial_altitude_sigma_m: f64,
     /// Extra random-walk process noise of each position channel, m^2/s (default 0.01): covers
     /// unmodelled velocity errors beyond the white noise of the velocity sensor.
@@ -59,6 +57,7 @@ pub struct NavFilter {
     config: NavConfig,
     velocity_sigma_m_s: f64,
     fix_sigma_m: f64,
+    altimeter: AltimeterConfig,
     x: [f64; 3],
     p: [f64; 3],
     last_time_s: Option<f64>,
@@ -72,21 +71,17 @@ fn kalman_update(x: &mut f64, p: &mut f64, z: f64, r: f64) {
 }
 
 impl NavFilter {
-    /// Filter for velocity measurements with 1-sigma `velocity_sigma_m_s` (m/s per axis) and TRN
-    /// fixes with 1-sigma `fix_sigma_m` (m per axis). Not initialised until the first
-    /// [`NavFilter::update`].
-    pub fn new(
-        config: NavConfig,
-        velocity_sigma_m_s: f64,
-        fix_sigma_m: f64,
-    ) -> Result<Self, GncError> {
+    /// Filter for the sensors the GNC assumes (`sensors`: the velocity noise, the TRN fix
+    /// noise and the altimeter model). Not initialised until the first [`NavFilter::update`].
+    pub fn new(config: NavConfig, sensors: &SensorConfig) -> Result<Self, GncError> {
         config.validate()?;
-        non_negative("sensors.velocity_sigma_m_s", velocity_sigma_m_s)?;
-        positive("sensors.nav_fix.sigma_m", fix_sigma_m)?;
+        non_negative("sensors.velocity_sigma_m_s", sensors.velocity_sigma_m_s)?;
+        positive("sensors.nav_fix.sigma_m", sensors.nav_fix.sigma_m)?;
         Ok(Self {
             config,
-            velocity_sigma_m_s,
-            fix_sigma_m,
+            velocity_sigma_m_s: sensors.velocity_sigma_m_s,
+            fix_sigma_m: sensors.nav_fix.sigma_m,
+            altimeter: sensors.altimeter,
             x: [0.0; 3],
             p: [0.0; 3],
             last_time_s: None,
@@ -98,28 +93,29 @@ impl NavFilter {
         self.last_time_s.is_some()
     }
 
-    /// One filter cycle with the measurements `m`. On the first call the state is initialised
-    /// at the true position `true_position_ned_m` (m) plus the configured hand-over error drawn
-    /// from `rng` (the nav-fix stream: 3 normal draws), then corrected like any later cycle.
-    pub fn update<R: Rng>(
-        &mut self,
-        m: &Measurements,
-        true_position_ned_m: &Vector3<f64>,
-        rng: &mut R,
-    ) {
+    /// One filter cycle with the measurements `m`. The first call initialises the state at the
+    /// hand-over estimate with the assumed hand-over variances (without a hand-over: at the
+    /// fix, or at the target at the altimeter's altitude, with 100 km variances), then corrects
+    /// it like any later cycle. A fix taken before `m.time_s` (TRN latency) is carried forward
+    /// to now with the measured velocity before it corrects the estimate.
+    pub fn update(&mut self, m: &Measurements) {
         let dt = match self.last_time_s {
             None => {
                 let c = &self.config;
-                let n: f64 = StandardNormal.sample(rng);
-                let e: f64 = StandardNormal.sample(rng);
-                let h: f64 = StandardNormal.sample(rng);
-                let alt = titan_env::frame::altitude_m(true_position_ned_m);
-                self.x = [
-                    true_position_ned_m.x + c.initial_position_sigma_m * n,
-                    true_position_ned_m.y + c.initial_position_sigma_m * e,
-                    alt + c.initial_altitude_sigma_m * h,
-                ];
-                let (sp, sa) = (c.initial_position_sigma_m, c.initial_altitude_sigma_m);
+                let (sp, sa) = match m.handover {
+                    Some(h) => {
+                        self.x = [h.north_m, h.east_m, h.altitude_m];
+                        (c.initial_position_sigma_m, c.initial_altitude_sigma_m)
+                    }
+                    None => {
+                        let fix = m.nav_fix_ned_m.unwrap_or_else(Vector3::zeros);
+                        let alt = m
+                            .altimeter_m
+                            .unwrap_or_else(|| titan_env::frame::altitude_m(&fix));
+                        self.x = [fix.x, fix.y, alt];
+                        (1e5, 1e5)
+                    }
+                };
                 self.p = [sp * sp, sp * sp, sa * sa];
                 0.0
             }
@@ -127,9 +123,9 @@ impl NavFilter {
         };
         self.last_time_s = Some(m.time_s);
 
+        let v = m.velocity_ned_m_s;
+        let climb = titan_env::frame::climb_rate_m_s(&self.position_ned(), &v);
         if dt > 0.0 {
-            let v = m.velocity_ned_m_s;
-            let climb = titan_env::frame::climb_rate_m_s(&self.position_ned(), &v);
             self.x[0] += v.x * dt;
             self.x[1] += v.y * dt;
             self.x[2] += climb * dt;
@@ -141,18 +137,19 @@ impl NavFilter {
 
         if let Some(fix) = m.nav_fix_ned_m {
             let r = self.fix_sigma_m * self.fix_sigma_m;
-            kalman_update(&mut self.x[0], &mut self.p[0], fix.x, r);
-            kalman_update(&mut self.x[1], &mut self.p[1], fix.y, r);
-            kalman_update(
-                &mut self.x[2],
-                &mut self.p[2],
-                titan_env::frame::altitude_m(&fix),
-                r,
-            );
+            let age = if m.nav_fix_time_s.is_finite() {
+                (m.time_s - m.nav_fix_time_s).max(0.0)
+            } else {
+                0.0
+            };
+            let alt = titan_env::frame::altitude_m(&fix);
+            kalman_update(&mut self.x[0], &mut self.p[0], fix.x + v.x * age, r);
+            kalman_update(&mut self.x[1], &mut self.p[1], fix.y + v.y * age, r);
+            kalman_update(&mut self.x[2], &mut self.p[2], alt + climb * age, r);
         }
         if let Some(h) = m.altimeter_m {
-            let r = m.altimeter_sigma_m * m.altimeter_sigma_m;
-            kalman_update(&mut self.x[2], &mut self.p[2], h, r);
+            let sigma = self.altimeter.sigma_m(h);
+            kalman_update(&mut self.x[2], &mut self.p[2], h, sigma * sigma);
         }
     }
 
@@ -192,8 +189,7 @@ impl NavFilter {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use rand::SeedableRng;
-    use rand_chacha::ChaCha8Rng;
+    use crate::sensors::NavHandover;
 
     fn meas(t: f64, v: Vector3<f64>, fix: Option<Vector3<f64>>) -> Measurements {
         Measurements {
@@ -203,14 +199,19 @@ mod tests {
             flight_path_angle_rad: -0.6,
             heading_rad: 0.0,
             altimeter_m: None,
-            altimeter_sigma_m: f64::NAN,
             nav_fix_ned_m: fix,
+            nav_fix_time_s: t,
+            handover: (t == 0.0).then_some(NavHandover {
+                north_m: 1000.0 + 80.0,
+                east_m: 2000.0 - 60.0,
+                altitude_m: 5000.0,
+            }),
         }
     }
 
     #[test]
     fn position_ned_round_trips_the_spherical_altitude() {
-        let mut f = NavFilter::new(NavConfig::default(), 0.1, 15.0).unwrap();
+        let mut f = NavFilter::new(NavConfig::default(), &SensorConfig::default()).unwrap();
         f.x = [-30_000.0, 25_000.0, 12_000.0];
         let p = f.position_ned();
         assert!((titan_env::frame::altitude_m(&p) - 12_000.0).abs() < 1e-6);
@@ -218,15 +219,18 @@ mod tests {
 
     #[test]
     fn coasts_on_exact_velocity_and_converges_on_fixes() {
-        let mut f = NavFilter::new(NavConfig::default(), 0.0, 15.0).unwrap();
-        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let exact = SensorConfig {
+            velocity_sigma_m_s: 0.0,
+            ..SensorConfig::default()
+        };
+        let mut f = NavFilter::new(NavConfig::default(), &exact).unwrap();
         let v = Vector3::new(3.0, -4.0, 2.0);
         let p0 = Vector3::new(1000.0, 2000.0, -5000.0);
-        f.update(&meas(0.0, v, None), &p0, &mut rng);
+        f.update(&meas(0.0, v, None));
         let e0 = Vector3::new(f.north_m() - p0.x, f.east_m() - p0.y, 0.0);
         // 100 s of exact velocity and no fix: the initial error is carried unchanged.
         for i in 1..=1000 {
-            f.update(&meas(i as f64 * 0.1, v, None), &p0, &mut rng);
+            f.update(&meas(i as f64 * 0.1, v, None));
         }
         let truth = p0 + v * 100.0;
         assert!((f.north_m() - truth.x - e0.x).abs() < 1e-6);
@@ -236,7 +240,7 @@ mod tests {
             let t = i as f64 * 0.1;
             let p = p0 + v * t;
             let fix = (i % 10 == 0).then_some(p);
-            f.update(&meas(t, v, fix), &p0, &mut rng);
+            f.update(&meas(t, v, fix));
         }
         let p = p0 + v * 160.0;
         assert!(

@@ -4,7 +4,7 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use gnc::{Gnc, GncConfig, SensorRngs, TruthSample};
+use gnc::{Gnc, GncConfig, SensorConfig, SensorRngs, Sensors, TruthSample};
 use nalgebra::Vector3;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -32,6 +32,7 @@ fn ticks_between_replans_do_not_allocate() {
     cfg.guidance.replan_cross_track_m = 1e9;
     cfg.guidance.replan_altitude_error_m = 1e9;
     let mut gnc = Gnc::new(cfg).unwrap();
+    let mut sensors = Sensors::new(SensorConfig::default()).unwrap();
     let mut r = SensorRngs {
         velocity: ChaCha8Rng::seed_from_u64(1),
         air_data: ChaCha8Rng::seed_from_u64(2),
@@ -45,11 +46,11 @@ fn ticks_between_replans_do_not_allocate() {
         TruthSample::from_air_velocity(t, p, va + w, va, 1.5)
     };
     // First tick plans (allocates the waypoint buffer).
-    gnc.tick(&truth(0.0), &mut r);
+    gnc.tick(&sensors.measure(&truth(0.0), &mut r));
     assert!(!gnc.waypoints().is_empty());
     let before = ALLOCATIONS.load(Ordering::Relaxed);
     for k in 1..2000 {
-        gnc.tick(&truth(k as f64 * 0.1), &mut r);
+        gnc.tick(&sensors.measure(&truth(k as f64 * 0.1), &mut r));
     }
     let after = ALLOCATIONS.load(Ordering::Relaxed);
     assert_eq!(

@@ -2,7 +2,7 @@
 //! reachable: one tick each, no loop (the descents are flown by the runner,
 //! `crates/sim/tests/gnc_landing.rs`).
 
-use gnc::{Gnc, GncConfig, GncEventKind, SensorRngs, TruthSample};
+use gnc::{Gnc, GncConfig, GncEventKind, SensorConfig, SensorRngs, Sensors, TruthSample};
 use nalgebra::Vector3;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -28,7 +28,8 @@ fn first_tick(north_m: f64) -> (bool, Option<f64>) {
         v_air,
         0.7,
     );
-    let out = gnc.tick(&truth, &mut rngs());
+    let mut sensors = Sensors::new(SensorConfig::default()).unwrap();
+    let out = gnc.tick(&sensors.measure(&truth, &mut rngs()));
     let event = gnc.events().iter().find_map(|e| match e.kind {
         GncEventKind::Unreachable { .. } => Some(e.time_s),
         _ => None,

@@ -68,8 +68,10 @@ fn the_flare_slows_the_touchdown() {
     // sink from ~4.5 to ~3.9 m/s (its trims at the surface): 5% less is a reduction the
     // boundary-layer turbulence (0.1 m/s) cannot fake.
     let flared = default_scenario();
-    let mut unflared = flared.clone();
-    unflared.gnc.guidance.flare_delta_s = 0.0;
+    let unflared = flared
+        .clone()
+        .with_gnc(|g| g.guidance.flare_delta_s = 0.0)
+        .unwrap();
     let (a, trace_a) = fly_traced(&flared, 0);
     let (b, trace_b) = fly_traced(&unflared, 0);
     eprintln!(
@@ -142,8 +144,8 @@ fn trn_outage_does_not_break_guidance() {
     // No terrain-relative fixes between 500 m and 4 km and 30% of the others lost: the
     // navigation coasts on the measured velocity. The acceptance bound.
     let mut s = scenario(SHORT_DESCENT);
-    s.gnc.sensors.nav_fix.outage_altitude_band_m = Some((500.0, 4000.0));
-    s.gnc.sensors.nav_fix.outage_probability = 0.3;
+    s.sensors.nav_fix.outage_altitude_band_m = Some((500.0, 4000.0));
+    s.sensors.nav_fix.outage_probability = 0.3;
     let (r, trace) = fly_traced(&s, 5);
     eprintln!("outage: miss {:.1} m", r.miss_m);
     assert!(

@@ -26,8 +26,9 @@ fn no_wind_prior_still_lands() {
     // The planner assumes the current estimate at every altitude: the first plans see the
     // 17.7 m/s of 40 km all the way down and may find the target out of reach; the replans
     // recover as the estimate follows the real profile down.
-    let mut s = default_scenario();
-    s.gnc.guidance.wind_prior = WindPrior::Constant;
+    let s = default_scenario()
+        .with_gnc(|g| g.guidance.wind_prior = WindPrior::Constant)
+        .unwrap();
     assert_acceptance(&landed_misses(&s, 0..3, "constant prior"), "constant prior");
 }
 
@@ -75,11 +76,14 @@ fn an_onboard_density_model_10_percent_high_is_calibrated_out() {
     // A planning-model error: the onboard model 10% dense predicts airspeeds 5% low, as a lift
     // coefficient 10% high would. The glide calibration measures the force coefficient in
     // straight flight and corrects it.
-    let mut s = default_scenario();
-    s.gnc.density.model = DensityModel::Exponential(Exponential {
-        rho0_kg_m3: 5.43 * 1.1,
-        scale_height_m: 1000.0 / 0.0512,
-    });
+    let s = default_scenario()
+        .with_gnc(|g| {
+            g.density.model = DensityModel::Exponential(Exponential {
+                rho0_kg_m3: 5.43 * 1.1,
+                scale_height_m: 1000.0 / 0.0512,
+            })
+        })
+        .unwrap();
     assert_acceptance(
         &landed_misses(&s, 0..3, "onboard density x 1.1"),
         "onboard density x 1.1",

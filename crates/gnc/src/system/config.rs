@@ -38,7 +38,9 @@ pub struct GncConfig {
     /// Point-mass model of the vehicle used for planning (default: approximate trim of the
     /// paper vehicle; replace with the 6-DOF trim's C_L, C_D).
     pub vehicle: PointMassParams,
-    /// Sensors.
+    /// The sensor models the GNC assumes (noise levels for its filters, the TRN rate for its
+    /// outage detection, the altimeter's noise model): the nominal design, never a run's
+    /// hardware.
     pub sensors: SensorConfig,
     /// Navigation filter.
     pub navigation: NavConfig,

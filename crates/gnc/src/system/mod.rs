@@ -2,9 +2,10 @@
 //! density estimators -> planner (only while homing: on a clock, on arrival at the terminal
 //! entry distance, and on wind-estimate or tracking errors while the loiter decision is close)
 //! -> phase logic (the excess glide distance on its schedule) -> guidance laws (at the
-//! guidance rate, extrapolated in between) -> heading controller (every tick). Guidance sees
-//! only estimates; the truth handed in feeds the sensors and the telemetry's "true" columns,
-//! nothing else.
+//! guidance rate, extrapolated in between) -> heading controller (every tick). The GNC sees
+//! only measurements and its own configuration: the nominal design, the sensor models it
+//! assumes, its priors. The truth stays with the runner, which measures it with the run's
+//! [`crate::Sensors`].
 //!
 //! Per tick the loop does not allocate, except when it replans (and then only while the plan's
 //! waypoint buffer grows beyond its largest size so far).
@@ -20,7 +21,6 @@ mod replan;
 pub mod telemetry;
 
 use parafoil_dyn::point_mass::PointMassParams;
-use rand::Rng;
 
 pub use config::{GncConfig, GncMode};
 pub use events::{GncEvent, GncEventKind, ReplanReason};
@@ -33,14 +33,13 @@ use crate::error::GncError;
 use crate::guidance::{Loiter, Phase, PlanningWind, Weave, WeaveOffset};
 use crate::navigation::NavFilter;
 use crate::planner::{EnergyPattern, Plan, Planner, Waypoint};
-use crate::sensors::{Measurements, SensorRngs, Sensors, TruthSample};
+use crate::sensors::Measurements;
 use crate::wind_estimator::WindEstimator;
 
 /// The GNC system of one run.
 #[derive(Debug, Clone)]
 pub struct Gnc {
     config: GncConfig,
-    sensors: Sensors,
     nav: NavFilter,
     wind: WindEstimator,
     density: DensityEstimator,
@@ -86,12 +85,7 @@ impl Gnc {
     /// A GNC system with a validated configuration.
     pub fn new(config: GncConfig) -> Result<Self, GncError> {
         config.validate()?;
-        let sensors = Sensors::new(config.sensors)?;
-        let nav = NavFilter::new(
-            config.navigation,
-            config.sensors.velocity_sigma_m_s,
-            config.sensors.nav_fix.sigma_m,
-        )?;
+        let nav = NavFilter::new(config.navigation, &config.sensors)?;
         let wind = WindEstimator::new(config.wind)?;
         let density = DensityEstimator::new(config.density.clone())?;
         let controller = HeadingController::new(config.control)?;
@@ -113,7 +107,6 @@ impl Gnc {
         };
         Ok(Self {
             config,
-            sensors,
             nav,
             wind,
             density,
@@ -195,18 +188,17 @@ impl Gnc {
         self.events.push(GncEvent { time_s, kind });
     }
 
-    /// One GNC cycle: measure `truth` with noise from `rngs`, update the estimators, replan if
+    /// One GNC cycle on the measurements `m` of this tick: update the estimators, replan if
     /// due, and return the commands. Call at [`Gnc::period_s`] intervals (the loop adapts to the
-    /// actual time step).
-    pub fn tick<R: Rng>(&mut self, truth: &TruthSample, rngs: &mut SensorRngs<R>) -> GncOutput {
+    /// actual time step); the first measurements must carry the navigation hand-over.
+    pub fn tick(&mut self, m: &Measurements) -> GncOutput {
         self.events.clear();
-        let t = truth.time_s;
+        let m = *m;
+        let t = m.time_s;
         let dt = self.last_time_s.map_or(0.0, |t0| (t - t0).max(0.0));
         self.last_time_s = Some(t);
 
-        let m = self.sensors.measure(truth, rngs);
-        self.nav
-            .update(&m, &truth.position_ned_m, &mut rngs.nav_fix);
+        self.nav.update(&m);
         self.wind.update(&m);
         self.density
             .update(m.altimeter_m.unwrap_or_else(|| self.nav.altitude_m()));
@@ -223,7 +215,7 @@ impl Gnc {
         };
 
         self.last_delta_a = delta_a;
-        self.fill_telemetry(truth, &m, delta_a, delta_s, course_cmd, heading_cmd, excess);
+        self.fill_telemetry(&m, delta_a, delta_s, course_cmd, heading_cmd, excess);
         GncOutput {
             delta_a,
             delta_s,

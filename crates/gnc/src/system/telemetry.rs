@@ -1,5 +1,5 @@
-//! The commands of one tick and the telemetry: estimates next to their truths, and the
-//! guidance internals, for logging.
+//! The commands of one tick and the telemetry: the estimates and the guidance internals, for
+//! logging (the runner logs the truth beside them).
 
 use nalgebra::Vector3;
 
@@ -7,7 +7,7 @@ use super::Gnc;
 use crate::angles::norm2;
 use crate::guidance::Phase;
 use crate::planner::Waypoint;
-use crate::sensors::{Measurements, TruthSample};
+use crate::sensors::Measurements;
 
 /// Commands of one tick.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -22,7 +22,7 @@ pub struct GncOutput {
     pub unreachable: bool,
 }
 
-/// Estimates next to their truths, and the guidance internals, for logging.
+/// The estimates and the guidance internals, for logging.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Telemetry {
     /// Time, s.
@@ -31,12 +31,8 @@ pub struct Telemetry {
     pub phase: Phase,
     /// Estimated position, m (target NED).
     pub position_est_ned_m: Vector3<f64>,
-    /// True position, m (target NED).
-    pub position_true_ned_m: Vector3<f64>,
     /// Estimated altitude, m.
     pub altitude_est_m: f64,
-    /// True altitude, m.
-    pub altitude_true_m: f64,
     /// 1-sigma of the navigation estimate (north, east, altitude), m.
     pub nav_sigma_m: [f64; 3],
     /// Measured ground velocity, m/s NED.
@@ -45,24 +41,16 @@ pub struct Telemetry {
     pub wind_sample_ned_m_s: Vector3<f64>,
     /// Wind estimate, m/s NED.
     pub wind_est_ned_m_s: Vector3<f64>,
-    /// True wind, m/s NED.
-    pub wind_true_ned_m_s: Vector3<f64>,
     /// Density estimate, kg/m^3.
     pub density_est_kg_m3: f64,
-    /// True density, kg/m^3 (as handed in; NaN if unknown).
-    pub density_true_kg_m3: f64,
     /// Commanded air heading, rad.
     pub heading_cmd_rad: f64,
     /// Measured air heading, rad.
     pub heading_meas_rad: f64,
-    /// True air heading, rad.
-    pub heading_true_rad: f64,
     /// Commanded ground course, rad.
     pub course_cmd_rad: f64,
     /// Estimated distance to the target, m.
     pub distance_est_m: f64,
-    /// True distance to the target, m.
-    pub distance_true_m: f64,
     /// Excess glide distance from the estimates, m: the latest evaluation, made on its schedule
     /// (while homing or loitering a lower bound as long as that clears the loiter-exit margin;
     /// in the terminal approach the weave's straight-line excess, NaN where the weave has ended).
@@ -93,22 +81,16 @@ impl Default for Telemetry {
             time_s: f64::NAN,
             phase: Phase::Unguided,
             position_est_ned_m: nan3,
-            position_true_ned_m: nan3,
             altitude_est_m: f64::NAN,
-            altitude_true_m: f64::NAN,
             nav_sigma_m: [f64::NAN; 3],
             velocity_meas_ned_m_s: nan3,
             wind_sample_ned_m_s: nan3,
             wind_est_ned_m_s: nan3,
-            wind_true_ned_m_s: nan3,
             density_est_kg_m3: f64::NAN,
-            density_true_kg_m3: f64::NAN,
             heading_cmd_rad: f64::NAN,
             heading_meas_rad: f64::NAN,
-            heading_true_rad: f64::NAN,
             course_cmd_rad: f64::NAN,
             distance_est_m: f64::NAN,
-            distance_true_m: f64::NAN,
             energy_excess_m: f64::NAN,
             carrot: None,
             altimeter_locked: false,
@@ -139,7 +121,6 @@ impl Gnc {
         tel.wind_est_ned_m_s = self.wind.estimate();
         tel.density_est_kg_m3 = self.density.density_kg_m3();
         tel.distance_est_m = norm2(pe.x, pe.y);
-        tel.distance_true_m = norm2(tel.position_true_ned_m.x, tel.position_true_ned_m.y);
         tel.planning_glide_ratio = self.planning_params.cl / self.planning_params.cd;
         tel.calibration_samples = self.calibration.samples();
         tel
@@ -150,7 +131,6 @@ impl Gnc {
     #[allow(clippy::too_many_arguments)]
     pub(super) fn fill_telemetry(
         &mut self,
-        truth: &TruthSample,
         m: &Measurements,
         delta_a: f64,
         delta_s: f64,
@@ -159,16 +139,11 @@ impl Gnc {
         excess: f64,
     ) {
         let tel = &mut self.telemetry;
-        tel.time_s = truth.time_s;
+        tel.time_s = m.time_s;
         tel.phase = self.phase;
-        tel.position_true_ned_m = truth.position_ned_m;
-        tel.altitude_true_m = truth.altitude_m;
         tel.velocity_meas_ned_m_s = m.velocity_ned_m_s;
-        tel.wind_true_ned_m_s = truth.wind_ned();
-        tel.density_true_kg_m3 = truth.density_kg_m3;
         tel.heading_cmd_rad = heading_cmd;
         tel.heading_meas_rad = m.heading_rad;
-        tel.heading_true_rad = truth.heading_rad;
         tel.course_cmd_rad = course_cmd;
         tel.energy_excess_m = excess;
         tel.carrot = self.carrot;

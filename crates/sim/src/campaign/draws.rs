@@ -46,6 +46,11 @@ pub fn draw_inputs(spec: &DispersionsFile, seed: u64, run: u64) -> DispersedInpu
             values.push((name, draw(d, seed, run, name)));
         }
     }
+    if let Some(d) = &spec.nav_fix_bias_m {
+        for name in ["nav_fix_bias_north_m", "nav_fix_bias_east_m"] {
+            values.push((name, draw(d, seed, run, name)));
+        }
+    }
     DispersedInputs { values }
 }
 
@@ -126,7 +131,7 @@ pub fn apply(nominal: &crate::Scenario, inputs: &DispersedInputs) -> crate::Scen
         a.cd_roughness *= k;
     }
     if let Some(k) = get("sensor_noise_scale") {
-        let sensors = &mut s.gnc.sensors;
+        let sensors = &mut s.sensors;
         sensors.velocity_sigma_m_s *= k;
         sensors.airspeed_sigma_m_s *= k;
         sensors.flight_path_sigma_rad *= k;
@@ -135,5 +140,8 @@ pub fn apply(nominal: &crate::Scenario, inputs: &DispersedInputs) -> crate::Scen
         sensors.altimeter.relative_sigma_low *= k;
         sensors.nav_fix.sigma_m *= k;
     }
+    s.sensors.altimeter.relative_bias += get("altimeter_bias").unwrap_or(0.0);
+    s.sensors.nav_fix.bias_ned_m[0] += get("nav_fix_bias_north_m").unwrap_or(0.0);
+    s.sensors.nav_fix.bias_ned_m[1] += get("nav_fix_bias_east_m").unwrap_or(0.0);
     s
 }

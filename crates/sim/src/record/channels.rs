@@ -214,7 +214,7 @@ fields! {
     PHASE_INDEX = Integer "phase_index", "Guidance phase as a number: 0 unguided, 1 homing, 2 energy management, 3 terminal approach, 4 flare", |c| phase_index(c.s.phase);
     HEADING_CMD = Number deg "heading_cmd_deg", "Commanded air heading, deg from north", |c| c.s.telemetry.heading_cmd_rad;
     HEADING_MEAS = Number deg "heading_meas_deg", "Measured air heading, deg from north", |c| c.s.telemetry.heading_meas_rad;
-    HEADING_TRUE = Number deg "heading_true_deg", "True air heading, deg from north", |c| c.s.telemetry.heading_true_rad;
+    HEADING_TRUE = Number deg "heading_true_deg", "True air heading, deg from north", |c| air_heading_rad(c.s);
     COURSE_CMD = Number deg "course_cmd_deg", "Commanded ground course, deg from north", |c| c.s.telemetry.course_cmd_rad;
     DELTA_A_CMD = Number "delta_a_cmd", "Commanded asymmetric deflection, fraction of full", |c| c.s.command.delta_a;
     DELTA_S_CMD = Number "delta_s_cmd", "Commanded symmetric deflection, fraction of full", |c| c.s.command.delta_s;
@@ -555,4 +555,10 @@ mod tests {
             );
         }
     }
+}
+
+/// True air heading, rad from north toward east: the azimuth of the air-relative velocity.
+fn air_heading_rad(s: &crate::run::Sample<'_>) -> f64 {
+    let air = s.state.velocity_ned_m_s() - s.env.wind_ned_m_s;
+    air.y.atan2(air.x)
 }

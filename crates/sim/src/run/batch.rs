@@ -146,8 +146,10 @@ mod tests {
         let dispatched = collect(&|done| fly_batch(&jobs, seed, done));
         let two = collect(&|done| fly_lanes::<F64x2, 2>(&jobs, seed, done));
         for (i, a) in alone.iter().enumerate() {
-            assert_eq!(dispatched[i].as_ref(), Some(a), "run {i}, dispatched lanes");
-            assert_eq!(two[i].as_ref(), Some(a), "run {i}, two lanes");
+            // Compared as printed: a reachable run's predicted miss is NaN, never `==` itself.
+            let same = |r: &Option<RunResult>| format!("{r:?}") == format!("{:?}", Some(a));
+            assert!(same(&dispatched[i]), "run {i}, dispatched lanes");
+            assert!(same(&two[i]), "run {i}, two lanes");
         }
         // The runs differ, so the lanes did hold different vehicles and did refill.
         let mut times: Vec<f64> = alone.iter().map(|r| r.flight_time_s).collect();

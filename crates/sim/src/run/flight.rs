@@ -7,7 +7,7 @@
 //! noise advance on their own clocks, never on the integration step. Touchdown is found by
 //! interpolating within the step that crosses zero altitude.
 
-use gnc::{Gnc, GncOutput, SensorRngs};
+use gnc::{Gnc, GncOutput, SensorRngs, Sensors};
 use nalgebra::{UnitQuaternion, Vector3};
 use parafoil_dyn::drogue::DrogueParams;
 use parafoil_dyn::{Controls, SixDof, SixDofState, trim};
@@ -19,7 +19,7 @@ use titan_env::{
 use super::across::across_tick;
 use super::descent::{Air, crossing_fraction, descend, drifting_start};
 use super::rng::{Purpose, stream};
-use super::ticker::{Ticker, gnc_config};
+use super::ticker::Ticker;
 use super::{EventKind, Observer, RunEvent, RunResult, RunStatus, Sample};
 use crate::{Scenario, ScenarioError};
 
@@ -164,8 +164,14 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
         let g0 = env.gravity.gravity_m_s2(alt0);
         let trim0 = trim(&model, rho0, g0, &Controls::NEUTRAL)
             .map_err(|e| invalid("vehicle", format!("no trimmed glide at deployment: {e}")))?;
-        let gnc_cfg = gnc_config(scenario, &model, &trim0);
-        let gnc = Gnc::new(gnc_cfg).map_err(|e| invalid("gnc", e.to_string()))?;
+        // The GNC knows the nominal design only; the run's hardware measures its truth.
+        let gnc = Gnc::new(scenario.gnc().clone()).map_err(|e| invalid("gnc", e.to_string()))?;
+        let sensors = Sensors::new(scenario.sensors.clone()).map_err(|e| match &e {
+            gnc::GncError::InvalidConfig { field, .. } => {
+                invalid(&format!("gnc.{field}"), format!("dispersed hardware: {e}"))
+            }
+            _ => invalid("gnc.sensors", e.to_string()),
+        })?;
 
         // Deployment: the canopy opens in its trimmed glide attitude, at the initial heading (or,
         // after a drogue, pointing at the target) and at the initial airspeed (or the drogue's
@@ -209,7 +215,9 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
         }
         let ticker = Ticker {
             gnc,
+            sensors,
             sensor_rngs,
+            last_truth: None,
             observer,
             events,
             actuator_limit: scenario.vehicle.actuator.max_deflection,
@@ -441,7 +449,12 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
     ) -> RunResult {
         let ticker = &mut self.ticker;
         let tel = ticker.gnc.telemetry();
-        let wind_err = tel.wind_est_ned_m_s - tel.wind_true_ned_m_s;
+        let (wind_true, density_true) = ticker
+            .last_truth
+            .map_or((Vector3::repeat(f64::NAN), f64::NAN), |t| {
+                (t.wind_ned(), t.density_kg_m3)
+            });
+        let wind_err = tel.wind_est_ned_m_s - wind_true;
         let n = ticker.ticks.max(1) as f64;
         let mut events = std::mem::take(&mut ticker.events);
         events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
@@ -464,7 +477,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
             delta_a_travel: ticker.travel_da,
             delta_a_saturated_fraction: ticker.saturated_ticks as f64 / n,
             final_wind_error_m_s: wind_err.x.hypot(wind_err.y),
-            final_density_error: tel.density_est_kg_m3 / tel.density_true_kg_m3 - 1.0,
+            final_density_error: tel.density_est_kg_m3 / density_true - 1.0,
             gnc_unreachable: ticker.unreachable.is_some(),
             gnc_predicted_miss_m: ticker.unreachable.unwrap_or(f64::NAN),
             events,

@@ -242,7 +242,7 @@ pub struct Sample<'a> {
     pub command: Controls,
     /// Guidance phase.
     pub phase: Phase,
-    /// GNC telemetry (estimates next to truth).
+    /// GNC telemetry: its estimates and guidance internals (the truth is in `state` and `env`).
     pub telemetry: &'a gnc::Telemetry,
 }
 

@@ -1,27 +1,13 @@
 //! The GNC tick of a run and what the run records of it: the command statistics, the events
-//! and the observer.
+//! and the observer. The knowledge boundary is here: the truth goes to the run's sensors, and
+//! only their measurements go to the GNC.
 
-use gnc::{Gnc, GncConfig, GncEventKind, GncOutput, SensorRngs, TruthSample};
-use parafoil_dyn::point_mass::PointMassParams;
+use gnc::{Gnc, GncEventKind, GncOutput, SensorRngs, Sensors, TruthSample};
 use parafoil_dyn::{Controls, SixDof, SixDofState};
 use rand_chacha::ChaCha8Rng;
 use titan_env::EnvSample;
 
 use super::{EventKind, Observer, RunEvent, Sample, phase_name};
-use crate::Scenario;
-
-/// Builds the GNC configuration of a scenario: its `gnc` settings, with the planning model's
-/// lift and drag coefficients taken from the 6-DOF trim at deployment.
-pub(super) fn gnc_config(
-    scenario: &Scenario,
-    model: &SixDof,
-    trim_state: &parafoil_dyn::Trim,
-) -> GncConfig {
-    let mut config = scenario.gnc.clone();
-    config.vehicle =
-        PointMassParams::from_trim(model, trim_state, config.vehicle.buoyancy_volume_m3);
-    config
-}
 
 /// Appends the events the GNC raised during its last tick, and keeps `unreachable` (the
 /// predicted miss while the GNC judges the target out of reach) up to date.
@@ -74,10 +60,14 @@ fn push_gnc_events(gnc: &Gnc, events: &mut Vec<RunEvent>, unreachable: &mut Opti
     }
 }
 
-/// The GNC and what the run records of its ticks: counters, events, the observer.
+/// The GNC, the run's sensor hardware, and what the run records of its ticks: counters,
+/// events, the observer.
 pub(super) struct Ticker<'o, O: Observer + ?Sized> {
     pub(super) gnc: Gnc,
+    pub(super) sensors: Sensors,
     pub(super) sensor_rngs: SensorRngs<ChaCha8Rng>,
+    /// The truth the sensors measured at the latest tick.
+    pub(super) last_truth: Option<TruthSample>,
     pub(super) observer: &'o mut O,
     pub(super) events: Vec<RunEvent>,
     pub(super) actuator_limit: f64,
@@ -107,7 +97,9 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
             v_ned - here.wind_ned_m_s,
             here.density_kg_m3,
         );
-        let out = self.gnc.tick(&truth, &mut self.sensor_rngs);
+        let measured = self.sensors.measure(&truth, &mut self.sensor_rngs);
+        let out = self.gnc.tick(&measured);
+        self.last_truth = Some(truth);
         let command = command_of(&out);
         self.ticks += 1;
         self.sum_abs_da += command.delta_a.abs();

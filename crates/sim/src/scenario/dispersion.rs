@@ -206,9 +206,17 @@ pub struct DispersionsFile {
     /// Factor on the drag coefficients (C_D0, C_Da2, C_Dds and the Table 2 terms).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub drag_scale: Option<Distribution>,
-    /// Factor on every sensor noise standard deviation.
+    /// Factor on every sensor noise standard deviation of the hardware flown (the GNC keeps
+    /// assuming the design's).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sensor_noise_scale: Option<Distribution>,
+    /// Offset of the radar altimeter's relative bias (dimensionless; Huygens' error was 2.4%).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub altimeter_bias: Option<Distribution>,
+    /// Offset of the TRN fixes' bias, m, drawn independently for north and east (a map-tie
+    /// error).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub nav_fix_bias_m: Option<Distribution>,
 }
 
 impl Default for DispersionsFile {
@@ -239,17 +247,24 @@ impl Default for DispersionsFile {
                 min: Some(0.85),
                 max: Some(1.15),
             }),
-            payload_mass_scale: None,
-            lift_scale: None,
-            drag_scale: None,
+            // The aerodynamic and mass uncertainty of a vehicle not yet flown on Titan: Table
+            // 3 is another canopy's flight-identified set (docs/physics.md correction 9).
+            payload_mass_scale: Some(Distribution::Uniform {
+                min: 0.95,
+                max: 1.05,
+            }),
+            lift_scale: Some(Distribution::Uniform { min: 0.9, max: 1.1 }),
+            drag_scale: Some(Distribution::Uniform { min: 0.9, max: 1.1 }),
             sensor_noise_scale: None,
+            altimeter_bias: None,
+            nav_fix_bias_m: None,
         }
     }
 }
 
 impl DispersionsFile {
     /// The scalar dispersions with their names, in a fixed order (the runs.csv column order).
-    pub fn scalars(&self) -> [(&'static str, Option<&Distribution>); 13] {
+    pub fn scalars(&self) -> [(&'static str, Option<&Distribution>); 14] {
         [
             ("deploy_altitude_m", self.deploy_altitude_m.as_ref()),
             ("deploy_heading_deg", self.deploy_heading_deg.as_ref()),
@@ -264,6 +279,7 @@ impl DispersionsFile {
             ("lift_scale", self.lift_scale.as_ref()),
             ("drag_scale", self.drag_scale.as_ref()),
             ("sensor_noise_scale", self.sensor_noise_scale.as_ref()),
+            ("altimeter_bias", self.altimeter_bias.as_ref()),
         ]
     }
 
@@ -272,6 +288,10 @@ impl DispersionsFile {
         self.deploy_position
             .validate()
             .map_err(|m| ("dispersions.deploy_position".to_owned(), m))?;
+        if let Some(d) = &self.nav_fix_bias_m {
+            d.validate()
+                .map_err(|m| ("dispersions.nav_fix_bias_m".to_owned(), m))?;
+        }
         for (name, d) in self.scalars() {
             if let Some(d) = d {
                 d.validate()

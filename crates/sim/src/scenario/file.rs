@@ -10,10 +10,11 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
-use super::raw;
-use super::units::{
-    Finite, Fraction, NonNegative, Positive, SignedFraction, fin, frac, nonneg, pos, sfrac,
+pub use super::gnc_file::{
+    AltimeterFile, GncFile, GncModeFile, HandoverFile, NavFixFile, SensorsFile, WindPriorFile,
 };
+use super::raw;
+use super::units::{Finite, NonNegative, Positive, fin, nonneg, pos};
 pub use super::vehicle_file::{ActuatorFile, AeroFile, CanopyFile, PayloadFile, VehicleFile};
 
 /// A whole scenario file.
@@ -442,39 +443,4 @@ impl Default for IntegrationFile {
     fn default() -> Self {
         Self { step_s: pos(0.2) }
     }
-}
-
-/// `gnc:` section.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct GncFile {
-    /// `guided` (default) or `off` (hold `off_delta_a` / `off_delta_s`: the unguided comparison).
-    pub mode: GncModeFile,
-    /// Asymmetric deflection held with `mode: off`, fraction of full in [-1, 1].
-    pub off_delta_a: SignedFraction,
-    /// Symmetric deflection held with `mode: off`, fraction of full in [0, 1].
-    pub off_delta_s: Fraction,
-    /// Rate of the GNC loop, Hz (10).
-    pub rate_hz: Positive,
-}
-
-impl Default for GncFile {
-    fn default() -> Self {
-        Self {
-            mode: GncModeFile::Guided,
-            off_delta_a: sfrac(0.0),
-            off_delta_s: frac(0.0),
-            rate_hz: pos(10.0),
-        }
-    }
-}
-
-/// `gnc.mode:`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum GncModeFile {
-    /// Full guidance and control.
-    Guided,
-    /// Fixed controls.
-    Off,
 }

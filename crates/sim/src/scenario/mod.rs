@@ -6,6 +6,8 @@
 
 pub mod dispersion;
 pub mod file;
+mod gnc_file;
+pub mod onboard;
 pub mod path;
 mod raw;
 pub mod tables;
@@ -65,9 +67,11 @@ pub struct Scenario {
     pub vehicle: VehicleParams,
     /// Seeded wind perturbations drawn by each run.
     pub perturbations: PerturbationConfig,
-    /// Guidance, navigation and control settings (the planner's lift and drag coefficients
-    /// are replaced by the 6-DOF trim at deployment when a run starts).
-    pub gnc: gnc::GncConfig,
+    /// The sensor hardware this run flies, SI and radians: the `gnc.sensors` design with the
+    /// campaign's draws applied (biases and all).
+    pub sensors: gnc::SensorConfig,
+    /// What the GNC knows: built from the nominal scenario only ([`onboard`]).
+    gnc: onboard::Onboard,
     /// What a Monte Carlo campaign scatters (validated).
     pub dispersions: dispersion::DispersionsFile,
     /// Target and initial state.
@@ -119,6 +123,28 @@ pub struct Integration {
 }
 
 impl Scenario {
+    /// What the GNC of every run starts from: the nominal design ([`onboard`]).
+    pub fn gnc(&self) -> &gnc::GncConfig {
+        self.gnc.config()
+    }
+
+    /// This scenario with its onboard GNC configuration changed by `edit` (a design study:
+    /// a different prior, gain or sensor model assumed), validated. Refused for a dispersed
+    /// scenario, whose GNC must stay the campaign's nominal one.
+    pub fn with_gnc(
+        mut self,
+        edit: impl FnOnce(&mut gnc::GncConfig),
+    ) -> Result<Self, ScenarioError> {
+        if self.dispersed {
+            return Err(invalid(
+                "gnc",
+                "a dispersed run's GNC is the nominal design's; edit the nominal scenario",
+            ));
+        }
+        self.gnc = self.gnc.edited(edit)?;
+        Ok(self)
+    }
+
     /// The embedded default scenario.
     pub fn default_scenario() -> Result<Self, ScenarioError> {
         Self::from_yaml_str(DEFAULT_SCENARIO_YAML, DEFAULT_SCENARIO_NAME, None)
@@ -320,7 +346,6 @@ pub fn resolve(mut file: ScenarioFile, base_dir: Option<&Path>) -> Result<Scenar
 
     let perturbations = perturbation_config(&file.environment.wind.perturbations)?;
     let vehicle = vehicle_params(&file.vehicle)?;
-    let gnc = gnc_config(&file.gnc)?;
     file.dispersions
         .validate()
         .map_err(|(field, message)| ScenarioError::Invalid { field, message })?;
@@ -375,7 +400,12 @@ pub fn resolve(mut file: ScenarioFile, base_dir: Option<&Path>) -> Result<Scenar
             ),
         ));
     }
-    let max_step_s = 2.0 / gnc.rate_hz;
+    let deploy_altitude_m = mission
+        .drogue
+        .map_or(mission.initial_altitude_m, |d| d.parafoil_deploy_altitude_m);
+    let gnc = onboard::Onboard::from_nominal(&file.gnc, &vehicle, &environment, deploy_altitude_m)?;
+    let sensors = file.gnc.sensors.hardware();
+    let max_step_s = 2.0 / gnc.config().rate_hz;
     if integration.step_s > max_step_s * (1.0 + 1e-9) {
         return Err(invalid(
             "integration.step_s",
@@ -392,6 +422,7 @@ pub fn resolve(mut file: ScenarioFile, base_dir: Option<&Path>) -> Result<Scenar
         environment,
         vehicle,
         perturbations,
+        sensors,
         gnc,
         dispersions,
         mission,
@@ -490,22 +521,4 @@ fn vehicle_params(v: &file::VehicleFile) -> Result<VehicleParams, ScenarioError>
     };
     parafoil_dyn::Vehicle::new(&params).map_err(|e| invalid("vehicle", e))?;
     Ok(params)
-}
-
-fn gnc_config(g: &file::GncFile) -> Result<gnc::GncConfig, ScenarioError> {
-    let mut config = gnc::GncConfig {
-        rate_hz: g.rate_hz.get(),
-        ..gnc::GncConfig::default()
-    };
-    if g.mode == file::GncModeFile::Off {
-        config.mode = gnc::GncMode::Off {
-            delta_a: g.off_delta_a.get(),
-            delta_s: g.off_delta_s.get(),
-        };
-    }
-    config.validate().map_err(|e| match &e {
-        gnc::GncError::InvalidConfig { field, .. } => invalid(&format!("gnc.{field}"), &e),
-        _ => invalid("gnc", &e),
-    })?;
-    Ok(config)
 }

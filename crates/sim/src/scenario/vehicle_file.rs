@@ -114,11 +114,13 @@ pub struct AeroFile {
     pub c_drag_0: Finite,
     pub c_drag_alpha2: Finite,
     pub c_drag_delta_s: Finite,
-    /// Inlet drag, 0.5 h/c with h = 0.14 c (Table 2).
+    /// Inlet drag added to `c_drag_0` (default 0). Table 2 gives 0.07 (0.5 h/c with h = 0.14 c)
+    /// as a build-up term for a panel-method or lifting-line polar; Table 3's flight-identified
+    /// C_D0 already contains it (docs/physics.md correction 10).
     pub c_drag_inlet: Finite,
-    /// Suspension-line drag (Table 2).
+    /// Suspension-line drag added to `c_drag_0` (default 0; Table 2's build-up value 0.019).
     pub c_drag_lines: Finite,
-    /// Surface-roughness drag (Table 2).
+    /// Surface-roughness drag added to `c_drag_0` (default 0; Table 2's build-up value 0.004).
     pub c_drag_roughness: Finite,
     pub c_side_beta: Finite,
     pub c_lift_0: Finite,
@@ -143,9 +145,9 @@ impl Default for AeroFile {
             c_drag_0: fin(0.25),
             c_drag_alpha2: fin(0.12),
             c_drag_delta_s: fin(0.1),
-            c_drag_inlet: fin(0.07),
-            c_drag_lines: fin(0.019),
-            c_drag_roughness: fin(0.004),
+            c_drag_inlet: fin(0.0),
+            c_drag_lines: fin(0.0),
+            c_drag_roughness: fin(0.0),
             c_side_beta: fin(-0.23),
             c_lift_0: fin(0.091),
             c_lift_alpha: fin(0.90),

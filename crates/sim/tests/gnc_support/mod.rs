@@ -76,11 +76,11 @@ impl Observer for Trace {
         if s.time_s >= self.next_estimate_check_s {
             self.next_estimate_check_s = s.time_s + 10.0;
             if s.time_s > 20.0 {
-                let e = tel.wind_est_ned_m_s - tel.wind_true_ned_m_s;
+                let e = tel.wind_est_ned_m_s - s.env.wind_ned_m_s;
                 self.wind_errors_m_s.push(e.x.hypot(e.y));
             }
             self.density_errors
-                .push(tel.density_est_kg_m3 / tel.density_true_kg_m3 - 1.0);
+                .push(tel.density_est_kg_m3 / s.env.density_kg_m3 - 1.0);
         }
         self.nav_fixes.push((s.altitude_m, tel.nav_fix_received));
         self.commands.push((s.command.delta_a, s.command.delta_s));

@@ -1,0 +1,113 @@
+//! What the flight computer knows: the GNC configuration of every run of a scenario, built
+//! once from the *nominal* scenario (its `gnc:` section and the nominal vehicle's trim). A
+//! run's dispersed truth can reach the GNC only through sensor measurements: a campaign's draws
+//! ([`crate::campaign::draws::apply`]) change the truth fields of a [`crate::Scenario`] and
+//! cannot change this one, whose configuration is read-only outside this module.
+
+use parafoil_dyn::point_mass::PointMassParams;
+use parafoil_dyn::{Controls, SixDof, VehicleParams, trim};
+use titan_env::{Gravity, LogisticZonal, WindProfile};
+
+use super::Environment;
+use super::gnc_file::{GncFile, GncModeFile, WindPriorFile, assumed_sensors};
+use crate::error::ScenarioError;
+
+/// The GNC configuration a scenario's runs start from (read-only: see the module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Onboard {
+    config: gnc::GncConfig,
+}
+
+fn invalid(field: &str, e: impl std::fmt::Display) -> ScenarioError {
+    ScenarioError::Invalid {
+        field: field.to_owned(),
+        message: e.to_string(),
+    }
+}
+
+/// Maps a GNC validation error to the scenario field it names.
+pub(super) fn gnc_error(e: &gnc::GncError) -> ScenarioError {
+    match e {
+        gnc::GncError::InvalidConfig { field, .. } => invalid(&format!("gnc.{field}"), e),
+        _ => invalid("gnc", e),
+    }
+}
+
+impl Onboard {
+    /// The configuration the GNC of every run is built from.
+    pub fn config(&self) -> &gnc::GncConfig {
+        &self.config
+    }
+
+    /// The onboard configuration of the nominal design: the `gnc:` section `file`, with the
+    /// planner's point mass trimmed from the nominal `vehicle` at the nominal parafoil
+    /// deployment altitude `deploy_altitude_m` (m), in the GNC's own density model and the
+    /// nominal gravity, and the wind prior from the nominal `environment` when asked.
+    pub(super) fn from_nominal(
+        file: &GncFile,
+        vehicle: &VehicleParams,
+        environment: &Environment,
+        deploy_altitude_m: f64,
+    ) -> Result<Self, ScenarioError> {
+        let hardware = file.sensors.hardware();
+        hardware.validate().map_err(|e| gnc_error(&e))?;
+        let mut config = gnc::GncConfig {
+            rate_hz: file.rate_hz.get(),
+            sensors: assumed_sensors(&hardware),
+            ..gnc::GncConfig::default()
+        };
+        if file.mode == GncModeFile::Off {
+            config.mode = gnc::GncMode::Off {
+                delta_a: file.off_delta_a.get(),
+                delta_s: file.off_delta_s.get(),
+            };
+        }
+        config.guidance.wind_prior = match file.wind_prior {
+            WindPriorFile::Nominal => match &environment.wind.profile {
+                WindProfile::Logistic(l) => gnc::WindPrior::Logistic {
+                    profile: *l,
+                    toward_azimuth_rad: std::f64::consts::FRAC_PI_2,
+                },
+                _ => gnc::WindPrior::default(),
+            },
+            WindPriorFile::Logistic {
+                w300_m_s,
+                z0_m,
+                scale_length_m,
+                toward_deg,
+            } => gnc::WindPrior::Logistic {
+                profile: LogisticZonal {
+                    w300_m_s: w300_m_s.get(),
+                    z0_m: z0_m.get(),
+                    scale_length_m: scale_length_m.get(),
+                },
+                toward_azimuth_rad: toward_deg.get().to_radians(),
+            },
+            WindPriorFile::None => gnc::WindPrior::Constant,
+        };
+        let model = SixDof::new(vehicle).map_err(|e| invalid("vehicle", e))?;
+        let rho = config.density.model.density_kg_m3(deploy_altitude_m);
+        let g = environment.gravity.gravity_m_s2(deploy_altitude_m);
+        let trimmed = trim(&model, rho, g, &Controls::NEUTRAL).map_err(|e| {
+            invalid(
+                "vehicle",
+                format!("no trimmed glide at the nominal deployment altitude: {e}"),
+            )
+        })?;
+        config.vehicle =
+            PointMassParams::from_trim(&model, &trimmed, config.vehicle.buoyancy_volume_m3);
+        config.validate().map_err(|e| gnc_error(&e))?;
+        Ok(Self { config })
+    }
+
+    /// This configuration changed by `edit`, validated.
+    pub(super) fn edited(
+        &self,
+        edit: impl FnOnce(&mut gnc::GncConfig),
+    ) -> Result<Self, ScenarioError> {
+        let mut config = self.config.clone();
+        edit(&mut config);
+        config.validate().map_err(|e| gnc_error(&e))?;
+        Ok(Self { config })
+    }
+}
