@@ -57,6 +57,34 @@ fn runs_csv_is_identical_for_1_2_and_3_threads_and_slices_merge_byte_for_byte() 
         .assert()
         .success();
     assert_eq!(one, read(d.path(), "m", "runs.csv"));
+    // The GNC's verdict columns survive the merge: 0/1 and a predicted miss where (and only
+    // where) the GNC judged the target out of reach, agreeing with the status of a landing.
+    let merged = read(d.path(), "m", "runs.csv");
+    let mut lines = merged.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|c| *c == name)
+            .unwrap_or_else(|| panic!("{name} not in {header:?}"))
+    };
+    let (i_status, i_u, i_p) = (
+        col("status"),
+        col("gnc_unreachable"),
+        col("gnc_predicted_miss_m"),
+    );
+    for line in lines {
+        let f: Vec<&str> = line.split(',').collect();
+        let predicted: f64 = f[i_p].parse().unwrap();
+        match f[i_u] {
+            "1" => assert!(predicted >= 0.0, "{line}"),
+            "0" => assert!(predicted.is_nan(), "{line}"),
+            other => panic!("gnc_unreachable `{other}` in {line}"),
+        }
+        if matches!(f[i_status], "landed" | "unreachable") {
+            assert_eq!(f[i_status] == "unreachable", f[i_u] == "1", "{line}");
+        }
+    }
     // The merged summary has the same statistics as the single campaign (timing aside).
     let strip = |t: String| {
         let mut v: Value = serde_json::from_str(&t).unwrap();
@@ -86,6 +114,43 @@ fn summary_has_the_documented_keys_and_rerun_reproduces_a_row() {
             .as_f64()
             .is_some()
     );
+    // The tail: percentiles of the miss and fractions within 100 m and 1 km of the runs that
+    // touched down (for the guided runs and the baseline), the unreachable share of all runs,
+    // and the statistics of the runs the GNC judged reachable.
+    let landing = &summary["landing"];
+    for k in ["p95_miss_m", "p99_miss_m"] {
+        assert!(summary[k].as_f64().is_some(), "{k}");
+        assert!(summary["baseline"][k].as_f64().is_some(), "baseline {k}");
+    }
+    assert_eq!(summary["p95_miss_m"], landing["r95_m"]);
+    assert_eq!(summary["p99_miss_m"], landing["r99_m"]);
+    for k in [
+        "within_100m_fraction",
+        "within_1km_fraction",
+        "unreachable_fraction",
+    ] {
+        let v = summary[k].as_f64().unwrap_or_else(|| panic!("{k}"));
+        assert!((0.0..=1.0).contains(&v), "{k} {v}");
+    }
+    for k in ["within_100m_fraction", "within_1km_fraction"] {
+        let v = summary["baseline"][k].as_f64().unwrap();
+        assert!((0.0..=1.0).contains(&v), "baseline {k} {v}");
+        assert_eq!(summary["baseline"][k], summary["baseline"]["unguided"][k]);
+    }
+    assert!(summary["within_100m_fraction"].as_f64() <= summary["within_1km_fraction"].as_f64());
+    let unreachable = summary["status_counts"]["unreachable"].as_f64().unwrap();
+    assert_eq!(
+        summary["unreachable_fraction"].as_f64(),
+        Some(unreachable / 4.0)
+    );
+    let reachable = &summary["landing_reachable"];
+    if summary["status_counts"]["landed"].as_u64() == Some(0) {
+        assert!(reachable.is_null());
+    } else {
+        assert_eq!(reachable["count"], summary["status_counts"]["landed"]);
+        assert_eq!(summary["cep50_reachable_m"], reachable["cep50_target_m"]);
+        assert_eq!(summary["r90_reachable_m"], reachable["r90_m"]);
+    }
     // Per-run CPU time comes from the thread clock: positive, and no more than the wall time
     // of the whole campaign (per thread). The steal share is a fraction, or null off Linux.
     let t = &summary["timing"];
@@ -109,6 +174,8 @@ fn summary_has_the_documented_keys_and_rerun_reproduces_a_row() {
         "wind_meridional_m_s",
         "landing_north_m",
         "miss_m",
+        "gnc_unreachable",
+        "gnc_predicted_miss_m",
         "baseline_miss_m",
     ] {
         assert!(

@@ -149,6 +149,14 @@ fn print_table(summary: &Summary, rows: &[RunRow], out: &Path) -> std::io::Resul
             "  R90 / R95 / R99 {:.1} / {:.1} / {:.1} m",
             l.r90_m, l.r95_m, l.r99_m
         )?;
+        writeln!(
+            o,
+            "  p95 / p99 miss  {:.1} / {:.1} m; within 100 m {:.1}%, within 1 km {:.1}% of landings",
+            l.r95_m,
+            l.r99_m,
+            l.within_100m_fraction * 100.0,
+            l.within_1km_fraction * 100.0
+        )?;
         for e in &l.ellipses {
             writeln!(
                 o,
@@ -161,11 +169,25 @@ fn print_table(summary: &Summary, rows: &[RunRow], out: &Path) -> std::io::Resul
             )?;
         }
     }
+    writeln!(
+        o,
+        "  unreachable     {:.1}% of all runs touched down with the GNC judging the target out of reach",
+        summary.unreachable_fraction * 100.0
+    )?;
+    if let Some(r) = &summary.landing_reachable {
+        writeln!(
+            o,
+            "  reachable       {} landings: CEP50 {:.1} m, R90 {:.1} m, p99 {:.1} m",
+            r.count, r.cep50_target_m, r.r90_m, r.r99_m
+        )?;
+    }
     if let Some(b) = &summary.baseline {
         writeln!(
             o,
-            "  unguided        CEP50 {:.1} km about the target, 99% ellipse {:.1} x {:.1} km",
+            "  unguided        CEP50 {:.1} km about the target, p95 / p99 {:.1} / {:.1} km, 99% ellipse {:.1} x {:.1} km",
             b.unguided.cep50_target_m / 1000.0,
+            b.p95_miss_m / 1000.0,
+            b.p99_miss_m / 1000.0,
             b.unguided.ellipses[3].semi_major_m / 1000.0,
             b.unguided.ellipses[3].semi_minor_m / 1000.0
         )?;

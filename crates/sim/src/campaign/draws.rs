@@ -135,5 +135,8 @@ pub fn apply(nominal: &crate::Scenario, inputs: &DispersedInputs) -> crate::Scen
         sensors.altimeter.relative_sigma_low *= k;
         sensors.nav_fix.sigma_m *= k;
     }
+    if let (Some(k), Some(d)) = (get("drogue_drag_area_scale"), s.mission.drogue.as_mut()) {
+        d.mass_per_drag_area_kg_m2 /= k;
+    }
     s
 }

@@ -85,6 +85,8 @@ pub fn run_columns(scenario: &Scenario, baseline: bool) -> Vec<String> {
             "mean_abs_delta_a",
             "final_wind_error_m_s",
             "final_density_error",
+            "gnc_unreachable",
+            "gnc_predicted_miss_m",
         ]
         .map(String::from),
     );
@@ -128,6 +130,9 @@ pub fn run_fields(row: &RunRow, baseline: bool) -> Vec<String> {
         ]
         .map(|v| v.to_string()),
     );
+    // 0/1, so that every column but status and reason reads as a number.
+    f.push(u8::from(r.gnc_unreachable).to_string());
+    f.push(r.gnc_predicted_miss_m.to_string());
     if baseline {
         match row.baseline {
             Some(b) => {

@@ -48,6 +48,10 @@ pub struct LandingStats {
     pub r99_m: f64,
     /// Miss-distance percentiles (p, metres) for p = 0, 10, 25, 50, 75, 90, 95, 99, 100.
     pub miss_percentiles_m: Vec<(f64, f64)>,
+    /// Fraction of the landing points within 100 m of the target.
+    pub within_100m_fraction: f64,
+    /// Fraction of the landing points within 1 km of the target.
+    pub within_1km_fraction: f64,
 }
 
 /// Percentile `p` in [0, 100] of sorted data, linear between order statistics (numpy's default).
@@ -59,6 +63,15 @@ pub fn percentile(sorted: &[f64], p: f64) -> f64 {
     let lo = rank.floor() as usize;
     let hi = rank.ceil() as usize;
     sorted[lo] + (sorted[hi] - sorted[lo]) * (rank - lo as f64)
+}
+
+/// Fraction of sorted data at or below `limit` (NaN for no data): the share of misses within
+/// a radius, counted as reported ("within 100 m" includes 100 m).
+pub fn fraction_within(sorted: &[f64], limit: f64) -> f64 {
+    if sorted.is_empty() {
+        return f64::NAN;
+    }
+    sorted.partition_point(|&v| v <= limit) as f64 / sorted.len() as f64
 }
 
 fn sorted(mut v: Vec<f64>) -> Vec<f64> {
@@ -143,6 +156,8 @@ pub fn landing_stats(points: &[(f64, f64)]) -> Option<LandingStats> {
             .iter()
             .map(|&p| (p, percentile(&miss, p)))
             .collect(),
+        within_100m_fraction: fraction_within(&miss, 100.0),
+        within_1km_fraction: fraction_within(&miss, 1000.0),
     })
 }
 
@@ -207,6 +222,40 @@ mod tests {
         );
         // R99: sigma sqrt(-2 ln 0.01) = 30.349.
         assert!((s.r99_m / 30.349 - 1.0).abs() < 0.02, "{}", s.r99_m);
+    }
+
+    /// Ten landings on the north axis, misses 10, 20, ..., 100 m, then 1000 and 5000 m.
+    fn known_misses() -> Vec<(f64, f64)> {
+        [
+            50.0, 10.0, 100.0, 30.0, 5000.0, 20.0, 70.0, 1000.0, 40.0, 90.0, 60.0, 80.0,
+        ]
+        .iter()
+        .map(|&m| (m, 0.0))
+        .collect()
+    }
+
+    #[test]
+    fn tail_percentiles_and_fractions_of_known_misses() {
+        let s = landing_stats(&known_misses()).unwrap();
+        // Sorted: 10 20 30 40 50 60 70 80 90 100 1000 5000 (n = 12).
+        // p95: rank 0.95 x 11 = 10.45, 1000 + 0.45 x 4000 = 2800 m.
+        assert!((s.r95_m - 2800.0).abs() < 1e-9, "{}", s.r95_m);
+        // p99: rank 10.89, 1000 + 0.89 x 4000 = 4560 m.
+        assert!((s.r99_m - 4560.0).abs() < 1e-9, "{}", s.r99_m);
+        // p50: rank 5.5, between 60 and 70 m.
+        assert!((s.cep50_target_m - 65.0).abs() < 1e-9);
+        // 10 of 12 within 100 m (100 m itself counts), 11 of 12 within 1 km.
+        assert_eq!(s.within_100m_fraction, 10.0 / 12.0);
+        assert_eq!(s.within_1km_fraction, 11.0 / 12.0);
+    }
+
+    #[test]
+    fn fraction_within_counts_the_limit_and_is_nan_without_data() {
+        let v = [1.0, 2.0, 2.0, 3.0];
+        assert_eq!(fraction_within(&v, 0.5), 0.0);
+        assert_eq!(fraction_within(&v, 2.0), 0.75);
+        assert_eq!(fraction_within(&v, 1e9), 1.0);
+        assert!(fraction_within(&[], 1.0).is_nan());
     }
 
     #[test]

@@ -53,6 +53,14 @@ pub struct BaselineComparison {
     pub delivery_error_reduction_m: f64,
     /// 99th-percentile miss, unguided minus guided, m.
     pub r99_reduction_m: f64,
+    /// 95th percentile of the unguided miss distance from the target, m (`unguided.r95_m`).
+    pub p95_miss_m: f64,
+    /// 99th percentile of the unguided miss distance from the target, m (`unguided.r99_m`).
+    pub p99_miss_m: f64,
+    /// Fraction of the unguided landings within 100 m of the target.
+    pub within_100m_fraction: f64,
+    /// Fraction of the unguided landings within 1 km of the target.
+    pub within_1km_fraction: f64,
 }
 
 /// `summary.json` of a campaign.
@@ -78,6 +86,27 @@ pub struct Summary {
     pub cep50_target_m: Option<f64>,
     /// The 99% ellipse (the same as `landing.ellipses[3]`).
     pub ellipse_99: Option<Ellipse>,
+    /// 95th percentile of the miss distance of the runs that touched down, m (the same as
+    /// `landing.r95_m`).
+    pub p95_miss_m: Option<f64>,
+    /// 99th percentile of the miss distance of the runs that touched down, m (the same as
+    /// `landing.r99_m`).
+    pub p99_miss_m: Option<f64>,
+    /// Fraction of the runs that touched down within 100 m of the target.
+    pub within_100m_fraction: Option<f64>,
+    /// Fraction of the runs that touched down within 1 km of the target.
+    pub within_1km_fraction: Option<f64>,
+    /// Fraction of all runs (whatever their status) that touched down with the GNC judging
+    /// the target out of reach (status `unreachable`); 0 for no runs.
+    pub unreachable_fraction: f64,
+    /// Statistics of the landings the GNC judged reachable to the end (status `landed`): what
+    /// guidance achieves where its own estimates say it can, the floor a scenario's accuracy
+    /// is stated on.
+    pub landing_reachable: Option<LandingStats>,
+    /// Median miss of the reachable landings, m (`landing_reachable.cep50_target_m`).
+    pub cep50_reachable_m: Option<f64>,
+    /// 90th percentile of the miss of the reachable landings, m (`landing_reachable.r90_m`).
+    pub r90_reachable_m: Option<f64>,
     /// With `--baseline`: the unguided comparison.
     pub baseline: Option<BaselineComparison>,
     /// Timing (absent from merged results' reproducibility checks).
@@ -131,12 +160,22 @@ pub fn summarize(
         .map(|r| r.landing)
         .collect();
     let landing = landing_stats(&points);
+    let reachable_points: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r.status == RunStatus::Landed)
+        .map(|r| r.landing)
+        .collect();
+    let landing_reachable = landing_stats(&reachable_points);
     let baseline_points: Vec<(f64, f64)> = rows.iter().filter_map(|r| r.baseline).collect();
     let baseline = landing_stats(&baseline_points).and_then(|unguided| {
         let guided = landing.as_ref()?;
         Some(BaselineComparison {
             delivery_error_reduction_m: unguided.cep50_target_m - guided.cep50_target_m,
             r99_reduction_m: unguided.r99_m - guided.r99_m,
+            p95_miss_m: unguided.r95_m,
+            p99_miss_m: unguided.r99_m,
+            within_100m_fraction: unguided.within_100m_fraction,
+            within_1km_fraction: unguided.within_1km_fraction,
             unguided,
         })
     });
@@ -147,10 +186,22 @@ pub fn summarize(
         run_end: rows.last().map_or(0, |r| r.run + 1),
         runs: rows.len(),
         ok: counts.landed,
-        status_counts: counts,
         cep50_target_m: landing.as_ref().map(|l| l.cep50_target_m),
         ellipse_99: landing.as_ref().map(|l| l.ellipses[3]),
+        p95_miss_m: landing.as_ref().map(|l| l.r95_m),
+        p99_miss_m: landing.as_ref().map(|l| l.r99_m),
+        within_100m_fraction: landing.as_ref().map(|l| l.within_100m_fraction),
+        within_1km_fraction: landing.as_ref().map(|l| l.within_1km_fraction),
+        unreachable_fraction: if rows.is_empty() {
+            0.0
+        } else {
+            counts.unreachable as f64 / rows.len() as f64
+        },
+        cep50_reachable_m: landing_reachable.as_ref().map(|l| l.cep50_target_m),
+        r90_reachable_m: landing_reachable.as_ref().map(|l| l.r90_m),
+        landing_reachable,
         landing,
+        status_counts: counts,
         baseline,
         timing,
     }
@@ -169,5 +220,65 @@ pub fn timing(rows: &[RunRow], clock: &CampaignClock, threads: usize) -> Timing 
         cpu_per_run_p95_s: percentile(&cpu, 95.0),
         parallel_efficiency: total / (wall_s * threads as f64),
         steal_fraction: clock.steal_fraction(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn outcome(run: u64, status: RunStatus, miss_m: f64) -> Outcome {
+        Outcome {
+            run,
+            status,
+            landing: (0.0, miss_m),
+            baseline: miss_m.is_finite().then_some((miss_m * 1000.0, 0.0)),
+        }
+    }
+
+    #[test]
+    fn tail_keys_of_known_runs() {
+        // Ten runs: six landed (misses 10-60 m), two unreachable (500 m, 2 km), one
+        // diverged, one timed out (no landing point: NaN, like a failed row).
+        let rows = [
+            outcome(0, RunStatus::Landed, 10.0),
+            outcome(1, RunStatus::Landed, 20.0),
+            outcome(2, RunStatus::Unreachable, 500.0),
+            outcome(3, RunStatus::Landed, 30.0),
+            outcome(4, RunStatus::Diverged, f64::NAN),
+            outcome(5, RunStatus::Landed, 40.0),
+            outcome(6, RunStatus::Unreachable, 2000.0),
+            outcome(7, RunStatus::Landed, 50.0),
+            outcome(8, RunStatus::Timeout, f64::NAN),
+            outcome(9, RunStatus::Landed, 60.0),
+        ];
+        let s = summarize("t", 1, &rows, None);
+        // Touched down: 10 20 30 40 50 60 500 2000 (n = 8).
+        assert_eq!(s.landing.as_ref().unwrap().count, 8);
+        // p95: rank 0.95 x 7 = 6.65, 500 + 0.65 x 1500 = 1475 m; p99: rank 6.93, 1895 m.
+        assert!((s.p95_miss_m.unwrap() - 1475.0).abs() < 1e-9);
+        assert!((s.p99_miss_m.unwrap() - 1895.0).abs() < 1e-9);
+        assert_eq!(s.within_100m_fraction, Some(6.0 / 8.0));
+        assert_eq!(s.within_1km_fraction, Some(7.0 / 8.0));
+        // Over all ten runs, diverged and timed out included.
+        assert_eq!(s.unreachable_fraction, 0.2);
+        // Reachable: the six landed runs; median 35 m, p90 rank 4.5: 55 m.
+        assert_eq!(s.landing_reachable.as_ref().unwrap().count, 6);
+        assert!((s.cep50_reachable_m.unwrap() - 35.0).abs() < 1e-9);
+        assert!((s.r90_reachable_m.unwrap() - 55.0).abs() < 1e-9);
+        // Baseline: the eight runs that have one, 1000 x the guided miss.
+        let b = s.baseline.unwrap();
+        assert_eq!(b.unguided.count, 8);
+        assert_eq!(b.within_100m_fraction, 0.0);
+        assert_eq!(b.within_1km_fraction, 0.0);
+        assert_eq!(b.p99_miss_m, b.unguided.r99_m);
+    }
+
+    #[test]
+    fn no_runs_no_fractions() {
+        let s = summarize("t", 1, &[], None);
+        assert_eq!(s.unreachable_fraction, 0.0);
+        assert!(s.p95_miss_m.is_none() && s.within_1km_fraction.is_none());
+        assert!(s.landing_reachable.is_none());
     }
 }
