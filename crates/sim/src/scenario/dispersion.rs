@@ -209,6 +209,10 @@ pub struct DispersionsFile {
     /// Factor on every sensor noise standard deviation.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sensor_noise_scale: Option<Distribution>,
+    /// Factor on the drag area C_D A of the drogue (`mission.drogue`): the drogue's mass per
+    /// drag area, kg/m^2, is divided by it. The unguided baseline's parachute is not scaled.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub drogue_drag_area_scale: Option<Distribution>,
 }
 
 impl Default for DispersionsFile {
@@ -243,13 +247,14 @@ impl Default for DispersionsFile {
             lift_scale: None,
             drag_scale: None,
             sensor_noise_scale: None,
+            drogue_drag_area_scale: None,
         }
     }
 }
 
 impl DispersionsFile {
     /// The scalar dispersions with their names, in a fixed order (the runs.csv column order).
-    pub fn scalars(&self) -> [(&'static str, Option<&Distribution>); 13] {
+    pub fn scalars(&self) -> [(&'static str, Option<&Distribution>); 14] {
         [
             ("deploy_altitude_m", self.deploy_altitude_m.as_ref()),
             ("deploy_heading_deg", self.deploy_heading_deg.as_ref()),
@@ -264,6 +269,10 @@ impl DispersionsFile {
             ("lift_scale", self.lift_scale.as_ref()),
             ("drag_scale", self.drag_scale.as_ref()),
             ("sensor_noise_scale", self.sensor_noise_scale.as_ref()),
+            (
+                "drogue_drag_area_scale",
+                self.drogue_drag_area_scale.as_ref(),
+            ),
         ]
     }
 

@@ -35,12 +35,17 @@ pub const DEFAULT_SCENARIO_YAML: &str = include_str!("../../../../scenarios/tita
 pub const DEFAULT_SCENARIO_NAME: &str = "<embedded titan-default.yaml>";
 
 /// The scenarios embedded in the binary, by name: `titan-default` (parafoil deployment at
-/// 40 km) and `titan-full-descent` (drogue from 140 km, Huygens atmosphere and winds).
+/// 40 km), `titan-full-descent` (drogue from 140 km, Huygens atmosphere and winds) and
+/// `titan-mission` (drogue from 145 km with a mission study's uncertainties).
 pub const EMBEDDED_SCENARIOS: &[(&str, &str)] = &[
     ("titan-default", DEFAULT_SCENARIO_YAML),
     (
         "titan-full-descent",
         include_str!("../../../../scenarios/titan-full-descent.yaml"),
+    ),
+    (
+        "titan-mission",
+        include_str!("../../../../scenarios/titan-mission.yaml"),
     ),
 ];
 
