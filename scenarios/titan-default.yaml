@@ -127,7 +127,7 @@ gnc:
 # {model: normal, mean, sigma[, min][, max]}. Offsets add; `_scale` factors multiply.
 # Also available: deploy_altitude_m, deploy_heading_deg, deploy_airspeed_m_s, wind_z0_scale,
 # wind_length_scale, turbulence_scale, payload_mass_scale, lift_scale, drag_scale,
-# sensor_noise_scale.
+# sensor_noise_scale, drogue_drag_area_scale.
 dispersions:
   # The paper's Monte Carlo: deployment points on a 5 km disk about the nominal one.
   deploy_position:

@@ -11,7 +11,7 @@ use titan_sim::{Scenario, ScenarioError};
 pub struct BadInput(pub String);
 
 /// The scenario in `file`, or the embedded scenario of that name (`titan-default`,
-/// `titan-full-descent`) when no such file exists, or the embedded default.
+/// `titan-full-descent`, `titan-mission`) when no such file exists, or the embedded default.
 pub fn load_scenario(file: Option<&Path>) -> Result<Scenario> {
     Ok(match file {
         Some(path) => match path.to_str().and_then(Scenario::embedded) {
