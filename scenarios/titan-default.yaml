@@ -164,8 +164,8 @@ gnc:
 # {model: normal, mean, sigma[, min][, max]}. Offsets add; `_scale` factors multiply.
 # Also available: deploy_altitude_m, deploy_heading_deg, deploy_airspeed_m_s, wind_z0_scale,
 # wind_length_scale, turbulence_scale, sensor_noise_scale, altimeter_bias (relative),
-# nav_fix_bias_m (north and east each). Dispersions change the truth only: the GNC flies the
-# nominal design.
+# nav_fix_bias_m (north and east each), drogue_drag_area_scale. Dispersions change the truth
+# only: the GNC flies the nominal design.
 dispersions:
   # The paper's Monte Carlo: deployment points on a 5 km disk about the nominal one.
   deploy_position:

@@ -143,5 +143,8 @@ pub fn apply(nominal: &crate::Scenario, inputs: &DispersedInputs) -> crate::Scen
     s.sensors.altimeter.relative_bias += get("altimeter_bias").unwrap_or(0.0);
     s.sensors.nav_fix.bias_ned_m[0] += get("nav_fix_bias_north_m").unwrap_or(0.0);
     s.sensors.nav_fix.bias_ned_m[1] += get("nav_fix_bias_east_m").unwrap_or(0.0);
+    if let (Some(k), Some(d)) = (get("drogue_drag_area_scale"), s.mission.drogue.as_mut()) {
+        d.mass_per_drag_area_kg_m2 /= k;
+    }
     s
 }

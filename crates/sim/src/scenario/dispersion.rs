@@ -217,6 +217,10 @@ pub struct DispersionsFile {
     /// error).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub nav_fix_bias_m: Option<Distribution>,
+    /// Factor on the drag area C_D A of the drogue (`mission.drogue`): the drogue's mass per
+    /// drag area, kg/m^2, is divided by it. The unguided baseline's parachute is not scaled.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub drogue_drag_area_scale: Option<Distribution>,
 }
 
 impl Default for DispersionsFile {
@@ -258,13 +262,14 @@ impl Default for DispersionsFile {
             sensor_noise_scale: None,
             altimeter_bias: None,
             nav_fix_bias_m: None,
+            drogue_drag_area_scale: None,
         }
     }
 }
 
 impl DispersionsFile {
     /// The scalar dispersions with their names, in a fixed order (the runs.csv column order).
-    pub fn scalars(&self) -> [(&'static str, Option<&Distribution>); 14] {
+    pub fn scalars(&self) -> [(&'static str, Option<&Distribution>); 15] {
         [
             ("deploy_altitude_m", self.deploy_altitude_m.as_ref()),
             ("deploy_heading_deg", self.deploy_heading_deg.as_ref()),
@@ -280,6 +285,10 @@ impl DispersionsFile {
             ("drag_scale", self.drag_scale.as_ref()),
             ("sensor_noise_scale", self.sensor_noise_scale.as_ref()),
             ("altimeter_bias", self.altimeter_bias.as_ref()),
+            (
+                "drogue_drag_area_scale",
+                self.drogue_drag_area_scale.as_ref(),
+            ),
         ]
     }
 
