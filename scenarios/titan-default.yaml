@@ -208,6 +208,6 @@ integration:
   # moves the landing point of 20 sampled runs by at most 5.4 m (over 80 runs: median 0.9 m,
   # and 2 runs switch between landing patterns 11 and 40 m apart, the closed loop's bimodal
   # decisions; 0.1 s against 0.05 s: median 0.2 m, largest 9.9 m). Stable with margin: the
-  # fastest root of the linearised dynamics, -10.8 /s at the surface (`titan-sim trim --alt
-  # 0`), gives |lambda dt| = 2.2 against RK4's limit of 2.79.
+  # fastest root of the linearised dynamics, -11.8 /s at the surface (`titan-sim trim --alt
+  # 0`), gives |lambda dt| = 2.4 against RK4's limit of 2.79.
   step_s: 0.2

@@ -202,16 +202,20 @@ fn summary_has_the_documented_keys_and_rerun_reproduces_a_row() {
 
 #[test]
 fn a_diverging_run_is_a_row_and_the_others_finish() {
-    // A 0.25 s step at 4 Hz GNC is unstable for the lightest payloads (mass x 0.005).
+    // A 0.222 s step (one per 4.5 Hz GNC tick) is stable for the nominal payload (fastest
+    // root -11.8 /s at the surface: |lambda dt| = 2.6 against RK4's 2.79) and unstable for
+    // the lighter ones (mass x 0.005 and up), whose roots are faster.
     let d = tempfile::tempdir().unwrap();
     let s = scenario(
         d.path(),
         "mission:
   initial: {north_m: -1500, east_m: -1000, altitude_m: 2500, airspeed_m_s: 9, heading_deg: 30}
-gnc: {rate_hz: 4}
-integration: {step_s: 0.25}
+gnc: {rate_hz: 4.5}
+integration: {step_s: 0.2222222222}
 dispersions:
   payload_mass_scale: {model: uniform, min: 0.005, max: 1.0}
+  lift_scale: null
+  drag_scale: null
 ",
     );
     titan_sim()

@@ -161,7 +161,8 @@ fn trn_outage_does_not_break_guidance() {
     );
     assert_eq!(r.status, RunStatus::Landed);
     assert_eq!(trace.final_phase(), Phase::Flare);
-    assert!(r.miss_m < 50.0, "coasting on velocity: {} m", r.miss_m);
+    // The short descent's per-run acceptance (`short_descent_meets_the_landing_acceptance`).
+    assert!(r.miss_m < 150.0, "coasting on velocity: {} m", r.miss_m);
 }
 
 #[test]

@@ -199,8 +199,8 @@ fn latency_delays_each_fix_and_tags_it_with_its_image_time() {
             deliveries.push((t, m.nav_fix_time_s));
         }
     }
-    // Images at 0, 1, ..., 9 s; delivered 2.5 s later (the first at 2.5 s), 7 in 10 s.
-    assert_eq!(deliveries.len(), 7, "{deliveries:?}");
+    // Images at 0, 1, ..., 9 s, each delivered 2.5 s later: those of 0..=7 s by 9.9 s.
+    assert_eq!(deliveries.len(), 8, "{deliveries:?}");
     for (k, (t, tf)) in deliveries.iter().enumerate() {
         assert!((tf - k as f64).abs() < 1e-9, "{deliveries:?}");
         assert!((t - tf - 2.5).abs() < 0.1 + 1e-9, "{deliveries:?}");
