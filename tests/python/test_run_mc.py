@@ -41,9 +41,19 @@ def test_monte_carlo_columns_and_summary(short):
     assert mc["run"].dtype == np.int64 and list(mc["run"]) == list(range(6))
     assert mc["miss_m"].dtype == np.float64 and mc["miss_m"].shape == (6,)
     assert set(mc["status"]) <= {"landed", "unreachable", "diverged", "timeout", "error"}
-    for key in ("runs", "ok", "cep50_target_m", "ellipse_99"):
+    for key in ("runs", "ok", "cep50_target_m", "ellipse_99", "p95_miss_m", "p99_miss_m",
+                "within_100m_fraction", "within_1km_fraction", "unreachable_fraction",
+                "cep50_reachable_m", "r90_reachable_m"):
         assert key in mc.summary
     assert mc.summary["runs"] == 6
+    # The GNC's own verdict per run: 0/1, and its predicted miss only where it judged the
+    # target out of reach.
+    verdict = mc["gnc_unreachable"]
+    assert set(verdict) <= {0.0, 1.0}
+    assert all(np.isnan(m) == (v == 0.0) for v, m in zip(verdict, mc["gnc_predicted_miss_m"]))
+    # The default campaign disperses the aerodynamics and the mass.
+    for column in ("lift_scale", "drag_scale", "payload_mass_scale"):
+        assert mc[column].std() > 0.0
 
 
 def test_threads_and_slices_do_not_change_results(short):

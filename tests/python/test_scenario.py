@@ -111,6 +111,8 @@ def test_unknown_path_is_a_value_error():
 def test_embedded_full_descent():
     sc = titan_sim.Scenario.embedded("titan-full-descent")
     assert sc["mission.drogue.enabled"] is True
+    mission = titan_sim.Scenario.embedded("titan-mission")
+    assert mission["mission.initial.altitude_m"] == 145000.0
     with pytest.raises(ValueError):
         titan_sim.Scenario.embedded("nope")
 

@@ -58,7 +58,7 @@ impl Scenario {
         })
     }
 
-    /// An embedded scenario by name (`titan-default`, `titan-full-descent`).
+    /// An embedded scenario by name (`titan-default`, `titan-full-descent`, `titan-mission`).
     #[staticmethod]
     fn embedded(name: &str) -> PyResult<Self> {
         let inner = titan_sim::Scenario::embedded(name)

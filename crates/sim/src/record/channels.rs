@@ -497,6 +497,12 @@ pub const BUFFER_COLUMNS: &[BufferColumn] = &[
     buffer("heading_cmd_rad", &[HEADING_CMD]),
 ];
 
+/// True air heading, rad from north toward east: the azimuth of the air-relative velocity.
+fn air_heading_rad(s: &crate::run::Sample<'_>) -> f64 {
+    let air = s.state.velocity_ned_m_s() - s.env.wind_ned_m_s;
+    air.y.atan2(air.x)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -555,10 +561,4 @@ mod tests {
             );
         }
     }
-}
-
-/// True air heading, rad from north toward east: the azimuth of the air-relative velocity.
-fn air_heading_rad(s: &crate::run::Sample<'_>) -> f64 {
-    let air = s.state.velocity_ned_m_s() - s.env.wind_ned_m_s;
-    air.y.atan2(air.x)
 }
