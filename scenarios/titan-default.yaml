@@ -158,6 +158,15 @@ gnc:
   # `{model: logistic, w300_m_s, z0_m, scale_length_m[, toward_deg]}` or `{model: none}`.
   wind_prior:
     model: nominal
+  # The onboard density model rho0 exp(-h / H) (corrected paper eq. 2, docs/physics.md
+  # correction 1), the flight computer's own: the run's atmosphere may differ.
+  density_model:
+    rho0_kg_m3: 5.43
+    scale_height_m: 19531.25
+  # The planner's point mass: `nominal_trim` (the nominal vehicle's trim at the nominal
+  # deployment altitude) or `{model: coefficients, cl, cd}`. Calibrated in flight either way.
+  planning_vehicle:
+    model: nominal_trim
 
 # What `titan-sim mc` scatters from run to run (each quantity from its own random stream).
 # Distributions: {model: fixed, value}, {model: uniform, min, max},

@@ -58,8 +58,9 @@ impl Observer for FirstPlanningGlide {
 
 #[test]
 fn the_runner_hands_the_gnc_the_nominal_planning_model() {
-    // Lift 20% low and drag 20% high change the real glide ratio by a third: a runner that
-    // trimmed the run's own vehicle would start the GNC 30% off the nominal model.
+    // Lift 20% low and drag 20% high: the run's vehicle trims at L/D 1.10 against the
+    // nominal 1.41, so a runner that trimmed the run's own vehicle would start the GNC 22% off
+    // the nominal model.
     let nominal = scenario(
         "dispersions:\n  lift_scale: {model: fixed, value: 0.8}\n  drag_scale: {model: fixed, value: 1.2}\n",
     );
@@ -78,7 +79,7 @@ fn the_runner_hands_the_gnc_the_nominal_planning_model() {
         .expect("the run's vehicle trims")
         .glide_ratio;
     assert!(
-        true_glide < 0.75 * nominal_glide,
+        true_glide < 0.85 * nominal_glide,
         "{true_glide} against {nominal_glide}"
     );
 }
@@ -115,4 +116,31 @@ fn the_default_campaign_lands_within_its_floors_on_a_held_out_seed() {
     assert!(cep50 <= 30.0, "CEP50 {cep50} m");
     assert!(r90 <= 150.0, "R90 {r90} m");
     assert_ne!(ACCURACY_SEED, HELD_OUT_SEED);
+}
+
+#[test]
+fn the_onboard_models_come_from_the_gnc_section() {
+    let s = scenario(
+        "gnc:
+  density_model: {rho0_kg_m3: 6.0, scale_height_m: 20000}
+  planning_vehicle: {model: coefficients, cl: 0.6, cd: 0.45}
+  wind_prior: {model: none}
+",
+    );
+    let g = s.gnc();
+    assert_eq!((g.vehicle.cl, g.vehicle.cd), (0.6, 0.45));
+    assert_eq!(g.guidance.wind_prior, gnc::WindPrior::Constant);
+    match &g.density.model {
+        gnc::DensityModel::Exponential(e) => {
+            assert_eq!((e.rho0_kg_m3, e.scale_height_m), (6.0, 20_000.0))
+        }
+        other => panic!("{other:?}"),
+    }
+    // The default: the nominal profile as the prior, the corrected eq. 2 on board.
+    let d = default_scenario();
+    assert!(matches!(
+        d.gnc().guidance.wind_prior,
+        gnc::WindPrior::Logistic { .. }
+    ));
+    assert_eq!(d.gnc().density, gnc::GncConfig::default().density);
 }

@@ -25,6 +25,46 @@ pub struct GncFile {
     pub sensors: SensorsFile,
     /// The a-priori wind profile the planner blends its estimate into.
     pub wind_prior: WindPriorFile,
+    /// The onboard density model the estimator and the planner evaluate.
+    pub density_model: DensityModelFile,
+    /// The planner's point-mass model of the vehicle.
+    pub planning_vehicle: PlanningVehicleFile,
+}
+
+/// `gnc.density_model:` the onboard exponential density profile `rho0 exp(-h / H)` (default:
+/// the corrected paper eq. 2, rho0 = 5.43 kg/m^3, H = 1000 / 0.0512 m; docs/physics.md
+/// correction 1). It is the flight computer's, never the run's atmosphere.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DensityModelFile {
+    /// Density at the reference sphere, kg/m^3.
+    pub rho0_kg_m3: Positive,
+    /// Scale height, m.
+    pub scale_height_m: Positive,
+}
+
+impl Default for DensityModelFile {
+    fn default() -> Self {
+        Self {
+            rho0_kg_m3: pos(5.43),
+            scale_height_m: pos(1000.0 / 0.0512),
+        }
+    }
+}
+
+/// `gnc.planning_vehicle:`, chosen by `model:`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "model", rename_all = "snake_case", deny_unknown_fields)]
+pub enum PlanningVehicleFile {
+    /// The nominal vehicle's trim at the nominal deployment altitude (default).
+    NominalTrim,
+    /// Given lift and drag coefficients on the nominal vehicle's mass and canopy area.
+    Coefficients {
+        /// Trim lift coefficient.
+        cl: Positive,
+        /// Trim drag coefficient.
+        cd: Positive,
+    },
 }
 
 impl Default for GncFile {
@@ -36,6 +76,8 @@ impl Default for GncFile {
             rate_hz: pos(10.0),
             sensors: SensorsFile::default(),
             wind_prior: WindPriorFile::Nominal,
+            density_model: DensityModelFile::default(),
+            planning_vehicle: PlanningVehicleFile::NominalTrim,
         }
     }
 }
@@ -105,8 +147,10 @@ impl Default for SensorsFile {
         Self {
             velocity_sigma_m_s: nonneg(d.velocity_sigma_m_s),
             airspeed_sigma_m_s: nonneg(d.airspeed_sigma_m_s),
-            flight_path_sigma_deg: nonneg(d.flight_path_sigma_rad.to_degrees()),
-            heading_sigma_deg: nonneg(d.heading_sigma_rad.to_degrees()),
+            // The literals of gnc::SensorConfig's defaults (0.5 and 1 degree): a round trip
+            // through radians would not give them back exactly.
+            flight_path_sigma_deg: nonneg(0.5),
+            heading_sigma_deg: nonneg(1.0),
             altimeter: AltimeterFile::default(),
             nav_fix: NavFixFile::default(),
             handover: HandoverFile::default(),

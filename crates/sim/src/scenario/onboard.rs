@@ -9,7 +9,7 @@ use parafoil_dyn::{Controls, SixDof, VehicleParams, trim};
 use titan_env::{Gravity, LogisticZonal, WindProfile};
 
 use super::Environment;
-use super::gnc_file::{GncFile, GncModeFile, WindPriorFile, assumed_sensors};
+use super::gnc_file::{GncFile, GncModeFile, PlanningVehicleFile, WindPriorFile, assumed_sensors};
 use crate::error::ScenarioError;
 
 /// The GNC configuration a scenario's runs start from (read-only: see the module docs).
@@ -42,7 +42,8 @@ impl Onboard {
     /// The onboard configuration of the nominal design: the `gnc:` section `file`, with the
     /// planner's point mass trimmed from the nominal `vehicle` at the nominal parafoil
     /// deployment altitude `deploy_altitude_m` (m), in the GNC's own density model and the
-    /// nominal gravity, and the wind prior from the nominal `environment` when asked.
+    /// nominal gravity (unless the file gives its coefficients), and the wind prior from the
+    /// nominal `environment` when asked.
     pub(super) fn from_nominal(
         file: &GncFile,
         vehicle: &VehicleParams,
@@ -85,6 +86,10 @@ impl Onboard {
             },
             WindPriorFile::None => gnc::WindPrior::Constant,
         };
+        config.density.model = gnc::DensityModel::Exponential(titan_env::Exponential {
+            rho0_kg_m3: file.density_model.rho0_kg_m3.get(),
+            scale_height_m: file.density_model.scale_height_m.get(),
+        });
         let model = SixDof::new(vehicle).map_err(|e| invalid("vehicle", e))?;
         let rho = config.density.model.density_kg_m3(deploy_altitude_m);
         let g = environment.gravity.gravity_m_s2(deploy_altitude_m);
@@ -96,6 +101,10 @@ impl Onboard {
         })?;
         config.vehicle =
             PointMassParams::from_trim(&model, &trimmed, config.vehicle.buoyancy_volume_m3);
+        if let PlanningVehicleFile::Coefficients { cl, cd } = file.planning_vehicle {
+            config.vehicle.cl = cl.get();
+            config.vehicle.cd = cd.get();
+        }
         config.validate().map_err(|e| gnc_error(&e))?;
         Ok(Self { config })
     }
