@@ -214,9 +214,9 @@ dispersions:
 integration:
   # One RK4 step per two GNC ticks, the second tick at the step's midpoint (at most two GNC
   # periods). Justified by `cargo run --release -p titan-sim --example step_check`: halving it
-  # moves the landing point of 20 sampled runs by at most 5.4 m (over 80 runs: median 0.9 m,
-  # and 2 runs switch between landing patterns 11 and 40 m apart, the closed loop's bimodal
-  # decisions; 0.1 s against 0.05 s: median 0.2 m, largest 9.9 m). Stable with margin: the
+  # moves the landing point of 20 sampled runs by a median of 1.1 m and at most 10.1 m (run 2,
+  # which lands 4.2 and 6.3 m from the target: the closed loop's decisions, the landing
+  # accuracy itself, not an integration error that grows). Stable with margin: the
   # fastest root of the linearised dynamics, -11.8 /s at the surface (`titan-sim trim --alt
   # 0`), gives |lambda dt| = 2.4 against RK4's limit of 2.79.
   step_s: 0.2
