@@ -20,8 +20,8 @@ fn assert_acceptance(misses: &[f64], label: &str) {
 
 #[test]
 #[ignore = "fails on the held-out seed: without a wind prior, run 1 declares the target \
-            unreachable at 2321 s and lands 214 m out; a GNC weakness for the onboard-knowledge \
-            issue, run with --ignored"]
+            unreachable at 2214 s (predicting a 2.2 km miss) and lands 184 m out; a GNC \
+            weakness (the interval replan's verdict without a prior), run with --ignored"]
 fn no_wind_prior_still_lands() {
     // The planner assumes the current estimate at every altitude: the first plans see the
     // 17.7 m/s of 40 km all the way down and may find the target out of reach; the replans
