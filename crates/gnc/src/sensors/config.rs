@@ -182,15 +182,16 @@ impl SensorConfig {
                 a.relative_sigma_high,
             ),
             ("sensors.altimeter.relative_sigma_low", a.relative_sigma_low),
-            ("sensors.altimeter.relative_bias", a.relative_bias),
         ] {
-            in_range(field, v, -0.5, 0.5, "must be in [-0.5, 0.5]")?;
+            in_range(field, v, 0.0, 0.5, "must be in [0, 0.5]")?;
         }
-        non_negative(
-            "sensors.altimeter.relative_sigma_high",
-            a.relative_sigma_high,
+        in_range(
+            "sensors.altimeter.relative_bias",
+            a.relative_bias,
+            -0.5,
+            0.5,
+            "must be in [-0.5, 0.5]",
         )?;
-        non_negative("sensors.altimeter.relative_sigma_low", a.relative_sigma_low)?;
         non_negative("sensors.altimeter.switch_altitude_m", a.switch_altitude_m)?;
         let f = &self.nav_fix;
         in_range(

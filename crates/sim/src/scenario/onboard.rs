@@ -8,21 +8,14 @@ use parafoil_dyn::point_mass::PointMassParams;
 use parafoil_dyn::{Controls, SixDof, VehicleParams, trim};
 use titan_env::{Gravity, LogisticZonal, WindProfile};
 
-use super::Environment;
 use super::gnc_file::{GncFile, GncModeFile, PlanningVehicleFile, WindPriorFile, assumed_sensors};
+use super::{Environment, invalid};
 use crate::error::ScenarioError;
 
 /// The GNC configuration a scenario's runs start from (read-only: see the module docs).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Onboard {
     config: gnc::GncConfig,
-}
-
-fn invalid(field: &str, e: impl std::fmt::Display) -> ScenarioError {
-    ScenarioError::Invalid {
-        field: field.to_owned(),
-        message: e.to_string(),
-    }
 }
 
 /// Maps a GNC validation error to the scenario field it names.
