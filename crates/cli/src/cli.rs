@@ -31,7 +31,9 @@ pub enum Command {
     Run(RunArgs),
     /// Monte Carlo campaign: landing dispersion of many dispersed descents, in parallel.
     Mc(McArgs),
-    /// Combine campaign slices (`mc --runs-range`) into one campaign.
+    /// Trade study: a Monte Carlo campaign at every point of a grid of scenario values.
+    Sweep(SweepArgs),
+    /// Combine campaign slices (`mc --runs-range`) or sweep slices (`sweep --points-range`).
     Merge(MergeArgs),
     /// Replay one run of a campaign bit-identically.
     Rerun(RerunArgs),
@@ -182,10 +184,51 @@ pub struct McArgs {
     pub quiet: bool,
 }
 
+/// A point range `A..B` of a sweep grid (A included, B excluded).
+fn parse_point_range(s: &str) -> Result<std::ops::Range<usize>, String> {
+    let r = parse_range(s)?;
+    Ok(usize::try_from(r.start).map_err(|e| e.to_string())?
+        ..usize::try_from(r.end).map_err(|e| e.to_string())?)
+}
+
+/// `titan-sim sweep`
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Scenario file (YAML); the embedded default when omitted.
+    pub file: Option<PathBuf>,
+    /// A swept parameter: `PATH=START:STOP:STEP` (STOP included) or `PATH=v1,v2,...`, PATH a
+    /// dotted scenario path such as `mission.drogue.parafoil_deploy_altitude_m`. Repeat for a
+    /// grid (the product; the first parameter varies slowest).
+    #[arg(long = "param", value_name = "PATH=VALUES", required = true)]
+    pub params: Vec<String>,
+    /// Runs per grid point.
+    #[arg(long, default_value_t = 200)]
+    pub runs: u64,
+    /// Sweep seed (point p flies with a campaign seed derived from it and p).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Fly only the points A..B of the grid (for batch jobs; combine with `merge`).
+    #[arg(long, value_parser = parse_point_range, value_name = "A..B")]
+    pub points_range: Option<std::ops::Range<usize>>,
+    /// Output folder (default `titan-sweep-<seed>`).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Also fly each run's unguided parachute descent (delivery-error reduction per point).
+    #[arg(long)]
+    pub baseline: bool,
+    /// Worker threads (default: one per core).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
 /// `titan-sim merge`
 #[derive(Debug, Args)]
 pub struct MergeArgs {
-    /// Campaign folders written by `mc --runs-range` with the same scenario and seed.
+    /// Campaign folders written by `mc --runs-range` with the same scenario and seed, or sweep
+    /// folders written by `sweep --points-range` of the same sweep.
     #[arg(required = true)]
     pub dirs: Vec<PathBuf>,
     /// Output folder.

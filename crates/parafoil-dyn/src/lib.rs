@@ -23,7 +23,8 @@
 //! * [`symmetric`] and [`spd6`]: the vehicle's mirror symmetry about its x-z plane, which the
 //!   hot path exploits (two-term cross products, 4-entry tensors, the mass matrix factored as two
 //!   3x3 blocks).
-//! * [`point_mass`] and [`drogue`]: reduced models for planning and the drogue stage.
+//! * [`point_mass`] and [`drogue`]: reduced models for planning and the drogue stage;
+//!   [`glider`]: the point mass as a plant with the 6-DOF's controls, for cheap campaigns.
 //!
 //! Performance-relevant facts for the integrator: one RK4 step costs four derivative
 //! evaluations and one environment sample per stage; the mass matrix is factored once per step.
@@ -88,4 +89,5 @@ pub use trim::{Trim, trim};
 pub use vehicle::Vehicle;
 
 pub mod drogue;
+pub mod glider;
 pub mod point_mass;

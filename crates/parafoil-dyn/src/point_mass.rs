@@ -52,6 +52,7 @@ use nalgebra::Vector3;
 use thiserror::Error;
 use titan_env::EnvSample;
 use titan_env::constants::{GM_M3_S2, MEAN_RADIUS_M};
+use titan_env::fastmath::sin_cos;
 
 /// A point-mass parameter or argument out of its physical range.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -461,15 +462,41 @@ pub fn derivative(
     bank_rad: f64,
     env: &EnvSample,
 ) -> PointMassDerivative {
-    let frame = state.local_frame();
+    sampled_derivative(params, state, bank_rad, |_, _| *env)
+}
+
+/// [`derivative`] in the environment `env(position_ned, air_velocity_ned)` sampled at the
+/// state's own position (m) and air velocity (m/s), both target NED: each sine and cosine of
+/// the state's angles is computed once for the sample and the derivative, by
+/// [`titan_env::fastmath`] (within 2 ulp of libm), since the plant of a screening campaign
+/// evaluates it four times per GNC period.
+#[inline]
+pub fn sampled_derivative<F>(
+    params: &PointMassParams,
+    state: &PointMassState,
+    bank_rad: f64,
+    env: F,
+) -> PointMassDerivative
+where
+    F: FnOnce(&Vector3<f64>, &Vector3<f64>) -> EnvSample,
+{
+    let (sl, cl) = sin_cos(state.latitude_rad);
+    let (so, co) = sin_cos(state.longitude_rad);
+    let frame = LocalFrame {
+        north: Vector3::new(cl, -sl * so, sl * co),
+        east: Vector3::new(0.0, co, so),
+        down: Vector3::new(-sl, -cl * so, cl * co),
+    };
     let v = state.airspeed_m_s;
     let r = state.radius_m;
-    let (sg, cg) = state.flight_path_angle_rad.sin_cos();
-    let (sc, cc) = state.heading_rad.sin_cos();
+    let (sg, cg) = sin_cos(state.flight_path_angle_rad);
+    let (sc, cc) = sin_cos(state.heading_rad);
     let t = Vector3::new(cg * cc, cg * sc, -sg);
     let n_g = Vector3::new(-sg * cc, -sg * sc, -cg);
     let h = Vector3::new(-sc, cc, 0.0);
 
+    let position = Vector3::new(0.0, 0.0, MEAN_RADIUS_M) - frame.down * r;
+    let env = env(&position, &frame.to_ned(&(t * v)));
     let wind = frame.to_local(&env.wind_ned_m_s);
     let wind_rate = frame.to_local(&env.wind_rate_ned_m_s2);
     let g = frame.down.dot(&env.gravity_ned_m_s2);
@@ -477,13 +504,13 @@ pub fn derivative(
     let g_eff = params.effective_gravity_m_s2(rho, g);
 
     let v_g = t * v + wind;
-    let tan_lat = state.latitude_rad.tan();
+    let tan_lat = sl / cl;
     let omega = Vector3::new(v_g.y / r, -v_g.x / r, -v_g.y * tan_lat / r);
 
     let q_s = 0.5 * rho * v * v * params.area_m2;
     let lift_acc = q_s * params.cl / params.mass_kg;
     let drag_acc = q_s * params.cd / params.mass_kg;
-    let (sp, cp) = bank_rad.sin_cos();
+    let (sp, cp) = sin_cos(bank_rad);
 
     let v_dot = -drag_acc - g_eff * sg - wind_rate.dot(&t);
     let gamma_dot = (lift_acc * cp - g_eff * cg - v * omega.dot(&h) - wind_rate.dot(&n_g)) / v;
@@ -495,7 +522,7 @@ pub fn derivative(
         heading_rate_rad_s: chi_dot,
         radius_rate_m_s: -v_g.z,
         latitude_rate_rad_s: v_g.x / r,
-        longitude_rate_rad_s: v_g.y / (r * state.latitude_rad.cos()),
+        longitude_rate_rad_s: v_g.y / (r * cl),
     }
 }
 

@@ -21,7 +21,7 @@ use crate::commands::run::{finish_recorders, open_recorders};
 use crate::input::{BadInput, load_scenario};
 
 /// Makes `dir` (and checks it is writable) before any work, so a bad `--out` fails at once.
-fn prepare_out_dir(dir: &Path) -> Result<()> {
+pub(crate) fn prepare_out_dir(dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir).map_err(|e| BadInput(format!("--out {}: {e}", dir.display())))?;
     let probe = dir.join(".titan-sim-write-test");
     std::fs::write(&probe, b"")
@@ -30,14 +30,14 @@ fn prepare_out_dir(dir: &Path) -> Result<()> {
     Ok(())
 }
 
-fn progress_bar(runs: u64, quiet: bool) -> ProgressBar {
+pub(crate) fn progress_bar(runs: u64, quiet: bool) -> ProgressBar {
     if quiet || !std::io::stderr().is_terminal() {
         return ProgressBar::with_draw_target(Some(runs), ProgressDrawTarget::hidden());
     }
     let bar = ProgressBar::new(runs);
     bar.set_style(
         ProgressStyle::with_template(
-            "{bar:40.cyan/blue} {pos}/{len} runs  {per_sec}  elapsed {elapsed}  ETA {eta}",
+            "{bar:40.cyan/blue} {pos}/{len} runs  {per_sec}  elapsed {elapsed}  ETA {eta}  {msg}",
         )
         .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
@@ -46,7 +46,7 @@ fn progress_bar(runs: u64, quiet: bool) -> ProgressBar {
 }
 
 /// Writes every output of a campaign into `dir`.
-fn write_outputs(
+pub(crate) fn write_outputs(
     dir: &Path,
     scenario: &Scenario,
     info: &CampaignInfo,

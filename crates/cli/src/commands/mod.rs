@@ -5,6 +5,7 @@ mod inspect;
 mod mc;
 mod run;
 mod scenario;
+mod sweep;
 mod trim;
 mod validate;
 
@@ -21,6 +22,10 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Trim(args) => trim::run(&args),
         Command::Run(args) => run::run(&args),
         Command::Mc(args) => mc::run(&args),
+        Command::Sweep(args) => sweep::run(&args),
+        Command::Merge(args) if args.dirs[0].join("sweep.json").exists() => {
+            sweep::merge(&args.dirs, &args.out)
+        }
         Command::Merge(args) => mc::merge(&args),
         Command::Rerun(args) => mc::rerun(&args),
         Command::Inspect(args) => inspect::run(&args),

@@ -14,6 +14,8 @@ pub mod output;
 pub mod stats;
 pub mod summary;
 pub mod svg;
+pub mod sweep;
+pub mod sweep_table;
 
 pub use summary::{BaselineComparison, Outcome, StatusCounts, Summary, Timing, summarize, timing};
 

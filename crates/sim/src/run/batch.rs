@@ -12,6 +12,7 @@ use parafoil_dyn::{SixDof, VehicleBatch};
 
 use super::across::across_tick;
 use super::flight::{Flight, Started};
+use crate::scenario::file::VehicleModel;
 use crate::{RunResult, Scenario, ScenarioError};
 
 /// What a batch calls as each run ends: the run's position in the jobs and its outcome.
@@ -26,6 +27,16 @@ pub fn fly_batch(
     seed: u64,
     mut done: impl FnMut(usize, Result<RunResult, ScenarioError>),
 ) {
+    // The point mass has no lanes: its runs fly one by one.
+    if jobs
+        .first()
+        .is_some_and(|(_, s)| s.vehicle_model == VehicleModel::PointMass)
+    {
+        for (i, (run, scenario)) in jobs.iter().enumerate() {
+            done(i, crate::fly(scenario, seed, *run, &mut ()));
+        }
+        return;
+    }
     #[cfg(target_arch = "x86_64")]
     if std::is_x86_feature_detected!("avx2") {
         // SAFETY: the CPU has AVX2, checked just above.

@@ -21,6 +21,7 @@ use super::descent::{Air, crossing_fraction, descend, drifting_start};
 use super::rng::{Purpose, stream};
 use super::ticker::Ticker;
 use super::{EventKind, Observer, RunEvent, RunResult, RunStatus, Sample};
+use crate::scenario::file::VehicleModel;
 use crate::{Scenario, ScenarioError};
 
 pub(super) use super::ticker::command_of;
@@ -37,6 +38,9 @@ pub fn fly<O: Observer + ?Sized>(
     run: u64,
     observer: &mut O,
 ) -> Result<RunResult, ScenarioError> {
+    if scenario.vehicle_model == VehicleModel::PointMass {
+        return super::glide::fly_point_mass(scenario, seed, run, observer);
+    }
     let mut flight = match Flight::start(scenario, seed, run, observer)? {
         Started::Flying(flight) => flight,
         Started::Ended(result) => return Ok(result),
@@ -79,169 +83,221 @@ pub(super) struct Flight<'s, 'o, O: Observer + ?Sized> {
     deploy_altitude_m: f64,
 }
 
+/// A run at parafoil deployment, before its dynamics are chosen: the random streams and
+/// models set up, the drogue stage (if any) flown, the GNC and sensors built, the trimmed
+/// glide at the deployment point and the direction and airspeed the canopy opens with.
+pub(super) struct Deployment<'o, O: Observer + ?Sized> {
+    pub(super) model: SixDof,
+    pub(super) perturbation: WindPerturbation,
+    pub(super) turbulence_rng: ChaCha8Rng,
+    pub(super) ticker: Ticker<'o, O>,
+    /// Deployment time, s.
+    pub(super) t: f64,
+    /// Deployment point, m (NED).
+    pub(super) position_ned_m: Vector3<f64>,
+    /// Deployment altitude, m.
+    pub(super) altitude_m: f64,
+    /// The straight trimmed glide there.
+    pub(super) trim: parafoil_dyn::Trim,
+    /// Heading the canopy opens at, rad from north.
+    pub(super) heading_rad: f64,
+    /// Airspeed it opens with, m/s.
+    pub(super) airspeed_m_s: f64,
+    /// Wind at the deployment point, m/s (NED).
+    pub(super) wind_ned_m_s: Vector3<f64>,
+}
+
+/// Sets up run `run` of campaign `seed` to its parafoil deployment: random streams, the drogue
+/// stage if any, the trimmed glide at deployment and the GNC.
+pub(super) fn deploy<'o, O: Observer + ?Sized>(
+    scenario: &Scenario,
+    seed: u64,
+    run: u64,
+    observer: &'o mut O,
+) -> Result<Started<Deployment<'o, O>>, ScenarioError> {
+    let invalid = |field: &str, e: String| ScenarioError::Invalid {
+        field: field.to_owned(),
+        message: e,
+    };
+    let env = &scenario.environment;
+    let mission = &scenario.mission;
+    let model = SixDof::new(&scenario.vehicle).map_err(|e| invalid("vehicle", e.to_string()))?;
+
+    let mut profile_rng = stream(seed, run, Purpose::WindLargeScale);
+    let mut turbulence_rng = stream(seed, run, Purpose::Turbulence);
+    let mut perturbation = WindPerturbation::new(&scenario.perturbations, &mut profile_rng)
+        .map_err(|e| invalid("environment.wind.perturbations", e.to_string()))?;
+    let sensor_rngs: SensorRngs<ChaCha8Rng> = SensorRngs {
+        velocity: stream(seed, run, Purpose::VelocitySensor),
+        air_data: stream(seed, run, Purpose::AirDataSensor),
+        altimeter: stream(seed, run, Purpose::Altimeter),
+        nav_fix: stream(seed, run, Purpose::NavFix),
+    };
+    let p_start = mission.initial_position_ned_m;
+    let alt_start = mission.initial_altitude_m;
+    // The turbulence clock starts with the run.
+    perturbation.advance(
+        0.0,
+        mission.initial_airspeed_m_s,
+        alt_start,
+        &mut turbulence_rng,
+    );
+    let mut events = Vec::new();
+
+    // Optional drogue stage: an unguided drag-area point mass down to parafoil deployment.
+    let (p0, drogue_velocity, t_deploy) = match &mission.drogue {
+        None => (p_start, None, 0.0),
+        Some(stage) => {
+            let mass = scenario.vehicle.canopy.mass_kg + scenario.vehicle.payload.mass_kg;
+            let params =
+                DrogueParams::from_mass_per_drag_area(mass, stage.mass_per_drag_area_kg_m2)
+                    .map_err(|e| invalid("mission.drogue", e.to_string()))?;
+            let start = drifting_start(env, &perturbation, &params, p_start);
+            events.push(RunEvent {
+                time_s: 0.0,
+                kind: EventKind::Drogue,
+                detail: format!(
+                    "drogue descent from {alt_start:.0} m, {:.0} m N, {:.0} m E of the target",
+                    p_start.x, p_start.y
+                ),
+            });
+            let mut air = Air {
+                env,
+                perturbation: &mut perturbation,
+                turbulence_rng: &mut turbulence_rng,
+            };
+            match descend(
+                &mut air,
+                &params,
+                start,
+                0.0,
+                stage.parafoil_deploy_altitude_m,
+                mission.max_flight_time_s,
+            ) {
+                Some((s, t)) => (s.position_ned_m, Some(s.velocity_ned_m_s), t),
+                None => {
+                    return Ok(Started::Ended(stage_failure(
+                        scenario,
+                        "the drogue did not reach the parafoil deployment altitude in time",
+                        events,
+                    )));
+                }
+            }
+        }
+    };
+    let alt0 = frame::altitude_m(&p0);
+    let rho0 = env.density_scale * env.atmosphere.density_kg_m3(alt0);
+    let g0 = env.gravity.gravity_m_s2(alt0);
+    let trim0 = trim(&model, rho0, g0, &Controls::NEUTRAL)
+        .map_err(|e| invalid("vehicle", format!("no trimmed glide at deployment: {e}")))?;
+    // The GNC knows the nominal design only; the run's hardware measures its truth.
+    let gnc = Gnc::new(scenario.gnc().clone()).map_err(|e| invalid("gnc", e.to_string()))?;
+    let sensors = Sensors::new(scenario.sensors.clone()).map_err(|e| match &e {
+        gnc::GncError::InvalidConfig { field, .. } => {
+            invalid(&format!("gnc.{field}"), format!("dispersed hardware: {e}"))
+        }
+        _ => invalid("gnc.sensors", e.to_string()),
+    })?;
+
+    // Deployment: the canopy opens in its trimmed glide attitude, at the initial heading (or,
+    // after a drogue, pointing at the target) and at the initial airspeed (or the drogue's
+    // airspeed), carried by the local wind. The mismatch with the trimmed airspeed is the
+    // deployment transient; the inflation itself is not modelled.
+    let wind0 = env
+        .sampler(Some(&perturbation))
+        .sample(t_deploy, &p0, &Vector3::zeros())
+        .wind_ned_m_s;
+    let (heading0, airspeed0) = match drogue_velocity {
+        None => (mission.initial_heading_rad, mission.initial_airspeed_m_s),
+        Some(v) => ((-p0.y).atan2(-p0.x), (v - wind0).norm()),
+    };
+    events.push(RunEvent {
+        time_s: t_deploy,
+        kind: EventKind::Deploy,
+        detail: format!(
+            "parafoil deployed at {:.0} m, {:.0} m N, {:.0} m E of the target",
+            alt0, p0.x, p0.y
+        ),
+    });
+    for e in &events {
+        observer.event(e);
+    }
+    let ticker = Ticker {
+        gnc,
+        sensors,
+        sensor_rngs,
+        last_truth: None,
+        observer,
+        events,
+        actuator_limit: scenario.vehicle.actuator.max_deflection,
+        ticks: 0,
+        sum_abs_da: 0.0,
+        travel_da: 0.0,
+        saturated_ticks: 0,
+        last_cmd: Controls::NEUTRAL,
+        unreachable: None,
+    };
+    Ok(Started::Flying(Deployment {
+        model,
+        perturbation,
+        turbulence_rng,
+        ticker,
+        t: t_deploy,
+        position_ned_m: p0,
+        altitude_m: alt0,
+        trim: trim0,
+        heading_rad: heading0,
+        airspeed_m_s: airspeed0,
+        wind_ned_m_s: wind0,
+    }))
+}
+
 impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
-    /// Sets up run `run` of campaign `seed`: random streams, the drogue stage if any, the
-    /// trimmed deployment state and the GNC.
+    /// Sets up run `run` of campaign `seed` ([`deploy`]) with the canopy open in its trimmed
+    /// glide attitude.
     pub(super) fn start(
         scenario: &'s Scenario,
         seed: u64,
         run: u64,
         observer: &'o mut O,
     ) -> Result<Started<Self>, ScenarioError> {
-        let invalid = |field: &str, e: String| ScenarioError::Invalid {
-            field: field.to_owned(),
-            message: e,
+        let d = match deploy(scenario, seed, run, observer)? {
+            Started::Flying(d) => d,
+            Started::Ended(result) => return Ok(Started::Ended(result)),
         };
-        let env = &scenario.environment;
-        let mission = &scenario.mission;
-        let model =
-            SixDof::new(&scenario.vehicle).map_err(|e| invalid("vehicle", e.to_string()))?;
-
-        let mut profile_rng = stream(seed, run, Purpose::WindLargeScale);
-        let mut turbulence_rng = stream(seed, run, Purpose::Turbulence);
-        let mut perturbation = WindPerturbation::new(&scenario.perturbations, &mut profile_rng)
-            .map_err(|e| invalid("environment.wind.perturbations", e.to_string()))?;
-        let sensor_rngs: SensorRngs<ChaCha8Rng> = SensorRngs {
-            velocity: stream(seed, run, Purpose::VelocitySensor),
-            air_data: stream(seed, run, Purpose::AirDataSensor),
-            altimeter: stream(seed, run, Purpose::Altimeter),
-            nav_fix: stream(seed, run, Purpose::NavFix),
-        };
-        let p_start = mission.initial_position_ned_m;
-        let alt_start = mission.initial_altitude_m;
-        // The turbulence clock starts with the run.
-        perturbation.advance(
-            0.0,
-            mission.initial_airspeed_m_s,
-            alt_start,
-            &mut turbulence_rng,
-        );
-        let mut events = Vec::new();
-
-        // Optional drogue stage: an unguided drag-area point mass down to parafoil deployment.
-        let (p0, drogue_velocity, t_deploy) = match &mission.drogue {
-            None => (p_start, None, 0.0),
-            Some(stage) => {
-                let mass = scenario.vehicle.canopy.mass_kg + scenario.vehicle.payload.mass_kg;
-                let params =
-                    DrogueParams::from_mass_per_drag_area(mass, stage.mass_per_drag_area_kg_m2)
-                        .map_err(|e| invalid("mission.drogue", e.to_string()))?;
-                let start = drifting_start(env, &perturbation, &params, p_start);
-                events.push(RunEvent {
-                    time_s: 0.0,
-                    kind: EventKind::Drogue,
-                    detail: format!(
-                        "drogue descent from {alt_start:.0} m, {:.0} m N, {:.0} m E of the target",
-                        p_start.x, p_start.y
-                    ),
-                });
-                let mut air = Air {
-                    env,
-                    perturbation: &mut perturbation,
-                    turbulence_rng: &mut turbulence_rng,
-                };
-                match descend(
-                    &mut air,
-                    &params,
-                    start,
-                    0.0,
-                    stage.parafoil_deploy_altitude_m,
-                    mission.max_flight_time_s,
-                ) {
-                    Some((s, t)) => (s.position_ned_m, Some(s.velocity_ned_m_s), t),
-                    None => {
-                        return Ok(Started::Ended(stage_failure(
-                            scenario,
-                            "the drogue did not reach the parafoil deployment altitude in time",
-                            events,
-                        )));
-                    }
-                }
-            }
-        };
-        let alt0 = frame::altitude_m(&p0);
-        let rho0 = env.density_scale * env.atmosphere.density_kg_m3(alt0);
-        let g0 = env.gravity.gravity_m_s2(alt0);
-        let trim0 = trim(&model, rho0, g0, &Controls::NEUTRAL)
-            .map_err(|e| invalid("vehicle", format!("no trimmed glide at deployment: {e}")))?;
-        // The GNC knows the nominal design only; the run's hardware measures its truth.
-        let gnc = Gnc::new(scenario.gnc().clone()).map_err(|e| invalid("gnc", e.to_string()))?;
-        let sensors = Sensors::new(scenario.sensors.clone()).map_err(|e| match &e {
-            gnc::GncError::InvalidConfig { field, .. } => {
-                invalid(&format!("gnc.{field}"), format!("dispersed hardware: {e}"))
-            }
-            _ => invalid("gnc.sensors", e.to_string()),
-        })?;
-
-        // Deployment: the canopy opens in its trimmed glide attitude, at the initial heading (or,
-        // after a drogue, pointing at the target) and at the initial airspeed (or the drogue's
-        // airspeed), carried by the local wind. The mismatch with the trimmed airspeed is the
-        // deployment transient; the inflation itself is not modelled.
-        let wind0 = env
-            .sampler(Some(&perturbation))
-            .sample(t_deploy, &p0, &Vector3::zeros())
-            .wind_ned_m_s;
-        let (heading0, airspeed0) = match drogue_velocity {
-            None => (mission.initial_heading_rad, mission.initial_airspeed_m_s),
-            Some(v) => ((-p0.y).atan2(-p0.x), (v - wind0).norm()),
-        };
+        let trim0 = &d.trim;
         let (roll, pitch, _) = trim0.state.attitude.euler_angles();
-        let attitude = UnitQuaternion::from_euler_angles(roll, pitch, heading0);
-        let air_body = trim0.state.velocity_body_m_s * (airspeed0 / trim0.airspeed_m_s);
+        let attitude = UnitQuaternion::from_euler_angles(roll, pitch, d.heading_rad);
+        let air_body = trim0.state.velocity_body_m_s * (d.airspeed_m_s / trim0.airspeed_m_s);
         let state = SixDofState {
-            position_ned_m: p0,
-            velocity_body_m_s: air_body + attitude.inverse() * wind0,
+            position_ned_m: d.position_ned_m,
+            velocity_body_m_s: air_body + attitude.inverse() * d.wind_ned_m_s,
             attitude,
             rates_body_rad_s: Vector3::zeros(),
             deflection: Controls::NEUTRAL,
         };
 
-        let period = gnc.period_s();
+        let period = d.ticker.gnc.period_s();
         let plan = StepPlan::new(period, scenario.integration.step_s);
         let h = plan.step_s;
         // The actuator lag is advanced over one GNC period or one sub-step.
-        let model = model.with_step_s(if plan.across_tick { period } else { h });
-
-        events.push(RunEvent {
-            time_s: t_deploy,
-            kind: EventKind::Deploy,
-            detail: format!(
-                "parafoil deployed at {:.0} m, {:.0} m N, {:.0} m E of the target",
-                alt0, p0.x, p0.y
-            ),
-        });
-        for e in &events {
-            observer.event(e);
-        }
-        let ticker = Ticker {
-            gnc,
-            sensors,
-            sensor_rngs,
-            last_truth: None,
-            observer,
-            events,
-            actuator_limit: scenario.vehicle.actuator.max_deflection,
-            ticks: 0,
-            sum_abs_da: 0.0,
-            travel_da: 0.0,
-            saturated_ticks: 0,
-            last_cmd: Controls::NEUTRAL,
-            unreachable: None,
-        };
+        let model = d
+            .model
+            .with_step_s(if plan.across_tick { period } else { h });
         Ok(Started::Flying(Self {
             scenario,
             model,
-            perturbation,
-            turbulence_rng,
-            ticker,
+            perturbation: d.perturbation,
+            turbulence_rng: d.turbulence_rng,
+            ticker: d.ticker,
             state,
-            t: t_deploy,
+            t: d.t,
             plan,
             // A step across a tick draws the turbulence to its midpoint first, then to its end
             // from the midpoint's airspeed.
             h_draw: if plan.across_tick { period } else { h },
-            deploy_ned_m: p0,
-            deploy_altitude_m: alt0,
+            deploy_ned_m: d.position_ned_m,
+            deploy_altitude_m: d.altitude_m,
         }))
     }
 
@@ -447,41 +503,15 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
         p: Vector3<f64>,
         v: Vector3<f64>,
     ) -> RunResult {
-        let ticker = &mut self.ticker;
-        let tel = ticker.gnc.telemetry();
-        let (wind_true, density_true) = ticker
-            .last_truth
-            .map_or((Vector3::repeat(f64::NAN), f64::NAN), |t| {
-                (t.wind_ned(), t.density_kg_m3)
-            });
-        let wind_err = tel.wind_est_ned_m_s - wind_true;
-        let n = ticker.ticks.max(1) as f64;
-        let mut events = std::mem::take(&mut ticker.events);
-        events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
-        RunResult {
+        self.ticker.result(
             status,
             reason,
-            landing_north_m: p.x,
-            landing_east_m: p.y,
-            miss_m: p.x.hypot(p.y),
-            flight_time_s: t_end,
-            touchdown_vertical_m_s: -frame::climb_rate_m_s(&p, &v),
-            touchdown_horizontal_m_s: {
-                let down = frame::local_down_ned(&p);
-                (v - down * down.dot(&v)).norm()
-            },
-            deploy_north_m: self.deploy_ned_m.x,
-            deploy_east_m: self.deploy_ned_m.y,
-            deploy_altitude_m: self.deploy_altitude_m,
-            mean_abs_delta_a: ticker.sum_abs_da / n,
-            delta_a_travel: ticker.travel_da,
-            delta_a_saturated_fraction: ticker.saturated_ticks as f64 / n,
-            final_wind_error_m_s: wind_err.x.hypot(wind_err.y),
-            final_density_error: tel.density_est_kg_m3 / density_true - 1.0,
-            gnc_unreachable: ticker.unreachable.is_some(),
-            gnc_predicted_miss_m: ticker.unreachable.unwrap_or(f64::NAN),
-            events,
-        }
+            t_end,
+            p,
+            v,
+            self.deploy_ned_m,
+            self.deploy_altitude_m,
+        )
     }
 }
 
@@ -532,7 +562,7 @@ impl StepPlan {
 /// The value at `t` needs only samples up to `t`, so the airspeed is known before the draw.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn extend_and_expand(
+pub(super) fn extend_and_expand(
     env: &titan_env::Environment,
     perturbation: &mut WindPerturbation,
     turbulence_rng: &mut ChaCha8Rng,
@@ -559,7 +589,11 @@ fn extend_and_expand(
 }
 
 /// The result of a run whose drogue stage never reached parafoil deployment.
-fn stage_failure(scenario: &Scenario, reason: &str, mut events: Vec<RunEvent>) -> RunResult {
+pub(super) fn stage_failure(
+    scenario: &Scenario,
+    reason: &str,
+    mut events: Vec<RunEvent>,
+) -> RunResult {
     let t_end = scenario.mission.max_flight_time_s;
     events.push(RunEvent {
         time_s: t_end,

@@ -10,6 +10,7 @@ mod across;
 pub mod batch;
 pub mod descent;
 pub mod flight;
+mod glide;
 pub mod rng;
 mod ticker;
 

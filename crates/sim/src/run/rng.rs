@@ -50,6 +50,12 @@ pub fn stream(seed: u64, run: u64, purpose: Purpose) -> ChaCha8Rng {
     rng
 }
 
+/// The campaign seed of point `point` of a sweep of seed `seed`
+/// ([`crate::campaign::sweep`]): a point's runs are keyed by (seed, point, run).
+pub fn point_seed(seed: u64, point: u64) -> u64 {
+    splitmix64(splitmix64(seed) ^ splitmix64(point ^ 0x5057_4545_5000_0000))
+}
+
 /// A stream for a named quantity (e.g. a dispersed scenario parameter): its key mixes the
 /// name's FNV-1a hash into the seed, so every name has a stream of its own.
 pub fn named_stream(seed: u64, run: u64, name: &str) -> ChaCha8Rng {

@@ -3,11 +3,13 @@
 //! only their measurements go to the GNC.
 
 use gnc::{Gnc, GncEventKind, GncOutput, SensorRngs, Sensors, TruthSample};
-use parafoil_dyn::{Controls, SixDof, SixDofState};
+use nalgebra::Vector3;
+use parafoil_dyn::{AeroOutput, Controls, SixDof, SixDofState};
 use rand_chacha::ChaCha8Rng;
 use titan_env::EnvSample;
+use titan_env::frame;
 
-use super::{EventKind, Observer, RunEvent, Sample, phase_name};
+use super::{EventKind, Observer, RunEvent, RunResult, RunStatus, Sample, phase_name};
 
 /// Appends the events the GNC raised during its last tick, and keeps `unreachable` (the
 /// predicted miss while the GNC judges the target out of reach) up to date.
@@ -82,6 +84,7 @@ pub(super) struct Ticker<'o, O: Observer + ?Sized> {
 
 impl<O: Observer + ?Sized> Ticker<'_, O> {
     /// One GNC tick at `t` (s) on the truth `state` with the environment `here` there.
+    #[inline]
     pub(super) fn tick(
         &mut self,
         t: f64,
@@ -90,9 +93,25 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
         model: &SixDof,
     ) -> GncOutput {
         let v_ned = state.velocity_ned_m_s();
+        self.tick_with(t, state.position_ned_m, v_ned, here, || {
+            (*state, model.aero(state, here))
+        })
+    }
+
+    /// [`Ticker::tick`] on the truth at `position_ned_m` (m, NED) moving at `v_ned` (m/s,
+    /// NED), with the state and aerodynamic breakdown for the observer from `sample` (called
+    /// only when the observer wants samples).
+    pub(super) fn tick_with(
+        &mut self,
+        t: f64,
+        position_ned_m: Vector3<f64>,
+        v_ned: Vector3<f64>,
+        here: &EnvSample,
+        sample: impl FnOnce() -> (SixDofState, AeroOutput),
+    ) -> GncOutput {
         let truth = TruthSample::from_air_velocity(
             t,
-            state.position_ned_m,
+            position_ned_m,
             v_ned,
             v_ned - here.wind_ned_m_s,
             here.density_kg_m3,
@@ -109,11 +128,11 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
         }
         self.last_cmd = command;
         if self.observer.wants_samples() {
-            let aero = model.aero(state, here);
+            let (state, aero) = sample();
             self.observer.sample(&Sample {
                 time_s: t,
                 altitude_m: truth.altitude_m,
-                state,
+                state: &state,
                 env: here,
                 aero: &aero,
                 command,
@@ -127,6 +146,56 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
             self.observer.event(e);
         }
         out
+    }
+
+    /// The run's row: `status` (with `reason`) at `t_end` (s), final position `p` (m, NED) and
+    /// ground velocity `v` (m/s, NED), deployed at `deploy_ned_m` (m, NED) and
+    /// `deploy_altitude_m` (m); takes the recorded events.
+    #[allow(clippy::too_many_arguments)]
+    pub(super) fn result(
+        &mut self,
+        status: RunStatus,
+        reason: Option<String>,
+        t_end: f64,
+        p: Vector3<f64>,
+        v: Vector3<f64>,
+        deploy_ned_m: Vector3<f64>,
+        deploy_altitude_m: f64,
+    ) -> RunResult {
+        let tel = self.gnc.telemetry();
+        let (wind_true, density_true) = self
+            .last_truth
+            .map_or((Vector3::repeat(f64::NAN), f64::NAN), |t| {
+                (t.wind_ned(), t.density_kg_m3)
+            });
+        let wind_err = tel.wind_est_ned_m_s - wind_true;
+        let n = self.ticks.max(1) as f64;
+        let mut events = std::mem::take(&mut self.events);
+        events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
+        RunResult {
+            status,
+            reason,
+            landing_north_m: p.x,
+            landing_east_m: p.y,
+            miss_m: p.x.hypot(p.y),
+            flight_time_s: t_end,
+            touchdown_vertical_m_s: -frame::climb_rate_m_s(&p, &v),
+            touchdown_horizontal_m_s: {
+                let down = frame::local_down_ned(&p);
+                (v - down * down.dot(&v)).norm()
+            },
+            deploy_north_m: deploy_ned_m.x,
+            deploy_east_m: deploy_ned_m.y,
+            deploy_altitude_m,
+            mean_abs_delta_a: self.sum_abs_da / n,
+            delta_a_travel: self.travel_da,
+            delta_a_saturated_fraction: self.saturated_ticks as f64 / n,
+            final_wind_error_m_s: wind_err.x.hypot(wind_err.y),
+            final_density_error: tel.density_est_kg_m3 / density_true - 1.0,
+            gnc_unreachable: self.unreachable.is_some(),
+            gnc_predicted_miss_m: self.unreachable.unwrap_or(f64::NAN),
+            events,
+        }
     }
 
     /// Records a run event and shows it to the observer.

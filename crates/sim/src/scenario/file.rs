@@ -16,7 +16,9 @@ pub use super::gnc_file::{
 };
 use super::raw;
 use super::units::{Finite, NonNegative, Positive, fin, nonneg, pos};
-pub use super::vehicle_file::{ActuatorFile, AeroFile, CanopyFile, PayloadFile, VehicleFile};
+pub use super::vehicle_file::{
+    ActuatorFile, AeroFile, CanopyFile, PayloadFile, VehicleFile, VehicleModel,
+};
 
 /// A whole scenario file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

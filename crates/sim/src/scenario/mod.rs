@@ -70,6 +70,12 @@ pub struct Scenario {
     pub environment: Environment,
     /// The parafoil-payload vehicle (SI, radians).
     pub vehicle: VehicleParams,
+    /// Which dynamics fly it (`vehicle.model`).
+    pub vehicle_model: file::VehicleModel,
+    /// With `vehicle.model: point_mass`: the nominal vehicle's point mass at the nominal
+    /// deployment altitude, which each run rescales to its own straight trim
+    /// ([`parafoil_dyn::glider::PointMassVehicle::rescaled`]).
+    pub point_mass: Option<parafoil_dyn::glider::PointMassVehicle>,
     /// Seeded wind perturbations drawn by each run.
     pub perturbations: PerturbationConfig,
     /// The sensor hardware this run flies, SI and radians: the `gnc.sensors` design with the
@@ -421,17 +427,53 @@ pub fn resolve(mut file: ScenarioFile, base_dir: Option<&Path>) -> Result<Scenar
             ),
         ));
     }
+    let vehicle_model = file.vehicle.model;
+    let point_mass = match vehicle_model {
+        file::VehicleModel::Rigid6Dof => None,
+        file::VehicleModel::PointMass => Some(nominal_point_mass(
+            &vehicle,
+            &environment,
+            deploy_altitude_m,
+        )?),
+    };
     Ok(Scenario {
         file,
         dispersed: false,
         environment,
         vehicle,
+        vehicle_model,
+        point_mass,
         perturbations,
         sensors,
         gnc,
         dispersions,
         mission,
         integration,
+    })
+}
+
+/// The nominal vehicle's point mass at the deployment altitude `deploy_altitude_m` (m).
+fn nominal_point_mass(
+    vehicle: &VehicleParams,
+    environment: &Environment,
+    deploy_altitude_m: f64,
+) -> Result<parafoil_dyn::glider::PointMassVehicle, ScenarioError> {
+    use titan_env::{Atmosphere, Gravity};
+    let model = parafoil_dyn::SixDof::new(vehicle).map_err(|e| invalid("vehicle", e))?;
+    let rho = environment.density_scale * environment.atmosphere.density_kg_m3(deploy_altitude_m);
+    let g = environment.gravity.gravity_m_s2(deploy_altitude_m);
+    let p = &vehicle.payload;
+    parafoil_dyn::glider::PointMassVehicle::from_six_dof(
+        &model,
+        rho,
+        g,
+        p.length_m * p.width_m * p.height_m,
+    )
+    .map_err(|e| {
+        invalid(
+            "vehicle.model",
+            format!("no point-mass equivalent at the deployment altitude: {e}"),
+        )
     })
 }
 

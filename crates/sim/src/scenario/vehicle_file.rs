@@ -9,6 +9,8 @@ use super::units::{Finite, Fraction, NonNegative, Positive, fin, frac, nonneg, p
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct VehicleFile {
+    /// Which dynamics fly the vehicle: `rigid_6dof` (default) or `point_mass`.
+    pub model: VehicleModel,
     /// Canopy geometry and mass.
     pub canopy: CanopyFile,
     /// Payload box.
@@ -26,6 +28,7 @@ pub struct VehicleFile {
 impl Default for VehicleFile {
     fn default() -> Self {
         Self {
+            model: VehicleModel::Rigid6Dof,
             canopy: CanopyFile::default(),
             payload: PayloadFile::default(),
             aero: AeroFile::default(),
@@ -34,6 +37,18 @@ impl Default for VehicleFile {
             enclosed_air: true,
         }
     }
+}
+
+/// `vehicle.model:` which dynamics fly the vehicle (docs/physics.md section 24).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum VehicleModel {
+    /// The rigid 6-DOF parafoil-payload body with apparent mass (paper eq. 7).
+    #[serde(rename = "rigid_6dof")]
+    Rigid6Dof,
+    /// The 3-DOF point mass (paper eq. 13) with the 6-DOF's controls, derived from the same
+    /// vehicle ([`parafoil_dyn::glider`]): a screening model, many times cheaper.
+    #[serde(rename = "point_mass")]
+    PointMass,
 }
 
 /// `vehicle.canopy:` (paper Table 4).

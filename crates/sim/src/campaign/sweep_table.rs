@@ -1,0 +1,244 @@
+//! The outputs of a sweep: one row of metrics per grid point (`sweep.csv`) and the grid's
+//! definition (`sweep.json`), which `merge` checks before joining slices.
+
+use std::path::{Path, PathBuf};
+
+use serde::{Deserialize, Serialize};
+
+use super::output::{OutputError, write_runs_csv};
+use super::stats::percentile;
+use super::sweep::{PointRun, Sweep, value_text};
+use crate::RunStatus;
+use crate::record::RecordError;
+
+/// `sweep.json`: the grid a sweep folder belongs to and the slice of it that it holds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SweepInfo {
+    /// Scenario name.
+    pub scenario: String,
+    /// Sweep seed (point `p` flies with campaign seed `point_seed(seed, p)`).
+    pub seed: u64,
+    /// Runs per point.
+    pub runs: u64,
+    /// Whether the unguided baseline was flown.
+    pub baseline: bool,
+    /// The swept parameters: path and values, as given.
+    pub params: Vec<(String, Vec<serde_json::Value>)>,
+    /// Points of the whole grid.
+    pub total_points: usize,
+    /// First point of this slice.
+    pub point_start: usize,
+    /// One past the last point of this slice.
+    pub point_end: usize,
+    /// titan-sim version that wrote it.
+    pub version: String,
+}
+
+impl SweepInfo {
+    /// The record of `sweep`.
+    pub fn of(sweep: &Sweep, scenario: &str) -> Self {
+        let points = sweep.points();
+        Self {
+            scenario: scenario.to_owned(),
+            seed: sweep.seed(),
+            runs: sweep.runs(),
+            baseline: sweep.baseline(),
+            params: sweep
+                .params()
+                .iter()
+                .map(|p| (p.path.clone(), p.values.clone()))
+                .collect(),
+            total_points: sweep.total_points(),
+            point_start: points.first().map_or(0, |p| p.index),
+            point_end: points.last().map_or(0, |p| p.index + 1),
+            version: env!("CARGO_PKG_VERSION").to_owned(),
+        }
+    }
+}
+
+/// The metrics of one grid point (a row of `sweep.csv`). Lengths in m, speeds in m/s, times
+/// in s; NaN where no run touched down (or no baseline was flown).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PointMetrics {
+    /// Runs flown.
+    pub runs: usize,
+    /// Runs that touched down with the target reachable (status `landed`).
+    pub landed: usize,
+    /// Fraction of the runs that touched down with the GNC judging the target out of reach.
+    pub unreachable_fraction: f64,
+    /// Runs that diverged, timed out or could not start.
+    pub failed: usize,
+    /// Median miss of every touchdown, m.
+    pub cep50_m: f64,
+    /// 90th-percentile miss, m.
+    pub r90_m: f64,
+    /// 99th-percentile miss, m.
+    pub r99_m: f64,
+    /// Median miss of the reachable landings, m.
+    pub cep50_reachable_m: f64,
+    /// Full major axis of the 99% landing ellipse, m.
+    pub ellipse99_major_m: f64,
+    /// Full minor axis of the 99% landing ellipse, m.
+    pub ellipse99_minor_m: f64,
+    /// 99th percentile of the touchdown vertical speed, m/s.
+    pub p99_touchdown_vertical_m_s: f64,
+    /// 99th percentile of the touchdown horizontal ground speed, m/s.
+    pub p99_touchdown_horizontal_m_s: f64,
+    /// Mean time from deployment to touchdown of the runs that touched down, s.
+    pub mean_flight_time_s: f64,
+    /// With a baseline: median miss of the unguided descents, m.
+    pub unguided_cep50_m: f64,
+    /// With a baseline: full major axis of the unguided 99% ellipse, m.
+    pub unguided_ellipse99_major_m: f64,
+    /// With a baseline: unguided median miss minus guided median miss, m.
+    pub delivery_error_reduction_m: f64,
+}
+
+fn p99(mut v: Vec<f64>) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    percentile(&v, 99.0)
+}
+
+impl PointMetrics {
+    /// The metrics of a flown point.
+    pub fn of(point: &PointRun) -> Self {
+        let s = &point.campaign.summary;
+        let touched: Vec<_> = point
+            .campaign
+            .rows
+            .iter()
+            .map(|r| &r.result)
+            .filter(|r| matches!(r.status, RunStatus::Landed | RunStatus::Unreachable))
+            .collect();
+        let nan = f64::NAN;
+        let e99 = s.ellipse_99;
+        let b = s.baseline.as_ref();
+        Self {
+            runs: s.runs,
+            landed: s.status_counts.landed,
+            unreachable_fraction: s.unreachable_fraction,
+            failed: s.status_counts.diverged + s.status_counts.timeout + s.status_counts.error,
+            cep50_m: s.cep50_target_m.unwrap_or(nan),
+            r90_m: s.landing.as_ref().map_or(nan, |l| l.r90_m),
+            r99_m: s.p99_miss_m.unwrap_or(nan),
+            cep50_reachable_m: s.cep50_reachable_m.unwrap_or(nan),
+            ellipse99_major_m: e99.map_or(nan, |e| 2.0 * e.semi_major_m),
+            ellipse99_minor_m: e99.map_or(nan, |e| 2.0 * e.semi_minor_m),
+            p99_touchdown_vertical_m_s: p99(touched
+                .iter()
+                .map(|r| r.touchdown_vertical_m_s)
+                .collect()),
+            p99_touchdown_horizontal_m_s: p99(touched
+                .iter()
+                .map(|r| r.touchdown_horizontal_m_s)
+                .collect()),
+            mean_flight_time_s: if touched.is_empty() {
+                nan
+            } else {
+                touched.iter().map(|r| r.flight_time_s).sum::<f64>() / touched.len() as f64
+            },
+            unguided_cep50_m: b.map_or(nan, |b| b.unguided.cep50_target_m),
+            unguided_ellipse99_major_m: b
+                .map_or(nan, |b| 2.0 * b.unguided.ellipses[3].semi_major_m),
+            delivery_error_reduction_m: b.map_or(nan, |b| b.delivery_error_reduction_m),
+        }
+    }
+
+    /// The metric columns of `sweep.csv` (after the point, its parameters and its seed),
+    /// with their values as [`PointMetrics::fields`] writes them.
+    pub const COLUMNS: [&'static str; 16] = [
+        "runs",
+        "landed",
+        "unreachable_fraction",
+        "failed",
+        "cep50_m",
+        "r90_m",
+        "r99_m",
+        "cep50_reachable_m",
+        "ellipse99_major_m",
+        "ellipse99_minor_m",
+        "p99_touchdown_vertical_m_s",
+        "p99_touchdown_horizontal_m_s",
+        "mean_flight_time_s",
+        "unguided_cep50_m",
+        "unguided_ellipse99_major_m",
+        "delivery_error_reduction_m",
+    ];
+
+    /// The values in [`PointMetrics::COLUMNS`] order (NaN as an empty field).
+    pub fn values(&self) -> [f64; 16] {
+        [
+            self.runs as f64,
+            self.landed as f64,
+            self.unreachable_fraction,
+            self.failed as f64,
+            self.cep50_m,
+            self.r90_m,
+            self.r99_m,
+            self.cep50_reachable_m,
+            self.ellipse99_major_m,
+            self.ellipse99_minor_m,
+            self.p99_touchdown_vertical_m_s,
+            self.p99_touchdown_horizontal_m_s,
+            self.mean_flight_time_s,
+            self.unguided_cep50_m,
+            self.unguided_ellipse99_major_m,
+            self.delivery_error_reduction_m,
+        ]
+    }
+}
+
+/// The header of `sweep.csv` for parameters `paths`.
+pub fn sweep_columns(paths: &[String]) -> Vec<String> {
+    let mut c = vec!["point".to_owned()];
+    c.extend(paths.iter().cloned());
+    c.push("seed".to_owned());
+    c.extend(PointMetrics::COLUMNS.iter().map(|s| (*s).to_owned()));
+    c
+}
+
+/// The `sweep.csv` row of a flown point.
+pub fn sweep_fields(point: &PointRun) -> Vec<String> {
+    let mut f = vec![point.point.index.to_string()];
+    f.extend(point.point.values.iter().map(value_text));
+    f.push(point.point.seed.to_string());
+    f.extend(PointMetrics::of(point).values().iter().map(|v| {
+        if v.is_finite() {
+            // Shortest round-trip form: the file is a pure function of the inputs.
+            format!("{v}")
+        } else {
+            String::new()
+        }
+    }));
+    f
+}
+
+/// Writes `sweep.csv` atomically.
+pub fn write_sweep_csv(
+    path: &Path,
+    columns: &[String],
+    rows: impl Iterator<Item = Vec<String>>,
+) -> Result<(), RecordError> {
+    write_runs_csv(path, columns, rows)
+}
+
+/// The folder of point `index` inside a sweep folder `dir`.
+pub fn point_dir(dir: &Path, index: usize) -> PathBuf {
+    dir.join("points").join(format!("p{index:04}"))
+}
+
+/// Reads `sweep.json` of a sweep folder.
+pub fn read_sweep_info(dir: &Path) -> Result<SweepInfo, OutputError> {
+    let path = dir.join("sweep.json");
+    let text = std::fs::read_to_string(&path).map_err(|e| OutputError::Read {
+        path: path.clone(),
+        message: e.to_string(),
+    })?;
+    serde_json::from_str(&text).map_err(|e| OutputError::Read {
+        path,
+        message: e.to_string(),
+    })
+}

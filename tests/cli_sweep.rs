@@ -1,0 +1,151 @@
+//! End-to-end tests of `titan-sim sweep` (and `merge` of sweep slices) on a short (2.5 km)
+//! descent: the grid's outputs, a point's independence of the grid around it, and bad
+//! parameters refused before anything is written.
+
+use std::path::Path;
+
+use predicates::prelude::*;
+
+mod common;
+use common::{scenario, titan_sim};
+
+const SHORT: &str = "name: short
+mission:
+  initial: {north_m: -1500, east_m: -1000, altitude_m: 2500, airspeed_m_s: 9, heading_deg: 30}
+dispersions:
+  deploy_position: {model: disk, radius_m: 300}
+";
+
+fn sweep(dir: &Path, scen: &str, out: &str, extra: &[&str]) {
+    titan_sim()
+        .args([
+            "sweep", scen, "--quiet", "--seed", "5", "--runs", "3", "--out",
+        ])
+        .arg(dir.join(out))
+        .args(extra)
+        .assert()
+        .success();
+}
+
+fn read(dir: &Path, rel: &str) -> String {
+    std::fs::read_to_string(dir.join(rel)).unwrap_or_else(|e| panic!("{rel}: {e}"))
+}
+
+const GRID: [&str; 4] = [
+    "--param",
+    "vehicle.payload.mass_kg=180,220",
+    "--param",
+    "mission.initial.heading_deg=0:90:45",
+];
+
+#[test]
+fn a_grid_writes_one_row_and_one_campaign_per_point_independent_of_the_grid() {
+    let d = tempfile::tempdir().unwrap();
+    let s = scenario(d.path(), SHORT);
+    sweep(d.path(), &s, "all", &GRID);
+    let csv = read(d.path(), "all/sweep.csv");
+    let lines: Vec<&str> = csv.lines().collect();
+    assert_eq!(lines.len(), 7, "header + 2 x 3 points:\n{csv}");
+    assert!(
+        lines[0].starts_with(
+            "point,vehicle.payload.mass_kg,mission.initial.heading_deg,seed,runs,landed"
+        )
+    );
+    // First parameter slowest; the range includes its end.
+    assert!(lines[1].starts_with("0,180,0,"), "{}", lines[1]);
+    assert!(lines[3].starts_with("2,180,90,"), "{}", lines[3]);
+    assert!(lines[6].starts_with("5,220,90,"), "{}", lines[6]);
+    for p in 0..6 {
+        let runs = read(d.path(), &format!("all/points/p{p:04}/runs.csv"));
+        assert_eq!(runs.lines().count(), 4, "header + 3 runs");
+        let yaml = read(d.path(), &format!("all/points/p{p:04}/scenario.yaml"));
+        assert!(yaml.contains(if p < 3 {
+            "mass_kg: 180"
+        } else {
+            "mass_kg: 220"
+        }));
+    }
+    assert!(Path::new(&d.path().join("all/sweep.json")).exists());
+
+    // A slice of the grid flies its points exactly as the whole grid did.
+    sweep(
+        d.path(),
+        &s,
+        "part",
+        &[&GRID[..], &["--points-range", "4..6"]].concat(),
+    );
+    for p in [4, 5] {
+        let rel = |root: &str| format!("{root}/points/p{p:04}/runs.csv");
+        assert_eq!(
+            read(d.path(), &rel("all")),
+            read(d.path(), &rel("part")),
+            "point {p}"
+        );
+    }
+    sweep(
+        d.path(),
+        &s,
+        "head",
+        &[&GRID[..], &["--points-range", "0..4"]].concat(),
+    );
+    titan_sim()
+        .arg("merge")
+        .arg(d.path().join("part"))
+        .arg(d.path().join("head"))
+        .arg("--out")
+        .arg(d.path().join("merged"))
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("points 0..6"));
+    assert_eq!(csv, read(d.path(), "merged/sweep.csv"));
+
+    // Each point folder is an ordinary campaign: rerun replays its runs bit-identically.
+    titan_sim()
+        .arg("rerun")
+        .arg(d.path().join("all/points/p0004"))
+        .args(["--run", "2"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("identical to run 2"));
+}
+
+#[test]
+fn bad_parameters_exit_2_naming_them_and_write_nothing() {
+    let d = tempfile::tempdir().unwrap();
+    let s = scenario(d.path(), SHORT);
+    let cases: [(&str, &str); 5] = [
+        ("vehicle.payload.mass_kgg=1,2", "mass_kgg"),
+        ("vehicle.payload.mass_kg=-5,200", "vehicle.payload.mass_kg"),
+        (
+            "vehicle.payload.mass_kg=1:0:1",
+            "STOP must not be below START",
+        ),
+        ("vehicle.payload.mass_kg=0:1e9:1", "more than"),
+        ("vehicle.model=rigid_6dof,rubber_duck", "vehicle.model"),
+    ];
+    for (param, named) in cases {
+        let out = d.path().join("never");
+        titan_sim()
+            .args([
+                "sweep", &s, "--quiet", "--runs", "2", "--param", param, "--out",
+            ])
+            .arg(&out)
+            .assert()
+            .code(2)
+            .stderr(predicate::str::contains(named));
+        assert!(!out.exists(), "{param}: {out:?} was written");
+    }
+    titan_sim()
+        .args(["sweep", &s, "--quiet", "--runs", "2"])
+        .args([
+            "--param",
+            "vehicle.payload.mass_kg=200",
+            "--points-range",
+            "1..3",
+        ])
+        .arg("--out")
+        .arg(d.path().join("never"))
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--points-range"));
+}
