@@ -1,6 +1,6 @@
 //! The point-mass vehicle: the 3-DOF glider of [`crate::point_mass`] (paper eq. 13) flown as a
 //! plant with the same controls as the 6-DOF model, for cheap screening campaigns
-//! (docs/physics.md section 24).
+//! (docs/physics.md section 25).
 //!
 //! The controls reach the point mass through what a parafoil does with them:
 //! - the deflections follow the command through the vehicle's own actuator (lag, rate limit,
@@ -371,11 +371,15 @@ mod tests {
             assert!(rel.abs() < 0.05, "delta_a {da}: {rel:+.3}");
             assert!((pm.steady_bank_rad(-da) + pm.steady_bank_rad(da)).abs() < 1e-15);
         }
-        assert!(pm.bank_time_constant_s > 0.0 && pm.bank_time_constant_s < 10.0);
-        // Brakes raise the drag: the glide ratio falls with delta_s.
+        // The 6-DOF's heading answers delta_a through its slow spiral mode, 5-15 s
+        // (docs/physics.md section 23).
+        assert!(pm.bank_time_constant_s > 2.0 && pm.bank_time_constant_s < 15.0);
+        // Table 2's lift grows with delta_s (C_L,delta_s = 0.15): so does the point mass's,
+        // by that coefficient to within the trim's change of angle of attack.
         let (p0, _) = pm.params_at(0.0);
         let (p1, _) = pm.params_at(1.0);
-        assert!(p1.cl / p1.cd < p0.cl / p0.cd);
+        let d_cl = p1.cl - p0.cl;
+        assert!(d_cl > 0.05 && d_cl < 0.3, "{d_cl}");
     }
 
     /// A held command settles on the steady bank, at the lag's rate (exact exponential).
@@ -390,7 +394,8 @@ mod tests {
             deflection: Controls::NEUTRAL,
         };
         let cmd = Controls::new(0.3, 0.0);
-        for i in 0..400 {
+        // 200 s: some 25 time constants of the lag.
+        for i in 0..2000 {
             s = pm.step(&s, &cmd, i as f64 * 0.1, 0.1, |_, _, _| env);
         }
         assert!((s.bank_rad - pm.steady_bank_rad(0.3)).abs() < 1e-6);

@@ -11,6 +11,8 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use titan_sim::campaign::output::{run_columns, run_fields};
+use titan_sim::campaign::sweep::{Sweep, SweepError, SweepParam};
+use titan_sim::campaign::sweep_table::PointMetrics;
 use titan_sim::campaign::{ArgumentNames, Campaign, CampaignRun, Outcome, summarize};
 use titan_sim::record::{ColumnData, TrajectoryBuffer};
 use titan_sim::run::RunStatus;
@@ -322,6 +324,77 @@ fn _summarize<'py>(
     json_to_py(py, &summary)
 }
 
+/// Flies a sweep (GIL released): a campaign at every point of the grid of `params` (pairs of
+/// a dotted path and either a `"START:STOP:STEP"` string or a list of values) and returns
+/// the columns of `sweep.csv` (`point` and `seed` int lists, the parameters' value lists, the
+/// metrics float64 arrays). Same seed, same numbers as `titan-sim sweep`.
+#[pyfunction]
+#[pyo3(signature = (scenario, params, runs, seed=0, threads=None, points_range=None, baseline=false))]
+#[allow(clippy::too_many_arguments)]
+fn _sweep<'py>(
+    py: Python<'py>,
+    scenario: &Scenario,
+    params: Vec<(String, Bound<'py, PyAny>)>,
+    runs: u64,
+    seed: u64,
+    threads: Option<usize>,
+    points_range: Option<(usize, usize)>,
+    baseline: bool,
+) -> PyResult<Bound<'py, PyDict>> {
+    let params = params
+        .iter()
+        .map(|(path, values)| {
+            let spec = match values.extract::<String>() {
+                Ok(range) => format!("{path}={range}"),
+                Err(_) => {
+                    let list = py_to_json(py, values)?;
+                    let items = list.as_array().cloned().ok_or_else(|| {
+                        PyValueError::new_err(format!(
+                            "params[{path:?}]: a \"START:STOP:STEP\" string or a list of values"
+                        ))
+                    })?;
+                    return Ok(SweepParam {
+                        path: path.clone(),
+                        values: items,
+                    });
+                }
+            };
+            SweepParam::parse(&spec).map_err(|e| PyValueError::new_err(e.to_string()))
+        })
+        .collect::<PyResult<Vec<_>>>()?;
+    let sweep = Sweep::new(
+        &scenario.inner,
+        params,
+        runs,
+        seed,
+        baseline,
+        threads,
+        points_range.map(|(a, b)| a..b),
+    )
+    .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let flown = py
+        .detach(|| sweep.run::<SweepError>(&|| {}, |_| Ok(())))
+        .map_err(|e| PyValueError::new_err(e.to_string()))?;
+    let out = PyDict::new(py);
+    let point: Vec<i64> = flown.iter().map(|p| p.point.index as i64).collect();
+    out.set_item("point", point.to_pyarray(py))?;
+    for (j, p) in sweep.params().iter().enumerate() {
+        let values = PyList::empty(py);
+        for f in &flown {
+            values.append(json_to_py(py, &f.point.values[j])?)?;
+        }
+        out.set_item(&p.path, values)?;
+    }
+    let seeds: Vec<u64> = flown.iter().map(|p| p.point.seed).collect();
+    out.set_item("seed", PyList::new(py, seeds)?)?;
+    let metrics: Vec<[f64; 16]> = flown.iter().map(|p| PointMetrics::of(p).values()).collect();
+    for (k, name) in PointMetrics::COLUMNS.iter().enumerate() {
+        let v: Vec<f64> = metrics.iter().map(|m| m[k]).collect();
+        out.set_item(*name, v.to_pyarray(py))?;
+    }
+    Ok(out)
+}
+
 #[pymodule]
 fn _ext(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Scenario>()?;
@@ -329,6 +402,7 @@ fn _ext(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(_run, m)?)?;
     m.add_function(wrap_pyfunction!(_monte_carlo, m)?)?;
     m.add_function(wrap_pyfunction!(_summarize, m)?)?;
+    m.add_function(wrap_pyfunction!(_sweep, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

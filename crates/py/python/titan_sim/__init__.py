@@ -28,6 +28,7 @@ __all__ = [
     "env_profile",
     "monte_carlo",
     "run",
+    "sweep",
 ]
 
 
@@ -95,3 +96,33 @@ def monte_carlo(
     """
     columns, summary = _ext._monte_carlo(scenario, runs, seed, threads, run_range, baseline)
     return MonteCarloResult(columns=columns, summary=summary)
+
+
+def sweep(
+    scenario: Scenario,
+    params: dict[str, Any],
+    runs: int,
+    seed: int = 0,
+    baseline: bool = False,
+    threads: int | None = None,
+    points_range: tuple[int, int] | None = None,
+) -> Any:
+    """A Monte Carlo campaign of ``runs`` runs at every point of a grid: a ``pandas.DataFrame``.
+
+    ``params`` maps dotted scenario paths to their values, a list (``[180, 200, 220]``) or a
+    ``"START:STOP:STEP"`` string (STOP included); the grid is their product, the first path
+    varying slowest. One row per point, the columns of ``titan-sim sweep``'s ``sweep.csv``
+    (``point``, the paths, ``seed``, ``landed``, ``cep50_m``, ``r90_m``,
+    ``ellipse99_major_m``, ...; metres, m/s and seconds). Point ``p`` flies with streams keyed
+    by (seed, p, run): the same numbers as the CLI, whatever else the grid holds. The GIL is
+    released while it runs.
+    """
+    try:
+        import pandas as pd
+    except ImportError as e:  # pragma: no cover - depends on the environment
+        raise ImportError("titan_sim.sweep returns a pandas.DataFrame: pip install pandas") from e
+
+    columns = _ext._sweep(
+        scenario, list(params.items()), runs, seed, threads, points_range, baseline
+    )
+    return pd.DataFrame(columns)

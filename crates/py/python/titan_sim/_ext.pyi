@@ -5,7 +5,7 @@ from typing import Any, final
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["Scenario", "env_profile", "_run", "_monte_carlo", "_summarize", "__version__"]
+__all__ = ["Scenario", "env_profile", "_run", "_monte_carlo", "_summarize", "_sweep", "__version__"]
 __version__: str
 
 @final
@@ -47,4 +47,13 @@ def _summarize(
     landing_east_m: list[float],
     baseline_north_m: list[float] | None = None,
     baseline_east_m: list[float] | None = None,
+) -> dict[str, Any]: ...
+def _sweep(
+    scenario: Scenario,
+    params: list[tuple[str, Any]],
+    runs: int,
+    seed: int = 0,
+    threads: int | None = None,
+    points_range: tuple[int, int] | None = None,
+    baseline: bool = False,
 ) -> dict[str, Any]: ...

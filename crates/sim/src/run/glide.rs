@@ -5,7 +5,7 @@
 //!
 //! The point mass has no fast modes, so a step spans one GNC period (or the requested step,
 //! if shorter), and its RK4 stages see the environment of the step's start (docs/physics.md
-//! section 24).
+//! section 25).
 
 use nalgebra::Vector3;
 use parafoil_dyn::glider::{PointMassVehicle, PointMassVehicleState};
@@ -14,7 +14,7 @@ use parafoil_dyn::{AeroOutput, Controls};
 use titan_env::{EnvSample, EnvSampler};
 
 use super::descent::crossing_fraction;
-use super::flight::{Deployment, Started, StepPlan, deploy, extend_and_expand};
+use super::flight::{Deployment, Started, StepPlan, deploy};
 use super::ticker::command_of;
 use super::{EventKind, Observer, RunEvent, RunResult, RunStatus, Sample};
 use crate::{Scenario, ScenarioError};
@@ -59,22 +59,23 @@ pub(super) fn fly_point_mass<O: Observer + ?Sized>(
     let env = &scenario.environment;
     let max_time = scenario.mission.max_flight_time_s;
     let mut t = d.t;
-    let mut wind = d.wind_ned_m_s;
     loop {
         let mut out = None;
         for _ in 0..substeps {
             let p = state.glide.position_ned();
-            let v_ground = state.glide.air_velocity_ned() + wind;
-            let (_, here) = extend_and_expand(
-                env,
-                &mut d.perturbation,
+            // The turbulence drawn to the step's end takes its AR(1) coefficient from the
+            // airspeed now, as in the 6-DOF run (`flight::extend_and_expand`); the point mass
+            // knows its airspeed, so one sample of the environment serves the sensors and
+            // the step.
+            d.perturbation.advance(
+                t + h,
+                state.glide.airspeed_m_s,
+                state.glide.altitude_m(),
                 &mut d.turbulence_rng,
-                t,
-                h,
-                &p,
-                &v_ground,
             );
-            wind = here.wind_ned_m_s;
+            let here =
+                env.sampler(Some(&d.perturbation))
+                    .sample(t, &p, &state.glide.air_velocity_ned());
             if out.is_none() {
                 out = Some(tick(&mut d, &plant, &state, &here, t));
             }
@@ -101,7 +102,12 @@ pub(super) fn fly_point_mass<O: Observer + ?Sized>(
                 detail: reason.clone(),
             });
             let p = state.glide.position_ned();
-            let v = state.glide.air_velocity_ned() + wind;
+            let air = state.glide.air_velocity_ned();
+            let v = air
+                + env
+                    .sampler(Some(&d.perturbation))
+                    .sample(t, &p, &air)
+                    .wind_ned_m_s;
             return Ok(result(&mut d, RunStatus::Timeout, Some(reason), t, p, v));
         }
     }

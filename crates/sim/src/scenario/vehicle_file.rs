@@ -39,7 +39,7 @@ impl Default for VehicleFile {
     }
 }
 
-/// `vehicle.model:` which dynamics fly the vehicle (docs/physics.md section 24).
+/// `vehicle.model:` which dynamics fly the vehicle (docs/physics.md section 25).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 pub enum VehicleModel {
     /// The rigid 6-DOF parafoil-payload body with apparent mass (paper eq. 7).

@@ -1,0 +1,96 @@
+//! `vehicle.model: point_mass`: the 3-DOF plant flies the default campaign through the
+//! product's campaign loop with the same GNC and sensors as the rigid 6-DOF body, and lands
+//! where it does, statistically (docs/physics.md section 25).
+
+mod gnc_support;
+
+use gnc_support::{HELD_OUT_SEED, scenario};
+use titan_sim::campaign::{ArgumentNames, Campaign, CampaignRun};
+use titan_sim::{RunStatus, Scenario};
+
+const NAMES: ArgumentNames = ArgumentNames {
+    runs: "runs",
+    run_range: "run_range",
+    threads: "threads",
+};
+
+fn campaign(s: &Scenario, runs: u64, threads: usize) -> CampaignRun {
+    Campaign::new(s, runs, None, HELD_OUT_SEED, false, Some(threads), NAMES)
+        .unwrap()
+        .run(&|| {})
+        .unwrap()
+}
+
+fn mean_flight_time(c: &CampaignRun) -> f64 {
+    c.rows.iter().map(|r| r.result.flight_time_s).sum::<f64>() / c.rows.len() as f64
+}
+
+/// 40 held-out runs of each model from the same draws. The point mass keeps the 6-DOF's
+/// straight glide (its trim) and turn response (its steady turns, lagged), so the mean flight
+/// time agrees within 1% and the GNC lands both with CEP50 and R90 within a factor of two
+/// (400 runs of seed 20261220: 5590 against 5597 s, CEP50 8.4 against 9.5 m, R90 65 against
+/// 46 m).
+#[test]
+fn point_mass_lands_like_the_rigid_body_on_the_default_campaign() {
+    let rigid = campaign(&scenario(""), 40, 2);
+    let point = campaign(&scenario("vehicle: {model: point_mass}"), 40, 2);
+    for c in [&rigid, &point] {
+        assert!(
+            c.rows.iter().all(|r| r.result.status == RunStatus::Landed),
+            "{:?}",
+            c.summary.status_counts
+        );
+    }
+    let (tr, tp) = (mean_flight_time(&rigid), mean_flight_time(&point));
+    assert!(
+        (tp / tr - 1.0).abs() < 0.01,
+        "flight time {tp:.1} vs {tr:.1} s"
+    );
+    let stat = |c: &CampaignRun| {
+        let l = c.summary.landing.as_ref().unwrap();
+        (l.cep50_target_m, l.r90_m)
+    };
+    let ((c_r, r_r), (c_p, r_p)) = (stat(&rigid), stat(&point));
+    for (name, p, r) in [("CEP50", c_p, c_r), ("R90", r_p, r_r)] {
+        assert!(
+            p < 2.0 * r && r < 2.0 * p,
+            "{name}: point mass {p:.1} m, 6-DOF {r:.1} m"
+        );
+    }
+}
+
+/// The point mass's rows do not depend on the thread count (its runs fly one by one, each on
+/// its own streams).
+#[test]
+fn point_mass_campaigns_are_bit_identical_for_any_thread_count() {
+    let s = scenario(
+        "vehicle: {model: point_mass}
+mission:
+  initial: {north_m: -1500, east_m: -1000, altitude_m: 2500, airspeed_m_s: 9, heading_deg: 30}",
+    );
+    // The rows but their CPU times (Debug, since a NaN differs from itself).
+    let rows = |c: &CampaignRun| {
+        c.rows
+            .iter()
+            .map(|r| format!("{:?} {:?} {:?}", r.run, r.inputs, r.result))
+            .collect::<Vec<_>>()
+    };
+    let one = campaign(&s, 6, 1);
+    // Deployments on the default 5 km disk at 2.5 km: some out of reach, all touching down.
+    assert!(
+        one.rows
+            .iter()
+            .all(|r| matches!(r.result.status, RunStatus::Landed | RunStatus::Unreachable))
+    );
+    assert_eq!(rows(&one), rows(&campaign(&s, 6, 2)));
+}
+
+#[test]
+fn an_unknown_vehicle_model_is_refused_naming_the_field() {
+    let e = Scenario::from_yaml_str("vehicle: {model: rubber_duck}", "s.yaml", None).unwrap_err();
+    let text = e.to_string();
+    assert!(
+        text.contains("vehicle.model") && text.contains("rubber_duck"),
+        "{text}"
+    );
+}
