@@ -165,7 +165,8 @@ fn summary_has_the_documented_keys_and_rerun_reproduces_a_row() {
         "{t}"
     );
     let svg = read(d.path(), "c", "dispersion.svg");
-    assert!(svg.contains("99% ellipse") && svg.contains("east of target [km]"));
+    // The legend names the 99% ellipse; the axes are in m or km, whichever fits the spread.
+    assert!(svg.contains("guided 99%") && svg.contains("east of target ["));
     let header = read(d.path(), "c", "runs.csv");
     for col in [
         "run",
