@@ -82,7 +82,9 @@ fn markers(g: &usvg::Group, out: &mut Vec<Rect>) {
 fn overlap(a: &Rect, b: &Rect) -> bool {
     // Half a pixel of tolerance: anti-aliased edges that touch are not an overlap.
     let e = 0.5;
-    a.left() + e < b.right() && b.left() + e < a.right() && a.top() + e < b.bottom()
+    a.left() + e < b.right()
+        && b.left() + e < a.right()
+        && a.top() + e < b.bottom()
         && b.top() + e < a.bottom()
 }
 
@@ -98,7 +100,10 @@ fn check_labels(r: &Rendered, min_texts: usize) -> Vec<String> {
     let size = r.tree.size();
     for (s, b) in &t {
         assert!(
-            b.left() >= 0.0 && b.top() >= 0.0 && b.right() <= size.width() && b.bottom() <= size.height(),
+            b.left() >= 0.0
+                && b.top() >= 0.0
+                && b.right() <= size.width()
+                && b.bottom() <= size.height(),
             "text {s:?} at {b:?} leaves the {}x{} canvas",
             size.width(),
             size.height()
@@ -147,7 +152,13 @@ fn bbox_of(r: &Rendered, id: &str) -> Rect {
 
 /// `n` landings of a Gaussian, (north, east) in m: mean (mn, me), sigmas along the axes of
 /// azimuth `az_deg`.
-fn gaussian(n: usize, seed: u64, mean: (f64, f64), sig: (f64, f64), az_deg: f64) -> Vec<(f64, f64)> {
+fn gaussian(
+    n: usize,
+    seed: u64,
+    mean: (f64, f64),
+    sig: (f64, f64),
+    az_deg: f64,
+) -> Vec<(f64, f64)> {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let unit = Normal::new(0.0, 1.0).unwrap();
     let (s, c) = az_deg.to_radians().sin_cos();
@@ -180,7 +191,13 @@ fn dispersion(name: &str, o: &[Outcome]) -> Rendered {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("dispersion.svg");
     let summary = summarize("test", 1, o, None);
-    write_dispersion_svg(&path, &format!("{name}: {} runs, seed 1", o.len()), o, &summary).unwrap();
+    write_dispersion_svg(
+        &path,
+        &format!("{name}: {} runs, seed 1", o.len()),
+        o,
+        &summary,
+    )
+    .unwrap();
     render(&path, name)
 }
 
@@ -194,7 +211,13 @@ fn dispersion_labels_stay_apart_and_in_the_frame() {
     assert!(t.iter().any(|s| s.starts_with("guided 99%")), "{t:?}");
     assert!(t.iter().filter(|s| *s == "target").count() >= 1);
     // The landings show, and with no baseline there is no inset.
-    assert!(count_pixels(&r.pixmap, Rect::from_xywh(80.0, 50.0, 540.0, 540.0).unwrap(), blue) > 500);
+    assert!(
+        count_pixels(
+            &r.pixmap,
+            Rect::from_xywh(80.0, 50.0, 540.0, 540.0).unwrap(),
+            blue
+        ) > 500
+    );
     assert!(r.tree.node_by_id("inset-frame").is_none());
 }
 
@@ -205,14 +228,31 @@ fn dispersion_with_baseline_has_a_readable_inset() {
     let r = dispersion("dispersion_baseline", &outcomes(&g, Some(&u)));
     let t = check_labels(&r, 30);
     assert!(t.iter().any(|s| s.starts_with("unguided 99%")), "{t:?}");
-    assert!(t.iter().any(|s| s.contains("[m]")), "the inset is in metres: {t:?}");
-    assert!(t.iter().any(|s| s.contains("[km]")), "the main plot is in km: {t:?}");
+    assert!(
+        t.iter().any(|s| s.contains("[m]")),
+        "the inset is in metres: {t:?}"
+    );
+    assert!(
+        t.iter().any(|s| s.contains("[km]")),
+        "the main plot is in km: {t:?}"
+    );
     // The guided landings fill the inset (not a dot): many blue pixels spread over it.
     let inset = bbox_of(&r, "inset-frame");
     let n = count_pixels(&r.pixmap, inset, blue);
     assert!(n > 1500, "{n} blue pixels in the inset");
-    let half = |k: f32| Rect::from_xywh(inset.left() + k * inset.width() / 2.0, inset.top(), inset.width() / 2.0, inset.height()).unwrap();
-    assert!(count_pixels(&r.pixmap, half(0.0), blue) > 200 && count_pixels(&r.pixmap, half(1.0), blue) > 200);
+    let half = |k: f32| {
+        Rect::from_xywh(
+            inset.left() + k * inset.width() / 2.0,
+            inset.top(),
+            inset.width() / 2.0,
+            inset.height(),
+        )
+        .unwrap()
+    };
+    assert!(
+        count_pixels(&r.pixmap, half(0.0), blue) > 200
+            && count_pixels(&r.pixmap, half(1.0), blue) > 200
+    );
     // The zoom area is marked on the main plot, around the target.
     let zoom = bbox_of(&r, "zoom-area");
     assert!(zoom.width() >= 9.0 && zoom.width() < 100.0, "{zoom:?}");
@@ -261,27 +301,68 @@ fn metric(name: &str, unit: &str, values: Vec<f64>) -> SweepMetric {
 
 #[test]
 fn sweep_1d_small_multiples() {
-    let a = [axis("gnc.wind_prior_sigma_mps", &[0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0])];
+    let a = [axis(
+        "gnc.wind_prior_sigma_mps",
+        &[0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0],
+    )];
     let x = &a[0].values;
     let ms = [
-        metric("miss_p50", "m", x.iter().map(|v| 20.0 + 8.0 * v * v).collect()),
-        metric("miss_p99", "m", x.iter().map(|v| if *v == 1.5 { f64::NAN } else { 80.0 + 30.0 * v }).collect()),
+        metric(
+            "miss_p50",
+            "m",
+            x.iter().map(|v| 20.0 + 8.0 * v * v).collect(),
+        ),
+        metric(
+            "miss_p99",
+            "m",
+            x.iter()
+                .map(|v| if *v == 1.5 { f64::NAN } else { 80.0 + 30.0 * v })
+                .collect(),
+        ),
         metric("unreachable", "%", vec![2.0; 7]),
-        metric("flight_time", "s", x.iter().map(|v| 1200.0 - 10.0 * v).collect()),
+        metric(
+            "flight_time",
+            "s",
+            x.iter().map(|v| 1200.0 - 10.0 * v).collect(),
+        ),
     ];
     let r = sweep("sweep_1d", &a, &ms);
     let t = check_labels(&r, 30);
-    for s in ["miss_p99 [m]", "unreachable [%]", "gnc.wind_prior_sigma_mps"] {
+    for s in [
+        "miss_p99 [m]",
+        "unreachable [%]",
+        "gnc.wind_prior_sigma_mps",
+    ] {
         assert!(t.iter().any(|u| u == s), "{s} missing: {t:?}");
     }
-    assert!(count_pixels(&r.pixmap, Rect::from_xywh(0.0, 0.0, 400.0, 340.0).unwrap(), blue) > 100);
+    assert!(
+        count_pixels(
+            &r.pixmap,
+            Rect::from_xywh(0.0, 0.0, 400.0, 340.0).unwrap(),
+            blue
+        ) > 100
+    );
 }
 
 #[test]
 fn sweep_2d_heat_maps() {
-    let a = [axis("vehicle.mass_kg", &[20.0, 25.0, 30.0, 35.0]), axis("wind.scale", &[0.5, 1.0, 1.5, 2.0, 2.5])];
-    let v: Vec<f64> = (0..20).map(|k| if k == 7 { f64::NAN } else { 10.0 + (k * k) as f64 * 1.7 }).collect();
-    let ms = [metric("miss_p99", "m", v), metric("unreachable", "%", vec![1.0; 20])];
+    let a = [
+        axis("vehicle.mass_kg", &[20.0, 25.0, 30.0, 35.0]),
+        axis("wind.scale", &[0.5, 1.0, 1.5, 2.0, 2.5]),
+    ];
+    let v: Vec<f64> = (0..20)
+        .map(|k| {
+            if k == 7 {
+                f64::NAN
+            } else {
+                10.0 + (k * k) as f64 * 1.7
+            }
+        })
+        .collect();
+    let ms = [
+        metric("miss_p99", "m", v),
+        metric("unreachable", "%", vec![1.0; 20]),
+    ];
     let r = sweep("sweep_2d", &a, &ms);
     let t = check_labels(&r, 40);
     assert!(t.iter().any(|s| s == "not available"), "{t:?}");
@@ -289,20 +370,42 @@ fn sweep_2d_heat_maps() {
     assert!(t.iter().any(|s| s == "37.2"), "{t:?}");
     // Grid point 7 is (row 1, column 2): a 52 x 55 px cell of the 260 x 220 px map whose
     // top left corner is at (84, 78); its inside (bar the "n/a") is hatched grey.
-    let cell = Rect::from_xywh(84.0 + 2.0 * 52.0 + 3.0, 78.0 + 220.0 - 2.0 * 55.0 + 3.0, 46.0, 49.0).unwrap();
+    let cell = Rect::from_xywh(
+        84.0 + 2.0 * 52.0 + 3.0,
+        78.0 + 220.0 - 2.0 * 55.0 + 3.0,
+        46.0,
+        49.0,
+    )
+    .unwrap();
     let grey = |r: u8, g: u8, b: u8| r == g && g == b && (0x90..0xe0).contains(&r);
     let n = count_pixels(&r.pixmap, cell, grey);
     assert!(n > 46 * 49 / 2, "{n} grey pixels in the NaN cell");
     // The other cells are coloured.
     let coloured = |r: u8, g: u8, b: u8| r.abs_diff(g) > 30 || g.abs_diff(b) > 30;
-    assert!(count_pixels(&r.pixmap, Rect::from_xywh(84.0, 78.0, 260.0, 220.0).unwrap(), coloured) > 40_000);
+    assert!(
+        count_pixels(
+            &r.pixmap,
+            Rect::from_xywh(84.0, 78.0, 260.0, 220.0).unwrap(),
+            coloured
+        ) > 40_000
+    );
 }
 
 #[test]
 fn sweep_more_axes_one_line_per_combination() {
-    let a = [axis("a.x", &[1.0, 2.0, 3.0, 4.0, 5.0]), axis("b.y", &[10.0, 20.0]), axis("c.z", &[0.1, 0.2, 0.3])];
-    let v: Vec<f64> = (0..30).map(|k| (k % 6) as f64 * 3.0 + (k / 6) as f64).collect();
-    let r = sweep("sweep_3d", &a, &[metric("miss", "m", v.clone()), metric("time", "s", v)]);
+    let a = [
+        axis("a.x", &[1.0, 2.0, 3.0, 4.0, 5.0]),
+        axis("b.y", &[10.0, 20.0]),
+        axis("c.z", &[0.1, 0.2, 0.3]),
+    ];
+    let v: Vec<f64> = (0..30)
+        .map(|k| (k % 6) as f64 * 3.0 + (k / 6) as f64)
+        .collect();
+    let r = sweep(
+        "sweep_3d",
+        &a,
+        &[metric("miss", "m", v.clone()), metric("time", "s", v)],
+    );
     let t = check_labels(&r, 20);
     assert!(t.iter().any(|s| s == "y=20, z=0.3"), "{t:?}");
 }
@@ -310,18 +413,51 @@ fn sweep_more_axes_one_line_per_combination() {
 #[test]
 fn sweep_degenerate_cases_render() {
     let one = [axis("p", &[3.0])];
-    check_labels(&sweep("sweep_one_point", &one, &[metric("m", "m", vec![5.0]), metric("n", "", vec![f64::NAN])]), 5);
+    check_labels(
+        &sweep(
+            "sweep_one_point",
+            &one,
+            &[metric("m", "m", vec![5.0]), metric("n", "", vec![f64::NAN])],
+        ),
+        5,
+    );
     let flat = [axis("p", &[1.0, 2.0]), axis("q", &[0.0])];
-    check_labels(&sweep("sweep_2d_flat", &flat, &[metric("m", "m", vec![0.0, 0.0])]), 5);
-    let many = [axis("p", &(0..30).map(f64::from).collect::<Vec<_>>()), axis("q", &(0..40).map(|k| f64::from(k) * 1e-4).collect::<Vec<_>>())];
-    check_labels(&sweep("sweep_2d_dense", &many, &[metric("m", "m", (0..1200).map(f64::from).collect())]), 10);
+    check_labels(
+        &sweep("sweep_2d_flat", &flat, &[metric("m", "m", vec![0.0, 0.0])]),
+        5,
+    );
+    let many = [
+        axis("p", &(0..30).map(f64::from).collect::<Vec<_>>()),
+        axis(
+            "q",
+            &(0..40).map(|k| f64::from(k) * 1e-4).collect::<Vec<_>>(),
+        ),
+    ];
+    check_labels(
+        &sweep(
+            "sweep_2d_dense",
+            &many,
+            &[metric("m", "m", (0..1200).map(f64::from).collect())],
+        ),
+        10,
+    );
 }
 
 #[test]
 fn sweep_rejects_a_grid_of_the_wrong_size() {
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("sweep.svg");
-    let e = write_sweep_svg(&path, "t", &[axis("p", &[1.0, 2.0])], &[metric("m", "m", vec![1.0])]).unwrap_err();
-    assert!(e.message.contains("1 values for 2 grid points"), "{}", e.message);
+    let e = write_sweep_svg(
+        &path,
+        "t",
+        &[axis("p", &[1.0, 2.0])],
+        &[metric("m", "m", vec![1.0])],
+    )
+    .unwrap_err();
+    assert!(
+        e.message.contains("1 values for 2 grid points"),
+        "{}",
+        e.message
+    );
     assert!(!path.exists());
 }

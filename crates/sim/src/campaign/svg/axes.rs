@@ -78,7 +78,11 @@ pub fn fmt_value(v: f64) -> String {
     }
     let a = v.abs();
     if !(1e-3..1e6).contains(&a) {
-        return format!("{v:.2e}");
+        // Three significant digits, trailing zeros of the mantissa dropped: 4e-4, 1.5e6.
+        let s = format!("{v:.2e}");
+        let (mantissa, exp) = s.split_once('e').unwrap_or((&s, "0"));
+        let mantissa = mantissa.trim_end_matches('0').trim_end_matches('.');
+        return format!("{mantissa}e{exp}");
     }
     let decimals = (2.0 - a.log10().floor()).max(0.0) as usize;
     let s = format!("{v:.decimals$}");
@@ -119,7 +123,8 @@ pub struct AxisTitles<'a> {
 }
 
 /// Draws the frame of `area`, the ticks (pixel, label) on its bottom and left edges and the
-/// axis titles. A tick label that would hit another label is left out (its tick stays).
+/// axis titles. A tick label that would hit another label is left out, as are empty ones
+/// (the tick stays).
 pub fn draw_axes(
     doc: &mut Doc,
     area: Rect,
@@ -150,10 +155,16 @@ pub fn draw_axes(
     );
     for (x, label) in xticks {
         doc.line(*x, area.y1, *x, area.y1 + 4.0, r#"stroke="black""#);
+        if label.is_empty() {
+            continue;
+        }
         doc.text_at(*x, area.y1 + 15.0, label, SMALL, Align::Middle, "");
     }
     for (y, label) in yticks {
         doc.line(area.x0 - 4.0, *y, area.x0, *y, r#"stroke="black""#);
+        if label.is_empty() {
+            continue;
+        }
         doc.text_at(area.x0 - 6.0, y + 3.5, label, SMALL, Align::End, "");
     }
 }
@@ -179,5 +190,6 @@ mod tests {
         assert_eq!(fmt_value(1234.4), "1234");
         assert_eq!(fmt_value(0.012345), "0.0123");
         assert_eq!(fmt_value(f64::NAN), "n/a");
+        assert_eq!(fmt_value(4e-4), "4e-4");
     }
 }

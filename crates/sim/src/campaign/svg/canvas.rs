@@ -40,9 +40,7 @@ impl Doc {
             h,
             placer: Placer::new(Rect::new(0.0, 0.0, w, h).inflate(-2.0)),
         };
-        d.raw(&format!(
-            r#"<rect width="{w}" height="{h}" fill="white"/>"#
-        ));
+        d.raw(&format!(r#"<rect width="{w}" height="{h}" fill="white"/>"#));
         d
     }
 
@@ -87,7 +85,11 @@ impl Doc {
         for (i, (x, y)) in pts.iter().enumerate() {
             let _ = write!(d, "{}{x:.2} {y:.2} ", if i == 0 { "M" } else { "L" });
         }
-        let _ = writeln!(self.body, r#"<path d="{}" fill="none" {attrs}/>"#, d.trim_end());
+        let _ = writeln!(
+            self.body,
+            r#"<path d="{}" fill="none" {attrs}/>"#,
+            d.trim_end()
+        );
     }
 
     /// A circle of radius `r` at (x, y), px.
@@ -127,13 +129,32 @@ impl Doc {
         ok
     }
 
+    /// Writes `text` at the first of the baseline points (x, y, alignment) `at` where its box
+    /// is free, if any; whether it was written.
+    pub fn text_first(
+        &mut self,
+        at: &[(f64, f64, Align)],
+        text: &str,
+        size: f64,
+        attrs: &str,
+    ) -> bool {
+        let boxes = at.iter().map(|&(x, y, a)| text_box(x, y, text, size, a));
+        match self.placer.take_first(boxes) {
+            Some(r) => {
+                self.emit(&r, text, size, attrs);
+                true
+            }
+            None => false,
+        }
+    }
+
     /// Writes `text` at the first free place around `target` (a marker's box), if any.
     pub fn text_near(&mut self, target: Rect, text: &str, size: f64, attrs: &str) -> bool {
-        let (w, h) = (text_width(text, size), text_box(0.0, 0.0, text, size, Align::Start).h());
-        match self
-            .placer
-            .take_first(candidates_around(target, w, h, 4.0))
-        {
+        let (w, h) = (
+            text_width(text, size),
+            text_box(0.0, 0.0, text, size, Align::Start).h(),
+        );
+        match self.placer.take_first(candidates_around(target, w, h, 4.0)) {
             Some(r) => {
                 self.emit(&r, text, size, attrs);
                 true

@@ -238,11 +238,12 @@ fn dispersion_svg(title: &str, outcomes: &[Outcome], summary: &Summary) -> Strin
         pts.extend(&guided);
         pts.extend(g_stats.map(ellipse_extent).unwrap_or_default());
         let inset = View::fit(INSET, &pts, true);
-        // The inset's area on the main plot, at least 10 px so that it can be seen.
+        // The inset's area on the main plot, at least 24 px so that it shows around the
+        // target's 16 px cross.
         let (x0, y0) = main.px((inset.y.d1, inset.x.d0));
         let (x1, y1) = main.px((inset.y.d0, inset.x.d1));
         let (cx, cy) = ((x0 + x1) / 2.0, (y0 + y1) / 2.0);
-        let half = ((x1 - x0) / 2.0).max(5.0);
+        let half = ((x1 - x0) / 2.0).max(12.0);
         let zoom = Rect::around(cx, cy, half);
         doc.rect(
             &zoom,
@@ -272,6 +273,15 @@ fn dispersion_svg(title: &str, outcomes: &[Outcome], summary: &Summary) -> Strin
     doc.finish()
 }
 
+/// Semi-axes `a` x `b` (m) for the legend: in m, or both in km when `a` is 10 km or more.
+fn fmt_axes(a: f64, b: f64) -> String {
+    if a >= 10_000.0 {
+        format!("{:.1} x {:.1} km", a / 1000.0, b / 1000.0)
+    } else {
+        format!("{a:.0} x {b:.0} m")
+    }
+}
+
 /// A distance in m, or in km from 10 km on, for the legend.
 fn fmt_dist(m: f64) -> String {
     if m >= 10_000.0 {
@@ -293,22 +303,33 @@ fn legend(
     let (x, mut y) = (655.0, 58.0);
     let row = 19.0;
     let mut entry = |doc: &mut Doc, symbol: &str, text: &str| {
-        doc.raw(&symbol.replace("{X}", &format!("{x}")).replace(
-            "{Y}",
-            &format!("{:.1}", y + row / 2.0),
-        ));
+        doc.raw(
+            &symbol
+                .replace("{X}", &format!("{x}"))
+                .replace("{Y}", &format!("{:.1}", y + row / 2.0)),
+        );
         doc.text_at(x + 26.0, y + row / 2.0 + 4.0, text, FONT, Align::Start, "");
         y += row;
     };
-    let dot = |c: &str| format!(r#"<circle cx="{{X}}" cy="{{Y}}" r="4" fill="{c}" transform="translate(10 0)"/>"#);
+    let dot = |c: &str| {
+        format!(r#"<circle cx="{{X}}" cy="{{Y}}" r="4" fill="{c}" transform="translate(10 0)"/>"#)
+    };
     let line = |c: &str, dash: &str| {
         format!(
             r#"<path d="M 0 0 L 20 0" stroke="{c}" stroke-width="1.5" {dash} transform="translate({{X}} {{Y}})"/>"#
         )
     };
-    entry(doc, &dot(GUIDED), &format!("guided landings ({})", guided.len()));
+    entry(
+        doc,
+        &dot(GUIDED),
+        &format!("guided landings ({})", guided.len()),
+    );
     if !unguided.is_empty() {
-        entry(doc, &dot(UNGUIDED), &format!("unguided parachute ({})", unguided.len()));
+        entry(
+            doc,
+            &dot(UNGUIDED),
+            &format!("unguided parachute ({})", unguided.len()),
+        );
     }
     entry(
         doc,
@@ -330,10 +351,9 @@ fn legend(
                 doc,
                 &line(colour, dash),
                 &format!(
-                    "{name} {:.0}%: {} x {}",
+                    "{name} {:.0}%: {}",
                     el.probability * 100.0,
-                    fmt_dist(el.semi_major_m),
-                    fmt_dist(el.semi_minor_m)
+                    fmt_axes(el.semi_major_m, el.semi_minor_m)
                 ),
             );
         }

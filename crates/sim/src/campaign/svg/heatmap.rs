@@ -19,13 +19,22 @@ const VIRIDIS: [(u8, u8, u8); 5] = [
 
 /// The colour at `t` in [0, 1] of the scale, as `#rrggbb`.
 fn colour(t: f64) -> String {
-    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.5 };
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.5
+    };
     let x = t * (VIRIDIS.len() - 1) as f64;
     let i = (x.floor() as usize).min(VIRIDIS.len() - 2);
     let f = x - i as f64;
     let mix = |a: u8, b: u8| (a as f64 + (b as f64 - a as f64) * f).round() as u8;
     let (a, b) = (VIRIDIS[i], VIRIDIS[i + 1]);
-    format!("#{:02x}{:02x}{:02x}", mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+    format!(
+        "#{:02x}{:02x}{:02x}",
+        mix(a.0, b.0),
+        mix(a.1, b.1),
+        mix(a.2, b.2)
+    )
 }
 
 /// Plot area of a panel, px.
@@ -73,12 +82,25 @@ pub(super) fn heatmaps_svg(title: &str, axes: &[SweepAxis], metrics: &[SweepMetr
     doc.finish()
 }
 
-/// The ticks of a categorical axis: one per grid value at its cell centre.
-fn grid_ticks(values: &[f64], p0: f64, step: f64) -> Vec<(f64, String)> {
-    values
-        .iter()
+/// The ticks of a categorical axis: one per grid value at its cell centre (`step` px
+/// apart), labelled every k-th, k the smallest stride at which labels `room(label)` px long
+/// along the axis keep 6 px apart, so that a dense axis is thinned evenly.
+fn grid_ticks(
+    values: &[f64],
+    p0: f64,
+    step: f64,
+    room: impl Fn(&str) -> f64,
+) -> Vec<(f64, String)> {
+    let labels: Vec<String> = values.iter().map(|&v| fmt_value(v)).collect();
+    let need = labels.iter().map(|l| room(l)).fold(0.0, f64::max) + 6.0;
+    let stride = ((need / step.abs()).ceil() as usize).max(1);
+    labels
+        .into_iter()
         .enumerate()
-        .map(|(i, &v)| (p0 + (i as f64 + 0.5) * step, fmt_value(v)))
+        .map(|(i, l)| {
+            let label = if i % stride == 0 { l } else { String::new() };
+            (p0 + (i as f64 + 0.5) * step, label)
+        })
         .collect()
 }
 
@@ -100,7 +122,12 @@ fn panel(doc: &mut Doc, area: Rect, axes: &[SweepAxis], m: &SweepMetric) {
         for (i1, _) in cols.iter().enumerate() {
             let v = m.values[i0 * cols.len() + i1];
             // Row 0 at the bottom: the first axis goes up.
-            let cell = Rect::new(area.x0 + i1 as f64 * cw, area.y1 - (i0 + 1) as f64 * ch, cw, ch);
+            let cell = Rect::new(
+                area.x0 + i1 as f64 * cw,
+                area.y1 - (i0 + 1) as f64 * ch,
+                cw,
+                ch,
+            );
             let fill = if v.is_finite() {
                 colour(t(v))
             } else {
@@ -108,7 +135,10 @@ fn panel(doc: &mut Doc, area: Rect, axes: &[SweepAxis], m: &SweepMetric) {
             };
             // A hair wider than the cell, so that no white seam shows between cells.
             let r = Rect::new(cell.x0, cell.y0, cw + 0.3, ch + 0.3);
-            doc.rect(&r, &format!(r#"fill="{fill}""#));
+            doc.rect(
+                &r,
+                &format!(r#"fill="{fill}" shape-rendering="crispEdges""#),
+            );
             let label = fmt_value(v);
             let fits = text_width(&label, SMALL) + 4.0 <= cw && 1.2 * SMALL + 2.0 <= ch;
             if fits {
@@ -118,26 +148,42 @@ fn panel(doc: &mut Doc, area: Rect, axes: &[SweepAxis], m: &SweepMetric) {
                     "black"
                 };
                 let (cx, cy) = ((cell.x0 + cell.x1) / 2.0, (cell.y0 + cell.y1) / 2.0);
-                doc.text_at(cx, cy + 3.5, &label, SMALL, Align::Middle, &format!(r#"fill="{ink}""#));
+                doc.text_at(
+                    cx,
+                    cy + 3.5,
+                    &label,
+                    SMALL,
+                    Align::Middle,
+                    &format!(r#"fill="{ink}""#),
+                );
             }
         }
     }
-    let xticks = grid_ticks(cols, area.x0, cw);
-    let mut yticks = grid_ticks(rows, area.y1, -ch);
+    let xticks = grid_ticks(cols, area.x0, cw, |l| text_width(l, SMALL));
+    let mut yticks = grid_ticks(rows, area.y1, -ch, |_| 1.2 * SMALL);
     yticks.reverse();
     let titles = AxisTitles {
         x: &axes[1].name,
         y: &axes[0].name,
     };
     draw_axes(doc, area, &xticks, &yticks, &titles);
-    colour_bar(doc, area, (lo, hi), m, m.values.iter().any(|v| !v.is_finite()));
+    colour_bar(
+        doc,
+        area,
+        (lo, hi),
+        m,
+        m.values.iter().any(|v| !v.is_finite()),
+    );
 }
 
 /// The colour bar right of `area`: the scale from `lo` (bottom) to `hi`, nice ticks, the
 /// metric's title reading upwards and, if some cells have no value, the hatch's key.
 fn colour_bar(doc: &mut Doc, area: Rect, (lo, hi): (f64, f64), m: &SweepMetric, nan: bool) {
     let bar = Rect::new(area.x1 + 18.0, area.y0, 14.0, area.h());
-    doc.rect(&bar, r#"fill="url(#viridis)" stroke="black" stroke-width="0.5""#);
+    doc.rect(
+        &bar,
+        r#"fill="url(#viridis)" stroke="black" stroke-width="0.5""#,
+    );
     let scale = Scale::from_range((lo, hi), bar.y1, bar.y0);
     let ticks = scale.ticks(5);
     let mut label_w: f64 = 0.0;
@@ -156,7 +202,17 @@ fn colour_bar(doc: &mut Doc, area: Rect, (lo, hi): (f64, f64), m: &SweepMetric, 
     );
     if nan {
         let key = Rect::new(bar.x0, area.y1 + 26.0, 14.0, 12.0);
-        doc.rect(&key, r#"fill="url(#nan-hatch)" stroke="black" stroke-width="0.5""#);
-        doc.text_at(key.x1 + 5.0, key.y1 - 1.5, "not available", SMALL, Align::Start, "");
+        doc.rect(
+            &key,
+            r#"fill="url(#nan-hatch)" stroke="black" stroke-width="0.5""#,
+        );
+        doc.text_at(
+            key.x1 + 5.0,
+            key.y1 - 1.5,
+            "not available",
+            SMALL,
+            Align::Start,
+            "",
+        );
     }
 }

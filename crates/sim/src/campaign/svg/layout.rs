@@ -166,10 +166,7 @@ pub fn candidates_around(target: Rect, w: f64, h: f64, gap: f64) -> Vec<Rect> {
     let mut out = Vec::new();
     for ring in [1.0, 3.0, 5.0, 9.0] {
         let g = gap * ring;
-        let (cx, cy) = (
-            (target.x0 + target.x1) / 2.0,
-            (target.y0 + target.y1) / 2.0,
-        );
+        let (cx, cy) = ((target.x0 + target.x1) / 2.0, (target.y0 + target.y1) / 2.0);
         let (left, right) = (target.x0 - g - w, target.x1 + g);
         let (top, bottom) = (target.y0 - g - h, target.y1 + g);
         out.extend([

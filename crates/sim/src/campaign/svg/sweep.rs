@@ -100,17 +100,20 @@ fn sweep_svg(title: &str, axes: &[SweepAxis], metrics: &[SweepMetric]) -> Result
     };
     let cols = metrics.len().min(3);
     let rows = metrics.len().div_ceil(cols);
-    let (cell_w, cell_h) = (
-        MARGIN.0 + LINE_W + MARGIN.2,
-        MARGIN.1 + LINE_H + MARGIN.3,
-    );
+    let (cell_w, cell_h) = (MARGIN.0 + LINE_W + MARGIN.2, MARGIN.1 + LINE_H + MARGIN.3);
     let legend_h = 40.0 + 18.0 * lines.len() as f64;
     let w = (cols as f64 * cell_w + legend_w).max(text_width(title, TITLE) + 40.0);
     let h = HEAD + (rows as f64 * cell_h).max(legend_h);
     let mut doc = Doc::new(w, h);
     doc.text_at(w / 2.0, 28.0, title, TITLE, Align::Middle, "");
     if lines.len() > 1 {
-        legend(&mut doc, cols as f64 * cell_w + 10.0, HEAD + MARGIN.1, axes, &lines);
+        legend(
+            &mut doc,
+            cols as f64 * cell_w + 10.0,
+            HEAD + MARGIN.1,
+            axes,
+            &lines,
+        );
     }
     let stride0 = points / axes[0].values.len();
     for (k, m) in metrics.iter().enumerate() {
@@ -138,7 +141,11 @@ fn combinations(axes: &[SweepAxis]) -> Vec<(String, usize)> {
             for a in axes.iter().rev() {
                 let i = rest % a.values.len();
                 rest /= a.values.len();
-                parts.push(format!("{}={}", short_name(&a.name), fmt_value(a.values[i])));
+                parts.push(format!(
+                    "{}={}",
+                    short_name(&a.name),
+                    fmt_value(a.values[i])
+                ));
             }
             parts.reverse();
             (parts.join(", "), flat)
@@ -191,8 +198,16 @@ fn line_panel(
     stride0: usize,
     lines: &[(String, usize)],
 ) {
-    let xs = Scale::from_range(padded_range(axis.values.iter().copied(), 0.05), area.x0, area.x1);
-    let ys = Scale::from_range(padded_range(m.values.iter().copied(), 0.08), area.y1, area.y0);
+    let xs = Scale::from_range(
+        padded_range(axis.values.iter().copied(), 0.05),
+        area.x0,
+        area.x1,
+    );
+    let ys = Scale::from_range(
+        padded_range(m.values.iter().copied(), 0.08),
+        area.y1,
+        area.y0,
+    );
     doc.text_at(
         (area.x0 + area.x1) / 2.0,
         area.y0 - 12.0,
@@ -246,12 +261,18 @@ fn line_panel(
         }
     }
     if m.values.iter().any(|v| v.is_nan()) {
-        doc.text_at(
-            area.x1 - 4.0,
-            area.y0 + 14.0,
+        // In a corner of the panel that the data leaves free.
+        let (l, r, t, b) = (area.x0 + 4.0, area.x1 - 4.0, area.y0 + 14.0, area.y1 - 14.0);
+        doc.text_first(
+            &[
+                (r, t, Align::End),
+                (l, t, Align::Start),
+                (r, b, Align::End),
+                (l, b, Align::Start),
+                ((l + r) / 2.0, t, Align::Middle),
+            ],
             "\u{d7} not available",
             SMALL,
-            Align::End,
             r##"fill="#777""##,
         );
     }
