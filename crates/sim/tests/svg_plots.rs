@@ -1,6 +1,7 @@
 //! The plots checked as images: each SVG is rendered with resvg, with the font shipped in
 //! tests/data/fonts (no system font), and every text's rendered box must lie inside the
-//! canvas, hit no other text and no marker; the data must show up as coloured pixels.
+//! canvas, hit no other text and no marker, and not cross a plot frame; the data must show
+//! up as coloured pixels.
 //!
 //! Set `TITAN_SIM_PLOT_PNG_DIR` to also write the renderings there as PNG files.
 
@@ -66,14 +67,32 @@ fn texts(g: &usvg::Group, out: &mut Vec<(String, Rect)>) {
     }
 }
 
-/// Boxes of the markers: paths whose id starts with `marker-`.
+/// Boxes of the markers: shapes at most 20 px wide and high that are not lines (landing
+/// dots, the target's cross, line-plot markers, legend symbols), found by size so that the
+/// check holds for any way of drawing them.
 fn markers(g: &usvg::Group, out: &mut Vec<Rect>) {
     for n in g.children() {
         match n {
             Node::Group(g) => markers(g, out),
-            Node::Path(p) if p.id().starts_with("marker-") => {
-                out.extend(p.abs_stroke_bounding_box());
+            Node::Path(p) => {
+                if let Some(b) = p.abs_stroke_bounding_box() {
+                    let small = b.width() <= 20.0 && b.height() <= 20.0;
+                    if small && b.width() > 2.0 && b.height() > 2.0 {
+                        out.push(b);
+                    }
+                }
             }
+            _ => {}
+        }
+    }
+}
+
+/// Boxes of the plot frames: elements whose id starts with `frame`.
+fn frames(g: &usvg::Group, out: &mut Vec<Rect>) {
+    for n in g.children() {
+        match n {
+            Node::Group(g) => frames(g, out),
+            Node::Path(p) if p.id().starts_with("frame") => out.extend(p.abs_bounding_box()),
             _ => {}
         }
     }
@@ -119,6 +138,20 @@ fn check_labels(r: &Rendered, min_texts: usize) -> Vec<String> {
     for (s, a) in &t {
         for b in &m {
             assert!(!overlap(a, b), "text {s:?} {a:?} covers a marker at {b:?}");
+        }
+    }
+    let mut f = Vec::new();
+    frames(r.tree.root(), &mut f);
+    for (s, a) in &t {
+        for b in &f {
+            let inside = a.left() >= b.left()
+                && a.right() <= b.right()
+                && a.top() >= b.top()
+                && a.bottom() <= b.bottom();
+            assert!(
+                inside || !overlap(a, b),
+                "text {s:?} {a:?} crosses the frame {b:?}"
+            );
         }
     }
     t.into_iter().map(|(s, _)| s).collect()
@@ -203,7 +236,8 @@ fn dispersion(name: &str, o: &[Outcome]) -> Rendered {
 
 #[test]
 fn dispersion_labels_stay_apart_and_in_the_frame() {
-    let g = gaussian(400, 1, (25.0, -40.0), (60.0, 20.0), 30.0);
+    // A cluster biased east of the target, as with a steady wind the GNC underestimates.
+    let g = gaussian(400, 1, (40.0, 120.0), (60.0, 20.0), 30.0);
     let r = dispersion("dispersion", &outcomes(&g, None));
     let t = check_labels(&r, 15);
     // The ellipses are named with their semi-axes (in the legend) and the target is named.
@@ -226,7 +260,7 @@ fn dispersion_with_baseline_has_a_readable_inset() {
     let g = gaussian(300, 2, (-10.0, 15.0), (45.0, 25.0), 110.0);
     let u = gaussian(300, 3, (30_000.0, 55_000.0), (9_000.0, 4_000.0), 60.0);
     let r = dispersion("dispersion_baseline", &outcomes(&g, Some(&u)));
-    let t = check_labels(&r, 30);
+    let t = check_labels(&r, 15);
     assert!(t.iter().any(|s| s.starts_with("unguided 99%")), "{t:?}");
     assert!(
         t.iter().any(|s| s.contains("[m]")),

@@ -132,7 +132,14 @@ pub fn draw_axes(
     yticks: &[(f64, String)],
     titles: &AxisTitles,
 ) {
-    doc.rect(&area, r#"fill="none" stroke="black""#);
+    // The id names the frame for the tests, which check that no label crosses it.
+    doc.rect(
+        &area,
+        &format!(
+            r#"id="frame-{:.0}-{:.0}" fill="none" stroke="black""#,
+            area.x0, area.y0
+        ),
+    );
     let ylab_w = yticks
         .iter()
         .map(|(_, l)| text_width(l, SMALL))
