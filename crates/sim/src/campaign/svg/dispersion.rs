@@ -129,16 +129,26 @@ fn drawn_ellipses(stats: &LandingStats) -> impl Iterator<Item = &Ellipse> {
         .filter(|e| e.semi_major_m.is_finite())
 }
 
-/// Draws the points, the ellipses of `stats` and the target into `view`, clipped to its area
-/// (clip path `clip`); the markers are blocked for labels.
-fn draw_data(
-    doc: &mut Doc,
-    view: &View,
-    clip: &str,
-    sets: &[(&[(f64, f64)], Option<&LandingStats>, &str, f64)],
-) {
+/// A set of landings to draw: points (north, east) in m, their statistics, colour and
+/// marker radius in px.
+struct Layer<'a> {
+    pts: &'a [(f64, f64)],
+    stats: Option<&'a LandingStats>,
+    colour: &'a str,
+    r: f64,
+}
+
+/// Draws the layers (points and the ellipses of their statistics) and the target into
+/// `view`, clipped to its area (clip path `clip`); the markers are blocked for labels.
+fn draw_data(doc: &mut Doc, view: &View, clip: &str, layers: &[Layer]) {
     doc.raw(&format!(r#"<g clip-path="url(#{clip})">"#));
-    for &(pts, stats, colour, r) in sets {
+    for &Layer {
+        pts,
+        stats,
+        colour,
+        r,
+    } in layers
+    {
         if let Some(stats) = stats {
             let (ex, ey) = view.px((stats.mean_north_m, stats.mean_east_m));
             for el in drawn_ellipses(stats) {
@@ -225,8 +235,18 @@ fn dispersion_svg(title: &str, outcomes: &[Outcome], summary: &Summary) -> Strin
         &main,
         "clip-main",
         &[
-            (unguided.as_slice(), u_stats, UNGUIDED, 2.0),
-            (guided.as_slice(), g_stats, GUIDED, 2.5),
+            Layer {
+                pts: &unguided,
+                stats: u_stats,
+                colour: UNGUIDED,
+                r: 2.0,
+            },
+            Layer {
+                pts: &guided,
+                stats: g_stats,
+                colour: GUIDED,
+                r: 2.5,
+            },
         ],
     );
     let (tx, ty) = main.px((0.0, 0.0));
@@ -265,7 +285,12 @@ fn dispersion_svg(title: &str, outcomes: &[Outcome], summary: &Summary) -> Strin
             &mut doc,
             &inset,
             "clip-inset",
-            &[(guided.as_slice(), g_stats, GUIDED, 2.0)],
+            &[Layer {
+                pts: &guided,
+                stats: g_stats,
+                colour: GUIDED,
+                r: 2.0,
+            }],
         );
     } else if g_stats.is_some() {
         doc.text_near(Rect::around(tx, ty, 9.0), "target", FONT, "");

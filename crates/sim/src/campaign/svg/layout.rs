@@ -210,9 +210,9 @@ mod tests {
 
     #[test]
     fn width_estimate_errs_wide_for_numbers() {
-        // DejaVu Sans: digits 0.636 em, '.' 0.318 em, '-' 0.361 em.
+        // DejaVu Sans: digits 0.636 em, '.' 0.3179 em, '-' 0.361 em.
         let w = text_width("-12.50", 10.0);
-        assert!(w >= (0.361 + 4.0 * 0.636 + 0.318) * 10.0, "{w}");
+        assert!(w >= (0.361 + 4.0 * 0.636 + 0.3179) * 10.0, "{w}");
         let b = text_box(50.0, 20.0, "ab", 10.0, Align::End);
         assert_eq!(b.x1, 50.0);
         assert!((b.y0 - (20.0 - 9.5)).abs() < 1e-12);
