@@ -50,6 +50,7 @@ impl View {
         let (n0, n1) = padded_range(pts.iter().map(|p| p.0), 0.06);
         let (e0, e1) = padded_range(pts.iter().map(|p| p.1), 0.06);
         let span = (n1 - n0).max(e1 - e0).max(1.0);
+        // Kilometres from 5 km on: tick labels of 5 digits or more are hard to read.
         let unit_m = if metres_only || span < 5000.0 {
             1.0
         } else {
@@ -85,11 +86,12 @@ impl View {
         (self.area.x1 - self.area.x0) / ((self.x.d1 - self.x.d0) * self.unit_m)
     }
 
+    /// The displayed unit.
     fn unit(&self) -> &'static str {
         if self.unit_m == 1.0 { "m" } else { "km" }
     }
 
-    /// Axes, ticks and titles, then the data clipped to the area under group `id`.
+    /// Axes, ticks and titles, and the clip path `id` of the area for the data.
     fn axes(&self, doc: &mut Doc, id: &str) {
         let titles = AxisTitles {
             x: &format!("east of target [{}]", self.unit()),
@@ -108,7 +110,8 @@ impl View {
     }
 }
 
-/// The extreme points of the 50% and 99% ellipses of `stats`, (north, east) in m.
+/// The mean of `stats` and the corners of the boxes of the circles of radius semi-major of
+/// its drawn ellipses, (north, east) in m: they hold the ellipses whatever their azimuth.
 fn ellipse_extent(stats: &LandingStats) -> Vec<(f64, f64)> {
     let mut out = vec![(stats.mean_north_m, stats.mean_east_m)];
     for el in drawn_ellipses(stats) {
@@ -121,6 +124,7 @@ fn ellipse_extent(stats: &LandingStats) -> Vec<(f64, f64)> {
     out
 }
 
+/// The ellipses drawn: 50% and 99% (the 90% and 95% ones would crowd the plot).
 fn drawn_ellipses(stats: &LandingStats) -> impl Iterator<Item = &Ellipse> {
     stats
         .ellipses

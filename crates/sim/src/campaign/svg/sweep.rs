@@ -1,7 +1,7 @@
 //! Plots of a trade-study sweep: metrics over a grid of swept scenario parameters.
 //!
 //! One axis: small multiples, one panel per metric against the parameter. Two axes: one heat
-//! map per metric ([`super::heatmap`]). More axes: one panel per metric against the first
+//! map per metric (the heatmap module). More axes: one panel per metric against the first
 //! axis, one line per combination of the others, named in a legend.
 
 use std::path::Path;
