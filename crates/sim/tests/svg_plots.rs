@@ -495,3 +495,15 @@ fn sweep_rejects_a_grid_of_the_wrong_size() {
     );
     assert!(!path.exists());
 }
+
+/// Renders and checks the SVG named by `TITAN_SIM_RENDER_SVG` (a real campaign's plot, say),
+/// written as given.png under `TITAN_SIM_PLOT_PNG_DIR`:
+/// `cargo test -p titan-sim --test svg_plots -- --ignored`.
+#[test]
+#[ignore = "checks a file named in the environment"]
+fn render_a_given_svg() {
+    let Some(svg) = std::env::var_os("TITAN_SIM_RENDER_SVG") else {
+        return;
+    };
+    check_labels(&render(Path::new(&svg), "given"), 1);
+}

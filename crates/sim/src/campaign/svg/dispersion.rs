@@ -97,7 +97,7 @@ impl View {
             x: &format!("east of target [{}]", self.unit()),
             y: &format!("north of target [{}]", self.unit()),
         };
-        let n = if self.area.w() < 300.0 { 4 } else { 7 };
+        let n = if self.area.w() < 300.0 { 5 } else { 7 };
         draw_axes(doc, self.area, &self.x.ticks(n), &self.y.ticks(n), &titles);
         let a = self.area;
         doc.def(&format!(
@@ -302,18 +302,19 @@ fn dispersion_svg(title: &str, outcomes: &[Outcome], summary: &Summary) -> Strin
     doc.finish()
 }
 
-/// Semi-axes `a` x `b` (m) for the legend: in m, or both in km when `a` is 10 km or more.
+/// Semi-axes `a` x `b` (m) for the legend: in m, or both in km from `a` = 5 km on (where
+/// the plot switches to km too).
 fn fmt_axes(a: f64, b: f64) -> String {
-    if a >= 10_000.0 {
+    if a >= 5000.0 {
         format!("{:.1} x {:.1} km", a / 1000.0, b / 1000.0)
     } else {
         format!("{a:.0} x {b:.0} m")
     }
 }
 
-/// A distance in m, or in km from 10 km on, for the legend.
+/// A distance in m, or in km from 5 km on, for the legend.
 fn fmt_dist(m: f64) -> String {
-    if m >= 10_000.0 {
+    if m >= 5000.0 {
         format!("{:.1} km", m / 1000.0)
     } else {
         format!("{m:.0} m")
