@@ -3,6 +3,9 @@
 //! canvas, hit no other text and no marker, and not cross a plot frame; the data must show
 //! up as coloured pixels.
 //!
+//! Against the hand-placed labels of the first dispersion.svg these fail: the ellipse labels
+//! were written over the landing dots and the target label, and the inset did not exist.
+//!
 //! Set `TITAN_SIM_PLOT_PNG_DIR` to also write the renderings there as PNG files.
 
 use std::path::{Path, PathBuf};
