@@ -121,6 +121,28 @@ pub struct GuidanceConfig {
     /// Altitude correlation length of the estimate-minus-prior wind offset, m (default 3000, the
     /// correlation length of Titan's large-scale perturbations, docs/physics.md section 6).
     pub wind_correlation_length_m: f64,
+    /// The course law of the guided phases (default [`GuidanceLaw::Planner`]).
+    pub law: GuidanceLaw,
+}
+
+/// The course law the guided phases (homing, energy management, terminal approach) fly.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum GuidanceLaw {
+    /// Each phase's own law: pursuit of the aim point, the loiter circle, the S-turn weave
+    /// (module docs of [`crate::guidance`]). The default.
+    #[default]
+    Planner,
+    /// The paper's line-of-sight law (section 10): toward the nearest waypoint of the plan
+    /// below the current altitude (the target when none is), the course turning at
+    /// `chi_dot = 2 V cos(gamma) sin(chi_d - chi) / L` with `L = k d` (`d` the distance to the
+    /// waypoint, m), the bank `atan(V chi_dot / g')` limited to `bank_max_rad`
+    /// ([`crate::guidance::los`]).
+    LineOfSight {
+        /// Look-ahead gain k, dimensionless, > 0 (the paper: 1).
+        k: f64,
+        /// Bank limit, rad, in (0, 1.2] (the paper: 0.7).
+        bank_max_rad: f64,
+    },
 }
 
 impl Default for GuidanceConfig {
@@ -165,6 +187,7 @@ impl Default for GuidanceConfig {
             glide_integration_spacing_m: 2500.0,
             wind_prior: WindPrior::default(),
             wind_correlation_length_m: 3000.0,
+            law: GuidanceLaw::Planner,
         }
     }
 }
@@ -172,6 +195,16 @@ impl Default for GuidanceConfig {
 impl GuidanceConfig {
     /// Checks every field; the error names the first bad one by its path under `guidance.`.
     pub fn validate(&self) -> Result<(), GncError> {
+        if let GuidanceLaw::LineOfSight { k, bank_max_rad } = self.law {
+            positive("guidance.law.k", k)?;
+            in_range(
+                "guidance.law.bank_max_rad",
+                bank_max_rad,
+                1e-3,
+                1.2,
+                "must be in (0, 1.2] rad",
+            )?;
+        }
         in_range(
             "guidance.max_bank_rad",
             self.max_bank_rad,

@@ -45,17 +45,19 @@
 //! * [`model`]: the planning model's steady glide and turn performance.
 //! * [`energy`]: glide distance and the excess glide distance the phase logic decides on.
 //! * [`loiter`]: the energy-management pattern and its course law.
+//! * [`los`]: the paper's line-of-sight law, the alternative to the phases' own laws.
 //! * [`weave`]: the terminal approach's S-turn law.
 
 pub mod config;
 pub mod energy;
 pub mod loiter;
+pub mod los;
 pub mod model;
 pub mod phase;
 pub mod weave;
 pub mod wind;
 
-pub use config::GuidanceConfig;
+pub use config::{GuidanceConfig, GuidanceLaw};
 pub use energy::TURN_SIMULATION_MIN_RAD;
 pub use loiter::Loiter;
 pub use model::{AirSample, GlideSpeeds, PlanningModel};

@@ -4,7 +4,7 @@
 use super::Gnc;
 use super::events::{GncEvent, GncEventKind};
 use crate::angles::{bearing_rad, norm2, wind_corrected_heading, wrap_pi};
-use crate::guidance::{Loiter, Phase, PlanningModel, Weave};
+use crate::guidance::{GuidanceLaw, Loiter, Phase, PlanningModel, Weave, los};
 use crate::planner::{EnergyPattern, Waypoint};
 use crate::sensors::Measurements;
 
@@ -112,40 +112,67 @@ impl Gnc {
             || self.last_guidance_s.is_none()
         {
             self.carrot = None;
-            let course_cmd = match self.phase {
-                Phase::Homing | Phase::Unguided => {
-                    let (an, ae) = self
-                        .loiter
-                        .map_or((0.0, 0.0), |l| (l.centre_north_m, l.centre_east_m));
-                    self.carrot = Some(Waypoint {
-                        north_m: an,
-                        east_m: ae,
-                        altitude_m: h,
-                        time_s: t,
-                        phase: self.phase,
-                        bank_rad: 0.0,
-                    });
-                    bearing_rad(n, e, an, ae)
+            let los = match g.law {
+                GuidanceLaw::LineOfSight { k, bank_max_rad }
+                    if matches!(
+                        self.phase,
+                        Phase::Homing | Phase::EnergyManagement | Phase::TerminalApproach
+                    ) =>
+                {
+                    Some((k, bank_max_rad))
                 }
-                Phase::EnergyManagement => {
-                    let l = *self
-                        .loiter
-                        .get_or_insert_with(|| Loiter::choose(&model(), n, e, course));
-                    l.course_rad(n, e, loiter_radius)
-                }
-                Phase::TerminalApproach => {
-                    if t + 1e-9 >= self.next_weave_update_s || self.weave_offset.is_none() {
-                        let off = Weave::offset(&model(), n, e, h);
-                        // The excess the weave works on, for the telemetry.
-                        self.excess_m = off.excess_m;
-                        self.weave_offset = Some(off);
-                        self.next_weave_update_s = t + g.weave_update_interval_s;
+                _ => None,
+            };
+            let course_cmd = if let Some((k, bank_max_rad)) = los {
+                let aim = los::aim_point(&self.plan.waypoints, h);
+                los::course_command(
+                    n,
+                    e,
+                    course,
+                    norm2(v.x, v.y),
+                    m.airspeed_m_s,
+                    aim,
+                    k,
+                    bank_max_rad,
+                    model().glide_speeds(h).g_eff_m_s2,
+                    g.heading_time_constant_s,
+                )
+            } else {
+                match self.phase {
+                    Phase::Homing | Phase::Unguided => {
+                        let (an, ae) = self
+                            .loiter
+                            .map_or((0.0, 0.0), |l| (l.centre_north_m, l.centre_east_m));
+                        self.carrot = Some(Waypoint {
+                            north_m: an,
+                            east_m: ae,
+                            altitude_m: h,
+                            time_s: t,
+                            phase: self.phase,
+                            bank_rad: 0.0,
+                        });
+                        bearing_rad(n, e, an, ae)
                     }
-                    let off = self.weave_offset.expect("set above");
-                    let weave = self.weave.get_or_insert_with(|| Weave::start(n, e, course));
-                    weave.steer(g, n, e, &off)
+                    Phase::EnergyManagement => {
+                        let l = *self
+                            .loiter
+                            .get_or_insert_with(|| Loiter::choose(&model(), n, e, course));
+                        l.course_rad(n, e, loiter_radius)
+                    }
+                    Phase::TerminalApproach => {
+                        if t + 1e-9 >= self.next_weave_update_s || self.weave_offset.is_none() {
+                            let off = Weave::offset(&model(), n, e, h);
+                            // The excess the weave works on, for the telemetry.
+                            self.excess_m = off.excess_m;
+                            self.weave_offset = Some(off);
+                            self.next_weave_update_s = t + g.weave_update_interval_s;
+                        }
+                        let off = self.weave_offset.expect("set above");
+                        let weave = self.weave.get_or_insert_with(|| Weave::start(n, e, course));
+                        weave.steer(g, n, e, &off)
+                    }
+                    Phase::Flare => self.flare_course_rad,
                 }
-                Phase::Flare => self.flare_course_rad,
             };
             let vh = m.airspeed_m_s * titan_env::fastmath::sin_cos(m.flight_path_angle_rad).1;
             let heading_cmd = wind_corrected_heading(course_cmd, vh, w.x, w.y);

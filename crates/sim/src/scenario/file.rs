@@ -11,8 +11,8 @@ use std::path::PathBuf;
 use serde::{Deserialize, Serialize};
 
 pub use super::gnc_file::{
-    AltimeterFile, DensityModelFile, GncFile, GncModeFile, HandoverFile, NavFixFile,
-    PlanningVehicleFile, SensorsFile, WindPriorFile,
+    AltimeterFile, DensityModelFile, GncFile, GncModeFile, GuidanceLawFile, HandoverFile,
+    NavFixFile, PlanningVehicleFile, SensorsFile, WindPriorFile,
 };
 use super::raw;
 use super::units::{Finite, NonNegative, Positive, fin, nonneg, pos};

@@ -29,6 +29,33 @@ pub struct GncFile {
     pub density_model: DensityModelFile,
     /// The planner's point-mass model of the vehicle.
     pub planning_vehicle: PlanningVehicleFile,
+    /// The course law of the guided phases.
+    pub guidance: GuidanceLawFile,
+}
+
+/// `gnc.guidance:`, chosen by `law:` (docs/physics.md section 23).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "law", rename_all = "snake_case", deny_unknown_fields)]
+pub enum GuidanceLawFile {
+    /// Each phase's own law: pursuit, loiter circle, S-turn weave (default).
+    Planner,
+    /// The paper's line-of-sight law toward the nearest waypoint below the current altitude.
+    LineOfSight {
+        /// Look-ahead gain k (L = k times the distance to the waypoint); default 1.
+        #[serde(default = "unit_gain")]
+        k: Positive,
+        /// Bank limit, rad; default 0.7 (the paper's).
+        #[serde(default = "paper_bank_limit")]
+        bank_max_rad: Positive,
+    },
+}
+
+fn unit_gain() -> Positive {
+    pos(1.0)
+}
+
+fn paper_bank_limit() -> Positive {
+    pos(0.7)
 }
 
 /// `gnc.density_model:` the onboard exponential density profile `rho0 exp(-h / H)` (default:
@@ -78,6 +105,7 @@ impl Default for GncFile {
             wind_prior: WindPriorFile::Nominal,
             density_model: DensityModelFile::default(),
             planning_vehicle: PlanningVehicleFile::NominalTrim,
+            guidance: GuidanceLawFile::Planner,
         }
     }
 }

@@ -8,7 +8,9 @@ use parafoil_dyn::point_mass::PointMassParams;
 use parafoil_dyn::{Controls, SixDof, VehicleParams, trim};
 use titan_env::{Gravity, LogisticZonal, WindProfile};
 
-use super::gnc_file::{GncFile, GncModeFile, PlanningVehicleFile, WindPriorFile, assumed_sensors};
+use super::gnc_file::{
+    GncFile, GncModeFile, GuidanceLawFile, PlanningVehicleFile, WindPriorFile, assumed_sensors,
+};
 use super::{Environment, invalid};
 use crate::error::ScenarioError;
 
@@ -78,6 +80,15 @@ impl Onboard {
                 toward_azimuth_rad: toward_deg.get().to_radians(),
             },
             WindPriorFile::None => gnc::WindPrior::Constant,
+        };
+        config.guidance.law = match file.guidance {
+            GuidanceLawFile::Planner => gnc::guidance::GuidanceLaw::Planner,
+            GuidanceLawFile::LineOfSight { k, bank_max_rad } => {
+                gnc::guidance::GuidanceLaw::LineOfSight {
+                    k: k.get(),
+                    bank_max_rad: bank_max_rad.get(),
+                }
+            }
         };
         config.density.model = gnc::DensityModel::Exponential(titan_env::Exponential {
             rho0_kg_m3: file.density_model.rho0_kg_m3.get(),
