@@ -66,6 +66,8 @@ fn a_grid_writes_one_row_and_one_campaign_per_point_independent_of_the_grid() {
         }));
     }
     assert!(Path::new(&d.path().join("all/sweep.json")).exists());
+    let svg = read(d.path(), "all/sweep.svg");
+    assert!(svg.starts_with("<svg") && svg.contains("vehicle.payload.mass_kg"));
 
     // A slice of the grid flies its points exactly as the whole grid did.
     sweep(

@@ -9,6 +9,7 @@ use titan_sim::campaign::output::{CampaignInfo, read_runs_csv, run_columns, run_
 use titan_sim::campaign::sweep::{PointRun, Sweep, SweepParam, describe};
 use titan_sim::campaign::sweep_table::{
     SweepInfo, point_dir, read_sweep_info, sweep_columns, sweep_fields, write_sweep_csv,
+    write_sweep_plot,
 };
 use titan_sim::campaign::{Outcome, output::write_text};
 
@@ -95,6 +96,7 @@ fn write_sweep_files(
         &(serde_json::to_string_pretty(info)? + "\n"),
     )?;
     write_sweep_csv(&out.join("sweep.csv"), columns, rows.iter().cloned())?;
+    write_sweep_plot(&out.join("sweep.svg"), info, columns, rows)?;
     Ok(())
 }
 

@@ -242,3 +242,96 @@ pub fn read_sweep_info(dir: &Path) -> Result<SweepInfo, OutputError> {
         message: e.to_string(),
     })
 }
+
+/// Writes `sweep.svg` of a sweep folder from its `sweep.csv` rows (`columns`, `rows`): the
+/// reachable share, accuracy, ellipse, touchdown speed and flight time of each point, against
+/// the parameter (one axis) or as heat maps (two); points outside the rows (a slice of the
+/// grid) are left blank.
+pub fn write_sweep_plot(
+    path: &Path,
+    info: &SweepInfo,
+    columns: &[String],
+    rows: &[Vec<String>],
+) -> Result<(), RecordError> {
+    use super::svg::{SweepAxis, SweepMetric, write_sweep_svg};
+    let axes: Vec<SweepAxis> = info
+        .params
+        .iter()
+        .map(|(path, values)| SweepAxis {
+            name: path.clone(),
+            // A value that is not a number (a model name) is plotted at its index.
+            values: values
+                .iter()
+                .enumerate()
+                .map(|(i, v)| v.as_f64().unwrap_or(i as f64))
+                .collect(),
+        })
+        .collect();
+    let column = |name: &str| columns.iter().position(|c| c == name);
+    let value = |row: &[String], name: &str| {
+        column(name)
+            .and_then(|j| row.get(j))
+            .and_then(|v| v.parse::<f64>().ok())
+            .unwrap_or(f64::NAN)
+    };
+    let mut shown: Vec<(&str, &str, Box<dyn Fn(&[String]) -> f64>)> = vec![
+        (
+            "reachable",
+            "%",
+            Box::new(|r| 100.0 * value(r, "landed") / value(r, "runs")),
+        ),
+        (
+            "cep50_reachable",
+            "m",
+            Box::new(|r| value(r, "cep50_reachable_m")),
+        ),
+        ("r90", "m", Box::new(|r| value(r, "r90_m"))),
+        (
+            "ellipse99_major",
+            "km",
+            Box::new(|r| value(r, "ellipse99_major_m") / 1000.0),
+        ),
+        (
+            "p99_touchdown_vertical",
+            "m/s",
+            Box::new(|r| value(r, "p99_touchdown_vertical_m_s")),
+        ),
+        (
+            "mean_flight_time",
+            "h",
+            Box::new(|r| value(r, "mean_flight_time_s") / 3600.0),
+        ),
+    ];
+    if info.baseline {
+        shown.push((
+            "delivery_error_reduction",
+            "km",
+            Box::new(|r| value(r, "delivery_error_reduction_m") / 1000.0),
+        ));
+    }
+    let metrics: Vec<SweepMetric> = shown
+        .iter()
+        .map(|(name, unit, f)| {
+            let mut values = vec![f64::NAN; info.total_points];
+            for row in rows {
+                if let Some(slot) = row
+                    .first()
+                    .and_then(|p| p.parse::<usize>().ok())
+                    .and_then(|p| values.get_mut(p))
+                {
+                    *slot = f(row);
+                }
+            }
+            SweepMetric {
+                name: (*name).to_owned(),
+                unit: (*unit).to_owned(),
+                values,
+            }
+        })
+        .collect();
+    let title = format!(
+        "{}: {} runs per point, seed {}",
+        info.scenario, info.runs, info.seed
+    );
+    write_sweep_svg(path, &title, &axes, &metrics)
+}
