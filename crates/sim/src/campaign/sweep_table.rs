@@ -243,6 +243,9 @@ pub fn read_sweep_info(dir: &Path) -> Result<SweepInfo, OutputError> {
     })
 }
 
+/// A metric of one sweep.csv row.
+type PointValue<'a> = Box<dyn Fn(&[String]) -> f64 + 'a>;
+
 /// Writes `sweep.svg` of a sweep folder from its `sweep.csv` rows (`columns`, `rows`): the
 /// reachable share, accuracy, ellipse, touchdown speed and flight time of each point, against
 /// the parameter (one axis) or as heat maps (two); points outside the rows (a slice of the
@@ -274,7 +277,7 @@ pub fn write_sweep_plot(
             .and_then(|v| v.parse::<f64>().ok())
             .unwrap_or(f64::NAN)
     };
-    let mut shown: Vec<(&str, &str, Box<dyn Fn(&[String]) -> f64>)> = vec![
+    let mut shown: Vec<(&str, &str, PointValue<'_>)> = vec![
         (
             "reachable",
             "%",
