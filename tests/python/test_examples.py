@@ -10,6 +10,22 @@ from conftest import ROOT, SHORT_YAML
 pytest.importorskip("matplotlib")
 
 
+def test_paper_figures_write_their_pngs(tmp_path):
+    scen = tmp_path / "short.yaml"
+    scen.write_text(SHORT_YAML)
+    out = tmp_path / "paper"
+    r = subprocess.run(
+        [sys.executable, str(ROOT / "examples" / "paper_figures.py"), "--entries", "3",
+         "--scenario", str(scen), "--out", str(out)],
+        check=True, capture_output=True, text=True,
+    )
+    assert "entry study, line of sight" in r.stdout
+    for name in ["fig09_wind_east", "fig10_wind_north", "fig11_density", "fig14_entry_trajectories",
+                 "fig15_entry_touchdown", "fig16_six_dof"]:
+        data = (out / f"{name}.png").read_bytes()
+        assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000, name
+
+
 @pytest.mark.parametrize(
     "script, extra",
     [
