@@ -117,8 +117,9 @@ def sweep(
     by (seed, p, run): the same numbers as the CLI, whatever else the grid holds. The GIL is
     released while it runs.
     """
+    # Imported by name: pandas is optional, and so are its type stubs.
     try:
-        import pandas as pd
+        pd = importlib.import_module("pandas")
     except ImportError as e:  # pragma: no cover - depends on the environment
         raise ImportError("titan_sim.sweep returns a pandas.DataFrame: pip install pandas") from e
 
