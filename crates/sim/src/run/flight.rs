@@ -364,11 +364,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
             return None;
         }
         let reason = format!("still flying after {max_time:.0} s");
-        self.ticker.event(RunEvent {
-            time_s: self.t,
-            kind: EventKind::Timeout,
-            detail: reason.clone(),
-        });
+        let reason = self.ticker.end(self.t, EventKind::Timeout, reason);
         let (p, v) = (self.state.position_ned_m, self.state.velocity_ned_m_s());
         Some(self.result(RunStatus::Timeout, Some(reason), self.t, p, v))
     }
@@ -436,11 +432,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
                 },
                 t + h
             );
-            self.ticker.event(RunEvent {
-                time_s: t + h,
-                kind: EventKind::Diverged,
-                detail: reason.clone(),
-            });
+            let reason = self.ticker.end(t + h, EventKind::Diverged, reason);
             let (p, v) = (self.state.position_ned_m, self.state.velocity_ned_m_s());
             return Some(self.result(RunStatus::Diverged, Some(reason), t, p, v));
         }
@@ -455,17 +447,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
                 .velocity_ned_m_s()
                 .lerp(&next.velocity_ned_m_s(), f);
             let t_td = t + f * h;
-            let status = if out.unreachable {
-                RunStatus::Unreachable
-            } else {
-                RunStatus::Landed
-            };
-            let miss = p.x.hypot(p.y);
-            self.ticker.event(RunEvent {
-                time_s: t_td,
-                kind: EventKind::Touchdown,
-                detail: format!("landed {miss:.1} m from the target"),
-            });
+            let status = self.ticker.touchdown(t_td, &p, out.unreachable);
             let td_state = SixDofState {
                 position_ned_m: p,
                 ..next

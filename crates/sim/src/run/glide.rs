@@ -16,7 +16,7 @@ use titan_env::{EnvSample, EnvSampler};
 use super::descent::crossing_fraction;
 use super::flight::{Deployment, Started, StepPlan, deploy};
 use super::ticker::command_of;
-use super::{EventKind, Observer, RunEvent, RunResult, RunStatus, Sample};
+use super::{EventKind, Observer, RunResult, RunStatus, Sample};
 use crate::{Scenario, ScenarioError};
 
 /// Flies one descent of `scenario` with the point-mass vehicle, random streams of campaign
@@ -96,11 +96,7 @@ pub(super) fn fly_point_mass<O: Observer + ?Sized>(
         }
         if t >= max_time {
             let reason = format!("still flying after {max_time:.0} s");
-            d.ticker.event(RunEvent {
-                time_s: t,
-                kind: EventKind::Timeout,
-                detail: reason.clone(),
-            });
+            let reason = d.ticker.end(t, EventKind::Timeout, reason);
             let p = state.glide.position_ned();
             let air = state.glide.air_velocity_ned();
             let v = air
@@ -200,11 +196,7 @@ fn step_end<O: Observer + ?Sized>(
             },
             t + h
         );
-        d.ticker.event(RunEvent {
-            time_s: t + h,
-            kind: EventKind::Diverged,
-            detail: reason.clone(),
-        });
+        let reason = d.ticker.end(t + h, EventKind::Diverged, reason);
         let p = state.glide.position_ned();
         let v = state.glide.air_velocity_ned();
         return Some(result(d, RunStatus::Diverged, Some(reason), t, p, v));
@@ -225,17 +217,7 @@ fn step_end<O: Observer + ?Sized>(
         .sampler(Some(&d.perturbation))
         .sample(t_td, &p, &air);
     let v = air + td_env.wind_ned_m_s;
-    let status = if unreachable {
-        RunStatus::Unreachable
-    } else {
-        RunStatus::Landed
-    };
-    let miss = p.x.hypot(p.y);
-    d.ticker.event(RunEvent {
-        time_s: t_td,
-        kind: EventKind::Touchdown,
-        detail: format!("landed {miss:.1} m from the target"),
-    });
+    let status = d.ticker.touchdown(t_td, &p, unreachable);
     if d.ticker.observer.wants_samples() {
         let td = PointMassVehicleState {
             glide: PointMassState {

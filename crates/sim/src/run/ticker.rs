@@ -198,6 +198,38 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
         }
     }
 
+    /// Records the event of a run that ended without touching down (`kind`: diverged or timed
+    /// out) at `time_s` (s) and returns its `reason`, for the run's row.
+    pub(super) fn end(&mut self, time_s: f64, kind: EventKind, reason: String) -> String {
+        self.event(RunEvent {
+            time_s,
+            kind,
+            detail: reason.clone(),
+        });
+        reason
+    }
+
+    /// Records the touchdown at `time_s` (s) and position `p` (m, NED) and returns the run's
+    /// status: `unreachable` when the GNC judged the target out of reach at its last tick.
+    pub(super) fn touchdown(
+        &mut self,
+        time_s: f64,
+        p: &Vector3<f64>,
+        unreachable: bool,
+    ) -> RunStatus {
+        let miss = p.x.hypot(p.y);
+        self.event(RunEvent {
+            time_s,
+            kind: EventKind::Touchdown,
+            detail: format!("landed {miss:.1} m from the target"),
+        });
+        if unreachable {
+            RunStatus::Unreachable
+        } else {
+            RunStatus::Landed
+        }
+    }
+
     /// Records a run event and shows it to the observer.
     pub(super) fn event(&mut self, event: RunEvent) {
         self.observer.event(&event);

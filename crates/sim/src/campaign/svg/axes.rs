@@ -122,6 +122,18 @@ pub struct AxisTitles<'a> {
     pub y: &'a str,
 }
 
+/// The bold title of a panel `area`, centred above it.
+pub fn panel_title(doc: &mut Doc, area: &Rect, title: &str) {
+    doc.text_at(
+        (area.x0 + area.x1) / 2.0,
+        area.y0 - 12.0,
+        title,
+        FONT,
+        Align::Middle,
+        r#"font-weight="bold""#,
+    );
+}
+
 /// Draws the frame of `area`, the ticks (pixel, label) on its bottom and left edges and the
 /// axis titles. A tick label that would hit another label is left out, as are empty ones
 /// (the tick stays).

@@ -2,7 +2,7 @@
 //! right, one cell per grid point coloured on a viridis scale with a labelled colour bar;
 //! cell values written where they fit, cells without a value hatched grey.
 
-use super::axes::{AxisTitles, Scale, draw_axes, fmt_value, padded_range};
+use super::axes::{AxisTitles, Scale, draw_axes, fmt_value, padded_range, panel_title};
 use super::canvas::{Doc, FONT, SMALL, TITLE};
 use super::layout::{Align, Rect, text_width};
 use super::sweep::{SweepAxis, SweepMetric};
@@ -109,14 +109,7 @@ fn panel(doc: &mut Doc, area: Rect, axes: &[SweepAxis], m: &SweepMetric) {
     let (cw, ch) = (area.w() / cols.len() as f64, area.h() / rows.len() as f64);
     let (lo, hi) = padded_range(m.values.iter().copied(), 0.0);
     let t = |v: f64| (v - lo) / (hi - lo);
-    doc.text_at(
-        (area.x0 + area.x1) / 2.0,
-        area.y0 - 12.0,
-        &m.name,
-        FONT,
-        Align::Middle,
-        r#"font-weight="bold""#,
-    );
+    panel_title(doc, &area, &m.name);
     // Cells first, so that the frame and ticks are drawn over their edges.
     for (i0, _) in rows.iter().enumerate() {
         for (i1, _) in cols.iter().enumerate() {

@@ -6,7 +6,7 @@
 
 use std::path::Path;
 
-use super::axes::{AxisTitles, Scale, draw_axes, fmt_value, padded_range};
+use super::axes::{AxisTitles, Scale, draw_axes, fmt_value, padded_range, panel_title};
 use super::canvas::{Doc, FONT, PALETTE, SMALL, TITLE};
 use super::heatmap;
 use super::layout::{Align, Rect, text_width};
@@ -208,14 +208,7 @@ fn line_panel(
         area.y1,
         area.y0,
     );
-    doc.text_at(
-        (area.x0 + area.x1) / 2.0,
-        area.y0 - 12.0,
-        &m.name,
-        FONT,
-        Align::Middle,
-        r#"font-weight="bold""#,
-    );
+    panel_title(doc, &area, &m.name);
     let titles = AxisTitles {
         x: &axis.name,
         y: &m.title(),
