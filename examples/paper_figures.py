@@ -1,15 +1,20 @@
-"""The paper's figures 9-12 and 14-16, regenerated with titan-sim (PNGs for docs/paper.md).
+"""The paper's figures 6 and 9-17, regenerated with titan-sim (PNGs for docs/paper.md).
 
     python examples/paper_figures.py --out docs/paper
 
+- Fig. 6: the canopy's apparent masses and inertias against altitude (paper eq. 5 in the
+  scenario's atmosphere), with the enclosed air and the solid mass for scale.
 - Figs. 9-11: the zonal and meridional wind estimates and the density estimate of one guided
-  6-DOF descent (the embedded default, seed 1) against the truth, and the onboard model
+  6-DOF descent (the embedded default, seed 1) against the truth, the raw measurements (the
+  eq. 9 wind samples, the onboard model at the raw altimeter altitude) and the onboard model
   (corrected eq. 2).
-- Figs. 12, 14, 15: the paper's 3-DOF guidance study. The point-mass vehicle flies the
-  paper's line-of-sight law (bank limit 0.7 rad) from 16 entries on a 5 km circle about the
-  nominal entry at 40 km, all else nominal. The figures show the trajectories and the
-  touchdown points with their extent.
-- Fig. 16: the 6-DOF trajectory of the same descent in the horizontal and vertical planes.
+- Figs. 12-15: the paper's 3-DOF guidance study. The point-mass vehicle flies the paper's
+  line-of-sight law (bank limit 0.7 rad) from 16 entries on a 5 km circle about the nominal
+  entry at 40 km, all else nominal. The figures show the planned path of the nominal entry in
+  latitude and longitude with its waypoints (Fig. 13), the trajectories and the touchdown
+  points with their extent.
+- Figs. 16-17: the 6-DOF trajectory of the same descent in the horizontal and vertical
+  planes, and against the plans the GNC made in flight with their waypoints.
 
 Options make it quick for tests: `--entries 4` flies four entries, and `--scenario FILE`
 replaces the embedded default.
@@ -29,6 +34,43 @@ import titan_sim
 
 # The onboard density model, corrected eq. 2 (docs/physics.md correction 1).
 RHO0, SCALE_HEIGHT = 5.43, 1000.0 / 0.0512
+# Titan's mean radius, m (docs/physics.md constants), for latitude and longitude.
+RADIUS_M = 2_574_760.0
+
+
+def lat_lon_deg(base, north_m, east_m):
+    """Latitude and longitude (deg) of target-NED points, on the sphere about the target."""
+    lat0 = math.radians(base["mission.target.latitude_deg"])
+    lon0 = base["mission.target.longitude_deg"]
+    lat = np.degrees(lat0 + np.asarray(north_m) / RADIUS_M)
+    lon = lon0 + np.degrees(np.asarray(east_m) / (RADIUS_M * math.cos(lat0)))
+    return lat, lon
+
+
+def apparent_masses(base, out: Path) -> None:
+    grid = np.linspace(0.0, 60_000.0, 121)
+    v = titan_sim.vehicle_profile(base, list(grid))
+    alt = grid / 1000
+    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 5), constrained_layout=True, sharey=True)
+    for key, name in [("apparent_mass_a_kg", "A (chord)"), ("apparent_mass_b_kg", "B (span)"),
+                      ("apparent_mass_c_kg", "C (normal)"), ("enclosed_air_kg", "enclosed air")]:
+        a.semilogx(v[key], alt, label=name)
+    a.axvline(v["solid_mass_kg"][0], color="k", lw=0.8, ls="--", label="solid mass")
+    a.set_xlabel("mass [kg]")
+    a.set_ylabel("altitude [km]")
+    a.set_title("apparent masses")
+    a.legend(fontsize=8)
+    for key, name in [("apparent_inertia_a_kg_m2", "I_A (roll)"), ("apparent_inertia_b_kg_m2", "I_B (pitch)"),
+                      ("apparent_inertia_c_kg_m2", "I_C (yaw)")]:
+        b.semilogx(v[key], alt, label=name)
+    b.set_xlabel("inertia [kg m$^2$]")
+    b.set_title("apparent inertias (canopy frame)")
+    b.legend(fontsize=8)
+    for ax in (a, b):
+        ax.grid(alpha=0.3, which="both")
+    fig.suptitle("Fig. 6: apparent masses during the Titan descent (the paper's parafoil, eq. 5)")
+    fig.savefig(out / "fig06_apparent_masses.png", dpi=110)
+    plt.close(fig)
 
 
 def estimates(base, tr, out: Path) -> None:
@@ -39,6 +81,8 @@ def estimates(base, tr, out: Path) -> None:
     for k, (fig_no, name) in enumerate([(10, "meridional (north)"), (9, "zonal (east)")][::-1]):
         comp = 1 - k  # east first (Fig. 9), then north (Fig. 10)
         fig, ax = plt.subplots(figsize=(6, 5), constrained_layout=True)
+        raw = tr.wind_sample_ned_m_s[:, comp]
+        ax.plot(raw, alt, ".", ms=0.6, color="0.6", label="raw eq. 9 samples (unfiltered)")
         ax.plot(west[:, comp], alt, lw=2.5, color="C0", alpha=0.5, label="onboard estimate")
         ax.plot(w[:, comp], alt, lw=0.5, color="k", label="truth (mean profile + perturbations)")
         key = "wind_east_m_s" if comp == 1 else "wind_north_m_s"
@@ -53,13 +97,17 @@ def estimates(base, tr, out: Path) -> None:
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10, 5), constrained_layout=True, sharey=True)
     h = tr.altitude_m
     ax.semilogx(tr.density_kg_m3, alt, lw=1.5, color="0.5", label="truth (the scenario's atmosphere)")
+    ax.semilogx(tr.density_meas_kg_m3, alt, ".", ms=0.6, color="C0", label="unfiltered measurement")
     ax.semilogx(tr.density_est_kg_m3, alt, lw=1.0, color="C1", ls="--", label="onboard estimate")
     ax.semilogx(RHO0 * np.exp(-h / SCALE_HEIGHT), alt, lw=0.8, color="C2", ls=":", label="onboard model, eq. (2)")
     ax.set_xlabel("density [kg/m$^3$]")
     ax.set_ylabel("altitude [km]")
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3, which="both")
-    ax2.plot(100 * (tr.density_est_kg_m3 / tr.density_kg_m3 - 1), alt, lw=0.6, color="C1")
+    ax2.plot(100 * (tr.density_meas_kg_m3 / tr.density_kg_m3 - 1), alt, ".", ms=0.6, color="C0",
+             label="unfiltered measurement")
+    ax2.plot(100 * (tr.density_est_kg_m3 / tr.density_kg_m3 - 1), alt, lw=0.6, color="C1", label="estimate")
+    ax2.legend(fontsize=8)
     ax2.set_xlabel("estimate / truth - 1 [%]")
     ax2.grid(alpha=0.3)
     fig.suptitle("Fig. 11: air density estimation")
@@ -88,6 +136,54 @@ def six_dof_trajectory(tr, out: Path) -> None:
     plt.close(fig)
 
 
+def planned_against_flown(tr, out: Path) -> None:
+    """Fig. 17: the 6-DOF descent against the first plan and the last, with their waypoints."""
+    p = tr.position_ned_m / 1000
+    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 5), constrained_layout=True)
+    a.plot(p[:, 1], p[:, 0], lw=0.8, color="C0", label="flown (6-DOF)")
+    first_t, first = tr.plans[0]
+    last_t, last = tr.plans[-1]
+    for (t, w), color, name in [((first_t, first), "C3", "first plan"), ((last_t, last), "C2", "last plan")]:
+        a.plot(w[:, 1] / 1000, w[:, 0] / 1000, "o-", ms=2.5, lw=0.8, color=color,
+               label=f"{name} (t = {t:.0f} s, {len(w)} waypoints)")
+        b.plot(w[:, 3], w[:, 2] / 1000, "o-", ms=2.5, lw=0.8, color=color, label=name)
+    a.plot([0], [0], "k+", ms=12)
+    a.set_xlabel("east [km]")
+    a.set_ylabel("north [km]")
+    a.set_aspect("equal", adjustable="datalim")
+    a.set_title("horizontal plane")
+    a.legend(fontsize=7)
+    b.plot(tr.time_s, tr.altitude_m / 1000, lw=0.8, color="C0", label="flown (6-DOF)")
+    b.set_xlabel("time [s]")
+    b.set_ylabel("altitude [km]")
+    b.set_title(f"altitude against time ({len(tr.plans)} plans in flight)")
+    b.legend(fontsize=7)
+    for ax in (a, b):
+        ax.grid(alpha=0.3)
+    fig.suptitle("Fig. 17: the controlled 6-DOF trajectory against the planned one")
+    fig.savefig(out / "fig17_planned_vs_flown.png", dpi=110)
+    plt.close(fig)
+
+
+def planned_path_lat_lon(base, tr, out: Path) -> None:
+    """Fig. 13: the nominal entry's first plan and flight in latitude and longitude."""
+    _, w = tr.plans[0]
+    lat_w, lon_w = lat_lon_deg(base, w[:, 0], w[:, 1])
+    lat_f, lon_f = lat_lon_deg(base, tr.position_ned_m[:, 0], tr.position_ned_m[:, 1])
+    lat_t, lon_t = lat_lon_deg(base, [0.0], [0.0])
+    fig, ax = plt.subplots(figsize=(6.5, 6), constrained_layout=True)
+    ax.plot(lon_f, lat_f, lw=0.8, color="C0", label="flown (3-DOF, line of sight)")
+    ax.plot(lon_w, lat_w, "o", ms=3, color="C3", label=f"planned waypoints ({len(w)})")
+    ax.plot(lon_t, lat_t, "k+", ms=12, label="target")
+    ax.set_xlabel("longitude [deg east]")
+    ax.set_ylabel("latitude [deg]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title("Fig. 13: planned path of the nominal entry")
+    fig.savefig(out / "fig13_planned_path.png", dpi=110)
+    plt.close(fig)
+
+
 def entry_study(base, entries: int, out: Path, law: dict | None = None) -> dict:
     """The entry study with `law` (the paper's line of sight by default); figures only for it."""
     paper = law is None
@@ -97,6 +193,8 @@ def entry_study(base, entries: int, out: Path, law: dict | None = None) -> dict:
     sc = sc.with_value("environment.wind.perturbations.large_scale.enabled", False)
     sc = sc.with_value("environment.wind.perturbations.turbulence.enabled", False)
     n0, e0 = sc["mission.initial.north_m"], sc["mission.initial.east_m"]
+    if paper:
+        planned_path_lat_lon(base, titan_sim.run(sc, seed=1), out)
     runs = []
     for i in range(entries):
         a = 2 * math.pi * i / entries
@@ -148,9 +246,11 @@ def main() -> None:
     a = p.parse_args()
     a.out.mkdir(parents=True, exist_ok=True)
     base = titan_sim.Scenario.from_yaml(a.scenario) if a.scenario else titan_sim.Scenario.default()
+    apparent_masses(base, a.out)
     tr = titan_sim.run(base, seed=1)
     estimates(base, tr, a.out)
     six_dof_trajectory(tr, a.out)
+    planned_against_flown(tr, a.out)
     print(f"6-DOF descent: {tr.summary['status']}, miss {tr.summary['miss_m']:.1f} m")
     for name, law in [("line of sight (the paper's)", None), ("default planner", {"law": "planner"})]:
         st = entry_study(base, a.entries, a.out, law)

@@ -12,8 +12,11 @@ cargo fmt --all -- --check
 step "cargo clippy (all crates, all targets, warnings are errors)"
 cargo clippy --workspace --all-targets --locked -- -D warnings
 
-step "cargo test (Rust workspace)"
-cargo test --locked
+# One optimised build serves the Rust tests, the CLI the Python tests call and the Python
+# package: the `ci` profile (Cargo.toml) is release without link-time optimisation.
+step "cargo test --profile ci (Rust workspace)"
+cargo test --locked --profile ci
+export TITAN_SIM_CLI="$PWD/target/ci/titan-sim"
 
 step "Python package (venv, pip install ./crates/py, pytest, stubtest)"
 PY=${PYTHON:-python3}
@@ -22,7 +25,8 @@ if [ ! -x .venv/bin/python ]; then
 fi
 .venv/bin/python -m pip install --quiet --upgrade pip
 .venv/bin/python -m pip install --quiet numpy pytest mypy pandas matplotlib "dask[distributed]"
-.venv/bin/python -m pip install --quiet --force-reinstall --no-deps ./crates/py
+MATURIN_PEP517_ARGS="--profile ci" \
+  .venv/bin/python -m pip install --quiet --force-reinstall --no-deps ./crates/py
 .venv/bin/python -m pytest -q tests/python
 .venv/bin/python -m mypy.stubtest titan_sim --concise
 echo

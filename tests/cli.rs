@@ -306,6 +306,67 @@ fn bad_altitude_argument() {
 }
 
 #[test]
+fn vehicle_json_has_the_hand_calculated_apparent_masses() {
+    let out = titan_sim()
+        .args(["vehicle", "--alt", "0,20000", "--json"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let rows: Vec<Value> = serde_json::from_slice(&out.stdout).expect("JSON array");
+    assert_eq!(rows.len(), 2);
+    // Hand evaluation of paper eq. 5 with Table 4 (b = 3.07 m, c = 1.02 m, t = 0.075 m,
+    // a = 0.164 m) at rho = 5.43 kg/m^3 (docs/physics.md section 2): A 0.0627, B 0.0346,
+    // C 10.24 kg; I_A 6.77, I_B 0.420, I_C 0.0506 kg m^2. Every term is linear in the
+    // density. Tolerance 1% (hand rounding).
+    let hand = [
+        ("apparent_mass_a_kg", 0.0627),
+        ("apparent_mass_b_kg", 0.0346),
+        ("apparent_mass_c_kg", 10.24),
+        ("apparent_inertia_a_kg_m2", 6.77),
+        ("apparent_inertia_b_kg_m2", 0.420),
+        ("apparent_inertia_c_kg_m2", 0.0506),
+    ];
+    for row in &rows {
+        let scale = num(row, "density_kg_m3") / 5.43;
+        for (key, at_surface) in hand {
+            let got = num(row, key);
+            assert!(
+                (got / (at_surface * scale) - 1.0).abs() < 0.01,
+                "{key} at {} m: {got}",
+                num(row, "alt_m")
+            );
+        }
+        // The solid mass does not depend on the air.
+        assert_eq!(num(row, "solid_mass_kg"), num(&rows[0], "solid_mass_kg"));
+    }
+    // The corrected eq. 2 (docs/physics.md correction 1): 20 km is about e^-1 of the surface.
+    let ratio = num(&rows[1], "density_kg_m3") / num(&rows[0], "density_kg_m3");
+    assert!(
+        (ratio - (-20_000.0_f64 * 0.0512 / 1000.0).exp()).abs() < 0.02,
+        "{ratio}"
+    );
+}
+
+#[test]
+fn vehicle_table_and_bad_altitude() {
+    titan_sim()
+        .args(["vehicle", "--alt", "0,40000"])
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("I_A").and(predicate::str::contains("40.000")));
+    titan_sim()
+        .args(["vehicle", "--alt", "0,inf"])
+        .assert()
+        .code(2)
+        .stdout(predicate::str::is_empty())
+        .stderr(predicate::str::contains("--alt"));
+}
+
+#[test]
 fn help_lists_only_working_commands() {
     titan_sim()
         .arg("--help")

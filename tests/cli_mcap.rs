@@ -86,6 +86,7 @@ fn run_records_csv_and_mcap_together_and_inspect_lists_the_channels() {
         ("/scene/vehicle", "foxglove.SceneUpdate"),
         ("/scene/path", "foxglove.SceneUpdate"),
         ("/scene/guidance", "foxglove.SceneUpdate"),
+        ("/scene/plan", "foxglove.SceneUpdate"),
         ("/scene/environment", "foxglove.SceneUpdate"),
         ("/events", "foxglove.Log"),
         ("/truth/state", "titan.TruthState"),

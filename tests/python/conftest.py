@@ -1,5 +1,6 @@
 """Shared fixtures of the Python test suite."""
 
+import os
 import shutil
 from pathlib import Path
 
@@ -25,6 +26,9 @@ def short() -> titan_sim.Scenario:
 
 
 def cli_binary() -> str | None:
+    """The CLI the tests compare with: $TITAN_SIM_CLI (set by scripts/test.sh), else a build."""
+    if os.environ.get("TITAN_SIM_CLI"):
+        return os.environ["TITAN_SIM_CLI"]
     for candidate in (ROOT / "target" / "debug" / "titan-sim", ROOT / "target" / "release" / "titan-sim"):
         if candidate.exists():
             return str(candidate)

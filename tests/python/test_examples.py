@@ -20,8 +20,9 @@ def test_paper_figures_write_their_pngs(tmp_path):
         check=True, capture_output=True, text=True,
     )
     assert "entry study, line of sight" in r.stdout
-    for name in ["fig09_wind_east", "fig10_wind_north", "fig11_density", "fig14_entry_trajectories",
-                 "fig15_entry_touchdown", "fig16_six_dof"]:
+    for name in ["fig06_apparent_masses", "fig09_wind_east", "fig10_wind_north", "fig11_density",
+                 "fig13_planned_path", "fig14_entry_trajectories", "fig15_entry_touchdown",
+                 "fig16_six_dof", "fig17_planned_vs_flown"]:
         data = (out / f"{name}.png").read_bytes()
         assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 10_000, name
 

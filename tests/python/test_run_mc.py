@@ -28,6 +28,27 @@ def test_run_trajectory_shapes_and_summary(short):
     assert tr.altitude_m[-1] == 0.0
 
 
+def test_run_has_raw_measurements_and_plans(short):
+    tr = titan_sim.run(short, seed=3)
+    n = len(tr.time_s)
+    assert tr.wind_sample_ned_m_s.shape == (n, 3) and tr.carrot_m.shape == (n, 3)
+    locked = np.isfinite(tr.altimeter_meas_m)
+    # The default altimeter locks from 34 km down to 150 m (Huygens); the short case starts at 2.5 km.
+    assert locked.sum() > 0.9 * n
+    assert np.all(~locked[tr.altitude_m < 140.0])
+    # The unfiltered density is the onboard model (corrected eq. 2) at the raw altitude.
+    h = tr.altimeter_meas_m[locked]
+    expected = 5.43 * np.exp(-h * 0.0512 / 1000.0)
+    np.testing.assert_allclose(tr.density_meas_kg_m3[locked], expected, rtol=1e-9)
+    # One plan at deployment and one per replan event, each a (k, 4) array of waypoints.
+    replans = [e for e in tr.summary["events"] if e["kind"] == "replan"]
+    assert len(tr.plans) == len(replans) >= 1
+    for (t, w), e in zip(tr.plans, replans):
+        assert t == pytest.approx(e["time_s"], abs=1e-9)
+        assert w.ndim == 2 and w.shape[1] == 4 and len(w) >= 1
+        assert np.all(np.diff(w[:, 3]) >= 0)  # planned times increase along the plan
+
+
 def test_run_is_deterministic(short):
     a = titan_sim.run(short, seed=5)
     b = titan_sim.run(short, seed=5)

@@ -69,6 +69,19 @@ def test_missing_file_is_an_os_error():
 def test_non_finite_altitude_is_a_value_error():
     with pytest.raises(ValueError, match="altitudes_m"):
         titan_sim.env_profile(titan_sim.Scenario.default(), [float("nan")])
+    with pytest.raises(ValueError, match="altitudes_m"):
+        titan_sim.vehicle_profile(titan_sim.Scenario.default(), [float("inf")])
+
+
+def test_vehicle_profile_matches_the_hand_calculation():
+    v = titan_sim.vehicle_profile(titan_sim.Scenario.default(), [0.0, 30_000.0])
+    # Paper eq. 5 with Table 4 by hand at 5.43 kg/m^3 (docs/physics.md section 2), 1%:
+    # linear in the density, so 30 km scales by exp(-30/19.5) (the default atmosphere).
+    scale = np.array([1.0, math.exp(-30.0 / 19.5)])
+    for key, surface in [("apparent_mass_a_kg", 0.0627), ("apparent_mass_c_kg", 10.24),
+                         ("apparent_inertia_a_kg_m2", 6.77), ("apparent_inertia_b_kg_m2", 0.420)]:
+        np.testing.assert_allclose(v[key], surface * scale, rtol=0.01, err_msg=key)
+    assert v["solid_mass_kg"][0] == v["solid_mass_kg"][1] > 0
 
 
 def _cli():

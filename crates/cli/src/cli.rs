@@ -25,6 +25,8 @@ pub enum Command {
     Scenario(ScenarioCommand),
     /// Print the environment (density, temperature, pressure, gravity, mean wind) at altitudes.
     Env(EnvArgs),
+    /// The vehicle's mass properties at chosen altitudes: apparent masses and inertias, enclosed air.
+    Vehicle(VehicleArgs),
     /// Steady glide or turn of the vehicle at an altitude, with the modes of the linearised dynamics.
     Trim(TrimArgs),
     /// Fly one case from parafoil deployment to touchdown and summarise it.
@@ -66,6 +68,24 @@ pub struct EnvArgs {
         value_delimiter = ',',
         allow_negative_numbers = true,
         default_value = "0,5000,10000,20000,30000,40000,60000,80000,100000,120000,140000"
+    )]
+    pub altitudes_m: Vec<f64>,
+    /// Print a JSON array of objects instead of a table.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `titan-sim vehicle`
+#[derive(Debug, Args)]
+pub struct VehicleArgs {
+    /// Scenario file (YAML); the embedded default when omitted.
+    pub file: Option<PathBuf>,
+    /// Altitudes above the reference sphere, m, comma-separated.
+    #[arg(
+        long = "alt",
+        value_delimiter = ',',
+        allow_negative_numbers = true,
+        default_value = "0,5000,10000,20000,30000,40000,60000"
     )]
     pub altitudes_m: Vec<f64>,
     /// Print a JSON array of objects instead of a table.

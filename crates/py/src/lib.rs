@@ -185,15 +185,22 @@ fn buffer_column<'py>(py: Python<'py>, data: &ColumnData) -> PyResult<Bound<'py,
     }
 }
 
-/// Flies one case (GIL released) and returns `(arrays, summary)`: a dict of numpy arrays of
-/// the trajectory at every GNC tick and the landing summary (the keys of `titan-sim run --json`).
+/// Flies one case (GIL released) and returns `(arrays, summary, plans)`: a dict of numpy
+/// arrays of the trajectory at every GNC tick, the landing summary (the keys of `titan-sim run
+/// --json`), and the guidance plans as `(time_s, waypoints)` with waypoints an (n, 4) array of
+/// north (m), east (m), spherical altitude (m) and planned time (s).
 #[pyfunction]
 #[pyo3(signature = (scenario, seed=0))]
+#[allow(clippy::type_complexity)]
 fn _run<'py>(
     py: Python<'py>,
     scenario: &Scenario,
     seed: u64,
-) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyAny>)> {
+) -> PyResult<(
+    Bound<'py, PyDict>,
+    Bound<'py, PyAny>,
+    Vec<(f64, Bound<'py, PyArray2<f64>>)>,
+)> {
     let inner = &scenario.inner;
     let (result, buf) = py
         .detach(|| {
@@ -207,7 +214,69 @@ fn _run<'py>(
     }
     let summary =
         serde_json::to_value(&result).map_err(|e| PyRuntimeError::new_err(e.to_string()))?;
-    Ok((d, json_to_py(py, &summary)?))
+    let mut plans = Vec::with_capacity(buf.plans().len());
+    for plan in buf.plans() {
+        let flat: Vec<f64> = plan
+            .waypoints
+            .iter()
+            .flat_map(|w| [w.north_m, w.east_m, w.altitude_m, w.time_s])
+            .collect();
+        let rows = plan.waypoints.len();
+        // Four values per waypoint, so the reshape cannot fail.
+        let matrix = flat
+            .to_pyarray(py)
+            .reshape([rows, 4])
+            .expect("shape matches the data");
+        plans.push((plan.time_s, matrix));
+    }
+    Ok((d, json_to_py(py, &summary)?, plans))
+}
+
+/// The nominal vehicle's mass properties at each altitude (m above the reference sphere), as
+/// a dict of numpy arrays (the keys of `titan-sim vehicle --json`): apparent masses A, B, C
+/// (kg) and inertias I_A, I_B, I_C (kg m^2) in the canopy frame, enclosed air (kg), solid mass
+/// (kg), mass ratio.
+#[pyfunction]
+fn vehicle_profile<'py>(
+    py: Python<'py>,
+    scenario: &Scenario,
+    altitudes_m: Vec<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    if let Some(bad) = altitudes_m.iter().find(|a| !a.is_finite()) {
+        return Err(PyValueError::new_err(format!(
+            "altitudes_m: {bad} is not a finite altitude in metres"
+        )));
+    }
+    let rows = titan_sim::vehicle_profile(&scenario.inner, &altitudes_m).map_err(to_py_err)?;
+    let out = PyDict::new(py);
+    let column =
+        |f: &dyn Fn(&titan_sim::VehicleRow) -> f64| -> Vec<f64> { rows.iter().map(f).collect() };
+    let columns: [(&str, Vec<f64>); 11] = [
+        ("alt_m", column(&|r| r.alt_m)),
+        ("density_kg_m3", column(&|r| r.density_kg_m3)),
+        ("apparent_mass_a_kg", column(&|r| r.apparent_mass_a_kg)),
+        ("apparent_mass_b_kg", column(&|r| r.apparent_mass_b_kg)),
+        ("apparent_mass_c_kg", column(&|r| r.apparent_mass_c_kg)),
+        (
+            "apparent_inertia_a_kg_m2",
+            column(&|r| r.apparent_inertia_a_kg_m2),
+        ),
+        (
+            "apparent_inertia_b_kg_m2",
+            column(&|r| r.apparent_inertia_b_kg_m2),
+        ),
+        (
+            "apparent_inertia_c_kg_m2",
+            column(&|r| r.apparent_inertia_c_kg_m2),
+        ),
+        ("enclosed_air_kg", column(&|r| r.enclosed_air_kg)),
+        ("solid_mass_kg", column(&|r| r.solid_mass_kg)),
+        ("mass_ratio", column(&|r| r.mass_ratio)),
+    ];
+    for (key, values) in columns {
+        out.set_item(key, values.to_pyarray(py))?;
+    }
+    Ok(out)
 }
 
 /// Runs a Monte Carlo campaign (GIL released) and returns `(columns, summary)`: the columns of
@@ -399,6 +468,7 @@ fn _sweep<'py>(
 fn _ext(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<Scenario>()?;
     m.add_function(wrap_pyfunction!(env_profile, m)?)?;
+    m.add_function(wrap_pyfunction!(vehicle_profile, m)?)?;
     m.add_function(wrap_pyfunction!(_run, m)?)?;
     m.add_function(wrap_pyfunction!(_monte_carlo, m)?)?;
     m.add_function(wrap_pyfunction!(_summarize, m)?)?;

@@ -21,7 +21,7 @@ pub mod trim;
 pub mod validation;
 
 pub use error::ScenarioError;
-pub use profile::{EnvRow, env_profile};
+pub use profile::{EnvRow, VehicleRow, env_profile, vehicle_profile};
 pub use run::{EventKind, Observer, RunEvent, RunResult, RunStatus, Sample, fly, phase_name};
 pub use scenario::{Scenario, ScenarioFile};
 pub use trim::{ModeReport, TrimReport, trim_report};

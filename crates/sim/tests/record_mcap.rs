@@ -47,6 +47,9 @@ fn fly_recorded(rates: &[f64]) -> Flight {
         fn event(&mut self, e: &RunEvent) {
             self.0.iter_mut().for_each(|r| r.event(e));
         }
+        fn plan(&mut self, t: f64, w: &[gnc::Waypoint]) {
+            self.0.iter_mut().for_each(|r| r.plan(t, w));
+        }
     }
     // The tuple observer feeds the CSV and the MCAP recorders from the same run.
     let mut obs = (CsvTrajectory::create(&csv).unwrap(), Many(recs));
@@ -139,6 +142,7 @@ fn channels_have_the_expected_schemas_and_encodings_and_messages_match_them() {
         ("/scene/environment", "foxglove.SceneUpdate"),
         ("/scene/vehicle", "foxglove.SceneUpdate"),
         ("/scene/guidance", "foxglove.SceneUpdate"),
+        ("/scene/plan", "foxglove.SceneUpdate"),
         ("/scene/path", "foxglove.SceneUpdate"),
         ("/truth/state", "titan.TruthState"),
         ("/truth/aero", "titan.AeroLoads"),
@@ -438,6 +442,106 @@ fn events_are_foxglove_logs_at_their_times() {
     assert_eq!(logs.last().unwrap().json["name"], "touchdown");
 }
 
+#[test]
+fn every_plan_is_recorded_with_its_waypoints() {
+    let f = fly_recorded(&[10.0]);
+    let mut buf = TrajectoryBuffer::default();
+    let again = fly(&short(), 1, 0, &mut buf).unwrap();
+    // (Debug text: NaN fields compare unequal as numbers.)
+    assert_eq!(
+        format!("{again:?}"),
+        format!("{:?}", f.result),
+        "the same run"
+    );
+    // Every plan raises a replan event (gnc replan.rs); the buffer and the MCAP hold each.
+    let replans: Vec<f64> = f
+        .result
+        .events
+        .iter()
+        .filter(|e| e.kind.as_str() == "replan")
+        .map(|e| e.time_s)
+        .collect();
+    assert!(!replans.is_empty());
+    let plan_times: Vec<f64> = buf.plans().iter().map(|p| p.time_s).collect();
+    assert_eq!(plan_times, replans);
+    let msgs = read_all(&f.mcaps[0].1);
+    let scenes = on(&msgs, "/scene/plan");
+    assert_eq!(scenes.len(), buf.plans().len());
+    let (
+        Some(ColumnData::Numbers { values: t, .. }),
+        Some(ColumnData::Numbers { values: est, .. }),
+    ) = (buf.column("time_s"), buf.column("position_est_ned_m"))
+    else {
+        panic!("time and navigation columns");
+    };
+    for (scene, plan) in scenes.iter().zip(buf.plans()) {
+        assert_eq!(scene.log_time, (plan.time_s * 1e9).round() as u64);
+        let ent = &scene.json["entities"][0];
+        assert_eq!(ent["frame_id"], "ned");
+        let pts = ent["lines"][0]["points"].as_array().unwrap();
+        assert_eq!(pts.len(), plan.waypoints.len());
+        for (p, w) in pts.iter().zip(&plan.waypoints) {
+            // Scene positions are rounded to 1 cm.
+            assert!((num(p, "x") - w.north_m).abs() <= 0.005);
+            assert!((num(p, "y") - w.east_m).abs() <= 0.005);
+        }
+        // A plan starts where the GNC believes the vehicle is at that tick.
+        let i = t.iter().position(|&x| x == plan.time_s).unwrap();
+        let w0 = &plan.waypoints[0];
+        let gap = (w0.north_m - est[3 * i]).hypot(w0.east_m - est[3 * i + 1]);
+        assert!(
+            gap < 50.0,
+            "plan at {} s starts {gap:.1} m from the estimate",
+            plan.time_s
+        );
+        // Waypoints follow in time and descend.
+        for pair in plan.waypoints.windows(2) {
+            assert!(pair[1].time_s >= pair[0].time_s);
+            assert!(pair[1].altitude_m <= pair[0].altitude_m + 1e-6);
+        }
+    }
+}
+
+#[test]
+fn raw_altimeter_and_density_measurements_are_logged() {
+    let mut buf = TrajectoryBuffer::default();
+    fly(&short(), 1, 0, &mut buf).unwrap();
+    let numbers = |key: &str| match buf.column(key) {
+        Some(ColumnData::Numbers { values, .. }) => values.clone(),
+        other => panic!("{key}: {other:?}"),
+    };
+    let (alt, meas, rho) = (
+        numbers("altitude_m"),
+        numbers("altimeter_meas_m"),
+        numbers("density_meas_kg_m3"),
+    );
+    // The default altimeter (gnc sensors/config.rs, from Huygens): lock from 34 km to 150 m,
+    // 2% relative 1-sigma below 5 km, no bias. The short flight starts at 2.5 km.
+    let (mut n, mut sum, mut sum2) = (0.0, 0.0, 0.0);
+    for i in 0..alt.len() {
+        if alt[i] < 160.0 || alt[i] > 2_400.0 {
+            continue; // lock edges: the tick's truth is from the tick's start
+        }
+        assert!(meas[i].is_finite(), "lock at {} m", alt[i]);
+        let e = meas[i] / alt[i] - 1.0;
+        n += 1.0;
+        sum += e;
+        sum2 += e * e;
+        // The onboard model is the corrected eq. 2 (docs/physics.md correction 1).
+        let model = 5.43 * (-meas[i] * 0.0512 / 1000.0).exp();
+        assert!((rho[i] / model - 1.0).abs() < 1e-9, "{} vs {model}", rho[i]);
+    }
+    let mean = sum / n;
+    let rms = (sum2 / n - mean * mean).sqrt();
+    // Statistical tolerance: with n > 1000 samples the sample sigma is within a few % of 2%.
+    assert!(n > 1000.0, "{n} samples");
+    assert!((rms - 0.02).abs() < 0.002, "relative sigma {rms}");
+    assert!(mean.abs() < 0.002, "relative bias {mean}");
+    let below: Vec<usize> = (0..alt.len()).filter(|&i| alt[i] < 140.0).collect();
+    assert!(!below.is_empty());
+    assert!(below.iter().all(|&i| meas[i].is_nan() && rho[i].is_nan()));
+}
+
 fn entity<'a>(msgs: &'a [Msg], topic: &str) -> &'a Value {
     &on(msgs, topic)[0].json["entities"][0]
 }
@@ -652,7 +756,7 @@ fn inspect_reports_counts_and_times_from_the_index() {
     assert!(info.indexed);
     let msgs = read_all(path);
     assert_eq!(info.message_count, msgs.len() as u64);
-    assert_eq!(info.channels.len(), 13);
+    assert_eq!(info.channels.len(), 14);
     for c in &info.channels {
         let ms = on(&msgs, &c.topic);
         assert_eq!(c.message_count, ms.len() as u64, "{}", c.topic);

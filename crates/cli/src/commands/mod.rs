@@ -8,6 +8,7 @@ mod scenario;
 mod sweep;
 mod trim;
 mod validate;
+mod vehicle;
 
 use anyhow::Result;
 
@@ -19,6 +20,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Scenario(ScenarioCommand::Show { file }) => scenario::show(file.as_deref()),
         Command::Scenario(ScenarioCommand::List) => scenario::list(),
         Command::Env(args) => env::run(&args),
+        Command::Vehicle(args) => vehicle::run(&args),
         Command::Trim(args) => trim::run(&args),
         Command::Run(args) => run::run(&args),
         Command::Mc(args) => mc::run(&args),

@@ -174,6 +174,11 @@ impl Gnc {
         &self.plan
     }
 
+    /// Plans made so far (the current plan is the latest; 0 before the first).
+    pub fn plan_count(&self) -> u32 {
+        self.telemetry.plan_count
+    }
+
     /// Waypoints of the current plan.
     pub fn waypoints(&self) -> &[Waypoint] {
         &self.plan.waypoints

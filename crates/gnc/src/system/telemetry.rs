@@ -43,6 +43,11 @@ pub struct Telemetry {
     pub wind_est_ned_m_s: Vector3<f64>,
     /// Density estimate, kg/m^3.
     pub density_est_kg_m3: f64,
+    /// Raw radar-altimeter altitude this tick, m (NaN without lock).
+    pub altimeter_meas_m: f64,
+    /// Unfiltered density measurement: the onboard model at this tick's raw altimeter reading
+    /// (the input of eq. 12 before its filter), kg/m^3 (NaN without lock).
+    pub density_meas_kg_m3: f64,
     /// Commanded air heading, rad.
     pub heading_cmd_rad: f64,
     /// Measured air heading, rad.
@@ -87,6 +92,8 @@ impl Default for Telemetry {
             wind_sample_ned_m_s: nan3,
             wind_est_ned_m_s: nan3,
             density_est_kg_m3: f64::NAN,
+            altimeter_meas_m: f64::NAN,
+            density_meas_kg_m3: f64::NAN,
             heading_cmd_rad: f64::NAN,
             heading_meas_rad: f64::NAN,
             course_cmd_rad: f64::NAN,
@@ -120,6 +127,11 @@ impl Gnc {
         tel.wind_sample_ned_m_s = self.wind.last_sample();
         tel.wind_est_ned_m_s = self.wind.estimate();
         tel.density_est_kg_m3 = self.density.density_kg_m3();
+        tel.density_meas_kg_m3 = if tel.altimeter_meas_m.is_nan() {
+            f64::NAN
+        } else {
+            self.density.model().density_kg_m3(tel.altimeter_meas_m)
+        };
         tel.distance_est_m = norm2(pe.x, pe.y);
         tel.planning_glide_ratio = self.planning_params.cl / self.planning_params.cd;
         tel.calibration_samples = self.calibration.samples();
@@ -148,6 +160,7 @@ impl Gnc {
         tel.energy_excess_m = excess;
         tel.carrot = self.carrot;
         tel.altimeter_locked = m.altimeter_m.is_some();
+        tel.altimeter_meas_m = m.altimeter_m.unwrap_or(f64::NAN);
         tel.nav_fix_received = m.nav_fix_ned_m.is_some();
         tel.delta_a = delta_a;
         tel.delta_s = delta_s;

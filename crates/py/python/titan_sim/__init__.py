@@ -14,10 +14,10 @@ positions are North-East-Down at the target (x north, y east, z down).
 from __future__ import annotations
 
 import importlib
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any
 
-from titan_sim._ext import Scenario, __version__, env_profile
+from titan_sim._ext import Scenario, __version__, env_profile, vehicle_profile
 from titan_sim import _ext
 
 __all__ = [
@@ -29,6 +29,7 @@ __all__ = [
     "monte_carlo",
     "run",
     "sweep",
+    "vehicle_profile",
 ]
 
 
@@ -41,12 +42,20 @@ class Trajectory:
     (N, 3), ``airspeed_m_s``, ``alpha_rad``, ``beta_rad``, ``command`` and ``deflection``
     (N, 2: delta_a, delta_s), ``phase`` (list of str), ``density_kg_m3``,
     ``density_est_kg_m3``, ``wind_ned_m_s`` and ``wind_est_ned_m_s`` (N, 3),
-    ``position_est_ned_m`` (N, 3) and ``heading_cmd_rad``. ``summary`` has the keys of
-    ``titan-sim run --json`` (``status``, ``landing_north_m``, ``miss_m``, ...).
+    ``position_est_ned_m`` (N, 3), ``heading_cmd_rad``; the raw measurements
+    ``wind_sample_ned_m_s`` (N, 3: the latest eq. 9 wind sample), ``altimeter_meas_m`` and
+    ``density_meas_kg_m3`` (the onboard model at the raw altimeter altitude; NaN without
+    lock); and ``carrot_m`` (N, 3: north, east, altitude of the waypoint aimed at; NaN when
+    none). ``summary`` has the keys of ``titan-sim run --json`` (``status``,
+    ``landing_north_m``, ``miss_m``, ...). ``plans`` lists the guidance plans the GNC made in
+    flight, first at deployment then at every replan, as ``(time_s, waypoints)`` with
+    ``waypoints`` an (n, 4) array: north (m), east (m), spherical altitude (m), planned time
+    (s). Positions are NED at the target.
     """
 
     arrays: dict[str, Any]
     summary: dict[str, Any]
+    plans: list[tuple[float, Any]] = field(default_factory=list)
 
     def __getattr__(self, name: str) -> Any:
         try:
@@ -77,8 +86,8 @@ class MonteCarloResult:
 
 def run(scenario: Scenario, seed: int = 0) -> Trajectory:
     """Flies one case from deployment to touchdown (the GIL is released meanwhile)."""
-    arrays, summary = _ext._run(scenario, seed)
-    return Trajectory(arrays=arrays, summary=summary)
+    arrays, summary, plans = _ext._run(scenario, seed)
+    return Trajectory(arrays=arrays, summary=summary, plans=plans)
 
 
 def monte_carlo(

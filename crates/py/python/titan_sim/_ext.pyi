@@ -5,7 +5,7 @@ from typing import Any, final
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["Scenario", "env_profile", "_run", "_monte_carlo", "_summarize", "_sweep", "__version__"]
+__all__ = ["Scenario", "env_profile", "vehicle_profile", "_run", "_monte_carlo", "_summarize", "_sweep", "__version__"]
 __version__: str
 
 @final
@@ -29,7 +29,14 @@ class Scenario:
 def env_profile(
     scenario: Scenario, altitudes_m: list[float]
 ) -> dict[str, npt.NDArray[np.float64]]: ...
-def _run(scenario: Scenario, seed: int = 0) -> tuple[dict[str, Any], dict[str, Any]]: ...
+def vehicle_profile(
+    scenario: Scenario, altitudes_m: list[float]
+) -> dict[str, npt.NDArray[np.float64]]: ...
+def _run(
+    scenario: Scenario, seed: int = 0
+) -> tuple[
+    dict[str, Any], dict[str, Any], list[tuple[float, npt.NDArray[np.float64]]]
+]: ...
 def _monte_carlo(
     scenario: Scenario,
     runs: int,

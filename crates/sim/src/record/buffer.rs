@@ -50,6 +50,17 @@ pub struct TrajectoryBuffer {
     /// One entry per column of [`BUFFER_COLUMNS`], in its order.
     data: Vec<ColumnData>,
     ticks: usize,
+    plans: Vec<RecordedPlan>,
+}
+
+/// A guidance plan as the GNC made it in flight.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RecordedPlan {
+    /// Time of the tick that made the plan, s.
+    pub time_s: f64,
+    /// Its waypoints in flight order (north and east of the target, m; spherical altitude, m;
+    /// planned time of passage, s).
+    pub waypoints: Vec<gnc::Waypoint>,
 }
 
 impl Default for TrajectoryBuffer {
@@ -57,6 +68,7 @@ impl Default for TrajectoryBuffer {
         Self {
             data: BUFFER_COLUMNS.iter().map(ColumnData::empty).collect(),
             ticks: 0,
+            plans: Vec::new(),
         }
     }
 }
@@ -77,6 +89,11 @@ impl TrajectoryBuffer {
         BUFFER_COLUMNS.iter().zip(&self.data)
     }
 
+    /// The plans the GNC made, in time order (the first at deployment, then every replan).
+    pub fn plans(&self) -> &[RecordedPlan] {
+        &self.plans
+    }
+
     /// The values of the column `key`, if there is one.
     pub fn column(&self, key: &str) -> Option<&ColumnData> {
         self.columns().find(|(c, _)| c.key == key).map(|(_, d)| d)
@@ -92,5 +109,12 @@ impl Observer for TrajectoryBuffer {
             }
         }
         self.ticks += 1;
+    }
+
+    fn plan(&mut self, time_s: f64, waypoints: &[gnc::Waypoint]) {
+        self.plans.push(RecordedPlan {
+            time_s,
+            waypoints: waypoints.to_vec(),
+        });
     }
 }

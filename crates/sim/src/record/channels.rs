@@ -235,14 +235,17 @@ fields! {
     WIND_EST_DOWN = Number "wind_est_down_m_s", "Estimated wind, down, m/s", |c| c.s.telemetry.wind_est_ned_m_s.z;
     WIND_SAMPLE_NORTH = Number "wind_sample_north_m_s", "Latest raw wind sample (eq. 9), north, m/s", |c| c.s.telemetry.wind_sample_ned_m_s.x;
     WIND_SAMPLE_EAST = Number "wind_sample_east_m_s", "Latest raw wind sample (eq. 9), east, m/s", |c| c.s.telemetry.wind_sample_ned_m_s.y;
+    WIND_SAMPLE_DOWN = Number "wind_sample_down_m_s", "Latest raw wind sample (eq. 9), down, m/s", |c| c.s.telemetry.wind_sample_ned_m_s.z;
     WIND_ERROR = Number "wind_error_m_s", "Horizontal wind-estimate error |estimate - truth|, m/s", |c| hypot2(&(c.s.telemetry.wind_est_ned_m_s - c.s.env.wind_ned_m_s));
     DENSITY_EST = Number "density_est_kg_m3", "Estimated air density, kg/m^3", |c| c.s.telemetry.density_est_kg_m3;
+    DENSITY_MEAS = Number "density_meas_kg_m3", "Unfiltered density measurement: the onboard model at the raw altimeter altitude, kg/m^3 (null without lock)", |c| c.s.telemetry.density_meas_kg_m3;
     DENSITY_RATIO = Number "density_ratio", "Estimated over true density", |c| c.s.telemetry.density_est_kg_m3 / c.s.env.density_kg_m3;
 }
 
 // Sensors and navigation.
 fields! {
     ALTIMETER_LOCKED = Boolean "altimeter_locked", "Whether the radar altimeter had lock this tick", |c| c.s.telemetry.altimeter_locked;
+    ALTIMETER_MEAS = Number "altimeter_meas_m", "Raw radar-altimeter altitude, m (null without lock)", |c| c.s.telemetry.altimeter_meas_m;
     ALTITUDE_EST = Number "altitude_est_m", "Estimated altitude, m", |c| c.s.telemetry.altitude_est_m;
     ALTITUDE_ERROR = Number "altitude_error_m", "Altitude estimate minus truth, m", |c| c.s.telemetry.altitude_est_m - c.s.altitude_m;
     NAV_FIX_RECEIVED = Boolean "nav_fix_received", "Whether a terrain-relative navigation fix arrived this tick", |c| c.s.telemetry.nav_fix_received;
@@ -370,6 +373,7 @@ pub const TABLES: &[Table] = &[
             WIND_SAMPLE_EAST,
             WIND_ERROR,
             DENSITY_EST,
+            DENSITY_MEAS,
             DENSITY.renamed("density_true_kg_m3", "True air density, kg/m^3"),
             DENSITY_RATIO,
         ],
@@ -380,6 +384,7 @@ pub const TABLES: &[Table] = &[
         description: "Altimeter, navigation fixes and the navigation estimate",
         fields: &[
             ALTIMETER_LOCKED,
+            ALTIMETER_MEAS,
             ALTITUDE_EST,
             ALTITUDE.renamed("altitude_true_m", "True altitude, m"),
             ALTITUDE_ERROR,
@@ -495,6 +500,13 @@ pub const BUFFER_COLUMNS: &[BufferColumn] = &[
     ),
     buffer("position_est_ned_m", &[NAV_NORTH, NAV_EAST, NAV_DOWN]),
     buffer("heading_cmd_rad", &[HEADING_CMD]),
+    buffer(
+        "wind_sample_ned_m_s",
+        &[WIND_SAMPLE_NORTH, WIND_SAMPLE_EAST, WIND_SAMPLE_DOWN],
+    ),
+    buffer("altimeter_meas_m", &[ALTIMETER_MEAS]),
+    buffer("density_meas_kg_m3", &[DENSITY_MEAS]),
+    buffer("carrot_m", &[CARROT_NORTH, CARROT_EAST, CARROT_ALTITUDE]),
 ];
 
 /// True air heading, rad from north toward east: the azimuth of the air-relative velocity.

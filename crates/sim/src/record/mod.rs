@@ -16,7 +16,7 @@ mod inspect;
 pub mod mcap;
 
 pub use self::atomic::{AtomicFile, RecordError};
-pub use self::buffer::{ColumnData, TrajectoryBuffer};
+pub use self::buffer::{ColumnData, RecordedPlan, TrajectoryBuffer};
 pub use self::channels::{
     BUFFER_COLUMNS, BufferColumn, CSV_COLUMNS, CsvColumn, Field, FieldKind, Scale, TABLES, Table,
 };
@@ -36,6 +36,10 @@ impl<A: Observer, B: Observer> Observer for (A, B) {
         self.0.event(event);
         self.1.event(event);
     }
+    fn plan(&mut self, time_s: f64, waypoints: &[gnc::Waypoint]) {
+        self.0.plan(time_s, waypoints);
+        self.1.plan(time_s, waypoints);
+    }
 }
 
 /// An optional observer: `None` records nothing.
@@ -48,6 +52,11 @@ impl<O: Observer> Observer for Option<O> {
     fn event(&mut self, event: &RunEvent) {
         if let Some(o) = self {
             o.event(event);
+        }
+    }
+    fn plan(&mut self, time_s: f64, waypoints: &[gnc::Waypoint]) {
+        if let Some(o) = self {
+            o.plan(time_s, waypoints);
         }
     }
 }

@@ -236,6 +236,7 @@ pub(super) fn deploy<'o, O: Observer + ?Sized>(
         saturated_ticks: 0,
         last_cmd: Controls::NEUTRAL,
         unreachable: None,
+        plans_seen: 0,
     };
     Ok(Started::Flying(Deployment {
         model,

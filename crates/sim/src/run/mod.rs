@@ -253,6 +253,10 @@ pub trait Observer {
     fn sample(&mut self, sample: &Sample<'_>);
     /// Called for every event, in time order.
     fn event(&mut self, _event: &RunEvent) {}
+    /// Called at the tick at `time_s` (s) that made a new guidance plan, with its waypoints
+    /// (north and east of the target in m, spherical altitude in m, planned times in s), before
+    /// that tick's sample.
+    fn plan(&mut self, _time_s: f64, _waypoints: &[gnc::Waypoint]) {}
     /// Whether the observer uses samples at all; when not, the runner skips building them
     /// (the aerodynamic breakdown of every tick) in the Monte Carlo hot loop.
     fn wants_samples(&self) -> bool {

@@ -80,6 +80,8 @@ pub(super) struct Ticker<'o, O: Observer + ?Sized> {
     pub(super) last_cmd: Controls,
     /// The predicted miss, m, while the GNC judges the target out of reach.
     pub(super) unreachable: Option<f64>,
+    /// Plans the observer has been shown.
+    pub(super) plans_seen: u32,
 }
 
 impl<O: Observer + ?Sized> Ticker<'_, O> {
@@ -127,6 +129,11 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
             self.saturated_ticks += 1;
         }
         self.last_cmd = command;
+        let plans = self.gnc.plan_count();
+        if plans != self.plans_seen {
+            self.plans_seen = plans;
+            self.observer.plan(t, self.gnc.waypoints());
+        }
         if self.observer.wants_samples() {
             let (state, aero) = sample();
             self.observer.sample(&Sample {

@@ -20,6 +20,8 @@
 //! - `/scene/vehicle`: canopy cells, lines and payload in `body`, frame-locked; once.
 //! - `/scene/guidance`: the carrot waypoint aimed at and the latest 60 carrots aimed at since
 //!   the last replan; at 1 Hz and at phase changes.
+//! - `/scene/plan`: the guidance plan's waypoints joined in flight order; at every plan
+//!   (deployment and each replan), replacing the previous one.
 //! - `/scene/path`: the whole flown trajectory with the deployment and end points; one message
 //!   at the first sample's time, written when the run ends.
 //!
@@ -77,6 +79,8 @@ pub const TOPIC_SCENE_ENVIRONMENT: &str = "/scene/environment";
 pub const TOPIC_SCENE_VEHICLE: &str = "/scene/vehicle";
 /// Topic of the guidance waypoints (carrots).
 pub const TOPIC_SCENE_GUIDANCE: &str = "/scene/guidance";
+/// Topic of the guidance plan's waypoints.
+pub const TOPIC_SCENE_PLAN: &str = "/scene/plan";
 /// Topic of the flown trajectory line.
 pub const TOPIC_SCENE_PATH: &str = "/scene/path";
 
@@ -103,6 +107,7 @@ struct ChannelIds {
     scene_env: u16,
     scene_vehicle: u16,
     scene_guidance: u16,
+    scene_plan: u16,
     scene_path: u16,
     tables: Vec<u16>,
 }
@@ -136,6 +141,7 @@ pub struct McapRecorder {
     last_phase: Option<Phase>,
     last_guidance_s: f64,
     samples: u64,
+    plans: u32,
 }
 
 impl McapRecorder {
@@ -174,6 +180,7 @@ impl McapRecorder {
             last_phase: None,
             last_guidance_s: f64::NEG_INFINITY,
             samples: 0,
+            plans: 0,
         };
         // From here on, dropping `rec` on error removes the temporary file.
         let options = ::mcap::WriteOptions::new()
@@ -211,6 +218,7 @@ impl McapRecorder {
         self.ids.scene_env = channel(scene, TOPIC_SCENE_ENVIRONMENT)?;
         self.ids.scene_vehicle = channel(scene, TOPIC_SCENE_VEHICLE)?;
         self.ids.scene_guidance = channel(scene, TOPIC_SCENE_GUIDANCE)?;
+        self.ids.scene_plan = channel(scene, TOPIC_SCENE_PLAN)?;
         self.ids.scene_path = channel(scene, TOPIC_SCENE_PATH)?;
         self.ids.events = channel(log, TOPIC_EVENTS)?;
         for (t, s) in TABLES.iter().zip(table_schemas) {
@@ -420,6 +428,21 @@ impl Observer for McapRecorder {
         }
         if let Err(e) = self.write_event(event) {
             self.error = Some(e);
+        }
+    }
+
+    fn plan(&mut self, time_s: f64, waypoints: &[gnc::Waypoint]) {
+        if self.error.is_some() {
+            return;
+        }
+        if !time_s.is_finite() {
+            self.error = Some(format!("plan time {time_s} s is not finite"));
+            return;
+        }
+        self.plans += 1;
+        let update = scene::plan_scene(time_ns(time_s), waypoints, self.plans);
+        if let Err(e) = self.put_json(self.ids.scene_plan, time_ns(time_s), &update) {
+            self.error = Some(e.to_string());
         }
     }
 }

@@ -222,6 +222,31 @@ pub(super) fn path_scene(first_ns: u64, points: Vec<V3>, deploy_altitude_m: f64)
     SceneUpdate::of(vec![path])
 }
 
+/// The plan made at `ns`: its waypoints in `ned` joined in flight order, the first and last
+/// marked, replacing the previous plan's entity.
+pub(super) fn plan_scene(ns: u64, waypoints: &[gnc::Waypoint], plan_index: u32) -> SceneUpdate {
+    let mut ent = Entity::new(ns, NED, "plan");
+    let magenta = rgba(0.9, 0.3, 0.9, 0.9);
+    let points: Vec<V3> = waypoints
+        .iter()
+        .map(|w| to_cm(guidance_point(w.north_m, w.east_m, w.altitude_m)))
+        .collect();
+    for p in &points {
+        ent.spheres.push(ball(*p, 20.0, magenta));
+    }
+    if let Some(first) = points.first() {
+        ent.texts.push(label(
+            &Vector3::new(first.x, first.y, first.z - 80.0),
+            &format!("plan {plan_index}: {} waypoints", points.len()),
+            magenta,
+        ));
+    }
+    if points.len() > 1 {
+        ent.lines.push(line(LINE_STRIP, points, 1.5, magenta));
+    }
+    SceneUpdate::of(vec![ent])
+}
+
 /// A waypoint (north, east, spherical altitude) as a point in `ned`: the local down at a
 /// waypoint differs from `-altitude` by the sphere's drop, d^2 / (2 R).
 fn guidance_point(north_m: f64, east_m: f64, altitude_m: f64) -> V3 {
