@@ -136,29 +136,42 @@ def six_dof_trajectory(tr, out: Path) -> None:
     plt.close(fig)
 
 
+def every(w, markers: int = 30):
+    """Every k-th waypoint, so that about `markers` of a long plan are marked."""
+    return w[:: max(1, len(w) // markers)]
+
+
 def planned_against_flown(tr, out: Path) -> None:
     """Fig. 17: the 6-DOF descent against the first plan and the last, with their waypoints."""
     p = tr.position_ned_m / 1000
-    fig, (a, b) = plt.subplots(1, 2, figsize=(11, 5), constrained_layout=True)
-    a.plot(p[:, 1], p[:, 0], lw=0.8, color="C0", label="flown (6-DOF)")
-    first_t, first = tr.plans[0]
-    last_t, last = tr.plans[-1]
-    for (t, w), color, name in [((first_t, first), "C3", "first plan"), ((last_t, last), "C2", "last plan")]:
-        a.plot(w[:, 1] / 1000, w[:, 0] / 1000, "o-", ms=2.5, lw=0.8, color=color,
-               label=f"{name} (t = {t:.0f} s, {len(w)} waypoints)")
-        b.plot(w[:, 3], w[:, 2] / 1000, "o-", ms=2.5, lw=0.8, color=color, label=name)
-    a.plot([0], [0], "k+", ms=12)
-    a.set_xlabel("east [km]")
-    a.set_ylabel("north [km]")
-    a.set_aspect("equal", adjustable="datalim")
+    fig, (a, z, b) = plt.subplots(1, 3, figsize=(15, 5), constrained_layout=True)
+    plans = [(tr.plans[0], "C3", "first plan"), (tr.plans[-1], "C2", "last plan")]
+    for (t, w), color, name in plans:
+        label = f"{name} (t = {t:.0f} s, {len(w)} waypoints)"
+        for ax in (a, z):
+            ax.plot(w[:, 1] / 1000, w[:, 0] / 1000, lw=1.5, color=color, alpha=0.6, label=label)
+            m = every(w)
+            ax.plot(m[:, 1] / 1000, m[:, 0] / 1000, "o", ms=3.5, color=color)
+        b.plot(w[:, 3], w[:, 2] / 1000, lw=1.5, color=color, alpha=0.6, label=name)
+        m = every(w)
+        b.plot(m[:, 3], m[:, 2] / 1000, "o", ms=3.5, color=color)
+    for ax in (a, z):
+        ax.plot(p[:, 1], p[:, 0], lw=0.7, color="k", label="flown (6-DOF)", zorder=3)
+        ax.plot([0], [0], "k+", ms=12)
+        ax.set_xlabel("east [km]")
+        ax.set_ylabel("north [km]")
+        ax.set_aspect("equal", adjustable="datalim")
     a.set_title("horizontal plane")
     a.legend(fontsize=7)
-    b.plot(tr.time_s, tr.altitude_m / 1000, lw=0.8, color="C0", label="flown (6-DOF)")
+    z.set_xlim(-2.5, 2.5)
+    z.set_ylim(-2.5, 2.5)
+    z.set_title("the last few km (energy-management loiter)")
+    b.plot(tr.time_s, tr.altitude_m / 1000, lw=0.7, color="k", label="flown (6-DOF)")
     b.set_xlabel("time [s]")
     b.set_ylabel("altitude [km]")
     b.set_title(f"altitude against time ({len(tr.plans)} plans in flight)")
     b.legend(fontsize=7)
-    for ax in (a, b):
+    for ax in (a, z, b):
         ax.grid(alpha=0.3)
     fig.suptitle("Fig. 17: the controlled 6-DOF trajectory against the planned one")
     fig.savefig(out / "fig17_planned_vs_flown.png", dpi=110)
@@ -169,11 +182,13 @@ def planned_path_lat_lon(base, tr, out: Path) -> None:
     """Fig. 13: the nominal entry's first plan and flight in latitude and longitude."""
     _, w = tr.plans[0]
     lat_w, lon_w = lat_lon_deg(base, w[:, 0], w[:, 1])
+    m = every(np.column_stack([lat_w, lon_w]))
     lat_f, lon_f = lat_lon_deg(base, tr.position_ned_m[:, 0], tr.position_ned_m[:, 1])
     lat_t, lon_t = lat_lon_deg(base, [0.0], [0.0])
     fig, ax = plt.subplots(figsize=(6.5, 6), constrained_layout=True)
-    ax.plot(lon_f, lat_f, lw=0.8, color="C0", label="flown (3-DOF, line of sight)")
-    ax.plot(lon_w, lat_w, "o", ms=3, color="C3", label=f"planned waypoints ({len(w)})")
+    ax.plot(lon_w, lat_w, lw=1.5, color="C3", alpha=0.6, label=f"planned path ({len(w)} waypoints)")
+    ax.plot(m[:, 1], m[:, 0], "o", ms=3.5, color="C3", label="every waypoint in %d" % max(1, len(w) // 30))
+    ax.plot(lon_f, lat_f, lw=0.8, color="k", label="flown (3-DOF, line of sight)", zorder=3)
     ax.plot(lon_t, lat_t, "k+", ms=12, label="target")
     ax.set_xlabel("longitude [deg east]")
     ax.set_ylabel("latitude [deg]")
