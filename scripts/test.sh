@@ -12,6 +12,9 @@ cargo fmt --all -- --check
 step "cargo clippy (all crates, all targets, warnings are errors)"
 cargo clippy --workspace --all-targets --locked -- -D warnings
 
+step "cargo doc (API documentation, broken links are errors)"
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --locked
+
 # One optimised build serves the Rust tests, the CLI the Python tests call and the Python
 # package: the `ci` profile (Cargo.toml) is release without link-time optimisation.
 step "cargo test --profile ci (Rust workspace)"

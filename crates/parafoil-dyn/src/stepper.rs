@@ -1,6 +1,6 @@
 //! The 6-DOF RK4 step ([`crate::rk4`] over [`Kinematics`]) for a batch of vehicles, one per
 //! lane of a [`Real`] type; one vehicle is the batch of one `f64` lane, which is what
-//! [`SixDof::step`] and its siblings run. Two forms: a whole step under one command, and a
+//! [`SixDof::step`](crate::SixDof::step) and its siblings run. Two forms: a whole step under one command, and a
 //! step across a control tick at its midpoint ([`VehicleBatch::begin_across_tick`],
 //! [`HalfStep::finish`]).
 //!

@@ -148,7 +148,7 @@ impl PointMetrics {
     }
 
     /// The metric columns of `sweep.csv` (after the point, its parameters and its seed),
-    /// with their values as [`PointMetrics::fields`] writes them.
+    /// with their values as [`PointMetrics::values`] gives them.
     pub const COLUMNS: [&'static str; 16] = [
         "runs",
         "landed",

@@ -1,6 +1,6 @@
 //! Several runs flown together in the SIMD lanes of [`parafoil_dyn::real`] (four with
 //! AVX2, else two): each run keeps its own truth, time, GNC and random streams
-//! ([`Flight`]), and only the RK4 steps between its ticks are taken together
+//! (a `Flight`), and only the RK4 steps between its ticks are taken together
 //! ([`parafoil_dyn::stepper`]). A lane whose run ends takes the next run of the batch.
 //!
 //! Each lane's arithmetic is the one-run step's, operation for operation, so a run flown in a

@@ -6,9 +6,9 @@
 //! The replay flies the drag-area point mass of [`parafoil_dyn::drogue`] (main canopy
 //! m/(C_D A) = 7.1 kg/m^2 until T0 + 900 s, then the stabilizer, 41.6 kg/m^2) through
 //! - the HASI descent profile (`HASI_L4_ATMO_PROFILE_DESCEN.TAB`, 146.8 km to 3 m) as a
-//!   [`TabulatedAtmosphere`],
+//!   [`TabulatedAtmosphere`](titan_env::TabulatedAtmosphere),
 //! - the Doppler Wind Experiment zonal profile (`ZONALWIND.TAB`, 144 km to the surface) as a
-//!   [`TabulatedWind`] (north 0; the 4.6-13.1 km gap bridged linearly; held above 144 km),
+//!   [`TabulatedWind`](titan_env::TabulatedWind) (north 0; the 4.6-13.1 km gap bridged linearly; held above 144 km),
 //! - inverse-square gravity,
 //!
 //! and reports the descent time, the eastward drift and the descent rates next to the measured

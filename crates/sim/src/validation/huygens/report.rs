@@ -95,7 +95,7 @@ pub struct RateComparison {
     pub simulated_m_s: f64,
     /// Published rate (docs/physics.md section 5), m/s.
     pub published_m_s: f64,
-    /// Rate from the HASI time and altitude columns ([`hasi_descent_rate_m_s`]), m/s.
+    /// Rate from the HASI time and altitude columns ([`hasi_descent_rate_m_s`](super::hasi_descent_rate_m_s)), m/s.
     pub hasi_m_s: Option<f64>,
     /// Simulated time at this altitude, s after T0.
     pub simulated_time_s: f64,
