@@ -161,18 +161,23 @@ fn parse_range(s: &str) -> Result<std::ops::Range<u64>, String> {
 pub struct McArgs {
     /// Scenario file (YAML); the embedded default when omitted.
     pub file: Option<PathBuf>,
-    /// Number of runs of the campaign.
-    #[arg(long, default_value_t = 1000)]
-    pub runs: u64,
-    /// Run only this slice A..B of the campaign (for batch jobs; combine with `merge`).
+    /// Number of runs of the campaign (default 1000, or B with `--runs-range A..B`).
+    #[arg(long)]
+    pub runs: Option<u64>,
+    /// Run only this slice A..B of the campaign (for batch jobs; combine with `merge`); B may
+    /// not exceed `--runs`.
     #[arg(long, value_parser = parse_range, value_name = "A..B")]
     pub runs_range: Option<std::ops::Range<u64>>,
-    /// Campaign seed.
-    #[arg(long, default_value_t = 1)]
-    pub seed: u64,
+    /// Campaign seed (default 1).
+    #[arg(long)]
+    pub seed: Option<u64>,
     /// Output folder (default `titan-mc-<seed>`).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Continue the stopped or killed campaign in this folder from the runs already in its
+    /// runs.csv (scenario, seed, runs and baseline are the folder's; any given must agree).
+    #[arg(long, value_name = "DIR")]
+    pub resume: Option<PathBuf>,
     /// Also fly each run as a Huygens-like unguided parachute descent, for comparison.
     #[arg(long)]
     pub baseline: bool,

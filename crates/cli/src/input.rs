@@ -10,6 +10,11 @@ use titan_sim::{Scenario, ScenarioError};
 #[error("{0}")]
 pub struct BadInput(pub String);
 
+/// The user stopped the command (Ctrl-C, SIGTERM) after it saved what it had: exit code 130.
+#[derive(Debug, thiserror::Error)]
+#[error("stopped by a signal")]
+pub struct Interrupted;
+
 /// The scenario in `file`, or the embedded scenario of that name (`titan-default`,
 /// `titan-full-descent`, `titan-mission`) when no such file exists, or the embedded default.
 pub fn load_scenario(file: Option<&Path>) -> Result<Scenario> {

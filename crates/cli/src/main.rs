@@ -25,6 +25,8 @@ fn main() -> ExitCode {
         {
             ExitCode::SUCCESS
         }
+        // The command said what it saved and how to continue.
+        Err(err) if err.is::<input::Interrupted>() => ExitCode::from(130),
         Err(err) => {
             eprintln!("error: {err:#}");
             if input::is_bad_input(&err) {

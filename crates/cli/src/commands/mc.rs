@@ -8,17 +8,18 @@ use anyhow::{Context, Result, bail};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use titan_sim::Scenario;
 use titan_sim::campaign::output::{
-    CampaignInfo, outcomes_from_csv, read_runs_csv, run_columns, run_fields, write_runs_csv,
-    write_summary, write_text,
+    CampaignInfo, RunsPrefix, outcomes_from_csv, read_runs_csv, read_runs_prefix, run_columns,
+    run_fields, write_runs_csv, write_summary, write_text,
 };
 use titan_sim::campaign::svg::write_dispersion_svg;
 use titan_sim::campaign::{
-    ArgumentNames, Campaign, CampaignRun, Outcome, RunRow, Summary, fly_run_observed, summarize,
+    ArgumentNames, Campaign, Outcome, StreamError, Summary, fly_run_observed, summarize,
 };
 
+use super::mc_stream::{Failure, LISTED_FAILURES, RowStream, stop_on_signals};
 use crate::cli::{McArgs, MergeArgs, RerunArgs};
 use crate::commands::run::{finish_recorders, open_recorders};
-use crate::input::{BadInput, load_scenario};
+use crate::input::{BadInput, Interrupted, load_scenario};
 
 /// Makes `dir` (and checks it is writable) before any work, so a bad `--out` fails at once.
 pub(crate) fn prepare_out_dir(dir: &Path) -> Result<()> {
@@ -70,57 +71,247 @@ pub(crate) fn write_outputs(
     Ok(())
 }
 
-/// `titan-sim mc`.
+/// What an `mc` flies and where: a new campaign, or the one in a `--resume` folder.
+struct Plan {
+    scenario: Scenario,
+    info: CampaignInfo,
+    out: PathBuf,
+    /// The complete rows already in runs.csv (a resume) and the bytes they span.
+    prefix: RunsPrefix,
+}
+
+/// `titan-sim mc`: the runs streamed to runs.csv in run order, then the summary files.
 pub fn run(args: &McArgs) -> Result<()> {
+    let plan = match &args.resume {
+        Some(dir) => resume_plan(dir, args)?,
+        None => new_plan(args)?,
+    };
+    let Plan {
+        scenario,
+        info,
+        out,
+        prefix,
+    } = plan;
+    let baseline = info.baseline;
+    let columns = run_columns(&scenario, baseline);
+    let csv_path = out.join("runs.csv");
+    let prior = outcomes_from_csv(&csv_path, &columns, &prefix.rows)
+        .map_err(|e| BadInput(e.to_string()))?;
+    let next = info.run_start + prefix.rows.len() as u64;
+    let mut failures: Vec<Failure> = prefix
+        .rows
+        .iter()
+        .filter(|r| !r[2].is_empty())
+        .take(LISTED_FAILURES)
+        .map(|r| Failure {
+            run: r[0].parse().unwrap_or(0),
+            status: r[1].clone(),
+            reason: r[2].clone(),
+        })
+        .collect();
+    let mut stream = RowStream::open(
+        &out,
+        &columns,
+        baseline,
+        (info.run_start, info.run_end),
+        (prefix.bytes, next),
+    )?;
+    let (outcomes, summary) = if next == info.run_end {
+        // Every run was already on disk (killed while writing the summary): summarise them.
+        let summary = summarize(&scenario.file.name, info.seed, &prior, None);
+        (prior, summary)
+    } else {
+        let campaign = Campaign::new(
+            &scenario,
+            info.run_end,
+            Some(next..info.run_end),
+            info.seed,
+            baseline,
+            args.threads,
+            ARGUMENT_NAMES,
+        )
+        .map_err(|e| BadInput(e.to_string()))?;
+        let stop = stop_on_signals();
+        let bar = progress_bar(info.run_end - next, args.quiet);
+        let streamed =
+            campaign.run_streamed(&prior, &|| bar.inc(1), stop, &mut |row| stream.write(row));
+        bar.finish_and_clear();
+        let streamed = streamed.map_err(|e| match e {
+            StreamError::Campaign(e) => anyhow::Error::from(BadInput(e.to_string())),
+            StreamError::Sink(e) => anyhow::anyhow!("cannot write {}: {e}", csv_path.display()),
+        })?;
+        stream.write_progress(false)?;
+        let Some(summary) = streamed.summary else {
+            eprintln!(
+                "stopped: runs {}..{} of {}..{} are in {}; continue with\n  titan-sim mc --resume {}",
+                info.run_start,
+                stream.next_run(),
+                info.run_start,
+                info.run_end,
+                stream.path().display(),
+                out.display()
+            );
+            return Err(Interrupted.into());
+        };
+        let mut all = prior;
+        all.extend(streamed.outcomes);
+        (all, summary)
+    };
+    failures.extend(stream.failures.iter().cloned());
+    failures.truncate(LISTED_FAILURES);
+    write_summary(&out.join("summary.json"), &summary)?;
+    let title = format!(
+        "{}: {} runs, seed {}",
+        scenario.file.name, summary.runs, summary.seed
+    );
+    write_dispersion_svg(&out.join("dispersion.svg"), &title, &outcomes, &summary)?;
+    stream.write_progress(true)?;
+    print_table(&summary, &failures, &out)?;
+    Ok(())
+}
+
+const ARGUMENT_NAMES: ArgumentNames = ArgumentNames {
+    runs: "--runs",
+    run_range: "--runs-range",
+    threads: "--threads",
+};
+
+/// A new campaign: its arguments checked, then its folder started with the files a resume
+/// needs (scenario.yaml, campaign.json), written atomically before the first run.
+fn new_plan(args: &McArgs) -> Result<Plan> {
     let scenario = load_scenario(args.file.as_deref())?;
+    let seed = args.seed.unwrap_or(1);
+    let runs = args
+        .runs
+        .unwrap_or_else(|| args.runs_range.as_ref().map_or(1000, |r| r.end));
     let campaign = Campaign::new(
         &scenario,
-        args.runs,
+        runs,
         args.runs_range.clone(),
-        args.seed,
+        seed,
         args.baseline,
         args.threads,
-        ArgumentNames {
-            runs: "--runs",
-            run_range: "--runs-range",
-            threads: "--threads",
-        },
+        ARGUMENT_NAMES,
     )
     .map_err(|e| BadInput(e.to_string()))?;
     let range = campaign.options().runs.clone();
     let out = args
         .out
         .clone()
-        .unwrap_or_else(|| PathBuf::from(format!("titan-mc-{}", args.seed)));
+        .unwrap_or_else(|| PathBuf::from(format!("titan-mc-{seed}")));
     prepare_out_dir(&out)?;
-    let bar = progress_bar(range.end - range.start, args.quiet);
-    let CampaignRun { rows, summary } = campaign
-        .run(&|| bar.inc(1))
-        .map_err(|e| BadInput(e.to_string()))?;
-    bar.finish_and_clear();
-    let outcomes: Vec<Outcome> = rows.iter().map(Outcome::from).collect();
     let info = CampaignInfo {
         scenario: scenario.file.name.clone(),
-        seed: args.seed,
+        seed,
         run_start: range.start,
         run_end: range.end,
         baseline: args.baseline,
         version: env!("CARGO_PKG_VERSION").to_owned(),
     };
-    write_outputs(
-        &out,
-        &scenario,
-        &info,
-        &run_columns(&scenario, args.baseline),
-        rows.iter().map(|r| run_fields(r, args.baseline)),
-        &outcomes,
-        &summary,
+    // A finished campaign's summary must not sit beside the runs of a new one.
+    for stale in ["summary.json", "dispersion.svg", "progress.json"] {
+        match std::fs::remove_file(out.join(stale)) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(BadInput(format!("--out {}: {e}", out.display())).into());
+            }
+            _ => {}
+        }
+    }
+    write_text(&out.join("scenario.yaml"), &scenario.to_yaml())?;
+    write_text(
+        &out.join("campaign.json"),
+        &(serde_json::to_string_pretty(&info)? + "\n"),
     )?;
-    print_table(&summary, &rows, &out)?;
-    Ok(())
+    Ok(Plan {
+        scenario,
+        info,
+        out,
+        prefix: RunsPrefix {
+            rows: Vec::new(),
+            bytes: 0,
+        },
+    })
 }
 
-fn print_table(summary: &Summary, rows: &[RunRow], out: &Path) -> std::io::Result<()> {
+/// The campaign in `dir` to continue; every argument given must agree with it.
+fn resume_plan(dir: &Path, args: &McArgs) -> Result<Plan> {
+    let bad = |m: String| -> anyhow::Error {
+        BadInput(format!("--resume {}: {m}", dir.display())).into()
+    };
+    if let Some(out) = &args.out
+        && out.as_path() != dir
+    {
+        return Err(bad(format!(
+            "writes into its own folder, not --out {}",
+            out.display()
+        )));
+    }
+    let info = read_info(dir)?;
+    let yaml_path = dir.join("scenario.yaml");
+    let yaml = std::fs::read_to_string(&yaml_path)
+        .map_err(|e| BadInput(format!("{}: {e}", yaml_path.display())))?;
+    let scenario = Scenario::from_yaml_str(&yaml, &yaml_path.display().to_string(), None)?;
+    if let Some(file) = &args.file {
+        let given = load_scenario(Some(file))?;
+        if given.to_yaml() != yaml {
+            return Err(bad(format!(
+                "the campaign flies the scenario in {}, not {}",
+                yaml_path.display(),
+                file.display()
+            )));
+        }
+    }
+    if let Some(seed) = args.seed
+        && seed != info.seed
+    {
+        return Err(bad(format!(
+            "the campaign has seed {}, not --seed {seed}",
+            info.seed
+        )));
+    }
+    if let Some(r) = &args.runs_range
+        && (r.start, r.end) != (info.run_start, info.run_end)
+    {
+        return Err(bad(format!(
+            "the campaign flies runs {}..{}, not --runs-range {}..{}",
+            info.run_start, info.run_end, r.start, r.end
+        )));
+    }
+    if let Some(runs) = args.runs
+        && (runs < info.run_end
+            || (args.runs_range.is_none() && info.run_start == 0 && runs != info.run_end))
+    {
+        return Err(bad(format!(
+            "the campaign flies runs {}..{}, not --runs {runs}",
+            info.run_start, info.run_end
+        )));
+    }
+    if args.baseline && !info.baseline {
+        return Err(bad("the campaign was started without --baseline".to_owned()));
+    }
+    if info.run_start >= info.run_end {
+        return Err(bad(format!(
+            "campaign.json: empty run range {}..{}",
+            info.run_start, info.run_end
+        )));
+    }
+    let columns = run_columns(&scenario, info.baseline);
+    let prefix = read_runs_prefix(
+        &dir.join("runs.csv"),
+        &columns,
+        info.run_start,
+        info.run_end,
+    )
+    .map_err(|e| BadInput(e.to_string()))?;
+    Ok(Plan {
+        scenario,
+        info,
+        out: dir.to_path_buf(),
+        prefix,
+    })
+}
+
+fn print_table(summary: &Summary, failures: &[Failure], out: &Path) -> std::io::Result<()> {
     let mut o = std::io::stdout().lock();
     let c = &summary.status_counts;
     writeln!(
@@ -214,23 +405,12 @@ fn print_table(summary: &Summary, rows: &[RunRow], out: &Path) -> std::io::Resul
             }
         )?;
     }
-    let failed: Vec<&RunRow> = rows
-        .iter()
-        .filter(|r| r.result.reason.is_some())
-        .take(5)
-        .collect();
-    for r in failed {
-        writeln!(
-            o,
-            "  run {} {}: {}",
-            r.run,
-            r.result.status.as_str(),
-            r.result.reason.as_deref().unwrap_or("")
-        )?;
+    for f in failures {
+        writeln!(o, "  run {} {}: {}", f.run, f.status, f.reason)?;
     }
     writeln!(
         o,
-        "  outputs         {}/{{runs.csv, summary.json, dispersion.svg, scenario.yaml, campaign.json}}",
+        "  outputs         {}/{{runs.csv, summary.json, dispersion.svg, scenario.yaml, campaign.json, progress.json}}",
         out.display()
     )?;
     Ok(())
@@ -279,6 +459,23 @@ pub fn merge(args: &MergeArgs) -> Result<()> {
                 .into());
             }
             Some(_) => {}
+        }
+        // A stopped campaign's folder holds only a prefix of its slice: resume it first.
+        let complete = rows.len() as u64 == info.run_end.saturating_sub(info.run_start)
+            && rows
+                .iter()
+                .zip(info.run_start..)
+                .all(|(r, k)| r.first().is_some_and(|f| *f == k.to_string()));
+        if !complete {
+            return Err(BadInput(format!(
+                "{}: does not hold exactly runs {}..{} of its campaign.json (a stopped campaign? \
+                 finish it with `titan-sim mc --resume {}`)",
+                dir.join("runs.csv").display(),
+                info.run_start,
+                info.run_end,
+                dir.display()
+            ))
+            .into());
         }
         all_rows.extend(rows);
         infos.push(info);

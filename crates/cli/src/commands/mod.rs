@@ -3,6 +3,7 @@
 mod env;
 mod inspect;
 mod mc;
+mod mc_stream;
 mod run;
 mod scenario;
 mod sweep;

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use anyhow::Result;
 use titan_sim::record::{CsvTrajectory, McapRecorder};
-use titan_sim::{RunResult, Scenario, fly};
+use titan_sim::{RunResult, RunStatus, Scenario, fly};
 
 use crate::cli::{McapArgs, RunArgs};
 use crate::input::{BadInput, load_scenario};
@@ -86,18 +86,28 @@ fn write_summary(
         "  deployment         {:.0} m N, {:.0} m E, {:.0} m altitude",
         r.deploy_north_m, r.deploy_east_m, r.deploy_altitude_m
     )?;
-    writeln!(
-        out,
-        "  landing point      {:.1} m N, {:.1} m E of the target",
-        r.landing_north_m, r.landing_east_m
-    )?;
-    writeln!(out, "  miss distance      {:.1} m", r.miss_m)?;
-    writeln!(out, "  flight time        {:.1} s", r.flight_time_s)?;
-    writeln!(
-        out,
-        "  touchdown speed    {:.2} m/s vertical, {:.2} m/s horizontal",
-        r.touchdown_vertical_m_s, r.touchdown_horizontal_m_s
-    )?;
+    // Only a run that touched down has a landing point and touchdown speeds to report.
+    if matches!(r.status, RunStatus::Landed | RunStatus::Unreachable) {
+        writeln!(
+            out,
+            "  landing point      {:.1} m N, {:.1} m E of the target",
+            r.landing_north_m, r.landing_east_m
+        )?;
+        writeln!(out, "  miss distance      {:.1} m", r.miss_m)?;
+        writeln!(out, "  flight time        {:.1} s", r.flight_time_s)?;
+        writeln!(
+            out,
+            "  touchdown speed    {:.2} m/s vertical, {:.2} m/s horizontal",
+            r.touchdown_vertical_m_s, r.touchdown_horizontal_m_s
+        )?;
+    } else {
+        writeln!(
+            out,
+            "  no touchdown       the run ended {} after {:.1} s of flight",
+            r.status.as_str(),
+            r.flight_time_s
+        )?;
+    }
     writeln!(
         out,
         "  control usage      mean |delta_a| {:.3}, travel {:.1}, saturated {:.1}% of the time",

@@ -12,12 +12,16 @@ pub mod clock;
 pub mod draws;
 pub mod output;
 pub mod stats;
+pub mod stream;
 pub mod summary;
 pub mod svg;
 pub mod sweep;
 pub mod sweep_table;
 
-pub use summary::{BaselineComparison, Outcome, StatusCounts, Summary, Timing, summarize, timing};
+pub use stream::{StreamError, StreamedRun};
+pub use summary::{
+    BaselineComparison, Outcome, StatusCounts, Summary, Timing, summarize, timing, timing_of_cpu,
+};
 
 use std::ops::Range;
 
@@ -191,7 +195,7 @@ impl<'s> Campaign<'s> {
     /// A campaign of `runs` runs of `scenario` with campaign `seed` (only the slice
     /// `run_range` when given), with the unguided `baseline` of each run if asked, on
     /// `threads` worker threads (`None`: one per core). `names` names the arguments in the
-    /// messages of [`CampaignError::Options`].
+    /// messages of [`CampaignError::Options`]; a slice reaching beyond `runs` is refused.
     pub fn new(
         scenario: &'s Scenario,
         runs: u64,
@@ -218,6 +222,12 @@ impl<'s> Campaign<'s> {
             return Err(CampaignError::Options(format!(
                 "{}: {}..{} is empty",
                 names.run_range, range.start, range.end
+            )));
+        }
+        if range.end > runs {
+            return Err(CampaignError::Options(format!(
+                "{}: {}..{} reaches beyond the campaign's {} runs ({} {runs})",
+                names.run_range, range.start, range.end, runs, names.runs
             )));
         }
         Ok(Self {

@@ -211,14 +211,15 @@ pub fn outcomes_from_csv(
                 path: path.to_path_buf(),
                 message: format!("row {}: {m}", line + 2),
             };
-            let status = match r[i_status].as_str() {
-                "landed" => RunStatus::Landed,
-                "unreachable" => RunStatus::Unreachable,
-                "diverged" => RunStatus::Diverged,
-                "timeout" => RunStatus::Timeout,
-                "error" => RunStatus::Error,
-                other => return Err(bad(format!("unknown status `{other}`"))),
-            };
+            if r.len() != header.len() {
+                return Err(bad(format!(
+                    "{} fields for {} columns",
+                    r.len(),
+                    header.len()
+                )));
+            }
+            let status = RunStatus::from_name(&r[i_status])
+                .ok_or_else(|| bad(format!("unknown status `{}`", r[i_status])))?;
             let baseline = match (i_bn, i_be) {
                 (Some(a), Some(b)) if !r[a].is_empty() => Some((num(&r[a]), num(&r[b]))),
                 _ => None,
@@ -239,4 +240,90 @@ pub fn outcomes_from_csv(
 pub fn write_summary(path: &Path, summary: &Summary) -> Result<(), RecordError> {
     let text = serde_json::to_string_pretty(summary).map_err(|e| write_err(path, e))?;
     write_text(path, &(text + "\n"))
+}
+
+/// The part of a runs.csv that a stopped or killed campaign left complete: the rows (in run
+/// order from the slice's first run) and the length in bytes of the file up to the end of
+/// the last of them. A row cut short by the kill, and anything after it, is not part of it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunsPrefix {
+    /// The complete rows, as strings, runs `run_start`, `run_start + 1`, ...
+    pub rows: Vec<Vec<String>>,
+    /// Bytes of the header and those rows (0 when not even the header is whole).
+    pub bytes: u64,
+}
+
+/// The header line of runs.csv exactly as [`write_runs_csv`] writes it.
+pub fn runs_csv_header(columns: &[String]) -> Vec<u8> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    // Writing to memory cannot fail.
+    let _ = w.write_record(columns);
+    w.into_inner().unwrap_or_default()
+}
+
+/// Reads the complete prefix of the runs.csv at `path` that a campaign of the slice
+/// `run_start..run_end` with `columns` was writing (a missing file is an empty prefix).
+///
+/// # Errors
+/// The file cannot be read, or it holds the rows of another campaign (other columns).
+pub fn read_runs_prefix(
+    path: &Path,
+    columns: &[String],
+    run_start: u64,
+    run_end: u64,
+) -> Result<RunsPrefix, OutputError> {
+    let data = match std::fs::read(path) {
+        Ok(d) => d,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Vec::new(),
+        Err(e) => {
+            return Err(OutputError::Read {
+                path: path.to_path_buf(),
+                message: e.to_string(),
+            });
+        }
+    };
+    let header = runs_csv_header(columns);
+    if !data.starts_with(&header) {
+        if header.starts_with(&data) {
+            return Ok(RunsPrefix {
+                rows: Vec::new(),
+                bytes: 0,
+            });
+        }
+        return Err(OutputError::Read {
+            path: path.to_path_buf(),
+            message: "its columns are not this campaign's (another scenario or version)".into(),
+        });
+    }
+    // Every row the writer finishes ends in a newline: what follows the last one is cut short.
+    let body = &data[header.len()..];
+    let cut = body.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .from_reader(&body[..cut]);
+    let mut rows = Vec::new();
+    let mut end = 0u64;
+    let mut record = csv::StringRecord::new();
+    while (rows.len() as u64) < run_end.saturating_sub(run_start) {
+        match reader.read_record(&mut record) {
+            Ok(true) => {}
+            Ok(false) | Err(_) => break,
+        }
+        let expected_run = run_start + rows.len() as u64;
+        let whole = record.len() == columns.len()
+            && record.get(0) == Some(expected_run.to_string().as_str())
+            && record
+                .get(1)
+                .is_some_and(|s| RunStatus::from_name(s).is_some());
+        if !whole {
+            break;
+        }
+        rows.push(record.iter().map(String::from).collect());
+        end = reader.position().byte();
+    }
+    Ok(RunsPrefix {
+        rows,
+        bytes: header.len() as u64 + end,
+    })
 }

@@ -209,14 +209,18 @@ pub fn summarize(
 
 /// Timing of a campaign from its rows and the clock started before it.
 pub fn timing(rows: &[RunRow], clock: &CampaignClock, threads: usize) -> Timing {
+    timing_of_cpu(rows.iter().map(|r| r.cpu_s).collect(), clock, threads)
+}
+
+/// [`timing`] from the runs' CPU times, s (of the runs flown under `clock`).
+pub fn timing_of_cpu(mut cpu: Vec<f64>, clock: &CampaignClock, threads: usize) -> Timing {
     let wall_s = clock.wall_s();
-    let mut cpu: Vec<f64> = rows.iter().map(|r| r.cpu_s).collect();
     let total: f64 = cpu.iter().sum();
     cpu.sort_by(f64::total_cmp);
     Timing {
         wall_s,
         threads,
-        cpu_per_run_mean_s: total / rows.len().max(1) as f64,
+        cpu_per_run_mean_s: total / cpu.len().max(1) as f64,
         cpu_per_run_p95_s: percentile(&cpu, 95.0),
         parallel_efficiency: total / (wall_s * threads as f64),
         steal_fraction: clock.steal_fraction(),

@@ -6,7 +6,24 @@ use std::path::Path;
 use serde::Serialize;
 use serde_json::Value;
 
-use super::atomic::RecordError;
+/// A recording could not be read: the file is missing, not MCAP, or damaged.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot read {}: {message}", path.display())]
+pub struct ReadError {
+    /// The recording.
+    pub path: std::path::PathBuf,
+    /// What is wrong with it.
+    pub message: String,
+}
+
+impl ReadError {
+    fn new(path: &Path, message: impl std::fmt::Display) -> Self {
+        Self {
+            path: path.to_path_buf(),
+            message: message.to_string(),
+        }
+    }
+}
 
 /// One channel of a recording, as `inspect` reports it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -52,10 +69,10 @@ pub struct McapInfo {
 ///
 /// # Errors
 /// The file cannot be read or is not a valid MCAP file.
-pub fn inspect(path: &Path) -> Result<McapInfo, RecordError> {
-    let data = std::fs::read(path).map_err(|e| RecordError::new(path, e))?;
-    let library = header_library(&data).map_err(|e| RecordError::new(path, e))?;
-    let summary = mcap::Summary::read(&data).map_err(|e| RecordError::new(path, e))?;
+pub fn inspect(path: &Path) -> Result<McapInfo, ReadError> {
+    let data = std::fs::read(path).map_err(|e| ReadError::new(path, e))?;
+    let library = header_library(&data).map_err(|e| ReadError::new(path, e))?;
+    let summary = mcap::Summary::read(&data).map_err(|e| ReadError::new(path, e))?;
     let mut spans: BTreeMap<u16, (u64, u64, u64)> = BTreeMap::new();
     let mut channels: BTreeMap<u16, std::sync::Arc<mcap::Channel<'_>>> = BTreeMap::new();
     let mut indexed = false;
@@ -78,7 +95,7 @@ pub fn inspect(path: &Path) -> Result<McapInfo, RecordError> {
         for chunk in &summary.chunk_indexes {
             let indexes = summary
                 .read_message_indexes(&data, chunk)
-                .map_err(|e| RecordError::new(path, e))?;
+                .map_err(|e| ReadError::new(path, e))?;
             for (ch, entries) in indexes {
                 for entry in entries {
                     add(&mut spans, ch.id, entry.log_time);
@@ -86,8 +103,8 @@ pub fn inspect(path: &Path) -> Result<McapInfo, RecordError> {
             }
         }
     } else {
-        for msg in mcap::MessageStream::new(&data).map_err(|e| RecordError::new(path, e))? {
-            let msg = msg.map_err(|e| RecordError::new(path, e))?;
+        for msg in mcap::MessageStream::new(&data).map_err(|e| ReadError::new(path, e))? {
+            let msg = msg.map_err(|e| ReadError::new(path, e))?;
             add(&mut spans, msg.channel.id, msg.log_time);
             channels
                 .entry(msg.channel.id)
@@ -139,14 +156,14 @@ fn header_library(data: &[u8]) -> mcap::McapResult<String> {
 ///
 /// # Errors
 /// The file cannot be read, is not a valid MCAP file, or a message is not JSON.
-pub fn read_json_messages(path: &Path, topic: &str) -> Result<Vec<(u64, Value)>, RecordError> {
-    let data = std::fs::read(path).map_err(|e| RecordError::new(path, e))?;
+pub fn read_json_messages(path: &Path, topic: &str) -> Result<Vec<(u64, Value)>, ReadError> {
+    let data = std::fs::read(path).map_err(|e| ReadError::new(path, e))?;
     let mut out = Vec::new();
-    for msg in mcap::MessageStream::new(&data).map_err(|e| RecordError::new(path, e))? {
-        let msg = msg.map_err(|e| RecordError::new(path, e))?;
+    for msg in mcap::MessageStream::new(&data).map_err(|e| ReadError::new(path, e))? {
+        let msg = msg.map_err(|e| ReadError::new(path, e))?;
         if msg.channel.topic == topic {
             let value: Value = serde_json::from_slice(&msg.data)
-                .map_err(|e| RecordError::new(path, format!("{topic}: {e}")))?;
+                .map_err(|e| ReadError::new(path, format!("{topic}: {e}")))?;
             out.push((msg.log_time, value));
         }
     }

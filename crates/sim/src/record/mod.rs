@@ -21,7 +21,7 @@ pub use self::channels::{
     BUFFER_COLUMNS, BufferColumn, CSV_COLUMNS, CsvColumn, Field, FieldKind, Scale, TABLES, Table,
 };
 pub use self::csv::CsvTrajectory;
-pub use self::inspect::{ChannelInfo, McapInfo, inspect, read_json_messages};
+pub use self::inspect::{ChannelInfo, McapInfo, ReadError, inspect, read_json_messages};
 pub use self::mcap::{DEFAULT_RATE_HZ, McapRecorder, time_ns};
 
 use crate::{Observer, RunEvent, Sample};

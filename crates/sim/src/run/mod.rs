@@ -51,6 +51,19 @@ impl RunStatus {
             Self::Error => "error",
         }
     }
+
+    /// The status of a snake-case name ([`RunStatus::as_str`]), if it is one.
+    pub fn from_name(name: &str) -> Option<Self> {
+        [
+            Self::Landed,
+            Self::Unreachable,
+            Self::Diverged,
+            Self::Timeout,
+            Self::Error,
+        ]
+        .into_iter()
+        .find(|s| s.as_str() == name)
+    }
 }
 
 /// Snake-case name of a guidance phase.

@@ -15,7 +15,10 @@ pub use super::gnc_file::{
     NavFixFile, PlanningVehicleFile, SensorsFile, WindPriorFile,
 };
 use super::raw;
-use super::units::{Finite, NonNegative, Positive, fin, nonneg, pos};
+use super::units::{
+    Altitude, Finite, FlightTime, NonNegative, Positive, WindSpeed, alt, fin, flight_time, nonneg,
+    pos, wind,
+};
 pub use super::vehicle_file::{
     ActuatorFile, AeroFile, CanopyFile, PayloadFile, VehicleFile, VehicleModel,
 };
@@ -163,7 +166,7 @@ pub struct WindFile {
     /// Mean wind versus altitude.
     pub profile: WindProfileFile,
     /// Constant northward (meridional) component added at every altitude, m/s.
-    pub meridional_m_s: Finite,
+    pub meridional_m_s: WindSpeed,
     /// Seeded perturbations of the mean wind (docs/physics.md section 6). `titan-sim env` shows the
     /// mean wind only; runs draw these from their own random streams.
     pub perturbations: PerturbationsFile,
@@ -173,7 +176,7 @@ impl Default for WindFile {
     fn default() -> Self {
         Self {
             profile: WindProfileFile::default(),
-            meridional_m_s: fin(0.0),
+            meridional_m_s: wind(0.0),
             perturbations: PerturbationsFile::default(),
         }
     }
@@ -273,7 +276,7 @@ pub struct GustFile {
     /// Duration, s.
     pub duration_s: Positive,
     /// Peak gust velocity, m/s, NED `[north, east, down]`.
-    pub amplitude_ned_m_s: [Finite; 3],
+    pub amplitude_ned_m_s: [WindSpeed; 3],
 }
 
 /// `environment.wind.profile:`, chosen by `model:`.
@@ -290,7 +293,7 @@ pub enum WindProfileFile {
     /// (docs/physics.md correction 2; defaults from the fit to the Huygens Doppler winds).
     Logistic {
         /// Asymptotic wind speed aloft, m/s (default 46.5).
-        w300_m_s: Finite,
+        w300_m_s: WindSpeed,
         /// Reference altitude z0, m (default 45 200).
         z0_m: Finite,
         /// Length scale L, m (default 10 700).
@@ -305,8 +308,8 @@ pub enum WindProfileFile {
     },
 }
 
-pub(super) fn default_w300() -> Finite {
-    fin(46.5)
+pub(super) fn default_w300() -> WindSpeed {
+    wind(46.5)
 }
 pub(super) fn default_z0() -> Finite {
     fin(45_200.0)
@@ -339,7 +342,7 @@ pub struct MissionFile {
     /// Optional unguided drogue stage flown before the parafoil opens.
     pub drogue: DrogueFile,
     /// A run that has not touched down after this long stops with status `timeout`, s.
-    pub max_flight_time_s: Positive,
+    pub max_flight_time_s: FlightTime,
     /// Mass per drag area m / (C_D A) of the unguided parachute flown by the Huygens-like
     /// baseline (`titan-sim mc --baseline`), kg/m^2 (41.6: Huygens' stabilizer, docs/physics.md
     /// section 5).
@@ -352,7 +355,7 @@ impl Default for MissionFile {
             target: TargetFile::default(),
             initial: InitialFile::default(),
             drogue: DrogueFile::default(),
-            max_flight_time_s: pos(20_000.0),
+            max_flight_time_s: flight_time(20_000.0),
             baseline_mass_per_drag_area_kg_m2: pos(41.6),
         }
     }
@@ -387,7 +390,7 @@ pub struct InitialFile {
     /// East of the target, m (default -30 000: 30 km west, i.e. upwind of the eastward wind).
     pub east_m: Finite,
     /// Altitude above the reference sphere, m (default 40 000).
-    pub altitude_m: Positive,
+    pub altitude_m: Altitude,
     /// Air-relative speed at deployment, m/s (default 22, the paper's value).
     pub airspeed_m_s: Positive,
     /// Heading of the canopy, degrees clockwise from north (default 45: toward the target).
@@ -399,7 +402,7 @@ impl Default for InitialFile {
         Self {
             north_m: fin(-30_000.0),
             east_m: fin(-30_000.0),
-            altitude_m: pos(40_000.0),
+            altitude_m: alt(40_000.0),
             airspeed_m_s: pos(22.0),
             heading_deg: fin(45.0),
         }
@@ -417,7 +420,7 @@ pub struct DrogueFile {
     /// which falls fast through the windy upper atmosphere).
     pub mass_per_drag_area_kg_m2: Positive,
     /// Altitude at which the parafoil opens, m (40 000: the paper's).
-    pub parafoil_deploy_altitude_m: Positive,
+    pub parafoil_deploy_altitude_m: Altitude,
 }
 
 impl Default for DrogueFile {
@@ -425,7 +428,7 @@ impl Default for DrogueFile {
         Self {
             enabled: false,
             mass_per_drag_area_kg_m2: pos(41.6),
-            parafoil_deploy_altitude_m: pos(40_000.0),
+            parafoil_deploy_altitude_m: alt(40_000.0),
         }
     }
 }

@@ -6,7 +6,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::units::{
-    Finite, Fraction, NonNegative, Positive, SignedFraction, fin, frac, nonneg, pos, sfrac,
+    Finite, Fraction, NonNegative, Positive, SignedFraction, WindSpeed, fin, frac, nonneg, pos,
+    sfrac,
 };
 
 /// `gnc:` section.
@@ -130,7 +131,7 @@ pub enum WindPriorFile {
     /// A logistic zonal profile `W(h) = w300 / (1 + exp((z0 - h) / L))`.
     Logistic {
         /// Speed aloft, m/s.
-        w300_m_s: Finite,
+        w300_m_s: WindSpeed,
         /// Reference altitude, m.
         z0_m: Finite,
         /// Length scale, m.

@@ -28,7 +28,7 @@ pub use file::ScenarioFile;
 use parafoil_dyn::{ActuatorParams, AeroCoefficients, CanopyParams, PayloadParams, VehicleParams};
 
 use crate::error::ScenarioError;
-use units::Finite;
+use units::WindSpeed;
 
 /// The default scenario, `scenarios/titan-default.yaml`, embedded in the binary.
 pub const DEFAULT_SCENARIO_YAML: &str = include_str!("../../../../scenarios/titan-default.yaml");
@@ -198,6 +198,9 @@ impl Scenario {
     }
 }
 
+/// The most RK4 steps per GNC period a scenario may ask for (`integration.step_s`).
+pub const MAX_STEPS_PER_GNC_PERIOD: f64 = 100.0;
+
 /// NED depth (m) at which the point `north`, `east` (m) has spherical altitude `alt_m` (m).
 fn depth_for_altitude(north: f64, east: f64, alt_m: f64) -> f64 {
     let r = titan_env::constants::MEAN_RADIUS_M;
@@ -240,6 +243,19 @@ pub fn parse_yaml(yaml: &str, source_name: &str) -> Result<ScenarioFile, Scenari
         let (line, column) = e
             .location()
             .map_or((0, 0), |l| (l.line() as usize, l.column() as usize));
+        let mut message = first_line_of_message(&e);
+        // The path stops at the section holding the repeated key (its last segment unknown):
+        // name the key itself, in the file's terms rather than the parser's options.
+        if let serde_saphyr::Error::DuplicateMappingKey { key, .. } = e.without_snippet() {
+            let parent = field.trim_end_matches('?').trim_end_matches('.');
+            let key = key.as_deref().unwrap_or("?");
+            field = if parent.is_empty() {
+                key.to_owned()
+            } else {
+                format!("{parent}.{key}")
+            };
+            message = "the key appears twice in its section; keep one".to_owned();
+        }
         ScenarioError::Parse {
             source_name: source_name.to_owned(),
             field: if field.is_empty() || field == "." {
@@ -249,7 +265,7 @@ pub fn parse_yaml(yaml: &str, source_name: &str) -> Result<ScenarioFile, Scenari
             },
             line,
             column,
-            message: first_line_of_message(&e),
+            message,
         }
     })
 }
@@ -414,9 +430,37 @@ pub fn resolve(mut file: ScenarioFile, base_dir: Option<&Path>) -> Result<Scenar
     let deploy_altitude_m = mission
         .drogue
         .map_or(mission.initial_altitude_m, |d| d.parafoil_deploy_altitude_m);
-    let gnc = onboard::Onboard::from_nominal(&file.gnc, &vehicle, &environment, deploy_altitude_m)?;
+    let deploy_field = if mission.drogue.is_some() {
+        "mission.drogue.parafoil_deploy_altitude_m"
+    } else {
+        "mission.initial.altitude_m"
+    };
+    // A vehicle that cannot glide there may be fine lower down: say where it was trimmed.
+    let gnc = onboard::Onboard::from_nominal(&file.gnc, &vehicle, &environment, deploy_altitude_m)
+        .map_err(|e| match e {
+            ScenarioError::Invalid { field, message } if field == "vehicle" => {
+                ScenarioError::Invalid {
+                    field,
+                    message: format!("{message} (at {deploy_field} = {deploy_altitude_m} m)"),
+                }
+            }
+            other => other,
+        })?;
     let sensors = file.gnc.sensors.hardware();
     let max_step_s = 2.0 / gnc.config().rate_hz;
+    // Steps far below the GNC period add run time, not accuracy: a hundred per period is
+    // already beyond any convergence study's need, and a millionth would never finish.
+    let min_step_s = max_step_s / (2.0 * MAX_STEPS_PER_GNC_PERIOD);
+    if integration.step_s < min_step_s * (1.0 - 1e-9) {
+        return Err(invalid(
+            "integration.step_s",
+            format!(
+                "{} s is far below the GNC period (at least 1 / ({MAX_STEPS_PER_GNC_PERIOD} \
+                 gnc.rate_hz) = {min_step_s} s)",
+                integration.step_s
+            ),
+        ));
+    }
     if integration.step_s > max_step_s * (1.0 + 1e-9) {
         return Err(invalid(
             "integration.step_s",
@@ -504,7 +548,7 @@ fn perturbation_config(p: &file::PerturbationsFile) -> Result<PerturbationConfig
             .map(|g| DiscreteGust {
                 start_time_s: g.start_time_s.get(),
                 duration_s: g.duration_s.get(),
-                amplitude_ned_m_s: g.amplitude_ned_m_s.map(Finite::get),
+                amplitude_ned_m_s: g.amplitude_ned_m_s.map(WindSpeed::get),
             })
             .collect(),
     };

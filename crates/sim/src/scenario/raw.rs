@@ -13,7 +13,7 @@ use super::file::{
     AtmosphereFile, GravityFile, WindProfileFile, default_gm, default_radius, default_rho0,
     default_scale_height, default_w300, default_wind_scale, default_z0,
 };
-use super::units::{Finite, Positive};
+use super::units::{Finite, Positive, WindSpeed};
 
 fn unused(model: &str, present: &[(&str, bool)]) -> Result<(), String> {
     match present.iter().find(|(_, p)| *p) {
@@ -137,7 +137,7 @@ pub(super) enum WindProfileKind {
 #[serde(deny_unknown_fields)]
 pub(super) struct WindProfileRaw {
     model: WindProfileKind,
-    w300_m_s: Option<Finite>,
+    w300_m_s: Option<WindSpeed>,
     z0_m: Option<Finite>,
     scale_length_m: Option<Positive>,
     file: Option<PathBuf>,

@@ -183,13 +183,29 @@ pub fn read_wind_csv(path: &Path, field: &str) -> Result<Vec<WindRow>, ScenarioE
     )?;
     let n = column(&csv, "north_m_s").expect("checked");
     let e = column(&csv, "east_m_s").expect("checked");
-    Ok(csv
-        .rows
+    let speed = |line: usize, name: &str, v: f64| {
+        if v.abs() <= super::units::MAX_WIND_M_S {
+            Ok(v)
+        } else {
+            Err(ScenarioError::Table {
+                path: path.to_path_buf(),
+                field: field.to_owned(),
+                line,
+                message: format!(
+                    "column `{name}`: must be a wind speed between -{max} and {max} m/s, got {v}",
+                    max = super::units::MAX_WIND_M_S
+                ),
+            })
+        }
+    };
+    csv.rows
         .iter()
-        .map(|(_, v)| WindRow {
-            altitude_m: v[0],
-            north_m_s: v[n],
-            east_m_s: v[e],
+        .map(|(line, v)| {
+            Ok(WindRow {
+                altitude_m: v[0],
+                north_m_s: speed(*line, "north_m_s", v[n])?,
+                east_m_s: speed(*line, "east_m_s", v[e])?,
+            })
         })
-        .collect())
+        .collect()
 }

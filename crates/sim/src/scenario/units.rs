@@ -8,6 +8,15 @@ use std::fmt;
 
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
+/// A rejected value as the user can read it: 1e300, not three hundred digits.
+fn shown(v: f64) -> String {
+    if v != 0.0 && v.is_finite() && !(1e-6..1e15).contains(&v.abs()) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
+    }
+}
+
 macro_rules! checked_f64 {
     ($(#[$doc:meta])* $name:ident, $check:expr, $what:literal) => {
         $(#[$doc])*
@@ -21,7 +30,7 @@ macro_rules! checked_f64 {
                 if ok(value) {
                     Ok(Self(value))
                 } else {
-                    Err(format!(concat!("must be ", $what, ", got {}"), value))
+                    Err(format!(concat!("must be ", $what, ", got {}"), shown(value)))
                 }
             }
 
@@ -85,9 +94,55 @@ checked_f64!(
     "a finite number between -1 and 1"
 );
 
+checked_f64!(
+    /// An altitude above the reference sphere, m: greater than zero and at most 1 500 km,
+    /// above the highest HASI measurement of Titan's atmosphere (1 380 km), where no model
+    /// has air to fly in.
+    Altitude,
+    |v| v.is_finite() && v > 0.0 && v <= MAX_ALTITUDE_M,
+    "an altitude greater than 0 and at most 1500000 m (above Titan's measured atmosphere)"
+);
+
+/// The highest altitude a scenario may start from or deploy at, m.
+pub const MAX_ALTITUDE_M: f64 = 1.5e6;
+
+checked_f64!(
+    /// A wind speed component, m/s: at most 1 000 m/s either way, five times the speed of
+    /// sound in Titan's lower atmosphere (~190 m/s) and far above its measured winds.
+    WindSpeed,
+    |v| v.is_finite() && v.abs() <= MAX_WIND_M_S,
+    "a wind speed between -1000 and 1000 m/s"
+);
+
+/// The largest wind speed component a scenario may set, m/s.
+pub const MAX_WIND_M_S: f64 = 1000.0;
+
+checked_f64!(
+    /// A flight-time limit, s: greater than zero and at most 10^6 s (11.6 days; a descent
+    /// from 1 500 km under the smallest parafoil lasts hours), so a run always ends.
+    FlightTime,
+    |v| v.is_finite() && v > 0.0 && v <= 1e6,
+    "a time greater than 0 and at most 1000000 s"
+);
+
 /// Shorthand constructor for defaults written in code; the value must be valid.
 pub(crate) const fn pos(v: f64) -> Positive {
     Positive(v)
+}
+
+/// Shorthand constructor for defaults written in code; the value must be a valid time limit.
+pub(crate) const fn flight_time(v: f64) -> FlightTime {
+    FlightTime(v)
+}
+
+/// Shorthand constructor for defaults written in code; the value must be a valid altitude.
+pub(crate) const fn alt(v: f64) -> Altitude {
+    Altitude(v)
+}
+
+/// Shorthand constructor for defaults written in code; the value must be a valid wind speed.
+pub(crate) const fn wind(v: f64) -> WindSpeed {
+    WindSpeed(v)
 }
 
 /// Shorthand constructor for defaults written in code; the value must be finite.
@@ -120,6 +175,18 @@ mod tests {
             assert!(Positive::new(v).is_err(), "{v}");
         }
         assert_eq!(Positive::new(2.5).unwrap().get(), 2.5);
+    }
+
+    #[test]
+    fn altitude_and_wind_bounds() {
+        for v in [0.0, -1.0, 1.5e6 + 1.0, 1e300, f64::NAN] {
+            assert!(Altitude::new(v).is_err(), "{v}");
+        }
+        assert!(Altitude::new(1.5e6).is_ok());
+        for v in [1000.5, -1e6, f64::INFINITY] {
+            assert!(WindSpeed::new(v).is_err(), "{v}");
+        }
+        assert!(WindSpeed::new(-1000.0).is_ok());
     }
 
     #[test]

@@ -1,0 +1,164 @@
+//! A campaign that hands each finished row on in run order as soon as the rows before it are
+//! done, so that its output can be written as it goes and a stopped or killed campaign leaves
+//! a valid prefix of its runs behind.
+//!
+//! Workers take the chunks of runs in order from one counter, so the rows waiting for an
+//! earlier chunk are at most a few chunks per thread; a row is dropped once the sink has it.
+
+use std::collections::BTreeMap;
+use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
+
+use super::clock::CampaignClock;
+use super::{
+    BATCH_CHUNK_RUNS, Campaign, CampaignError, Outcome, RunRow, Summary, fly_chunk, summarize,
+    timing_of_cpu,
+};
+
+/// What a streamed campaign delivered: the outcomes of the rows the sink accepted (a prefix
+/// of the campaign's runs, in run order) and, when every run was delivered, the summary.
+#[derive(Debug, Clone)]
+pub struct StreamedRun {
+    /// Outcomes of the rows handed to the sink, in run order.
+    pub outcomes: Vec<Outcome>,
+    /// The summary of `prior` outcomes and these (with the timing of the runs flown here),
+    /// when the campaign was not stopped.
+    pub summary: Option<Summary>,
+}
+
+/// Rows waiting for the chunks before them, and the sink they go to.
+struct InOrder<'a> {
+    next_chunk: u64,
+    pending: BTreeMap<u64, Vec<RunRow>>,
+    sink: &'a mut (dyn FnMut(&RunRow) -> std::io::Result<()> + Send),
+    outcomes: Vec<Outcome>,
+    cpu_s: Vec<f64>,
+    error: Option<std::io::Error>,
+}
+
+impl Campaign<'_> {
+    /// Flies the runs in parallel and hands every row to `sink` in run order, as soon as the
+    /// rows before it are done; `progress` is called once per finished run (from worker
+    /// threads). Once `stop` is set (a signal handler, or a failing sink) no new chunk of runs
+    /// starts; the rows already handed on form a prefix of the runs. `prior` are the outcomes
+    /// of the runs before this slice that a resumed campaign read back from disk: the summary
+    /// covers them and these.
+    ///
+    /// # Errors
+    /// The thread pool cannot be built, or the sink failed (its first error).
+    pub fn run_streamed(
+        &self,
+        prior: &[Outcome],
+        progress: &(dyn Fn() + Sync),
+        stop: &AtomicBool,
+        sink: &mut (dyn FnMut(&RunRow) -> std::io::Result<()> + Send),
+    ) -> Result<StreamedRun, StreamError> {
+        let clock = CampaignClock::start();
+        let o = &self.options;
+        let (start, end) = (o.runs.start, o.runs.end);
+        let chunks = (end - start).div_ceil(BATCH_CHUNK_RUNS);
+        let next = AtomicU64::new(0);
+        let order = Mutex::new(InOrder {
+            next_chunk: 0,
+            pending: BTreeMap::new(),
+            sink,
+            outcomes: Vec::new(),
+            cpu_s: Vec::new(),
+            error: None,
+        });
+        let worker = || {
+            loop {
+                let c = next.fetch_add(1, Ordering::Relaxed);
+                if c >= chunks || stop.load(Ordering::Relaxed) {
+                    return;
+                }
+                let first = start + c * BATCH_CHUNK_RUNS;
+                let runs = first..(first + BATCH_CHUNK_RUNS).min(end);
+                let rows = fly_chunk(self.scenario, o.seed, runs, o.baseline, progress);
+                // A panic elsewhere must not hide the rows already delivered.
+                let mut q = order
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner);
+                q.pending.insert(c, rows);
+                q.deliver(stop);
+            }
+        };
+        let work = || {
+            let threads = rayon::current_num_threads();
+            rayon::scope(|s| {
+                for _ in 0..threads {
+                    s.spawn(|_| worker());
+                }
+            });
+            threads
+        };
+        let threads = match o.threads {
+            None => work(),
+            Some(threads) => rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .map_err(|e| {
+                    StreamError::Campaign(CampaignError::Threads {
+                        threads,
+                        message: e.to_string(),
+                    })
+                })?
+                .install(work),
+        };
+        let q = order
+            .into_inner()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        if let Some(e) = q.error {
+            return Err(StreamError::Sink(e));
+        }
+        let complete = q.outcomes.len() as u64 == end - start;
+        let summary = complete.then(|| {
+            let all: Vec<Outcome> = prior.iter().chain(&q.outcomes).cloned().collect();
+            summarize(
+                &self.scenario.file.name,
+                o.seed,
+                &all,
+                Some(timing_of_cpu(q.cpu_s, &clock, threads)),
+            )
+        });
+        Ok(StreamedRun {
+            outcomes: q.outcomes,
+            summary,
+        })
+    }
+}
+
+impl InOrder<'_> {
+    /// Hands on every row whose chunks before it are all done.
+    fn deliver(&mut self, stop: &AtomicBool) {
+        while let Some(rows) = self.pending.remove(&self.next_chunk) {
+            self.next_chunk += 1;
+            for row in &rows {
+                if self.error.is_some() {
+                    return;
+                }
+                match (self.sink)(row) {
+                    Ok(()) => {
+                        self.outcomes.push(Outcome::from(row));
+                        self.cpu_s.push(row.cpu_s);
+                    }
+                    Err(e) => {
+                        self.error = Some(e);
+                        stop.store(true, Ordering::Relaxed);
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// Error of a streamed campaign.
+#[derive(Debug, thiserror::Error)]
+pub enum StreamError {
+    /// The campaign could not start.
+    #[error(transparent)]
+    Campaign(#[from] CampaignError),
+    /// The sink could not take a row (e.g. the disk is full).
+    #[error("cannot write a row: {0}")]
+    Sink(std::io::Error),
+}
