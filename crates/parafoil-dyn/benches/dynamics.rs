@@ -427,3 +427,51 @@ const SCENARIO_STEP_S: f64 = 0.1;
 fn main() {
     divan::main();
 }
+
+/// The multibody model of the setup vehicle with the default `kind` joint, in the rigid
+/// configuration of the setup state.
+fn multibody_setup(
+    kind: parafoil_dyn::JointKind,
+) -> (parafoil_dyn::Multibody, parafoil_dyn::MultibodyState) {
+    let (rigid, s) = setup();
+    let mb = parafoil_dyn::Multibody::new(
+        rigid.vehicle().params(),
+        parafoil_dyn::JointParams::new(kind),
+    )
+    .unwrap();
+    let m = mb.from_rigid(&s);
+    (mb, m)
+}
+
+/// One 9-DOF multibody RK4 step in the inline environment: compare `rk4_step` (the rigid
+/// 6-DOF step of the same vehicle, state and command) in the same run.
+#[divan::bench(sample_count = 200, sample_size = 500)]
+fn rk4_step_multibody_9dof(bencher: divan::Bencher) {
+    let (mb, s) = multibody_setup(parafoil_dyn::JointKind::NineDof);
+    let cmd = Controls::new(0.3, 0.1);
+    bencher.bench_local(|| {
+        mb.step(
+            black_box(&s),
+            black_box(&cmd),
+            0.0,
+            DEFAULT_STEP_S,
+            black_box(&BenchEnv),
+        )
+    });
+}
+
+/// One 8-DOF multibody RK4 step (the 9-DOF system projected on relative yaw).
+#[divan::bench(sample_count = 200, sample_size = 500)]
+fn rk4_step_multibody_8dof(bencher: divan::Bencher) {
+    let (mb, s) = multibody_setup(parafoil_dyn::JointKind::EightDof);
+    let cmd = Controls::new(0.3, 0.1);
+    bencher.bench_local(|| {
+        mb.step(
+            black_box(&s),
+            black_box(&cmd),
+            0.0,
+            DEFAULT_STEP_S,
+            black_box(&BenchEnv),
+        )
+    });
+}

@@ -18,6 +18,8 @@
 //!   being the batch of one; [`DEFAULT_STEP_S`] is the recommended step.
 //! * [`real`]: the numeric layer, `f64` or several values in lanes (the only place lanes
 //!   appear).
+//! * [`Multibody`] ([`multibody`]): canopy and payload as two rigid bodies joined at the
+//!   confluence point, 9-DOF or 8-DOF (docs/physics.md section 27).
 //! * [`trim()`] and [`linearize()`]: steady glide or turn and the eigen-modes about it (paper
 //!   section 7).
 //! * [`symmetric`] and [`spd6`]: the vehicle's mirror symmetry about its x-z plane, which the
@@ -62,6 +64,7 @@ pub mod error;
 pub mod linearize;
 pub mod mass;
 pub mod mass_matrix;
+pub mod multibody;
 pub mod params;
 pub mod real;
 pub mod rk4;
@@ -80,6 +83,7 @@ pub use apparent_mass::ApparentMassShape;
 pub use error::DynError;
 pub use linearize::{Linearization, Mode, ModeKind, linearize};
 pub use mass_matrix::MassMatrix;
+pub use multibody::{ExternalLoads, JointKind, JointParams, Multibody, MultibodyState};
 pub use params::{ActuatorParams, AeroCoefficients, CanopyParams, PayloadParams, VehicleParams};
 pub use rk4::{Integrable, Rk4Midpoint, rk4_step, rk4_step_from};
 pub use sixdof::{AcrossTick, DEFAULT_STEP_S, SixDof, SixDofDerivative};

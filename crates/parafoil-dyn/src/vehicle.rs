@@ -73,6 +73,8 @@ pub struct Vehicle {
     r_payload_m: Vector3<f64>,
     r_confluence_m: Vector3<f64>,
     solid: SolidMass,
+    canopy_unit_inertia_m2: Matrix3<f64>,
+    payload_inertia_kg_m2: Matrix3<f64>,
     enclosed_air_volume_m3: f64,
     rigid_air_unit_inertia_m5: Matrix3<f64>,
     payload_volume_m3: f64,
@@ -118,9 +120,10 @@ impl Vehicle {
 
         let canopy_unit_inertia_body =
             canopy_to_body * shape.unit_inertia() * canopy_to_body.transpose();
+        let payload_inertia_kg_m2 = box_inertia(p.mass_kg, p.length_m, p.width_m, p.height_m);
         let inertia_kg_m2 = canopy_unit_inertia_body * c.mass_kg
             + point_inertia(c.mass_kg, &r_canopy_m)
-            + box_inertia(p.mass_kg, p.length_m, p.width_m, p.height_m)
+            + payload_inertia_kg_m2
             + point_inertia(p.mass_kg, &r_payload_m);
         let solid = SolidMass {
             mass_kg: solid_mass,
@@ -189,6 +192,8 @@ impl Vehicle {
             r_payload_m,
             r_confluence_m,
             solid,
+            canopy_unit_inertia_m2: canopy_unit_inertia_body,
+            payload_inertia_kg_m2,
             enclosed_air_volume_m3,
             rigid_air_unit_inertia_m5,
             payload_volume_m3: p.length_m * p.width_m * p.height_m,
@@ -303,6 +308,19 @@ impl Vehicle {
     #[inline]
     pub fn r_confluence_m(&self) -> &Vector3<f64> {
         &self.r_confluence_m
+    }
+
+    /// Inertia of the canopy shell per unit mass about its centroid K, body frame, m^2 (the
+    /// enclosed air is spread the same way: times `rho V_e` it is the air's own inertia).
+    #[inline]
+    pub fn canopy_unit_inertia_m2(&self) -> &Matrix3<f64> {
+        &self.canopy_unit_inertia_m2
+    }
+
+    /// Inertia of the payload box about its centre P, body (payload) frame, kg m^2.
+    #[inline]
+    pub fn payload_inertia_kg_m2(&self) -> &Matrix3<f64> {
+        &self.payload_inertia_kg_m2
     }
 
     /// Mass of the solid parts (canopy shell plus payload), kg; excludes the enclosed air.
