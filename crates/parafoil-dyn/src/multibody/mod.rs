@@ -23,6 +23,7 @@ use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 use titan_env::{EnvSample, EnvSampler};
 
 use crate::actuator::Controls;
+use crate::aero::{AeroOutput, loads};
 use crate::equations::StageEnv;
 use crate::error::DynError;
 use crate::params::{ActuatorParams, VehicleParams};
@@ -248,6 +249,54 @@ impl Multibody {
         s.attitude
             * (s.velocity_body_m_s + s.rates_body_rad_s.cross(&self.payload_to_confluence_m()))
             - s.canopy_attitude * s.canopy_rates_rad_s.cross(&self.canopy_to_confluence_m())
+    }
+
+    /// The payload's motion as a 6-DOF state (position of P, velocity and rates in payload
+    /// axes, payload attitude, the deflections): what sensors mounted on the payload measure.
+    pub fn payload_state(&self, s: &MultibodyState) -> SixDofState {
+        SixDofState {
+            position_ned_m: s.position_ned_m,
+            velocity_body_m_s: s.velocity_body_m_s,
+            attitude: s.attitude,
+            rates_body_rad_s: s.rates_body_rad_s,
+            deflection: s.deflection,
+        }
+    }
+
+    /// Aerodynamic loads of `s` in the environment `env` (for logging), in the payload frame:
+    /// the canopy's force and moment (about K) rotated from the canopy frame, the payload's
+    /// drag, their sum, and the total moment about P. Air data are the canopy's.
+    pub fn aero(&self, s: &MultibodyState, env: &EnvSample) -> AeroOutput {
+        let r_pc = (s.attitude.inverse() * s.canopy_attitude).to_rotation_matrix();
+        let v_k = s.canopy_attitude.inverse() * self.canopy_velocity_ned_m_s(s)
+            - s.canopy_attitude
+                .inverse_transform_vector(&env.wind_ned_m_s);
+        let v_p = s.velocity_body_m_s - s.attitude.inverse_transform_vector(&env.wind_ned_m_s);
+        let d = s.deflection;
+        let l = loads(
+            &self.constants.vehicle,
+            &v_k.into(),
+            &v_p.into(),
+            &s.canopy_rates_rad_s.into(),
+            &[d.delta_a, d.delta_s],
+            env.density_kg_m3,
+        );
+        let canopy_force = r_pc * Vector3::from(l.canopy_force);
+        let canopy_moment = r_pc * Vector3::from(l.canopy_moment);
+        let payload_force = Vector3::from(l.payload_force);
+        // K from P in payload axes: the arm to Q minus the canopy's arm to Q.
+        let r_k = self.payload_to_confluence_m() - r_pc * self.canopy_to_confluence_m();
+        AeroOutput {
+            force_body_n: canopy_force + payload_force,
+            moment_body_n_m: canopy_moment + r_k.cross(&canopy_force),
+            canopy_force_body_n: canopy_force,
+            canopy_moment_n_m: canopy_moment,
+            payload_force_body_n: payload_force,
+            airspeed_m_s: l.airspeed,
+            alpha_rad: l.alpha,
+            beta_rad: l.beta,
+            dynamic_pressure_pa: l.qbar,
+        }
     }
 
     /// Rotation vector of the canopy relative to the payload, payload axes, rad (its z

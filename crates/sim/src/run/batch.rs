@@ -27,10 +27,11 @@ pub fn fly_batch(
     seed: u64,
     mut done: impl FnMut(usize, Result<RunResult, ScenarioError>),
 ) {
-    // The point mass has no lanes: its runs fly one by one.
+    // Only the rigid model has lanes: the point mass's and the multibody model's runs fly
+    // one by one.
     if jobs
         .first()
-        .is_some_and(|(_, s)| s.vehicle_model == VehicleModel::PointMass)
+        .is_some_and(|(_, s)| s.vehicle_model != VehicleModel::Rigid6Dof)
     {
         for (i, (run, scenario)) in jobs.iter().enumerate() {
             done(i, crate::fly(scenario, seed, *run, &mut ()));

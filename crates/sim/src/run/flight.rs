@@ -38,8 +38,19 @@ pub fn fly<O: Observer + ?Sized>(
     run: u64,
     observer: &mut O,
 ) -> Result<RunResult, ScenarioError> {
-    if scenario.vehicle_model == VehicleModel::PointMass {
-        return super::glide::fly_point_mass(scenario, seed, run, observer);
+    match scenario.vehicle_model {
+        VehicleModel::PointMass => {
+            return super::glide::fly_point_mass(scenario, seed, run, observer);
+        }
+        VehicleModel::Multibody9Dof => {
+            let kind = parafoil_dyn::JointKind::NineDof;
+            return super::multibody::fly_multibody(scenario, kind, seed, run, observer);
+        }
+        VehicleModel::Multibody8Dof => {
+            let kind = parafoil_dyn::JointKind::EightDof;
+            return super::multibody::fly_multibody(scenario, kind, seed, run, observer);
+        }
+        VehicleModel::Rigid6Dof => {}
     }
     let mut flight = match Flight::start(scenario, seed, run, observer)? {
         Started::Flying(flight) => flight,

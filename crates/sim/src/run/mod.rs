@@ -11,6 +11,7 @@ pub mod batch;
 pub mod descent;
 pub mod flight;
 mod glide;
+mod multibody;
 pub mod rng;
 mod ticker;
 

@@ -429,7 +429,9 @@ pub fn resolve(mut file: ScenarioFile, base_dir: Option<&Path>) -> Result<Scenar
     }
     let vehicle_model = file.vehicle.model;
     let point_mass = match vehicle_model {
-        file::VehicleModel::Rigid6Dof => None,
+        file::VehicleModel::Rigid6Dof
+        | file::VehicleModel::Multibody9Dof
+        | file::VehicleModel::Multibody8Dof => None,
         file::VehicleModel::PointMass => Some(nominal_point_mass(
             &vehicle,
             &environment,

@@ -49,6 +49,13 @@ pub enum VehicleModel {
     /// vehicle ([`parafoil_dyn::glider`]): a screening model, many times cheaper.
     #[serde(rename = "point_mass")]
     PointMass,
+    /// Canopy and payload as two rigid bodies joined at the confluence point, both attitudes
+    /// free ([`parafoil_dyn::Multibody`], docs/physics.md section 27).
+    #[serde(rename = "multibody_9dof")]
+    Multibody9Dof,
+    /// The two bodies with relative yaw only (pitch and roll shared).
+    #[serde(rename = "multibody_8dof")]
+    Multibody8Dof,
 }
 
 /// `vehicle.canopy:` (paper Table 4).
