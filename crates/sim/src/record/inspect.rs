@@ -151,20 +151,54 @@ fn header_library(data: &[u8]) -> mcap::McapResult<String> {
     Ok(String::new())
 }
 
+/// Longest record a recording may hold, decompressed, as a multiple of the file's size (at
+/// least 64 KiB, at most 1 GiB): a zstd chunk of JSON rows inflates about tenfold, and a
+/// damaged length field must be refused before the reader reserves memory for it.
+const RECORD_LENGTH_FACTOR: usize = 64;
+
 /// The messages on `topic` of the MCAP file at `path`, in file order, as (log time in ns,
 /// decoded JSON).
 ///
 /// # Errors
-/// The file cannot be read, is not a valid MCAP file, or a message is not JSON.
+/// The file cannot be read, is not a valid MCAP file (a damaged file with a record longer
+/// than 64 times the file, or 1 GiB, is refused), or a message is not JSON.
 pub fn read_json_messages(path: &Path, topic: &str) -> Result<Vec<(u64, Value)>, ReadError> {
+    use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOptions};
+
     let data = std::fs::read(path).map_err(|e| ReadError::new(path, e))?;
+    let limit = data
+        .len()
+        .saturating_mul(RECORD_LENGTH_FACTOR)
+        .clamp(1 << 16, 1 << 30);
+    let mut reader = LinearReader::new_with_options(
+        LinearReaderOptions::default().with_record_length_limit(limit),
+    );
+    let mut rest: &[u8] = &data;
+    let mut wanted = std::collections::BTreeSet::new();
     let mut out = Vec::new();
-    for msg in mcap::MessageStream::new(&data).map_err(|e| ReadError::new(path, e))? {
-        let msg = msg.map_err(|e| ReadError::new(path, e))?;
-        if msg.channel.topic == topic {
-            let value: Value = serde_json::from_slice(&msg.data)
-                .map_err(|e| ReadError::new(path, format!("{topic}: {e}")))?;
-            out.push((msg.log_time, value));
+    while let Some(event) = reader.next_event() {
+        match event.map_err(|e| ReadError::new(path, e))? {
+            LinearReadEvent::ReadRequest(need) => {
+                let n = need.min(rest.len());
+                reader.insert(n).copy_from_slice(&rest[..n]);
+                reader.notify_read(n);
+                rest = &rest[n..];
+            }
+            LinearReadEvent::Record { opcode, data } => {
+                match mcap::parse_record(opcode, data).map_err(|e| ReadError::new(path, e))? {
+                    mcap::records::Record::Channel(c) if c.topic == topic => {
+                        wanted.insert(c.id);
+                    }
+                    mcap::records::Record::Message { header, data }
+                        if wanted.contains(&header.channel_id) =>
+                    {
+                        let value: Value = serde_json::from_slice(&data)
+                            .map_err(|e| ReadError::new(path, format!("{topic}: {e}")))?;
+                        out.push((header.log_time, value));
+                    }
+                    _ => {}
+                }
+            }
         }
     }
     Ok(out)
