@@ -434,3 +434,28 @@ proptest! {
         std::fs::remove_file(&path).unwrap();
     }
 }
+
+/// Regression of the fuzz campaign's one crash: a chunk whose uncompressed-size field says
+/// 1 TiB made the message reader reserve that much and abort. It must be refused as damaged.
+#[test]
+fn a_chunk_claiming_a_terabyte_is_refused_not_allocated() {
+    let mut data = mcap_bytes().to_vec();
+    // MCAP: 8 magic bytes, then records of opcode (1 byte) and length (u64 LE); a chunk (0x06)
+    // starts with its start and end times (u64 each), then its uncompressed size (u64).
+    let mut pos = 8;
+    let chunk = loop {
+        let opcode = data[pos];
+        let len = u64::from_le_bytes(data[pos + 1..pos + 9].try_into().unwrap()) as usize;
+        if opcode == 0x06 {
+            break pos;
+        }
+        pos += 9 + len;
+    };
+    let size_at = chunk + 9 + 16;
+    data[size_at..size_at + 8].copy_from_slice(&(1u64 << 40).to_le_bytes());
+    let path = tempdir().join("terabyte-chunk.mcap");
+    std::fs::write(&path, &data).unwrap();
+    let e = read_json_messages(&path, "/truth/state").unwrap_err();
+    assert!(e.to_string().starts_with("cannot read"), "{e}");
+    std::fs::remove_file(&path).unwrap();
+}
