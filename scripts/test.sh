@@ -10,15 +10,17 @@ step "cargo fmt --check"
 cargo fmt --all -- --check
 
 step "cargo clippy (all crates, all targets, warnings are errors)"
-cargo clippy --workspace --all-targets --locked -- -D warnings
+cargo clippy --workspace --all-targets --locked --profile ci -- -D warnings
 
 step "cargo doc (API documentation, broken links are errors)"
-RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --locked
+RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --locked --profile ci
 
-# One optimised build serves the Rust tests, the CLI the Python tests call and the Python
-# package: the `ci` profile (Cargo.toml) is release without link-time optimisation.
+# One optimised build serves the lints, the Rust tests, the CLI the Python tests call and the
+# Python package: the `ci` profile (Cargo.toml) is release without link-time optimisation.
+# `--workspace` puts the Python package's dependencies into the same feature resolution, so
+# the pip install below reuses these artifacts (crates/py/Cargo.toml names the rest).
 step "cargo test --profile ci (Rust workspace)"
-cargo test --locked --profile ci
+cargo test --workspace --locked --profile ci
 export TITAN_SIM_CLI="$PWD/target/ci/titan-sim"
 
 step "Python package (venv, pip install ./crates/py, pytest, stubtest)"

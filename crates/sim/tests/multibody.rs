@@ -4,26 +4,9 @@
 
 mod gnc_support;
 
-use gnc_support::{HELD_OUT_SEED, scenario};
-use titan_sim::campaign::{ArgumentNames, Campaign, CampaignRun};
-use titan_sim::{RunStatus, Scenario};
-
-const NAMES: ArgumentNames = ArgumentNames {
-    runs: "runs",
-    run_range: "run_range",
-    threads: "threads",
-};
-
-fn campaign(s: &Scenario, runs: u64, threads: usize) -> CampaignRun {
-    Campaign::new(s, runs, None, HELD_OUT_SEED, false, Some(threads), NAMES)
-        .unwrap()
-        .run(&|| {})
-        .unwrap()
-}
-
-fn mean_flight_time(c: &CampaignRun) -> f64 {
-    c.rows.iter().map(|r| r.result.flight_time_s).sum::<f64>() / c.rows.len() as f64
-}
+use gnc_support::{held_out_campaign as campaign, mean_flight_time, scenario};
+use titan_sim::campaign::CampaignRun;
+use titan_sim::RunStatus;
 
 fn all_landed(c: &CampaignRun) {
     assert!(

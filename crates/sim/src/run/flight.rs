@@ -17,10 +17,10 @@ use titan_env::{
 };
 
 use super::across::across_tick;
-use super::descent::{Air, crossing_fraction, descend, drifting_start};
+use super::descent::{Air, descend, drifting_start};
 use super::rng::{Purpose, stream};
-use super::ticker::Ticker;
-use super::{EventKind, Observer, RunEvent, RunResult, RunStatus, Sample};
+use super::ticker::{GroundCrossing, Ticker};
+use super::{EventKind, Observer, RunEvent, RunResult, RunStatus};
 use crate::scenario::file::VehicleModel;
 use crate::{Scenario, ScenarioError};
 
@@ -90,8 +90,6 @@ pub(super) struct Flight<'s, 'o, O: Observer + ?Sized> {
     /// Span of the turbulence draws at a step's start, s: one GNC period across a tick (the
     /// midpoint draws the rest), else the step.
     h_draw: f64,
-    deploy_ned_m: Vector3<f64>,
-    deploy_altitude_m: f64,
 }
 
 /// A run at parafoil deployment, before its dynamics are chosen: the random streams and
@@ -106,8 +104,6 @@ pub(super) struct Deployment<'o, O: Observer + ?Sized> {
     pub(super) t: f64,
     /// Deployment point, m (NED).
     pub(super) position_ned_m: Vector3<f64>,
-    /// Deployment altitude, m.
-    pub(super) altitude_m: f64,
     /// The straight trimmed glide there.
     pub(super) trim: parafoil_dyn::Trim,
     /// Heading the canopy opens at, rad from north.
@@ -116,6 +112,25 @@ pub(super) struct Deployment<'o, O: Observer + ?Sized> {
     pub(super) airspeed_m_s: f64,
     /// Wind at the deployment point, m/s (NED).
     pub(super) wind_ned_m_s: Vector3<f64>,
+}
+
+impl<O: Observer + ?Sized> Deployment<'_, O> {
+    /// The rigid body as the canopy opens: at the deployment point, in the trimmed glide's
+    /// attitude turned to the opening heading, at the opening airspeed in the wind there,
+    /// controls neutral.
+    pub(super) fn opening_state(&self) -> SixDofState {
+        let (roll, pitch, _) = self.trim.state.attitude.euler_angles();
+        let attitude = UnitQuaternion::from_euler_angles(roll, pitch, self.heading_rad);
+        let air_body =
+            self.trim.state.velocity_body_m_s * (self.airspeed_m_s / self.trim.airspeed_m_s);
+        SixDofState {
+            position_ned_m: self.position_ned_m,
+            velocity_body_m_s: air_body + attitude.inverse() * self.wind_ned_m_s,
+            attitude,
+            rates_body_rad_s: Vector3::zeros(),
+            deflection: Controls::NEUTRAL,
+        }
+    }
 }
 
 /// Sets up run `run` of campaign `seed` to its parafoil deployment: random streams, the drogue
@@ -246,6 +261,8 @@ pub(super) fn deploy<'o, O: Observer + ?Sized>(
         travel_da: 0.0,
         saturated_ticks: 0,
         last_cmd: Controls::NEUTRAL,
+        deploy_ned_m: p0,
+        deploy_altitude_m: alt0,
         unreachable: None,
         plans_seen: 0,
     };
@@ -256,7 +273,6 @@ pub(super) fn deploy<'o, O: Observer + ?Sized>(
         ticker,
         t: t_deploy,
         position_ned_m: p0,
-        altitude_m: alt0,
         trim: trim0,
         heading_rad: heading0,
         airspeed_m_s: airspeed0,
@@ -277,17 +293,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
             Started::Flying(d) => d,
             Started::Ended(result) => return Ok(Started::Ended(result)),
         };
-        let trim0 = &d.trim;
-        let (roll, pitch, _) = trim0.state.attitude.euler_angles();
-        let attitude = UnitQuaternion::from_euler_angles(roll, pitch, d.heading_rad);
-        let air_body = trim0.state.velocity_body_m_s * (d.airspeed_m_s / trim0.airspeed_m_s);
-        let state = SixDofState {
-            position_ned_m: d.position_ned_m,
-            velocity_body_m_s: air_body + attitude.inverse() * d.wind_ned_m_s,
-            attitude,
-            rates_body_rad_s: Vector3::zeros(),
-            deflection: Controls::NEUTRAL,
-        };
+        let state = d.opening_state();
 
         let period = d.ticker.gnc.period_s();
         let plan = StepPlan::new(period, scenario.integration.step_s);
@@ -308,8 +314,6 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
             // A step across a tick draws the turbulence to its midpoint first, then to its end
             // from the midpoint's airspeed.
             h_draw: if plan.across_tick { period } else { h },
-            deploy_ned_m: d.position_ned_m,
-            deploy_altitude_m: d.altitude_m,
         }))
     }
 
@@ -372,13 +376,10 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
     /// The run's result if it is still flying at the scenario's maximum flight time.
     fn timeout(&mut self) -> Option<RunResult> {
         let max_time = self.scenario.mission.max_flight_time_s;
-        if self.t < max_time {
-            return None;
-        }
-        let reason = format!("still flying after {max_time:.0} s");
-        let reason = self.ticker.end(self.t, EventKind::Timeout, reason);
-        let (p, v) = (self.state.position_ned_m, self.state.velocity_ned_m_s());
-        Some(self.result(RunStatus::Timeout, Some(reason), self.t, p, v))
+        (self.t >= max_time).then(|| {
+            let (p, v) = (self.state.position_ned_m, self.state.velocity_ned_m_s());
+            self.ticker.timed_out(self.t, max_time, p, v)
+        })
     }
 
     /// Draws the turbulence over the coming interval and expands the environment about the
@@ -433,79 +434,37 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
     /// truth and time moved to the step's end.
     fn step_end(&mut self, next: SixDofState, out: &GncOutput) -> Option<RunResult> {
         let (t, h) = (self.t, self.plan.step_s);
-        let speed = next.velocity_body_m_s.norm();
-        if !next.is_finite() || speed > 1.0e3 {
-            let reason = format!(
-                "state became {} at t = {:.2} s",
-                if next.is_finite() {
-                    "unphysical (speed > 1 km/s)"
-                } else {
-                    "non-finite"
-                },
-                t + h
-            );
-            let reason = self.ticker.end(t + h, EventKind::Diverged, reason);
-            let (p, v) = (self.state.position_ned_m, self.state.velocity_ned_m_s());
-            return Some(self.result(RunStatus::Diverged, Some(reason), t, p, v));
+        let (p, v) = (self.state.position_ned_m, self.state.velocity_ned_m_s());
+        if !next.is_finite() || next.velocity_body_m_s.norm() > 1.0e3 {
+            let unphysical = next.is_finite().then_some("speed > 1 km/s");
+            return Some(self.ticker.diverged(t, h, unphysical, p, v));
         }
-        let alt_before = frame::altitude_m(&self.state.position_ned_m);
-        let alt_after = frame::altitude_m(&next.position_ned_m);
-        if alt_after <= 0.0 {
-            // Linear interpolation of the crossing within this step.
-            let f = crossing_fraction(alt_before, alt_after, 0.0);
-            let p = self.state.position_ned_m.lerp(&next.position_ned_m, f);
-            let v = self
-                .state
-                .velocity_ned_m_s()
-                .lerp(&next.velocity_ned_m_s(), f);
-            let t_td = t + f * h;
-            let status = self.ticker.touchdown(t_td, &p, out.unreachable);
-            let td_state = SixDofState {
-                position_ned_m: p,
-                ..next
-            };
-            let td_env = self
-                .scenario
-                .environment
-                .sampler(Some(&self.perturbation))
-                .sample(t_td, &p, &v);
-            let td_aero = self.model.aero(&td_state, &td_env);
-            self.ticker.observer.sample(&Sample {
-                time_s: t_td,
-                altitude_m: 0.0,
-                state: &td_state,
-                env: &td_env,
-                aero: &td_aero,
-                command: command_of(out),
-                phase: self.ticker.gnc.phase(),
-                telemetry: &self.ticker.gnc.telemetry(),
-            });
-            return Some(self.result(status, None, t_td, p, v));
+        let v_next = next.velocity_ned_m_s();
+        let alt = (
+            frame::altitude_m(&p),
+            frame::altitude_m(&next.position_ned_m),
+        );
+        if let Some(c) =
+            GroundCrossing::of_step(t, h, alt, (&p, &next.position_ned_m), (&v, &v_next))
+        {
+            let (scenario, model, perturbation) = (self.scenario, &self.model, &self.perturbation);
+            return Some(self.ticker.landed(&c, out.unreachable, || {
+                let state = SixDofState {
+                    position_ned_m: c.position_ned_m,
+                    ..next
+                };
+                let env = scenario.environment.sampler(Some(perturbation)).sample(
+                    c.time_s,
+                    &c.position_ned_m,
+                    &c.velocity_ned_m_s,
+                );
+                let aero = model.aero(&state, &env);
+                (state, env, aero)
+            }));
         }
         self.state = next;
         self.t = t + h;
         None
-    }
-
-    /// The run's row: `status` (with `reason`) at `t_end` (s), final position `p` (m, NED) and
-    /// velocity `v` (m/s, NED); takes the recorded events.
-    fn result(
-        &mut self,
-        status: RunStatus,
-        reason: Option<String>,
-        t_end: f64,
-        p: Vector3<f64>,
-        v: Vector3<f64>,
-    ) -> RunResult {
-        self.ticker.result(
-            status,
-            reason,
-            t_end,
-            p,
-            v,
-            self.deploy_ned_m,
-            self.deploy_altitude_m,
-        )
     }
 }
 

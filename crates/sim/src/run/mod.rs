@@ -12,6 +12,7 @@ pub mod descent;
 pub mod flight;
 mod glide;
 mod multibody;
+mod plant;
 pub mod rng;
 mod ticker;
 

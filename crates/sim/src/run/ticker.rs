@@ -9,6 +9,7 @@ use rand_chacha::ChaCha8Rng;
 use titan_env::EnvSample;
 use titan_env::frame;
 
+use super::descent::crossing_fraction;
 use super::{EventKind, Observer, RunEvent, RunResult, RunStatus, Sample, phase_name};
 
 /// Appends the events the GNC raised during its last tick, and keeps `unreachable` (the
@@ -78,6 +79,9 @@ pub(super) struct Ticker<'o, O: Observer + ?Sized> {
     pub(super) travel_da: f64,
     pub(super) saturated_ticks: u64,
     pub(super) last_cmd: Controls,
+    /// Deployment point, m (NED), and altitude, m, for the run's row.
+    pub(super) deploy_ned_m: Vector3<f64>,
+    pub(super) deploy_altitude_m: f64,
     /// The predicted miss, m, while the GNC judges the target out of reach.
     pub(super) unreachable: Option<f64>,
     /// Plans the observer has been shown.
@@ -156,9 +160,7 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
     }
 
     /// The run's row: `status` (with `reason`) at `t_end` (s), final position `p` (m, NED) and
-    /// ground velocity `v` (m/s, NED), deployed at `deploy_ned_m` (m, NED) and
-    /// `deploy_altitude_m` (m); takes the recorded events.
-    #[allow(clippy::too_many_arguments)]
+    /// ground velocity `v` (m/s, NED); takes the recorded events.
     pub(super) fn result(
         &mut self,
         status: RunStatus,
@@ -166,8 +168,6 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
         t_end: f64,
         p: Vector3<f64>,
         v: Vector3<f64>,
-        deploy_ned_m: Vector3<f64>,
-        deploy_altitude_m: f64,
     ) -> RunResult {
         let tel = self.gnc.telemetry();
         let (wind_true, density_true) = self
@@ -191,9 +191,9 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
                 let down = frame::local_down_ned(&p);
                 (v - down * down.dot(&v)).norm()
             },
-            deploy_north_m: deploy_ned_m.x,
-            deploy_east_m: deploy_ned_m.y,
-            deploy_altitude_m,
+            deploy_north_m: self.deploy_ned_m.x,
+            deploy_east_m: self.deploy_ned_m.y,
+            deploy_altitude_m: self.deploy_altitude_m,
             mean_abs_delta_a: self.sum_abs_da / n,
             delta_a_travel: self.travel_da,
             delta_a_saturated_fraction: self.saturated_ticks as f64 / n,
@@ -214,6 +214,65 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
             detail: reason.clone(),
         });
         reason
+    }
+
+    /// Ends a run whose state left the physical range in the step from `t` to `t + h` (s):
+    /// `unphysical` says how, None for a non-finite state. The row reports the last good
+    /// state, position `p` (m, NED) and ground velocity `v` (m/s, NED), at `t`.
+    pub(super) fn diverged(
+        &mut self,
+        t: f64,
+        h: f64,
+        unphysical: Option<&str>,
+        p: Vector3<f64>,
+        v: Vector3<f64>,
+    ) -> RunResult {
+        let how =
+            unphysical.map_or_else(|| "non-finite".to_owned(), |u| format!("unphysical ({u})"));
+        let reason = format!("state became {how} at t = {:.2} s", t + h);
+        let reason = self.end(t + h, EventKind::Diverged, reason);
+        self.result(RunStatus::Diverged, Some(reason), t, p, v)
+    }
+
+    /// Ends a run still flying at `t` (s) = the scenario's `max_time` (s), at position `p`
+    /// (m, NED) with ground velocity `v` (m/s, NED).
+    pub(super) fn timed_out(
+        &mut self,
+        t: f64,
+        max_time: f64,
+        p: Vector3<f64>,
+        v: Vector3<f64>,
+    ) -> RunResult {
+        let reason = format!("still flying after {max_time:.0} s");
+        let reason = self.end(t, EventKind::Timeout, reason);
+        self.result(RunStatus::Timeout, Some(reason), t, p, v)
+    }
+
+    /// Ends a run at its ground crossing `c`: records the touchdown, shows an observer that
+    /// wants samples the touchdown sample that `sample` builds (state, environment and loads
+    /// there), and returns the row; `unreachable` as for [`Ticker::touchdown`].
+    pub(super) fn landed(
+        &mut self,
+        c: &GroundCrossing,
+        unreachable: bool,
+        sample: impl FnOnce() -> (SixDofState, EnvSample, AeroOutput),
+    ) -> RunResult {
+        let status = self.touchdown(c.time_s, &c.position_ned_m, unreachable);
+        if self.observer.wants_samples() {
+            let (state, env, aero) = sample();
+            let telemetry = self.gnc.telemetry();
+            self.observer.sample(&Sample {
+                time_s: c.time_s,
+                altitude_m: 0.0,
+                state: &state,
+                env: &env,
+                aero: &aero,
+                command: self.last_cmd,
+                phase: self.gnc.phase(),
+                telemetry: &telemetry,
+            });
+        }
+        self.result(status, None, c.time_s, c.position_ned_m, c.velocity_ned_m_s)
     }
 
     /// Records the touchdown at `time_s` (s) and position `p` (m, NED) and returns the run's
@@ -241,6 +300,39 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
     pub(super) fn event(&mut self, event: RunEvent) {
         self.observer.event(&event);
         self.events.push(event);
+    }
+}
+
+/// Where a step from `t` (s) of `h` (s) crossed the ground, interpolated linearly in altitude.
+pub(super) struct GroundCrossing {
+    /// Time of the crossing, s.
+    pub(super) time_s: f64,
+    /// Position there, m (target NED).
+    pub(super) position_ned_m: Vector3<f64>,
+    /// The velocity handed in, interpolated to the crossing, m/s (target NED).
+    pub(super) velocity_ned_m_s: Vector3<f64>,
+}
+
+impl GroundCrossing {
+    /// The crossing of a step from `t` (s) of `h` (s) with altitudes `alt` (m), positions `p`
+    /// (m, NED) and velocities `v` (m/s, NED) at its start and end, or None if the end is
+    /// still above the ground.
+    pub(super) fn of_step(
+        t: f64,
+        h: f64,
+        alt: (f64, f64),
+        p: (&Vector3<f64>, &Vector3<f64>),
+        v: (&Vector3<f64>, &Vector3<f64>),
+    ) -> Option<Self> {
+        if alt.1 > 0.0 {
+            return None;
+        }
+        let f = crossing_fraction(alt.0, alt.1, 0.0);
+        Some(Self {
+            time_s: t + f * h,
+            position_ned_m: p.0.lerp(p.1, f),
+            velocity_ned_m_s: v.0.lerp(v.1, f),
+        })
     }
 }
 

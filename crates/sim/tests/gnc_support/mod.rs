@@ -4,11 +4,31 @@
 #![allow(dead_code)]
 
 use gnc::Phase;
+use titan_sim::campaign::{ArgumentNames, Campaign, CampaignRun};
 use titan_sim::{Observer, RunResult, RunStatus, Sample, Scenario, fly};
 
 /// Campaign seed of the GNC tests. Held out: the guidance was tuned on campaign seed 1
 /// (`titan-sim mc`) and on seeds 1..=20 of run 0 (`fly_seeds`); this seed is used nowhere else.
 pub const HELD_OUT_SEED: u64 = 0x6e63_2021;
+
+/// `runs` runs of `s` on the held-out seed through the product's campaign loop
+/// (`titan_sim::campaign::Campaign`) on `threads` threads.
+pub fn held_out_campaign(s: &Scenario, runs: u64, threads: usize) -> CampaignRun {
+    const NAMES: ArgumentNames = ArgumentNames {
+        runs: "runs",
+        run_range: "run_range",
+        threads: "threads",
+    };
+    Campaign::new(s, runs, None, HELD_OUT_SEED, false, Some(threads), NAMES)
+        .unwrap()
+        .run(&|| {})
+        .unwrap()
+}
+
+/// Mean flight time of a campaign's runs, s.
+pub fn mean_flight_time(c: &CampaignRun) -> f64 {
+    c.rows.iter().map(|r| r.result.flight_time_s).sum::<f64>() / c.rows.len() as f64
+}
 
 /// The embedded default scenario with the YAML `overlay` on top (fields left out keep their
 /// defaults, as in a scenario file).
