@@ -1,5 +1,6 @@
 //! The per-tick path allocates nothing once the plan exists (only replanning may, while its
-//! waypoint buffer grows). Counted with a global allocator wrapper.
+//! waypoint buffer grows). Counted with a global allocator wrapper, so this test is a binary of
+//! its own: other tests running beside it would allocate into the count.
 
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};

@@ -38,7 +38,7 @@ use crate::vehicle_constants::VehicleConstants;
 /// Default integration step, s.
 ///
 /// * Accuracy: a 5 km turning descent in the exponential atmosphere lands 5 mm from the same
-///   descent at half the step (`tests/step_size.rs`, requirement 1 m).
+///   descent at half the step (`tests/dynamics/step_size.rs`, requirement 1 m).
 /// * Stability: the fastest root of the linearised model is ~ -11 /s at the surface (a
 ///   yaw/sideslip subsidence, [`crate::linearize()`]), so |λ dt| = 0.55, well inside RK4's
 ///   real-axis limit of 2.79, and the 2 s pitch pendulum is resolved with 40 steps per period
@@ -399,7 +399,7 @@ impl AcrossTick {
     /// The state at the midpoint from the two stages known there: y0 + dt/4 (k1 + k2)
     /// (quaternion normalised, deflection at the midpoint), the trapezoid over the first half
     /// with k2 standing for the midpoint's rate. Its local error is of order dt^3; like the
-    /// step's own order-dt^5 error it vanishes under step halving (`tests/step_across_tick.rs`).
+    /// step's own order-dt^5 error it vanishes under step halving (`tests/dynamics/step_across_tick.rs`).
     #[inline]
     pub fn midpoint(&self) -> SixDofState {
         let [mid] = self.half.midpoints();

@@ -1,7 +1,7 @@
 //! `gnc.guidance.law: line_of_sight`, the paper's law, against the default planner's laws on
 //! held-out runs of the default campaign, through the product's campaign loop.
 
-mod gnc_support;
+use crate::gnc_support;
 
 use gnc_support::{HELD_OUT_SEED, scenario};
 use titan_sim::Scenario;

@@ -7,10 +7,10 @@ use std::time::Duration;
 
 use predicates::prelude::*;
 
-mod common;
+use crate::common;
 use common::{scenario, titan_sim};
 
-/// The short (2.5 km) descent of tests/cli_mc.rs, with `extra` YAML appended.
+/// The short (2.5 km) descent of tests/cli/mc.rs, with `extra` YAML appended.
 fn short(extra: &str) -> String {
     format!(
         "name: short

@@ -2,7 +2,7 @@
 //! and the default campaign's accuracy with that honest knowledge, on a held-out seed, through
 //! the product's campaign loop.
 
-mod gnc_support;
+use crate::gnc_support;
 
 use gnc_support::{HELD_OUT_SEED, default_scenario, scenario};
 use titan_sim::campaign::draws::{apply, draw_inputs};

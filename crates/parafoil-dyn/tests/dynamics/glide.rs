@@ -1,6 +1,6 @@
 //! Steady straight glide reached from a perturbed start, in still uniform air at the surface.
 
-mod common;
+use crate::common;
 
 use nalgebra::{UnitQuaternion, Vector3};
 use parafoil_dyn::{Controls, DEFAULT_STEP_S, SixDof, VehicleParams, trim};

@@ -7,7 +7,7 @@ use serde_json::Value;
 use titan_sim::Scenario;
 use titan_sim::record::read_json_messages;
 
-mod common;
+use crate::common;
 use common::{scenario, titan_sim};
 
 const SHORT: &str = "name: short

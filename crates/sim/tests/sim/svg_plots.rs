@@ -501,7 +501,7 @@ fn sweep_rejects_a_grid_of_the_wrong_size() {
 
 /// Renders and checks the SVG named by `TITAN_SIM_RENDER_SVG` (a real campaign's plot, say),
 /// written as given.png under `TITAN_SIM_PLOT_PNG_DIR`:
-/// `cargo test -p titan-sim --test svg_plots -- --ignored`.
+/// `cargo test -p titan-sim --test sim svg_plots -- --ignored`.
 #[test]
 #[ignore = "checks a file named in the environment"]
 fn render_a_given_svg() {

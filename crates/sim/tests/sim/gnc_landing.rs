@@ -5,7 +5,7 @@
 //! planning models are its own configuration (the onboard exponential atmosphere and the
 //! logistic wind prior), not the scenario's.
 
-mod gnc_support;
+use crate::gnc_support;
 
 use gnc::Phase;
 use gnc_support::{SHORT_DESCENT, default_scenario, fly_traced, landed_misses, median, scenario};

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use predicates::prelude::*;
 use serde_json::Value;
 
-mod common;
+use crate::common;
 use common::{num, titan_sim};
 
 /// The repository's Huygens PDS folder: the tests that need it fail when it is missing.

@@ -7,7 +7,7 @@
 //! equations with structured 3x3 terms; the invariants are evaluated independently from the 6x6
 //! block matrices. The full Kirchhoff form needs the Munk term, so `munk_moment = true` here.
 
-mod common;
+use crate::common;
 
 use nalgebra::{UnitQuaternion, Vector3};
 use parafoil_dyn::{Controls, SixDof, SixDofState};

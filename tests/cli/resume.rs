@@ -9,10 +9,10 @@ use std::time::{Duration, Instant};
 
 use serde_json::Value;
 
-mod common;
+use crate::common;
 use common::{scenario, titan_sim};
 
-/// The short descent of tests/cli_mc.rs, shortened to 1.2 km so that a campaign of a few
+/// The short descent of tests/cli/mc.rs, shortened to 1.2 km so that a campaign of a few
 /// dozen runs takes seconds in the debug test profile.
 const SHORT: &str = "name: short
 mission:

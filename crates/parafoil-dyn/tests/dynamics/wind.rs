@@ -2,7 +2,7 @@
 //! air-relative motion unchanged (every term of the equations of motion sees either the
 //! air-relative velocity or the time derivative of the ground velocity, docs/physics.md section 2).
 
-mod common;
+use crate::common;
 
 use nalgebra::{UnitQuaternion, Vector3};
 use parafoil_dyn::{Controls, DEFAULT_STEP_S, SixDof, SixDofState, VehicleParams, trim};

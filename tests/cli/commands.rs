@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use predicates::prelude::*;
 use serde_json::Value;
 
-mod common;
+use crate::common;
 use common::{num, titan_sim};
 
 /// Writes `contents` to `name` in a fresh temporary directory (kept alive by the guard).

@@ -1,7 +1,7 @@
 //! Control sign conventions (crate docs of `actuator`): positive delta_a turns right,
 //! positive delta_s brakes.
 
-mod common;
+use crate::common;
 
 use nalgebra::Vector3;
 use parafoil_dyn::{Controls, DEFAULT_STEP_S, SixDof, VehicleParams, trim};

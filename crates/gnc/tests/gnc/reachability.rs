@@ -1,6 +1,6 @@
 //! The GNC reports an unreachable target from its first plan, and a reachable one stays
 //! reachable: one tick each, no loop (the descents are flown by the runner,
-//! `crates/sim/tests/gnc_landing.rs`).
+//! `crates/sim/tests/sim/gnc_landing.rs`).
 
 use gnc::{Gnc, GncConfig, GncEventKind, SensorConfig, SensorRngs, Sensors, TruthSample};
 use nalgebra::Vector3;

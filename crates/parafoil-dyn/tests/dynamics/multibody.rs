@@ -2,7 +2,7 @@
 //! the rigid 6-DOF model in the stiff-joint limit, the invariants of free motion, and hand
 //! calculations of the relative-yaw oscillator and of the payload's compound pendulum.
 
-mod common;
+use crate::common;
 
 use nalgebra::{UnitQuaternion, Vector3};
 use parafoil_dyn::{

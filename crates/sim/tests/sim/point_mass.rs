@@ -2,7 +2,7 @@
 //! product's campaign loop with the same GNC and sensors as the rigid 6-DOF body, and lands
 //! where it does, statistically (docs/physics.md section 25).
 
-mod gnc_support;
+use crate::gnc_support;
 
 use gnc_support::{held_out_campaign as campaign, mean_flight_time, scenario};
 use titan_sim::campaign::CampaignRun;

@@ -2,11 +2,11 @@
 //! default campaign through the product's campaign loop with the rigid body's GNC and
 //! sensors (docs/physics.md section 27).
 
-mod gnc_support;
+use crate::gnc_support;
 
 use gnc_support::{held_out_campaign as campaign, mean_flight_time, scenario};
-use titan_sim::campaign::CampaignRun;
 use titan_sim::RunStatus;
+use titan_sim::campaign::CampaignRun;
 
 fn all_landed(c: &CampaignRun) {
     assert!(

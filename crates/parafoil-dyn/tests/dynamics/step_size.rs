@@ -1,6 +1,6 @@
 //! Choice of the default step: a 5 km turning descent lands at the same point with half the step.
 
-mod common;
+use crate::common;
 
 use nalgebra::Vector3;
 use parafoil_dyn::{Controls, DEFAULT_STEP_S, SixDof, SixDofState, VehicleParams, trim};

@@ -6,7 +6,7 @@ use std::path::Path;
 
 use predicates::prelude::*;
 
-mod common;
+use crate::common;
 use common::{scenario, titan_sim};
 
 const SHORT: &str = "name: short

@@ -1,6 +1,6 @@
 //! Trim (paper section 7) and the linearised modes about it.
 
-mod common;
+use crate::common;
 
 use nalgebra::Vector3;
 use parafoil_dyn::linearize::STATE_NAMES;

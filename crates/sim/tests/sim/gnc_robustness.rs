@@ -6,7 +6,7 @@
 //! the bounds are the guided-landing acceptance (median <= 50 m, every run <= 200 m, held at
 //! 150 m as for the nominal descent).
 
-mod gnc_support;
+use crate::gnc_support;
 
 use gnc::{DensityModel, WindPrior};
 use gnc_support::{default_scenario, landed_misses, median, scenario};
