@@ -98,6 +98,12 @@ vehicle:
     time_constant_s: 0.25
   munk_moment: false
   enclosed_air: true
+  # `model:` rigid_6dof (the default), point_mass (docs/physics.md section 25), or the
+  # canopy-payload multibody models multibody_9dof | multibody_8dof (section 27). Those two take
+  # an optional joint section (shown with its defaults; refused with the single-body models;
+  # the bend terms are 9-DOF only):
+  #   joint: {yaw_stiffness_n_m_rad: 17.0, yaw_damping_n_m_s_rad: 1.0,
+  #           bend_stiffness_n_m_rad: 0.0, bend_damping_n_m_s_rad: 0.0}
 
 mission:
   # Huygens' landing site, used only to report latitude/longitude.

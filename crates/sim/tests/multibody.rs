@@ -67,3 +67,79 @@ fn eight_dof_lands_and_multibody_runs_do_not_depend_on_threads() {
         assert_eq!(format!("{:?}", a.result), format!("{:?}", b.result));
     }
 }
+
+/// `vehicle.joint` reaches the model: absent and spelled out at its defaults fly the same
+/// bits, a ten times stiffer yaw spring flies a different descent, and the section parses
+/// into the resolved joint with unset fields at `JointParams::new`'s values.
+#[test]
+fn the_scenario_joint_is_parsed_and_flown() {
+    use gnc_support::SHORT_DESCENT;
+    use parafoil_dyn::{JointKind, JointParams};
+    let with = |joint: &str| {
+        scenario(&format!(
+            "{SHORT_DESCENT}vehicle: {{model: multibody_9dof{joint}}}"
+        ))
+    };
+    let absent = with("");
+    let spelled = with(
+        ", joint: {yaw_stiffness_n_m_rad: 17, yaw_damping_n_m_s_rad: 1, \
+         bend_stiffness_n_m_rad: 0, bend_damping_n_m_s_rad: 0}",
+    );
+    let stiff = with(", joint: {yaw_stiffness_n_m_rad: 170}");
+    assert_eq!(absent.joint, Some(JointParams::new(JointKind::NineDof)));
+    assert_eq!(spelled.joint, absent.joint);
+    assert_eq!(
+        stiff.joint,
+        Some(JointParams {
+            yaw_stiffness_n_m_rad: 170.0,
+            ..JointParams::new(JointKind::NineDof)
+        })
+    );
+    let eight = scenario("vehicle: {model: multibody_8dof, joint: {yaw_damping_n_m_s_rad: 3}}");
+    assert_eq!(eight.joint.unwrap().kind, JointKind::EightDof);
+    assert_eq!(eight.joint.unwrap().yaw_damping_n_m_s_rad, 3.0);
+    assert_eq!(scenario("").joint, None);
+
+    let fly = |s: &Scenario| titan_sim::fly(s, 7, 0, &mut ()).unwrap();
+    let (a, b, c) = (fly(&absent), fly(&spelled), fly(&stiff));
+    assert_eq!(a.status, RunStatus::Landed);
+    assert_eq!(c.status, RunStatus::Landed);
+    assert_eq!(format!("{a:?}"), format!("{b:?}"));
+    assert_ne!(format!("{a:?}"), format!("{c:?}"));
+}
+
+/// Bad joint input is refused at parse or resolve time with the field's dotted path (and for
+/// a bad number the line), never flown or ignored.
+#[test]
+fn bad_joint_input_is_refused_naming_the_field() {
+    let refused = |yaml: &str| {
+        Scenario::from_yaml_str(yaml, "s.yaml", None)
+            .map(|_| ())
+            .unwrap_err()
+            .to_string()
+    };
+    let negative =
+        refused("vehicle:\n  model: multibody_9dof\n  joint:\n    yaw_stiffness_n_m_rad: -3\n");
+    assert!(
+        negative.contains("vehicle.joint.yaw_stiffness_n_m_rad")
+            && negative.contains("s.yaml:4:")
+            && negative.contains(">= 0"),
+        "{negative}"
+    );
+    let unknown = refused("vehicle: {model: multibody_9dof, joint: {yaw_spring: 3}}");
+    assert!(unknown.contains("yaw_spring"), "{unknown}");
+    for model in ["rigid_6dof", "point_mass"] {
+        let text = refused(&format!(
+            "vehicle: {{model: {model}, joint: {{yaw_stiffness_n_m_rad: 3}}}}"
+        ));
+        assert!(
+            text.contains("vehicle.joint") && text.contains(model),
+            "{text}"
+        );
+    }
+    let bend = refused("vehicle: {model: multibody_8dof, joint: {bend_stiffness_n_m_rad: 5}}");
+    assert!(
+        bend.contains("vehicle.joint.bend_stiffness_n_m_rad") && bend.contains("multibody_8dof"),
+        "{bend}"
+    );
+}

@@ -32,11 +32,12 @@ pub(super) fn fly_multibody<O: Observer + ?Sized>(
     run: u64,
     observer: &mut O,
 ) -> Result<RunResult, ScenarioError> {
+    let joint = joint_of(scenario, kind)?;
     let mut d = match deploy(scenario, seed, run, observer)? {
         Started::Flying(d) => d,
         Started::Ended(result) => return Ok(result),
     };
-    let model = Multibody::from_vehicle(d.model.vehicle().clone(), JointParams::new(kind));
+    let model = Multibody::from_vehicle(d.model.vehicle().clone(), joint);
     // The rigid run's deployment state (flight::Flight::start), in the rigid configuration.
     let (roll, pitch, _) = d.trim.state.attitude.euler_angles();
     let attitude = UnitQuaternion::from_euler_angles(roll, pitch, d.heading_rad);
@@ -94,6 +95,17 @@ pub(super) fn fly_multibody<O: Observer + ?Sized>(
             let (p, v) = (state.position_ned_m, state.velocity_ned_m_s());
             return Ok(result(&mut d, RunStatus::Timeout, Some(reason), t, p, v));
         }
+    }
+}
+
+/// The scenario's joint (`vehicle.joint`, set by `scenario::resolve` for a multibody model).
+fn joint_of(scenario: &Scenario, kind: JointKind) -> Result<JointParams, ScenarioError> {
+    match scenario.joint {
+        Some(j) if j.kind == kind => Ok(j),
+        _ => Err(ScenarioError::Invalid {
+            field: "vehicle.joint".to_owned(),
+            message: format!("no {kind:?} joint resolved for vehicle.model"),
+        }),
     }
 }
 

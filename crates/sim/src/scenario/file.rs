@@ -20,7 +20,7 @@ use super::units::{
     pos, wind,
 };
 pub use super::vehicle_file::{
-    ActuatorFile, AeroFile, CanopyFile, PayloadFile, VehicleFile, VehicleModel,
+    ActuatorFile, AeroFile, CanopyFile, JointFile, PayloadFile, VehicleFile, VehicleModel,
 };
 
 /// A whole scenario file.

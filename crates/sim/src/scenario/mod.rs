@@ -72,6 +72,9 @@ pub struct Scenario {
     pub vehicle: VehicleParams,
     /// Which dynamics fly it (`vehicle.model`).
     pub vehicle_model: file::VehicleModel,
+    /// With a multibody `vehicle.model`: its joint (`vehicle.joint`, validated); None for the
+    /// other models.
+    pub joint: Option<parafoil_dyn::JointParams>,
     /// With `vehicle.model: point_mass`: the nominal vehicle's point mass at the nominal
     /// deployment altitude, which each run rescales to its own straight trim
     /// ([`parafoil_dyn::glider::PointMassVehicle::rescaled`]).
@@ -482,12 +485,14 @@ pub fn resolve(mut file: ScenarioFile, base_dir: Option<&Path>) -> Result<Scenar
             deploy_altitude_m,
         )?),
     };
+    let joint = joint_params(&file.vehicle)?;
     Ok(Scenario {
         file,
         dispersed: false,
         environment,
         vehicle,
         vehicle_model,
+        joint,
         point_mass,
         perturbations,
         sensors,
@@ -496,6 +501,63 @@ pub fn resolve(mut file: ScenarioFile, base_dir: Option<&Path>) -> Result<Scenar
         mission,
         integration,
     })
+}
+
+/// The joint of a multibody `vehicle.model` from `vehicle.joint` (its defaults if absent);
+/// None for the models without a joint, which refuse the section rather than ignore it.
+fn joint_params(v: &file::VehicleFile) -> Result<Option<parafoil_dyn::JointParams>, ScenarioError> {
+    use parafoil_dyn::{JointKind, JointParams};
+    let kind = match v.model {
+        file::VehicleModel::Multibody9Dof => JointKind::NineDof,
+        file::VehicleModel::Multibody8Dof => JointKind::EightDof,
+        file::VehicleModel::Rigid6Dof | file::VehicleModel::PointMass => {
+            if v.joint.is_some() {
+                let model = if v.model == file::VehicleModel::PointMass {
+                    "point_mass"
+                } else {
+                    "rigid_6dof"
+                };
+                return Err(invalid(
+                    "vehicle.joint",
+                    format!(
+                        "is used only by vehicle.model multibody_9dof or multibody_8dof, not \
+                         {model} (a single body has no canopy-payload joint)"
+                    ),
+                ));
+            }
+            return Ok(None);
+        }
+    };
+    let j = v.joint.clone().unwrap_or_default();
+    if kind == JointKind::EightDof {
+        for (field, value) in [
+            (
+                "vehicle.joint.bend_stiffness_n_m_rad",
+                j.bend_stiffness_n_m_rad,
+            ),
+            (
+                "vehicle.joint.bend_damping_n_m_s_rad",
+                j.bend_damping_n_m_s_rad,
+            ),
+        ] {
+            if value.get() != 0.0 {
+                return Err(invalid(
+                    field,
+                    format!(
+                        "{value} is not used by vehicle.model multibody_8dof (canopy and payload \
+                         share pitch and roll); use multibody_9dof or leave it 0"
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(Some(JointParams {
+        kind,
+        yaw_stiffness_n_m_rad: j.yaw_stiffness_n_m_rad.get(),
+        yaw_damping_n_m_s_rad: j.yaw_damping_n_m_s_rad.get(),
+        bend_stiffness_n_m_rad: j.bend_stiffness_n_m_rad.get(),
+        bend_damping_n_m_s_rad: j.bend_damping_n_m_s_rad.get(),
+    }))
 }
 
 /// The nominal vehicle's point mass at the deployment altitude `deploy_altitude_m` (m).

@@ -9,8 +9,14 @@ use super::units::{Finite, Fraction, NonNegative, Positive, fin, frac, nonneg, p
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct VehicleFile {
-    /// Which dynamics fly the vehicle: `rigid_6dof` (default) or `point_mass`.
+    /// Which dynamics fly the vehicle: `rigid_6dof` (default), `point_mass`, `multibody_9dof`
+    /// or `multibody_8dof`.
     pub model: VehicleModel,
+    /// The canopy-payload joint of the multibody models (docs/physics.md section 27); absent,
+    /// the defaults of [`JointFile::default`]. Refused with the other models, which have no
+    /// joint.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub joint: Option<JointFile>,
     /// Canopy geometry and mass.
     pub canopy: CanopyFile,
     /// Payload box.
@@ -29,6 +35,7 @@ impl Default for VehicleFile {
     fn default() -> Self {
         Self {
             model: VehicleModel::Rigid6Dof,
+            joint: None,
             canopy: CanopyFile::default(),
             payload: PayloadFile::default(),
             aero: AeroFile::default(),
@@ -207,6 +214,35 @@ impl Default for ActuatorFile {
             max_deflection: frac(1.0),
             rate_limit_per_s: pos(1.0),
             time_constant_s: nonneg(0.25),
+        }
+    }
+}
+
+/// `vehicle.joint:` the torsional spring and damper of the multibody models' joint at the
+/// confluence point (docs/physics.md section 27), about the payload's axes (FRD). Defaults are
+/// [`parafoil_dyn::JointParams::new`]'s.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct JointFile {
+    /// Stiffness about the payload's z axis (the lines' yaw axis), N m/rad (17).
+    pub yaw_stiffness_n_m_rad: NonNegative,
+    /// Damping about the payload's z axis, N m s/rad (1).
+    pub yaw_damping_n_m_s_rad: NonNegative,
+    /// Bending stiffness about the payload's x and y axes, N m/rad (0: a ball joint);
+    /// `multibody_9dof` only (the 8-DOF model shares pitch and roll).
+    pub bend_stiffness_n_m_rad: NonNegative,
+    /// Bending damping about the payload's x and y axes, N m s/rad (0); `multibody_9dof` only.
+    pub bend_damping_n_m_s_rad: NonNegative,
+}
+
+impl Default for JointFile {
+    fn default() -> Self {
+        let j = parafoil_dyn::JointParams::new(parafoil_dyn::JointKind::NineDof);
+        Self {
+            yaw_stiffness_n_m_rad: nonneg(j.yaw_stiffness_n_m_rad),
+            yaw_damping_n_m_s_rad: nonneg(j.yaw_damping_n_m_s_rad),
+            bend_stiffness_n_m_rad: nonneg(j.bend_stiffness_n_m_rad),
+            bend_damping_n_m_s_rad: nonneg(j.bend_damping_n_m_s_rad),
         }
     }
 }
