@@ -83,6 +83,10 @@ pub use apparent_mass::ApparentMassShape;
 pub use error::DynError;
 pub use linearize::{Linearization, Mode, ModeKind, linearize};
 pub use mass_matrix::MassMatrix;
+pub use multibody::modes::{
+    MultibodyLinearization, MultibodyMode, MultibodyModeKind, MultibodyTrim, linearize_multibody,
+    trim_multibody,
+};
 pub use multibody::{ExternalLoads, JointKind, JointParams, Multibody, MultibodyState};
 pub use params::{ActuatorParams, AeroCoefficients, CanopyParams, PayloadParams, VehicleParams};
 pub use rk4::{Integrable, Rk4Midpoint, rk4_step, rk4_step_from};

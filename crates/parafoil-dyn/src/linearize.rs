@@ -185,7 +185,11 @@ fn eigenvector(
     Some(out)
 }
 
-fn classify(lambda: Complex<f64>, part: &[f64; N_STATES], slowest_lateral_real: f64) -> ModeKind {
+pub(crate) fn classify(
+    lambda: Complex<f64>,
+    part: &[f64; N_STATES],
+    slowest_lateral_real: f64,
+) -> ModeKind {
     let [u, v, w, phi, theta, psi, p, q, r] = *part;
     let oscillatory = lambda.im > 1e-6 * (1.0 + lambda.norm());
     if lambda.norm() < 1e-7 && psi > 0.5 {

@@ -237,24 +237,6 @@ fn free_motion_conserves_momentum_and_keeps_the_joint() {
     }
 }
 
-/// Yaw inertias about the common z axis (kg m^2) of the canopy (shell, enclosed air and the
-/// Lissaman & Brown apparent inertia I_C) and of the payload box, by hand from Table 4 with
-/// rigging 0 (so z is a principal axis of every part).
-fn hand_yaw_inertias(p: &VehicleParams, rho: f64) -> (f64, f64) {
-    let c = &p.canopy;
-    let (b, ch, e) = (c.span_m, c.chord_m, c.anhedral_rad);
-    let r = b / (2.0 * e);
-    let syy = r * r * 0.5 * (1.0 - (2.0 * e).sin() / (2.0 * e));
-    let sxx = ch * ch / 12.0;
-    let v_e = 0.09 * ch * ch * b;
-    let a_star = c.arc_height_m / b;
-    let i_c = 0.0555 * rho * (1.0 + 8.0 * a_star * a_star) * c.thickness_m.powi(2) * b.powi(3);
-    let canopy = (c.mass_kg + rho * v_e) * (sxx + syy) + i_c;
-    let q = &p.payload;
-    let payload = q.mass_kg * (q.length_m.powi(2) + q.width_m.powi(2)) / 12.0;
-    (canopy, payload)
-}
-
 /// Successive maxima (time, value) of a sampled signal.
 fn peaks(t: &[f64], x: &[f64]) -> Vec<(f64, f64)> {
     (1..x.len() - 1)
@@ -277,7 +259,7 @@ fn relative_yaw_release_rings_at_the_hand_frequency() {
     // and log decrement 2% (the step is 1/150 of the period; peaks by parabolic fit).
     let mut params = common::no_aero_params();
     params.canopy.rigging_rad = 0.0;
-    let (i_c, i_p) = hand_yaw_inertias(&params, RHO);
+    let (i_c, i_p) = common::hand_yaw_inertias(&params, RHO);
     let (k, c) = (17.0, 1.0);
     let inv = 1.0 / i_c + 1.0 / i_p;
     let w_n = (k * inv).sqrt();

@@ -143,3 +143,33 @@ fn bad_joint_input_is_refused_naming_the_field() {
         "{bend}"
     );
 }
+
+/// `trim_report` trims the scenario's own model: a multibody scenario reports its relative
+/// attitude and the relative modes, a fixed point of its dynamics; the rigid one neither.
+#[test]
+fn trim_report_follows_the_vehicle_model() {
+    let rigid = titan_sim::trim_report(&scenario(""), 0.0, 0.3, 0.0).unwrap();
+    assert_eq!(rigid.model, "rigid_6dof");
+    assert!(rigid.relative_rotation_deg.is_none());
+    assert!(!rigid.modes.iter().any(|m| m.name.starts_with("relative")));
+    for model in ["multibody_9dof", "multibody_8dof"] {
+        let s = scenario(&format!("vehicle: {{model: {model}}}"));
+        let r = titan_sim::trim_report(&s, 0.0, 0.3, 0.0).unwrap();
+        assert_eq!(r.model, model);
+        assert!(r.residual < 1e-8, "{model}: residual {}", r.residual);
+        assert!(r.relative_rotation_deg.is_some());
+        assert!(r.turn_rate_deg_s > 0.5, "{model}: {}", r.turn_rate_deg_s);
+        assert!(
+            r.modes.iter().any(|m| m.name == "relative yaw"),
+            "{model}: {:?}",
+            r.modes
+        );
+        // In a steady turn the payload carries no yaw moment (drag through its centre, a
+        // diagonal inertia), so the 8-DOF yaw spring carries none: with pitch and roll shared
+        // its trim is the rigid one to the trims' tolerance. The 9-DOF canopy finds its own
+        // pitch on the ball joint: its trim differs.
+        let same = (r.turn_rate_deg_s / rigid.turn_rate_deg_s - 1.0).abs() < 1e-6
+            && (r.airspeed_m_s / rigid.airspeed_m_s - 1.0).abs() < 1e-6;
+        assert_eq!(same, model == "multibody_8dof", "{model}: {r:?}");
+    }
+}

@@ -25,8 +25,8 @@ pub fn run(args: &TrimArgs) -> Result<()> {
 fn write_report(out: &mut impl Write, name: &str, r: &TrimReport) -> std::io::Result<()> {
     writeln!(
         out,
-        "trim of {name} at {:.0} m (rho {:.4} kg/m^3, g {:.4} m/s^2), delta_a {:+.3}, delta_s {:.3}",
-        r.alt_m, r.density_kg_m3, r.gravity_m_s2, r.delta_a, r.delta_s
+        "trim of {name} ({}) at {:.0} m (rho {:.4} kg/m^3, g {:.4} m/s^2), delta_a {:+.3}, delta_s {:.3}",
+        r.model, r.alt_m, r.density_kg_m3, r.gravity_m_s2, r.delta_a, r.delta_s
     )?;
     writeln!(out, "  airspeed        {:>9.3} m/s", r.airspeed_m_s)?;
     writeln!(out, "  angle of attack {:>9.3} deg", r.alpha_deg)?;
@@ -35,6 +35,12 @@ fn write_report(out: &mut impl Write, name: &str, r: &TrimReport) -> std::io::Re
         "  pitch / roll    {:>9.3} / {:.3} deg",
         r.pitch_deg, r.roll_deg
     )?;
+    if let Some([roll, pitch, yaw]) = r.relative_rotation_deg {
+        writeln!(
+            out,
+            "  canopy re payload {roll:.3} / {pitch:.3} / {yaw:.3} deg (roll / pitch / yaw)"
+        )?;
+    }
     writeln!(out, "  glide angle     {:>9.3} deg", r.glide_angle_deg)?;
     writeln!(out, "  sink rate       {:>9.3} m/s", r.sink_rate_m_s)?;
     writeln!(out, "  horizontal      {:>9.3} m/s", r.horizontal_speed_m_s)?;

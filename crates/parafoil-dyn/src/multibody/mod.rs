@@ -33,6 +33,7 @@ use crate::vehicle::Vehicle;
 use crate::vehicle_constants::VehicleConstants;
 
 pub mod equations;
+pub mod modes;
 mod state;
 
 use equations::{
