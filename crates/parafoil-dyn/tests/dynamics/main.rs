@@ -12,6 +12,7 @@ mod glide;
 mod local_env;
 mod mass_matrix;
 mod multibody;
+mod multibody_modes;
 mod point_mass;
 mod step_across_tick;
 mod step_size;

@@ -33,11 +33,12 @@ pub(super) fn fly_multibody<O: Observer + ?Sized>(
     run: u64,
     observer: &mut O,
 ) -> Result<RunResult, ScenarioError> {
+    let joint = joint_of(scenario, kind)?;
     let d = match deploy(scenario, seed, run, observer)? {
         Started::Flying(d) => d,
         Started::Ended(result) => return Ok(result),
     };
-    let model = Multibody::from_vehicle(d.model.vehicle().clone(), JointParams::new(kind));
+    let model = Multibody::from_vehicle(d.model.vehicle().clone(), joint);
     // The rigid run's opening state, in the undeflected configuration.
     let rigid = d.opening_state();
     let state = model.from_rigid(&rigid);
@@ -154,5 +155,16 @@ impl Plant for MultibodyPlant<'_> {
         _t: f64,
     ) -> (Vector3<f64>, Vector3<f64>) {
         (state.position_ned_m, state.velocity_ned_m_s())
+    }
+}
+
+/// The scenario's joint (`vehicle.joint`, set by `scenario::resolve` for a multibody model).
+fn joint_of(scenario: &Scenario, kind: JointKind) -> Result<JointParams, ScenarioError> {
+    match scenario.joint {
+        Some(j) if j.kind == kind => Ok(j),
+        _ => Err(ScenarioError::Invalid {
+            field: "vehicle.joint".to_owned(),
+            message: format!("no {kind:?} joint resolved for vehicle.model"),
+        }),
     }
 }
