@@ -173,7 +173,8 @@ gnc:
 # {model: normal, mean, sigma[, min][, max]}. Offsets add; `_scale` factors multiply.
 # Also available: deploy_altitude_m, deploy_heading_deg, deploy_airspeed_m_s, wind_z0_scale,
 # wind_length_scale, turbulence_scale, sensor_noise_scale, altimeter_bias (relative),
-# nav_fix_bias_m (north and east each), drogue_drag_area_scale. Dispersions change the truth
+# nav_fix_bias_m (north and east each), drogue_drag_area_scale, fault_at_s and
+# fault_below_altitude_m (offsets of every `faults:` trigger). Dispersions change the truth
 # only: the GNC flies the nominal design.
 dispersions:
   # The paper's Monte Carlo: deployment points on a 5 km disk about the nominal one.
@@ -220,3 +221,15 @@ integration:
   # fastest root of the linearised dynamics, -11.8 /s at the surface (`titan-sim trim --alt
   # 0`), gives |lambda dt| = 2.4 against RK4's limit of 2.79.
   step_s: 0.2
+
+# Hardware faults injected into every run (none by default; docs/physics.md section 28). Each
+# entry: `kind`, one trigger (`at_s`: simulation time, s; or `below_altitude_m`: the first GNC
+# tick at or below this true altitude, m), and where the kind takes them `side`, `sensor`,
+# `duration_s` (s). The GNC is not told; it finds what a flight computer could.
+# faults:
+#   - {kind: brake_stuck, side: right, at_s: 600}           # that winch holds its pull
+#   - {kind: brake_broken, side: left, below_altitude_m: 2000}  # that line pulls nothing
+#   - {kind: trn_outage, at_s: 300, duration_s: 120}        # no TRN fixes in the window
+#   - {kind: altimeter_failure, below_altitude_m: 5000}     # no more altimeter readings
+#   - {kind: sensor_nan, sensor: velocity, at_s: 900}       # velocity | air_data | altimeter
+#   - {kind: sensor_frozen, sensor: air_data, at_s: 900, duration_s: 60}

@@ -91,6 +91,35 @@ fn a_step_far_below_the_gnc_period_is_refused_naming_the_field() {
 }
 
 #[test]
+fn a_bad_faults_entry_is_refused_naming_the_field() {
+    let d = tempfile::tempdir().unwrap();
+    // A brake fault without its side: a cross-field check in resolve.
+    let s = scenario(
+        d.path(),
+        &short("faults:\n  - {kind: brake_stuck, at_s: 30}\n"),
+    );
+    refused_by_every_command(d.path(), &s, &["faults[0].side", "left | right"]);
+    // Two triggers at once.
+    let s = scenario(
+        d.path(),
+        &short("faults:\n  - {kind: altimeter_failure, at_s: 5, below_altitude_m: 900}\n"),
+    );
+    refused_by_every_command(d.path(), &s, &["faults[0].below_altitude_m", "not both"]);
+    // A negative trigger time: a range check at parse time, with its line.
+    let s = scenario(
+        d.path(),
+        &short("faults:\n  - kind: trn_outage\n    at_s: -4\n    duration_s: 10\n"),
+    );
+    refused_by_every_command(d.path(), &s, &["s.yaml:6:", "faults[0].at_s", "got -4"]);
+    // An unknown kind.
+    let s = scenario(
+        d.path(),
+        &short("faults:\n  - {kind: wing_falls_off, at_s: 5}\n"),
+    );
+    refused_by_every_command(d.path(), &s, &["faults[0].kind", "wing_falls_off"]);
+}
+
+#[test]
 fn an_absurd_altitude_is_named_with_its_line() {
     let d = tempfile::tempdir().unwrap();
     let s = scenario(d.path(), "mission:\n  initial:\n    altitude_m: 1e300\n");

@@ -95,6 +95,7 @@ pub use sensors::{
     SensorRngs, Sensors, TruthSample,
 };
 pub use system::{
-    Gnc, GncConfig, GncEvent, GncEventKind, GncMode, GncOutput, ReplanReason, Telemetry,
+    FROZEN_REPEATS, Gnc, GncConfig, GncEvent, GncEventKind, GncMode, GncOutput, ReplanReason,
+    SensorChannel, SensorFaultKind, Telemetry,
 };
 pub use wind_estimator::{WindEstimator, WindEstimatorConfig};

@@ -38,8 +38,17 @@ pub(crate) fn progress_bar(runs: u64, quiet: bool) -> ProgressBar {
     let bar = ProgressBar::new(runs);
     bar.set_style(
         ProgressStyle::with_template(
-            "{bar:40.cyan/blue} {pos}/{len} runs  {per_sec}  elapsed {elapsed}  ETA {eta}  {msg}",
+            "{bar:40.cyan/blue} {pos}/{len} runs  {rate}  elapsed {elapsed}  ETA {eta}  {msg}",
         )
+        .map(|style| {
+            style.with_key(
+                "rate",
+                |state: &indicatif::ProgressState, w: &mut dyn std::fmt::Write| {
+                    let rate = format_args!("{:.1} runs/s", state.per_sec());
+                    let _ = std::fmt::Write::write_fmt(w, rate);
+                },
+            )
+        })
         .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     bar.enable_steady_tick(Duration::from_millis(250));

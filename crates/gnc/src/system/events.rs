@@ -1,6 +1,7 @@
 //! What a GNC tick reports besides its commands: phase changes, plans, reachability and sensor
 //! state changes.
 
+use super::screen::{SensorChannel, SensorFaultKind};
 use crate::guidance::Phase;
 
 /// Why a plan was made.
@@ -57,6 +58,16 @@ pub enum GncEventKind {
     /// TRN fixes stopped arriving (true) or resumed (false).
     NavFixOutage {
         /// Outage state after the event.
+        active: bool,
+    },
+    /// The measurement screen judged a sensor faulty (true: its readings are rejected from
+    /// now on) or healthy again (false).
+    SensorFault {
+        /// Which sensor.
+        channel: SensorChannel,
+        /// What was found (for `active: false`, the fault that cleared).
+        fault: SensorFaultKind,
+        /// Fault state after the event.
         active: bool,
     },
 }

@@ -18,12 +18,14 @@ pub mod config;
 pub mod events;
 mod guide;
 mod replan;
+pub mod screen;
 pub mod telemetry;
 
 use parafoil_dyn::point_mass::PointMassParams;
 
 pub use config::{GncConfig, GncMode};
 pub use events::{GncEvent, GncEventKind, ReplanReason};
+pub use screen::{FROZEN_REPEATS, SensorChannel, SensorFaultKind};
 pub use telemetry::{GncOutput, Telemetry};
 
 use crate::calibration::GlideCalibration;
@@ -77,6 +79,7 @@ pub struct Gnc {
     altimeter_locked: bool,
     last_fix_time_s: Option<f64>,
     fix_outage: bool,
+    screen: screen::Screen,
     events: Vec<GncEvent>,
     telemetry: Telemetry,
 }
@@ -95,6 +98,7 @@ impl Gnc {
             config.density.model.clone(),
         )?;
         let planning_params = calibration.params();
+        let screen = screen::Screen::new(&config.sensors);
         let base_wind = PlanningWind::new(
             config.guidance.wind_prior,
             [0.0; 2],
@@ -144,6 +148,7 @@ impl Gnc {
             altimeter_locked: false,
             last_fix_time_s: None,
             fix_outage: false,
+            screen,
             events: Vec::with_capacity(16),
             telemetry: Telemetry::default(),
         })
@@ -198,26 +203,57 @@ impl Gnc {
     /// actual time step); the first measurements must carry the navigation hand-over.
     pub fn tick(&mut self, m: &Measurements) -> GncOutput {
         self.events.clear();
-        let m = *m;
+        let mut m = *m;
         let t = m.time_s;
         let dt = self.last_time_s.map_or(0.0, |t0| (t - t0).max(0.0));
         self.last_time_s = Some(t);
 
+        let events = &mut self.events;
+        self.screen.screen(
+            &mut m,
+            self.wind.estimate(),
+            self.nav.altitude_m(),
+            self.nav.sigma_m()[2],
+            |c| {
+                events.push(GncEvent {
+                    time_s: t,
+                    kind: GncEventKind::SensorFault {
+                        channel: c.channel,
+                        fault: c.fault,
+                        active: c.active,
+                    },
+                })
+            },
+        );
+        let substituted = self.screen.substituted();
+
         self.nav.update(&m);
-        self.wind.update(&m);
+        // The wind estimate and the glide calibration learn from the difference of the two
+        // velocity sources: a substituted one would teach them their own estimate.
+        if !substituted {
+            self.wind.update(&m);
+        }
         self.density
             .update(m.altimeter_m.unwrap_or_else(|| self.nav.altitude_m()));
         self.sensor_events(&m);
         let h_est = self.nav.altitude_m();
         let climb = titan_env::frame::climb_rate_m_s(&self.nav.position_ned(), &m.velocity_ned_m_s);
-        self.calibration
-            .update(&m, self.last_delta_a, h_est, climb, dt);
+        if !substituted {
+            self.calibration
+                .update(&m, self.last_delta_a, h_est, climb, dt);
+        }
         self.planning_params = self.calibration.params();
 
-        let (delta_a, delta_s, course_cmd, heading_cmd, excess) = match self.config.mode {
+        let (mut delta_a, delta_s, course_cmd, heading_cmd, excess) = match self.config.mode {
             GncMode::Off { delta_a, delta_s } => (delta_a, delta_s, f64::NAN, f64::NAN, f64::NAN),
             GncMode::Guided => self.guide(&m, dt),
         };
+        if self.screen.blind() && self.config.mode == GncMode::Guided {
+            // Without a velocity source the heading is unknown: fly straight on the heading
+            // of the last good data rather than steer on stale values (the brakes, flare
+            // included, still follow the altitude).
+            delta_a = 0.0;
+        }
 
         self.last_delta_a = delta_a;
         self.fill_telemetry(&m, delta_a, delta_s, course_cmd, heading_cmd, excess);

@@ -146,5 +146,13 @@ pub fn apply(nominal: &crate::Scenario, inputs: &DispersedInputs) -> crate::Scen
     if let (Some(k), Some(d)) = (get("drogue_drag_area_scale"), s.mission.drogue.as_mut()) {
         d.mass_per_drag_area_kg_m2 /= k;
     }
+    let (dt, dh) = (get("fault_at_s"), get("fault_below_altitude_m"));
+    for f in &mut s.faults {
+        use crate::scenario::faults::FaultTrigger;
+        match &mut f.trigger {
+            FaultTrigger::AtTime(t) => *t = (*t + dt.unwrap_or(0.0)).max(0.0),
+            FaultTrigger::BelowAltitude(h) => *h = (*h + dh.unwrap_or(0.0)).max(0.0),
+        }
+    }
     s
 }

@@ -113,7 +113,13 @@ impl Campaign<'_> {
         }
         let complete = q.outcomes.len() as u64 == end - start;
         let summary = complete.then(|| {
-            let all: Vec<Outcome> = prior.iter().chain(&q.outcomes).cloned().collect();
+            // A fresh campaign summarises its own outcomes in place: a copy of every landing
+            // would double the memory the summary needs.
+            let all: std::borrow::Cow<'_, [Outcome]> = if prior.is_empty() {
+                (&q.outcomes[..]).into()
+            } else {
+                prior.iter().chain(&q.outcomes).cloned().collect()
+            };
             summarize(
                 &self.scenario.file.name,
                 o.seed,

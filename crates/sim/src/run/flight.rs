@@ -248,6 +248,7 @@ pub(super) fn deploy<'o, O: Observer + ?Sized>(
         last_cmd: Controls::NEUTRAL,
         unreachable: None,
         plans_seen: 0,
+        faults: super::faults::Faults::new(&scenario.faults),
     };
     Ok(Started::Flying(Deployment {
         model,

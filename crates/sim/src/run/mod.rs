@@ -9,6 +9,7 @@
 mod across;
 pub mod batch;
 pub mod descent;
+mod faults;
 pub mod flight;
 mod glide;
 mod multibody;
@@ -110,6 +111,10 @@ pub enum EventKind {
     Altimeter,
     /// Navigation fixes stopped or resumed.
     NavFix,
+    /// A hardware fault of the run began or ended (the truth; the GNC is not told).
+    Fault,
+    /// The GNC judged a sensor faulty, or healthy again.
+    SensorFault,
     /// The vehicle touched down.
     Touchdown,
     /// The state became non-finite or unphysical.
@@ -130,6 +135,8 @@ impl EventKind {
             Self::Reachable => "reachable",
             Self::Altimeter => "altimeter",
             Self::NavFix => "nav_fix",
+            Self::Fault => "fault",
+            Self::SensorFault => "sensor_fault",
             Self::Touchdown => "touchdown",
             Self::Diverged => "diverged",
             Self::Timeout => "timeout",

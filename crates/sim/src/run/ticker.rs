@@ -9,6 +9,7 @@ use rand_chacha::ChaCha8Rng;
 use titan_env::EnvSample;
 use titan_env::frame;
 
+use super::faults::Faults;
 use super::{EventKind, Observer, RunEvent, RunResult, RunStatus, Sample, phase_name};
 
 /// Appends the events the GNC raised during its last tick, and keeps `unreachable` (the
@@ -53,6 +54,19 @@ fn push_gnc_events(gnc: &Gnc, events: &mut Vec<RunEvent>, unreachable: &mut Opti
                 }
                 .to_owned(),
             ),
+            GncEventKind::SensorFault {
+                channel,
+                fault,
+                active,
+            } => (
+                EventKind::SensorFault,
+                format!(
+                    "{}: {} {}",
+                    channel.as_str(),
+                    fault.as_str(),
+                    if active { "detected" } else { "cleared" }
+                ),
+            ),
         };
         events.push(RunEvent {
             time_s: e.time_s,
@@ -82,6 +96,8 @@ pub(super) struct Ticker<'o, O: Observer + ?Sized> {
     pub(super) unreachable: Option<f64>,
     /// Plans the observer has been shown.
     pub(super) plans_seen: u32,
+    /// The run's hardware faults (truth side).
+    pub(super) faults: Faults,
 }
 
 impl<O: Observer + ?Sized> Ticker<'_, O> {
@@ -118,8 +134,20 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
             v_ned - here.wind_ned_m_s,
             here.density_kg_m3,
         );
-        let measured = self.sensors.measure(&truth, &mut self.sensor_rngs);
-        let out = self.gnc.tick(&measured);
+        let mut measured = self.sensors.measure(&truth, &mut self.sensor_rngs);
+        if !self.faults.is_empty() {
+            let (events, observer) = (&mut self.events, &mut *self.observer);
+            self.faults
+                .update(t, truth.altitude_m, &self.last_cmd, &measured, |e| {
+                    observer.event(&e);
+                    events.push(e);
+                });
+            self.faults.corrupt(&mut measured);
+        }
+        let mut out = self.gnc.tick(&measured);
+        if !self.faults.is_empty() {
+            self.faults.actuate(&mut out);
+        }
         self.last_truth = Some(truth);
         let command = command_of(&out);
         self.ticks += 1;

@@ -221,6 +221,14 @@ pub struct DispersionsFile {
     /// drag area, kg/m^2, is divided by it. The unguided baseline's parachute is not scaled.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub drogue_drag_area_scale: Option<Distribution>,
+    /// Offset of every `faults:` entry's `at_s` trigger, s (one draw per run, shared by the
+    /// faults; a trigger stays >= 0).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fault_at_s: Option<Distribution>,
+    /// Offset of every `faults:` entry's `below_altitude_m` trigger, m (one draw per run,
+    /// shared by the faults; a trigger stays >= 0).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub fault_below_altitude_m: Option<Distribution>,
 }
 
 impl Default for DispersionsFile {
@@ -263,13 +271,15 @@ impl Default for DispersionsFile {
             altimeter_bias: None,
             nav_fix_bias_m: None,
             drogue_drag_area_scale: None,
+            fault_at_s: None,
+            fault_below_altitude_m: None,
         }
     }
 }
 
 impl DispersionsFile {
     /// The scalar dispersions with their names, in a fixed order (the runs.csv column order).
-    pub fn scalars(&self) -> [(&'static str, Option<&Distribution>); 15] {
+    pub fn scalars(&self) -> [(&'static str, Option<&Distribution>); 17] {
         [
             ("deploy_altitude_m", self.deploy_altitude_m.as_ref()),
             ("deploy_heading_deg", self.deploy_heading_deg.as_ref()),
@@ -288,6 +298,11 @@ impl DispersionsFile {
             (
                 "drogue_drag_area_scale",
                 self.drogue_drag_area_scale.as_ref(),
+            ),
+            ("fault_at_s", self.fault_at_s.as_ref()),
+            (
+                "fault_below_altitude_m",
+                self.fault_below_altitude_m.as_ref(),
             ),
         ]
     }

@@ -41,6 +41,9 @@ pub struct ScenarioFile {
     pub dispersions: super::dispersion::DispersionsFile,
     /// Numerical integration settings.
     pub integration: IntegrationFile,
+    /// Hardware faults injected into each run's truth side (none by default).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub faults: Vec<super::faults::FaultFile>,
 }
 
 impl Default for ScenarioFile {
@@ -53,6 +56,7 @@ impl Default for ScenarioFile {
             gnc: GncFile::default(),
             dispersions: super::dispersion::DispersionsFile::default(),
             integration: IntegrationFile::default(),
+            faults: Vec::new(),
         }
     }
 }

@@ -5,6 +5,7 @@
 //! ready for the physics crates).
 
 pub mod dispersion;
+pub mod faults;
 pub mod file;
 mod gnc_file;
 pub mod onboard;
@@ -89,6 +90,8 @@ pub struct Scenario {
     pub mission: Mission,
     /// Integration settings.
     pub integration: Integration,
+    /// Hardware faults of the run (`faults:`; the GNC is not told).
+    pub faults: Vec<faults::Fault>,
 }
 
 /// Target and initial conditions, in SI units and radians.
@@ -377,6 +380,7 @@ pub fn resolve(mut file: ScenarioFile, base_dir: Option<&Path>) -> Result<Scenar
         .validate()
         .map_err(|(field, message)| ScenarioError::Invalid { field, message })?;
     let dispersions = file.dispersions.clone();
+    let faults = faults::resolve(&file.faults)?;
 
     let m = &file.mission;
     let initial_altitude_m = m.initial.altitude_m.get();
@@ -495,6 +499,7 @@ pub fn resolve(mut file: ScenarioFile, base_dir: Option<&Path>) -> Result<Scenar
         dispersions,
         mission,
         integration,
+        faults,
     })
 }
 
