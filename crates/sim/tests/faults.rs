@@ -100,7 +100,7 @@ fn a_nan_velocity_is_rejected_at_once_and_dead_reckoned_to_a_landing() {
     report("sensor_nan velocity", &rows);
     for r in &rows {
         let onset = one(&r.result, EventKind::Fault, "velocity sensor reads NaN");
-        assert!((200.0..200.0 + PERIOD_S + 1e-9).contains(&onset), "{onset}");
+        assert!((200.0 - 1e-9..200.0 + PERIOD_S).contains(&onset), "{onset}");
         // A NaN is visible in the very reading: detected at the onset tick.
         let found = one(
             &r.result,
