@@ -265,6 +265,7 @@ pub(super) fn deploy<'o, O: Observer + ?Sized>(
         deploy_altitude_m: alt0,
         unreachable: None,
         plans_seen: 0,
+        faults: super::faults::Faults::new(&scenario.faults),
     };
     Ok(Started::Flying(Deployment {
         model,

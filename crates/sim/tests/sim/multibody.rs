@@ -5,8 +5,8 @@
 use crate::gnc_support;
 
 use gnc_support::{held_out_campaign as campaign, mean_flight_time, scenario};
-use titan_sim::{RunStatus, Scenario};
 use titan_sim::campaign::CampaignRun;
+use titan_sim::{RunStatus, Scenario};
 
 fn all_landed(c: &CampaignRun) {
     assert!(
