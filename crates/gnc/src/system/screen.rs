@@ -316,7 +316,8 @@ mod tests {
             let m = measurements(i as f64 * 0.1, i as f64 * 1e-3);
             let mut out = m;
             s.screen(&mut out, w, 2000.0, 10.0, |c| panic!("{c:?}"));
-            assert_eq!(out, m);
+            // Debug text compares NaN fields (no TRN fix) as equal, as bit-identity means.
+            assert_eq!(format!("{out:?}"), format!("{m:?}"));
         }
         // The same velocity reading over and over: rejected on the FROZEN_REPEATS-th repeat.
         let mut frozen_at = None;
