@@ -13,7 +13,7 @@ step "cargo clippy (all crates, all targets, warnings are errors)"
 cargo clippy --workspace --all-targets --locked --profile ci -- -D warnings
 
 step "cargo doc (API documentation, broken links are errors)"
-RUSTDOCFLAGS="-D warnings" cargo doc --no-deps --locked --profile ci
+RUSTDOCFLAGS="-D warnings" cargo doc --workspace --no-deps --locked --profile ci
 
 # One optimised build serves the lints, the Rust tests, the CLI the Python tests call and the
 # Python package: the `ci` profile (Cargo.toml) is release without link-time optimisation.

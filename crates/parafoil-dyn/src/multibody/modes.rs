@@ -21,7 +21,7 @@
 //! axis, else the canopy rolling or pitching about the joint; in yaw the oscillatory torsion
 //! on the spring (relative yaw) or a real root (the canopy's yaw about the joint, damped by its
 //! aerodynamics). The others are named by the rigid model's heuristic on the payload's nine
-//! states ([`crate::linearize`]).
+//! states ([`mod@crate::linearize`]).
 
 use nalgebra::{Complex, DMatrix, DVector, UnitQuaternion, Vector3};
 use titan_env::{EnvSample, UniformEnv};
