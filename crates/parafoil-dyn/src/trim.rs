@@ -312,10 +312,8 @@ fn report(
     x[4] = wrap_pi(x[4]);
     let state = state_from_unknowns(&x, &controls);
     let aero = model.aero(&state, env);
-    let v_ned = state.velocity_ned_m_s();
-    let horizontal = v_ned.x.hypot(v_ned.y);
-    let sink = v_ned.z;
     let turn_rate = x[5];
+    let g = GlideFigures::of(&state.velocity_ned_m_s(), turn_rate);
     Trim {
         density_kg_m3,
         gravity_m_s2,
@@ -326,19 +324,49 @@ fn report(
         beta_rad: aero.beta_rad,
         roll_rad: x[3],
         pitch_rad: x[4],
-        glide_angle_rad: sink.atan2(horizontal),
-        horizontal_speed_m_s: horizontal,
-        sink_rate_m_s: sink,
-        glide_ratio: horizontal / sink,
+        glide_angle_rad: g.glide_angle_rad,
+        horizontal_speed_m_s: g.horizontal_speed_m_s,
+        sink_rate_m_s: g.sink_rate_m_s,
+        glide_ratio: g.glide_ratio,
         turn_rate_rad_s: turn_rate,
-        // Below 1e-9 rad/s (one turn in 200 years) the glide is straight to round-off.
-        turn_radius_m: if turn_rate.abs() > 1e-9 {
-            horizontal / turn_rate.abs()
-        } else {
-            f64::INFINITY
-        },
+        turn_radius_m: g.turn_radius_m,
         residual: norm,
         newton_iterations: iterations,
+    }
+}
+
+/// The performance figures of a steady flight, shared by the rigid and multibody trims.
+pub(crate) struct GlideFigures {
+    /// Glide-path angle below the horizontal, rad (positive descending).
+    pub(crate) glide_angle_rad: f64,
+    /// Horizontal speed, m/s.
+    pub(crate) horizontal_speed_m_s: f64,
+    /// Sink rate, m/s (positive down).
+    pub(crate) sink_rate_m_s: f64,
+    /// Horizontal speed over sink rate.
+    pub(crate) glide_ratio: f64,
+    /// Radius of the horizontal circle, m (`f64::INFINITY` for a straight glide).
+    pub(crate) turn_radius_m: f64,
+}
+
+impl GlideFigures {
+    /// The figures of ground velocity `v_ned` (m/s, NED) at heading rate `turn_rate_rad_s`
+    /// (rad/s).
+    pub(crate) fn of(v_ned: &Vector3<f64>, turn_rate_rad_s: f64) -> Self {
+        let horizontal = v_ned.x.hypot(v_ned.y);
+        let sink = v_ned.z;
+        Self {
+            glide_angle_rad: sink.atan2(horizontal),
+            horizontal_speed_m_s: horizontal,
+            sink_rate_m_s: sink,
+            glide_ratio: horizontal / sink,
+            // Below 1e-9 rad/s (one turn in 200 years) the glide is straight to round-off.
+            turn_radius_m: if turn_rate_rad_s.abs() > 1e-9 {
+                horizontal / turn_rate_rad_s.abs()
+            } else {
+                f64::INFINITY
+            },
+        }
     }
 }
 

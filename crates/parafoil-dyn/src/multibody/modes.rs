@@ -31,6 +31,7 @@ use crate::actuator::Controls;
 use crate::error::DynError;
 use crate::linearize::{ModeKind, classify};
 use crate::sixdof::SixDof;
+use crate::trim::GlideFigures;
 
 /// Residual (infinity norm of the accelerations, m/s^2 and rad/s^2) below which a multibody
 /// trim is accepted.
@@ -329,9 +330,8 @@ pub fn trim_multibody(
     let (m_c, m_p) = (p.canopy.mass_kg, p.payload.mass_kg);
     let v_b = (model.canopy_velocity_ned_m_s(&state) * m_c + state.velocity_ned_m_s() * m_p)
         / (m_c + m_p);
-    let horizontal = v_b.x.hypot(v_b.y);
-    let sink = v_b.z;
     let turn_rate = x[x.len() - 1];
+    let g = GlideFigures::of(&v_b, turn_rate);
     Ok(MultibodyTrim {
         density_kg_m3,
         gravity_m_s2,
@@ -343,17 +343,12 @@ pub fn trim_multibody(
         roll_rad: x[3],
         pitch_rad: x[4],
         relative_rotation_rad: model.relative_rotation_rad(&state),
-        glide_angle_rad: sink.atan2(horizontal),
-        horizontal_speed_m_s: horizontal,
-        sink_rate_m_s: sink,
-        glide_ratio: horizontal / sink,
+        glide_angle_rad: g.glide_angle_rad,
+        horizontal_speed_m_s: g.horizontal_speed_m_s,
+        sink_rate_m_s: g.sink_rate_m_s,
+        glide_ratio: g.glide_ratio,
         turn_rate_rad_s: turn_rate,
-        // As the rigid trim: below 1e-9 rad/s the glide is straight to round-off.
-        turn_radius_m: if turn_rate.abs() > 1e-9 {
-            horizontal / turn_rate.abs()
-        } else {
-            f64::INFINITY
-        },
+        turn_radius_m: g.turn_radius_m,
         residual: norm,
         newton_iterations: iterations,
     })
