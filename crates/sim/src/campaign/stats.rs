@@ -110,20 +110,29 @@ pub fn landing_stats(points: &[(f64, f64)]) -> Option<LandingStats> {
     let axis = eig.eigenvectors.column(i_major);
     let mut azimuth = axis[1].atan2(axis[0]).to_degrees();
     azimuth = azimuth.rem_euclid(180.0);
-    // Mahalanobis distance^2 of each point, for the fraction inside each ellipse.
+    // Mahalanobis distance^2 of each point, counted inside each ellipse in one pass (no
+    // per-point buffer: a campaign's statistics hold only its landing points).
     let inv = c.try_inverse();
-    let d2: Vec<f64> = points
-        .iter()
-        .map(|&(x, y)| {
-            let d = Vector2::new(x, y) - mean;
-            inv.map_or(f64::INFINITY, |m| (d.transpose() * m * d)[(0, 0)])
-        })
-        .collect();
-    let ellipses = ELLIPSE_PROBABILITIES
+    let k2: Vec<f64> = ELLIPSE_PROBABILITIES
         .iter()
         .map(|&p| {
             let k = (-2.0 * (1.0 - p).ln()).sqrt();
-            let inside = d2.iter().filter(|&&v| v <= k * k).count();
+            k * k
+        })
+        .collect();
+    let mut inside = vec![0usize; k2.len()];
+    for &(x, y) in points {
+        let d = Vector2::new(x, y) - mean;
+        let v = inv.map_or(f64::INFINITY, |m| (d.transpose() * m * d)[(0, 0)]);
+        for (count, &k2) in inside.iter_mut().zip(&k2) {
+            *count += usize::from(v <= k2);
+        }
+    }
+    let ellipses = ELLIPSE_PROBABILITIES
+        .iter()
+        .zip(&inside)
+        .map(|(&p, &inside)| {
+            let k = (-2.0 * (1.0 - p).ln()).sqrt();
             Ellipse {
                 probability: p,
                 k,
@@ -134,13 +143,16 @@ pub fn landing_stats(points: &[(f64, f64)]) -> Option<LandingStats> {
             }
         })
         .collect();
-    let miss = sorted(points.iter().map(|&(x, y)| x.hypot(y)).collect());
-    let about_mean = sorted(
-        points
-            .iter()
-            .map(|&(x, y)| (x - mean.x).hypot(y - mean.y))
-            .collect(),
-    );
+    // One distance buffer, about the mean first and then from the target.
+    let mut dist: Vec<f64> = points
+        .iter()
+        .map(|&(x, y)| (x - mean.x).hypot(y - mean.y))
+        .collect();
+    dist.sort_by(f64::total_cmp);
+    let cep50_mean_m = percentile(&dist, 50.0);
+    dist.clear();
+    dist.extend(points.iter().map(|&(x, y)| x.hypot(y)));
+    let miss = sorted(dist);
     Some(LandingStats {
         count: n,
         mean_north_m: mean.x,
@@ -148,7 +160,7 @@ pub fn landing_stats(points: &[(f64, f64)]) -> Option<LandingStats> {
         covariance_m2: [[c[(0, 0)], c[(0, 1)]], [c[(1, 0)], c[(1, 1)]]],
         ellipses,
         cep50_target_m: percentile(&miss, 50.0),
-        cep50_mean_m: percentile(&about_mean, 50.0),
+        cep50_mean_m,
         r90_m: percentile(&miss, 90.0),
         r95_m: percentile(&miss, 95.0),
         r99_m: percentile(&miss, 99.0),

@@ -62,8 +62,9 @@ impl Campaign<'_> {
             next_chunk: 0,
             pending: BTreeMap::new(),
             sink,
-            outcomes: Vec::new(),
-            cpu_s: Vec::new(),
+            // Sized once: a doubling vector would hold up to twice the campaign's outcomes.
+            outcomes: Vec::with_capacity((end - start) as usize),
+            cpu_s: Vec::with_capacity((end - start) as usize),
             error: None,
         });
         let worker = || {

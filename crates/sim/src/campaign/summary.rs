@@ -154,31 +154,34 @@ pub fn summarize(
             RunStatus::Error => counts.error += 1,
         }
     }
-    let points: Vec<(f64, f64)> = rows
-        .iter()
-        .filter(|r| matches!(r.status, RunStatus::Landed | RunStatus::Unreachable))
-        .map(|r| r.landing)
-        .collect();
-    let landing = landing_stats(&points);
-    let reachable_points: Vec<(f64, f64)> = rows
-        .iter()
-        .filter(|r| r.status == RunStatus::Landed)
-        .map(|r| r.landing)
-        .collect();
-    let landing_reachable = landing_stats(&reachable_points);
-    let baseline_points: Vec<(f64, f64)> = rows.iter().filter_map(|r| r.baseline).collect();
-    let baseline = landing_stats(&baseline_points).and_then(|unguided| {
-        let guided = landing.as_ref()?;
-        Some(BaselineComparison {
-            delivery_error_reduction_m: unguided.cep50_target_m - guided.cep50_target_m,
-            r99_reduction_m: unguided.r99_m - guided.r99_m,
-            p95_miss_m: unguided.r95_m,
-            p99_miss_m: unguided.r99_m,
-            within_100m_fraction: unguided.within_100m_fraction,
-            within_1km_fraction: unguided.within_1km_fraction,
-            unguided,
-        })
-    });
+    // One set of points at a time, each dropped once reduced, so that a long campaign's
+    // summary holds at most one copy of its landings beside the outcomes.
+    let stats_of = |points: Vec<(f64, f64)>| landing_stats(&points);
+    let landing = stats_of(
+        rows.iter()
+            .filter(|r| matches!(r.status, RunStatus::Landed | RunStatus::Unreachable))
+            .map(|r| r.landing)
+            .collect(),
+    );
+    let landing_reachable = stats_of(
+        rows.iter()
+            .filter(|r| r.status == RunStatus::Landed)
+            .map(|r| r.landing)
+            .collect(),
+    );
+    let baseline =
+        stats_of(rows.iter().filter_map(|r| r.baseline).collect()).and_then(|unguided| {
+            let guided = landing.as_ref()?;
+            Some(BaselineComparison {
+                delivery_error_reduction_m: unguided.cep50_target_m - guided.cep50_target_m,
+                r99_reduction_m: unguided.r99_m - guided.r99_m,
+                p95_miss_m: unguided.r95_m,
+                p99_miss_m: unguided.r99_m,
+                within_100m_fraction: unguided.within_100m_fraction,
+                within_1km_fraction: unguided.within_1km_fraction,
+                unguided,
+            })
+        });
     Summary {
         scenario: scenario_name.to_owned(),
         seed,

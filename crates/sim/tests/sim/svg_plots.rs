@@ -15,7 +15,9 @@ use rand_distr::{Distribution, Normal};
 use resvg::tiny_skia::{Pixmap, Transform};
 use resvg::usvg::{self, Node, Rect};
 use titan_sim::RunStatus;
-use titan_sim::campaign::svg::{SweepAxis, SweepMetric, write_dispersion_svg, write_sweep_svg};
+use titan_sim::campaign::svg::{
+    MAX_MARKERS, SweepAxis, SweepMetric, write_dispersion_svg, write_sweep_svg,
+};
 use titan_sim::campaign::{Outcome, summarize};
 
 /// A parsed and rendered SVG.
@@ -312,6 +314,60 @@ fn dispersion_degenerate_cases_render() {
         .collect();
     let t = check_labels(&dispersion("dispersion_none", &none), 5);
     assert!(t.iter().any(|s| s == "no landings"), "{t:?}");
+}
+
+#[test]
+fn a_long_campaign_draws_a_bounded_stated_subset_of_its_landings() {
+    // 5 MAX_MARKERS runs with a baseline: each set is drawn as MAX_MARKERS markers, evenly
+    // spread over the run order, while the statistics and the frame cover every run.
+    let n = 5 * MAX_MARKERS;
+    let mut g = gaussian(n, 4, (20.0, -30.0), (50.0, 30.0), 45.0);
+    // One far landing that the subset skips (run 1 of every 5 is not drawn): the frame
+    // must still hold it.
+    g[1] = (3000.0, 0.0);
+    let u = gaussian(n, 5, (20_000.0, 40_000.0), (8_000.0, 3_000.0), 70.0);
+    let o = outcomes(&g, Some(&u));
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("dispersion.svg");
+    let summary = summarize("test", 1, &o, None);
+    write_dispersion_svg(&path, "long", &o, &summary).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    // Main plot: MAX_MARKERS guided + MAX_MARKERS unguided; inset: MAX_MARKERS guided; the
+    // legend: two dots.
+    let circles = text.matches("<circle ").count();
+    assert_eq!(circles, 3 * MAX_MARKERS + 2, "{circles} circles");
+    // The legend says how many of how many are drawn.
+    for stated in [
+        format!("guided landings ({n})"),
+        format!("unguided parachute ({n})"),
+    ] {
+        assert!(text.contains(&stated), "`{stated}` not in the legend");
+    }
+    let note = format!(">{MAX_MARKERS} of {n} drawn<");
+    assert_eq!(
+        text.matches(&note).count(),
+        2,
+        "`{note}` not twice in the legend"
+    );
+    // The statistics are of every run.
+    assert_eq!(summary.landing.as_ref().unwrap().count, n);
+    // The same campaign draws the same file.
+    let again = dir.path().join("again.svg");
+    write_dispersion_svg(&again, "long", &o, &summary).unwrap();
+    assert_eq!(std::fs::read(&again).unwrap(), text.as_bytes());
+    // The inset is in metres and spans the far landing: its north axis reaches 3 km.
+    let r = render(&path, "dispersion_long");
+    let t = check_labels(&r, 15);
+    assert!(
+        t.iter().any(|s| s == "3000" || s == "3500"),
+        "no tick near the far landing's 3 km in {t:?}"
+    );
+    // A campaign under the bound draws every landing and states the plain count.
+    let few = outcomes(&g[..50], None);
+    write_dispersion_svg(&path, "few", &few, &summarize("test", 1, &few, None)).unwrap();
+    let text = std::fs::read_to_string(&path).unwrap();
+    assert!(text.contains("guided landings (50)") && !text.contains(" drawn<"));
+    assert_eq!(text.matches("<circle ").count(), 50 + 1);
 }
 
 fn sweep(name: &str, axes: &[SweepAxis], metrics: &[SweepMetric]) -> Rendered {

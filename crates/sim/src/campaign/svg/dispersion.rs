@@ -207,26 +207,75 @@ pub fn write_dispersion_svg(
     write_text(path, &dispersion_svg(title, outcomes, summary))
 }
 
+/// Most landing markers drawn per set (guided, unguided): beyond it the plot would only grow,
+/// not show more, and the file would hold one element per run of a 100 000-run campaign.
+pub const MAX_MARKERS: usize = 2000;
+
+/// A set of landing points (north, east), m, of the runs that touched down, in run order:
+/// how many there are, the corners of the box holding them all, and at most [`MAX_MARKERS`]
+/// of them to draw, spread evenly over the run order so that the same campaign draws the same
+/// points whatever its threads, slices or resumes.
+struct Landings {
+    count: usize,
+    corners: Vec<(f64, f64)>,
+    drawn: Vec<(f64, f64)>,
+}
+
+impl Landings {
+    fn of(pts: impl Iterator<Item = (f64, f64)> + Clone) -> Self {
+        let finite = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite();
+        let count = pts.clone().filter(finite).count();
+        let (mut lo, mut hi) = (
+            (f64::INFINITY, f64::INFINITY),
+            (f64::NEG_INFINITY, f64::NEG_INFINITY),
+        );
+        for (n, e) in pts.clone().filter(finite) {
+            lo = (lo.0.min(n), lo.1.min(e));
+            hi = (hi.0.max(n), hi.1.max(e));
+        }
+        let corners = if count == 0 { Vec::new() } else { vec![lo, hi] };
+        // Landing i of n is drawn when floor(i M / n) steps: exactly M of them, evenly spaced.
+        let m = MAX_MARKERS.min(count) as u128;
+        let n = count.max(1) as u128;
+        let drawn = pts
+            .filter(finite)
+            .enumerate()
+            .filter(|&(i, _)| (i as u128 * m) / n != ((i as u128 + 1) * m) / n)
+            .map(|(_, p)| p)
+            .collect();
+        Self {
+            count,
+            corners,
+            drawn,
+        }
+    }
+
+    fn is_empty(&self) -> bool {
+        self.count == 0
+    }
+
+    /// The legend's line under the set's entry when only some of its landings are drawn.
+    fn subset_note(&self) -> Option<String> {
+        (self.drawn.len() < self.count)
+            .then(|| format!("{} of {} drawn", self.drawn.len(), self.count))
+    }
+}
+
 fn dispersion_svg(title: &str, outcomes: &[Outcome], summary: &Summary) -> String {
-    let finite = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite();
-    let guided: Vec<(f64, f64)> = outcomes
-        .iter()
-        .filter(|o| matches!(o.status, RunStatus::Landed | RunStatus::Unreachable))
-        .map(|o| o.landing)
-        .filter(finite)
-        .collect();
-    let unguided: Vec<(f64, f64)> = outcomes
-        .iter()
-        .filter_map(|o| o.baseline)
-        .filter(finite)
-        .collect();
+    let guided = Landings::of(
+        outcomes
+            .iter()
+            .filter(|o| matches!(o.status, RunStatus::Landed | RunStatus::Unreachable))
+            .map(|o| o.landing),
+    );
+    let unguided = Landings::of(outcomes.iter().filter_map(|o| o.baseline));
     let g_stats = summary.landing.as_ref();
     let u_stats = summary.baseline.as_ref().map(|b| &b.unguided);
 
     let mut doc = Doc::new(W, H);
     doc.text_at(W / 2.0, 28.0, title, TITLE, Align::Middle, "");
     let mut all = vec![(0.0, 0.0)];
-    all.extend(guided.iter().chain(&unguided));
+    all.extend(guided.corners.iter().chain(&unguided.corners));
     all.extend(g_stats.map(ellipse_extent).unwrap_or_default());
     all.extend(u_stats.map(ellipse_extent).unwrap_or_default());
     let main = View::fit(MAIN, &all, false);
@@ -240,13 +289,13 @@ fn dispersion_svg(title: &str, outcomes: &[Outcome], summary: &Summary) -> Strin
         "clip-main",
         &[
             Layer {
-                pts: &unguided,
+                pts: &unguided.drawn,
                 stats: u_stats,
                 colour: UNGUIDED,
                 r: 2.0,
             },
             Layer {
-                pts: &guided,
+                pts: &guided.drawn,
                 stats: g_stats,
                 colour: GUIDED,
                 r: 2.5,
@@ -259,7 +308,7 @@ fn dispersion_svg(title: &str, outcomes: &[Outcome], summary: &Summary) -> Strin
     }
     if with_inset {
         let mut pts = vec![(0.0, 0.0)];
-        pts.extend(&guided);
+        pts.extend(&guided.corners);
         pts.extend(g_stats.map(ellipse_extent).unwrap_or_default());
         let inset = View::fit(INSET, &pts, true);
         // The inset's area on the main plot, at least 24 px so that it shows around the
@@ -290,7 +339,7 @@ fn dispersion_svg(title: &str, outcomes: &[Outcome], summary: &Summary) -> Strin
             &inset,
             "clip-inset",
             &[Layer {
-                pts: &guided,
+                pts: &guided.drawn,
                 stats: g_stats,
                 colour: GUIDED,
                 r: 2.0,
@@ -324,8 +373,8 @@ fn fmt_dist(m: f64) -> String {
 /// The legend in the side column: marker, line style and semi-axes of each element.
 fn legend(
     doc: &mut Doc,
-    guided: &[(f64, f64)],
-    unguided: &[(f64, f64)],
+    guided: &Landings,
+    unguided: &Landings,
     g_stats: Option<&LandingStats>,
     u_stats: Option<&LandingStats>,
     with_inset: bool,
@@ -352,14 +401,20 @@ fn legend(
     entry(
         doc,
         &dot(GUIDED),
-        &format!("guided landings ({})", guided.len()),
+        &format!("guided landings ({})", guided.count),
     );
+    if let Some(note) = guided.subset_note() {
+        entry(doc, "", &note);
+    }
     if !unguided.is_empty() {
         entry(
             doc,
             &dot(UNGUIDED),
-            &format!("unguided parachute ({})", unguided.len()),
+            &format!("unguided parachute ({})", unguided.count),
         );
+        if let Some(note) = unguided.subset_note() {
+            entry(doc, "", &note);
+        }
     }
     entry(
         doc,

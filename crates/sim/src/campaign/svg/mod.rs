@@ -13,5 +13,5 @@ mod heatmap;
 pub mod layout;
 pub mod sweep;
 
-pub use dispersion::write_dispersion_svg;
+pub use dispersion::{MAX_MARKERS, write_dispersion_svg};
 pub use sweep::{SweepAxis, SweepMetric, write_sweep_svg};
