@@ -98,13 +98,51 @@ fn a_bad_faults_entry_is_refused_naming_the_field() {
         d.path(),
         &short("faults:\n  - {kind: brake_stuck, at_s: 30}\n"),
     );
-    refused_by_every_command(d.path(), &s, &["faults[0].side", "left | right"]);
-    // Two triggers at once.
+    refused_by_every_command(
+        d.path(),
+        &s,
+        &["s.yaml:5:", "faults[0].side", "left | right"],
+    );
+    // Two triggers at once, in the second entry: its line (8), not the first's.
     let s = scenario(
         d.path(),
-        &short("faults:\n  - {kind: altimeter_failure, at_s: 5, below_altitude_m: 900}\n"),
+        &short(
+            "faults:
+  - kind: trn_outage
+    at_s: 5
+    duration_s: 10
+  - kind: altimeter_failure
+    at_s: 5
+    below_altitude_m: 900
+",
+        ),
     );
-    refused_by_every_command(d.path(), &s, &["faults[0].below_altitude_m", "not both"]);
+    refused_by_every_command(
+        d.path(),
+        &s,
+        &["s.yaml:8:", "faults[1].below_altitude_m", "not both"],
+    );
+    // A duration on a permanent fault, and a sensor on a fault that takes none.
+    let s = scenario(
+        d.path(),
+        &short("faults:\n  - {kind: brake_broken, side: left, at_s: 5, duration_s: 3}\n"),
+    );
+    refused_by_every_command(
+        d.path(),
+        &s,
+        &["s.yaml:5:", "faults[0].duration_s", "permanent"],
+    );
+    let s = scenario(
+        d.path(),
+        &short("faults:\n  - {kind: trn_outage, at_s: 5, duration_s: 3, sensor: velocity}\n"),
+    );
+    refused_by_every_command(d.path(), &s, &["s.yaml:5:", "faults[0].sensor"]);
+    // More entries than a scenario may list: the section's line.
+    let entries: String = (0..17)
+        .map(|i| format!("  - {{kind: altimeter_failure, at_s: {i}}}\n"))
+        .collect();
+    let s = scenario(d.path(), &short(&format!("faults:\n{entries}")));
+    refused_by_every_command(d.path(), &s, &["s.yaml:5:", "`faults`", "at most 16"]);
     // A negative trigger time: a range check at parse time, with its line.
     let s = scenario(
         d.path(),

@@ -52,9 +52,11 @@ pub enum FaultySensor {
 }
 
 /// One entry of `faults:` as written. Exactly one trigger: `at_s` (s of simulation time, the
-/// run's clock) or `below_altitude_m` (m above the reference sphere, truth).
+/// run's clock) or `below_altitude_m` (m above the reference sphere, truth). Its fields are
+/// checked against each other while the file is read, so that an error carries the entry's
+/// line.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[serde(deny_unknown_fields, try_from = "FaultFileRaw")]
 pub struct FaultFile {
     /// What fails.
     pub kind: FaultKindFile,
@@ -74,6 +76,63 @@ pub struct FaultFile {
     /// (absent: to the end of the run), not allowed for the permanent ones.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub duration_s: Option<Positive>,
+}
+
+/// [`FaultFile`] before its cross-field checks (serde reads this, then converts).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct FaultFileRaw {
+    kind: FaultKindFile,
+    #[serde(default)]
+    side: Option<BrakeSide>,
+    #[serde(default)]
+    sensor: Option<FaultySensor>,
+    #[serde(default)]
+    at_s: Option<NonNegative>,
+    #[serde(default)]
+    below_altitude_m: Option<NonNegative>,
+    #[serde(default)]
+    duration_s: Option<Positive>,
+}
+
+/// How a parse-time message names the field of the entry it is about: `in field `side`: ...`
+/// (the parser's path stops at the entry, `faults[0]`; [`split_field_message`] joins them).
+const FIELD_PREFIX: &str = "in field `";
+
+/// A message of the form [`FIELD_PREFIX`]name`: text, split into (name, text).
+pub(crate) fn split_field_message(message: &str) -> Option<(&str, &str)> {
+    message.strip_prefix(FIELD_PREFIX)?.split_once("`: ")
+}
+
+impl TryFrom<FaultFileRaw> for FaultFile {
+    type Error = String;
+    fn try_from(r: FaultFileRaw) -> Result<Self, String> {
+        let f = Self {
+            kind: r.kind,
+            side: r.side,
+            sensor: r.sensor,
+            at_s: r.at_s,
+            below_altitude_m: r.below_altitude_m,
+            duration_s: r.duration_s,
+        };
+        check(&f).map_err(|(field, message)| format!("{FIELD_PREFIX}{field}`: {message}"))?;
+        Ok(f)
+    }
+}
+
+/// Reads `faults:`, refusing more than [`MAX_FAULTS`] entries (with the section's line).
+pub(crate) fn deserialize_bounded<'de, D: serde::Deserializer<'de>>(
+    d: D,
+) -> Result<Vec<FaultFile>, D::Error> {
+    let v = Vec::<FaultFile>::deserialize(d)?;
+    if v.len() > MAX_FAULTS {
+        return Err(serde::de::Error::custom(too_many(v.len())));
+    }
+    Ok(v)
+}
+
+fn too_many(n: usize) -> String {
+    format!("at most {MAX_FAULTS} faults, got {n}")
 }
 
 /// When a fault begins.
@@ -113,43 +172,42 @@ pub struct Fault {
     pub duration_s: Option<f64>,
 }
 
-fn invalid(i: usize, field: &str, message: impl Into<String>) -> ScenarioError {
-    ScenarioError::Invalid {
-        field: format!("faults[{i}].{field}"),
-        message: message.into(),
-    }
-}
-
 /// The runtime faults of the `faults:` entries; the error names the entry and its field.
+/// (A file's entries were checked as it was read; this checks them again after a campaign's
+/// dispersions moved their triggers, and for scenarios built in code.)
 pub fn resolve(files: &[FaultFile]) -> Result<Vec<Fault>, ScenarioError> {
     if files.len() > MAX_FAULTS {
         return Err(ScenarioError::Invalid {
             field: "faults".to_owned(),
-            message: format!("at most {MAX_FAULTS} faults, got {}", files.len()),
+            message: too_many(files.len()),
         });
     }
     files
         .iter()
         .enumerate()
-        .map(|(i, f)| resolve_one(i, f))
+        .map(|(i, f)| {
+            check(f).map_err(|(field, message)| ScenarioError::Invalid {
+                field: format!("faults[{i}].{field}"),
+                message: message.to_owned(),
+            })
+        })
         .collect()
 }
 
-fn resolve_one(i: usize, f: &FaultFile) -> Result<Fault, ScenarioError> {
+/// The runtime form of one entry, or the field at fault and what is wrong with it.
+fn check(f: &FaultFile) -> Result<Fault, (&'static str, &'static str)> {
     use FaultKindFile as K;
     let trigger = match (f.at_s, f.below_altitude_m) {
         (Some(t), None) => FaultTrigger::AtTime(t.get()),
         (None, Some(h)) => FaultTrigger::BelowAltitude(h.get()),
         (Some(_), Some(_)) => {
-            return Err(invalid(
-                i,
+            return Err((
                 "below_altitude_m",
                 "give one trigger, `at_s` or `below_altitude_m`, not both",
             ));
         }
         (None, None) => {
-            return Err(invalid(
-                i,
+            return Err((
                 "at_s",
                 "a fault needs a trigger: `at_s` (s) or `below_altitude_m` (m)",
             ));
@@ -159,28 +217,20 @@ fn resolve_one(i: usize, f: &FaultFile) -> Result<Fault, ScenarioError> {
     let needs_sensor = matches!(f.kind, K::SensorNan | K::SensorFrozen);
     let side = match (needs_side, f.side) {
         (true, Some(s)) => Some(s),
-        (true, None) => {
-            return Err(invalid(
-                i,
-                "side",
-                "a brake fault needs `side: left | right`",
-            ));
-        }
-        (false, Some(_)) => return Err(invalid(i, "side", "only brake faults take `side`")),
+        (true, None) => return Err(("side", "a brake fault needs `side: left | right`")),
+        (false, Some(_)) => return Err(("side", "only brake faults take `side`")),
         (false, None) => None,
     };
     let sensor = match (needs_sensor, f.sensor) {
         (true, Some(s)) => Some(s),
         (true, None) => {
-            return Err(invalid(
-                i,
+            return Err((
                 "sensor",
                 "a sensor fault needs `sensor: velocity | air_data | altimeter`",
             ));
         }
         (false, Some(_)) => {
-            return Err(invalid(
-                i,
+            return Err((
                 "sensor",
                 "only `sensor_nan` and `sensor_frozen` take `sensor`",
             ));
@@ -189,15 +239,9 @@ fn resolve_one(i: usize, f: &FaultFile) -> Result<Fault, ScenarioError> {
     };
     let duration_s = f.duration_s.map(Positive::get);
     match (f.kind, duration_s) {
-        (K::TrnOutage, None) => {
-            return Err(invalid(i, "duration_s", "a TRN outage needs `duration_s`"));
-        }
+        (K::TrnOutage, None) => return Err(("duration_s", "a TRN outage needs `duration_s`")),
         (K::BrakeStuck | K::BrakeBroken | K::AltimeterFailure, Some(_)) => {
-            return Err(invalid(
-                i,
-                "duration_s",
-                "this fault is permanent: remove `duration_s`",
-            ));
+            return Err(("duration_s", "this fault is permanent: remove `duration_s`"));
         }
         _ => {}
     }

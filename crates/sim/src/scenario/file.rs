@@ -42,7 +42,10 @@ pub struct ScenarioFile {
     /// Numerical integration settings.
     pub integration: IntegrationFile,
     /// Hardware faults injected into each run's truth side (none by default).
-    #[serde(skip_serializing_if = "Vec::is_empty")]
+    #[serde(
+        skip_serializing_if = "Vec::is_empty",
+        deserialize_with = "super::faults::deserialize_bounded"
+    )]
     pub faults: Vec<super::faults::FaultFile>,
 }
 

@@ -262,6 +262,11 @@ pub fn parse_yaml(yaml: &str, source_name: &str) -> Result<ScenarioFile, Scenari
             };
             message = "the key appears twice in its section; keep one".to_owned();
         }
+        // A check across an entry's fields names the field in its message: move it to the path.
+        if let Some((sub, rest)) = faults::split_field_message(&message) {
+            field = format!("{}.{sub}", field.trim_end_matches('.'));
+            message = rest.to_owned();
+        }
         ScenarioError::Parse {
             source_name: source_name.to_owned(),
             field: if field.is_empty() || field == "." {
