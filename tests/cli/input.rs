@@ -284,3 +284,160 @@ fn malformed_yaml_and_bad_tables_are_refused_by_every_command() {
     std::fs::write(&table, "altitude_m,density_kg_m3\n").unwrap();
     refused_by_every_command(d.path(), &s, &["rho.csv"]);
 }
+
+/// `mc --runs 20` of `file` into `dir`/`out`: it must finish (exit 0) within the time bound;
+/// the runs.csv rows as (status, reason, fields by column name) and the console text.
+fn campaign_of_20(
+    dir: &Path,
+    file: &str,
+) -> (Vec<std::collections::HashMap<String, String>>, String) {
+    let out = dir.join("out");
+    let o = cmd()
+        .args(["mc", file, "--runs", "20", "--quiet", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut r = csv::Reader::from_path(out.join("runs.csv")).unwrap();
+    let header: Vec<String> = r.headers().unwrap().iter().map(String::from).collect();
+    let rows = r
+        .records()
+        .map(|rec| {
+            let rec = rec.unwrap();
+            header
+                .iter()
+                .cloned()
+                .zip(rec.iter().map(String::from))
+                .collect()
+        })
+        .collect::<Vec<_>>();
+    assert_eq!(rows.len(), 20);
+    (rows, String::from_utf8_lossy(&o.stdout).into_owned())
+}
+
+/// The runs.csv fields that only a run that reached the ground has.
+const LANDING_FIELDS: [&str; 5] = [
+    "landing_north_m",
+    "landing_east_m",
+    "miss_m",
+    "touchdown_vertical_m_s",
+    "touchdown_horizontal_m_s",
+];
+
+#[test]
+fn a_featherweight_payload_flies_to_a_clear_status_without_landing_figures() {
+    // 1e-9 kg under a 1.4 kg canopy: the vehicle's fastest modes outrun the integrator at
+    // once (mc.rs: lighter payloads have faster roots), so the run diverges; it must say so.
+    let d = tempfile::tempdir().unwrap();
+    let s = scenario(d.path(), &short("vehicle:\n  payload: {mass_kg: 1e-9}\n"));
+    let out = cmd().arg("run").arg(&s).output().unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(text.contains("short, seed 1: diverged"), "{text}");
+    assert!(text.contains("no touchdown"), "{text}");
+    for landing in ["touchdown speed", "landing point", "miss distance"] {
+        assert!(!text.contains(landing), "`{landing}` in {text}");
+    }
+    let (rows, console) = campaign_of_20(d.path(), &s);
+    assert!(console.contains("diverged 20"), "{console}");
+    assert!(!console.contains("CEP50"), "{console}");
+    for row in &rows {
+        assert_eq!(row["status"], "diverged", "{row:?}");
+        assert!(row["reason"].contains("unphysical"), "{row:?}");
+        for f in LANDING_FIELDS {
+            assert_eq!(row[f], "", "{f} of a run that did not land: {row:?}");
+        }
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(d.path().join("out/summary.json")).unwrap())
+            .unwrap();
+    assert!(summary["landing"].is_null(), "{summary}");
+}
+
+/// The touchdown speed, m/s (vertical, horizontal), that `titan-sim run` prints for `file`.
+fn touchdown_speed(file: &str) -> (f64, f64) {
+    let out = cmd().arg("run").arg(file).output().unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout).into_owned();
+    let line = text
+        .lines()
+        .find(|l| l.contains("touchdown speed"))
+        .unwrap_or_else(|| panic!("no touchdown speed in {text}"));
+    let v: Vec<f64> = line
+        .split_whitespace()
+        .filter_map(|w| w.parse().ok())
+        .collect();
+    (v[0], v[1])
+}
+
+#[test]
+fn a_tiny_canopy_under_a_heavy_payload_lands_hard_at_the_speed_its_loading_gives() {
+    // 1000 kg under 1 m x 1.02 m flies: the same aerodynamics at the same trim give an
+    // airspeed proportional to sqrt(weight / area) (physics.md section 29), here
+    // sqrt((1001.4 / 1.02) / (201.4 / (3.07 x 1.02))) = 3.91 times the nominal canopy's.
+    // 25%: the payload's drag (0.1 m^2 against a canopy of 1 m^2) and the flare, which the
+    // faster vehicle starts nearer the ground, are left out of that ratio.
+    let d = tempfile::tempdir().unwrap();
+    let nominal = touchdown_speed(&scenario(d.path(), &short("")));
+    let s = scenario(
+        d.path(),
+        &short("vehicle:\n  canopy: {span_m: 1}\n  payload: {mass_kg: 1000}\n"),
+    );
+    let heavy = touchdown_speed(&s);
+    let ratio = ((1001.4 / 1.02) / (201.4 / (3.07 * 1.02)) as f64).sqrt();
+    let expected = nominal.0.hypot(nominal.1) * ratio;
+    let got = heavy.0.hypot(heavy.1);
+    assert!(
+        (got / expected - 1.0).abs() < 0.25,
+        "touchdown at {got:.1} m/s, expected {expected:.1} m/s ({nominal:?} x {ratio:.2})"
+    );
+    let (rows, _) = campaign_of_20(d.path(), &s);
+    for row in &rows {
+        let touched = matches!(row["status"].as_str(), "landed" | "unreachable");
+        assert!(touched || row["status"] == "diverged", "{row:?}");
+        for f in LANDING_FIELDS {
+            assert_eq!(row[f].is_empty(), !touched, "{f}: {row:?}");
+        }
+    }
+}
+
+#[test]
+fn a_wind_scale_beyond_any_titan_wind_is_refused_or_ends_the_run_it_hits() {
+    let d = tempfile::tempdir().unwrap();
+    // 46.5 m/s x 21505 = 1e6 m/s: a bounded factor is refused before any run.
+    let s = scenario(
+        d.path(),
+        &short("dispersions:\n  wind_speed_scale: {model: fixed, value: 21505}\n"),
+    );
+    refused_by_every_command(
+        d.path(),
+        &s,
+        &[
+            "dispersions.wind_speed_scale",
+            "factor, 21505,",
+            "beyond 1000 m/s",
+        ],
+    );
+    // An unbounded normal can draw such a factor: that run alone ends in `error` naming
+    // the field; the others fly.
+    let s = scenario(
+        d.path(),
+        &short("dispersions:\n  wind_speed_scale: {model: normal, mean: 1, sigma: 30, min: 0.5}\n"),
+    );
+    let (rows, _) = campaign_of_20(d.path(), &s);
+    let errors: Vec<_> = rows.iter().filter(|r| r["status"] == "error").collect();
+    assert!(!errors.is_empty() && errors.len() < 20, "{rows:?}");
+    for row in &rows {
+        let k: f64 = row["wind_speed_scale"].parse().unwrap();
+        assert_eq!(row["status"] == "error", k * 46.5 > 1000.0, "{row:?}");
+    }
+    for row in errors {
+        assert!(
+            row["reason"].contains("dispersions.wind_speed_scale"),
+            "{row:?}"
+        );
+        for f in LANDING_FIELDS {
+            assert_eq!(row[f], "", "{f}: {row:?}");
+        }
+    }
+}

@@ -28,6 +28,7 @@ use std::ops::Range;
 use rayon::prelude::*;
 
 use crate::run::descent::{ParachuteLanding, baseline_landing};
+use crate::scenario::limits::check_drawn_wind;
 use crate::{Observer, RunResult, Scenario, fly};
 use clock::{CampaignClock, RunTimer};
 use draws::{DispersedInputs, apply, draw_inputs};
@@ -97,8 +98,9 @@ pub fn fly_run_observed<O: Observer + ?Sized>(
     let timer = RunTimer::start();
     let inputs = draw_inputs(&nominal.dispersions, seed, run);
     let scenario = apply(nominal, &inputs);
-    let result =
-        fly(&scenario, seed, run, observer).unwrap_or_else(|e| RunResult::error(&scenario, &e));
+    let result = check_drawn_wind(&scenario)
+        .and_then(|()| fly(&scenario, seed, run, observer))
+        .unwrap_or_else(|e| RunResult::error(&scenario, &e));
     let baseline = baseline
         .then(|| baseline_landing(&scenario, seed, run))
         .flatten();
@@ -135,7 +137,24 @@ fn fly_chunk(
         .collect();
     let (inputs, jobs): (Vec<_>, Vec<_>) = prepared.into_iter().unzip();
     let mut results: Vec<Option<RunResult>> = vec![None; jobs.len()];
-    crate::run::batch::fly_batch(&jobs, seed, |i, r| {
+    // A run whose draws left the physical limits ends at once with its error; the rest fly.
+    let mut flown = Vec::with_capacity(jobs.len());
+    for (i, (_, scenario)) in jobs.iter().enumerate() {
+        match check_drawn_wind(scenario) {
+            Ok(()) => flown.push(i),
+            Err(e) => {
+                results[i] = Some(RunResult::error(scenario, &e));
+                progress();
+            }
+        }
+    }
+    let batch: std::borrow::Cow<'_, [(u64, Scenario)]> = if flown.len() == jobs.len() {
+        (&jobs[..]).into()
+    } else {
+        flown.iter().map(|&i| jobs[i].clone()).collect()
+    };
+    crate::run::batch::fly_batch(&batch, seed, |k, r| {
+        let i = flown[k];
         results[i] = Some(r.unwrap_or_else(|e| RunResult::error(&jobs[i].1, &e)));
         progress();
     });

@@ -113,17 +113,21 @@ pub fn run_fields(row: &RunRow, baseline: bool) -> Vec<String> {
         r.reason.clone().unwrap_or_default(),
     ];
     f.extend(row.inputs.values.iter().map(|(_, v)| v.to_string()));
+    // A run that did not reach the ground has no landing, miss or touchdown speed: those
+    // fields are empty, not the state it ended in.
+    let landed = |v: f64| {
+        if r.status.touched_down() {
+            v.to_string()
+        } else {
+            String::new()
+        }
+    };
+    f.extend([r.deploy_north_m, r.deploy_east_m, r.deploy_altitude_m].map(|v| v.to_string()));
+    f.extend([r.landing_north_m, r.landing_east_m, r.miss_m].map(landed));
+    f.push(r.flight_time_s.to_string());
+    f.extend([r.touchdown_vertical_m_s, r.touchdown_horizontal_m_s].map(landed));
     f.extend(
         [
-            r.deploy_north_m,
-            r.deploy_east_m,
-            r.deploy_altitude_m,
-            r.landing_north_m,
-            r.landing_east_m,
-            r.miss_m,
-            r.flight_time_s,
-            r.touchdown_vertical_m_s,
-            r.touchdown_horizontal_m_s,
             r.mean_abs_delta_a,
             r.final_wind_error_m_s,
             r.final_density_error,

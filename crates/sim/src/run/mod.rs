@@ -55,6 +55,12 @@ impl RunStatus {
         }
     }
 
+    /// Whether the run reached the ground (`landed` or `unreachable`): only then has it a
+    /// landing point, a miss and a touchdown speed.
+    pub fn touched_down(self) -> bool {
+        matches!(self, Self::Landed | Self::Unreachable)
+    }
+
     /// The status of a snake-case name ([`RunStatus::as_str`]), if it is one.
     pub fn from_name(name: &str) -> Option<Self> {
         [

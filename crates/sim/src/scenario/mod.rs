@@ -8,6 +8,7 @@ pub mod dispersion;
 pub mod faults;
 pub mod file;
 mod gnc_file;
+pub mod limits;
 pub mod onboard;
 pub mod path;
 mod raw;
@@ -387,6 +388,7 @@ pub fn resolve(mut file: ScenarioFile, base_dir: Option<&Path>) -> Result<Scenar
     file.dispersions
         .validate()
         .map_err(|(field, message)| ScenarioError::Invalid { field, message })?;
+    limits::check_dispersion_winds(&environment.wind, &file.dispersions)?;
     let dispersions = file.dispersions.clone();
     let faults = faults::resolve(&file.faults)?;
 
