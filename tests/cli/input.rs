@@ -384,7 +384,7 @@ fn a_tiny_canopy_under_a_heavy_payload_lands_hard_at_the_speed_its_loading_gives
         &short("vehicle:\n  canopy: {span_m: 1}\n  payload: {mass_kg: 1000}\n"),
     );
     let heavy = touchdown_speed(&s);
-    let ratio = ((1001.4 / 1.02) / (201.4 / (3.07 * 1.02)) as f64).sqrt();
+    let ratio = ((1001.4_f64 / 1.02) / (201.4 / (3.07 * 1.02))).sqrt();
     let expected = nominal.0.hypot(nominal.1) * ratio;
     let got = heavy.0.hypot(heavy.1);
     assert!(

@@ -125,9 +125,11 @@ mod tests {
 
     #[test]
     fn a_bounded_scale_beyond_the_limit_is_refused_and_one_within_is_not() {
-        let mut d = DispersionsFile::default();
         // 46.5 m/s x 21.5 = 999.75 m/s: within; x 21.6 = 1004.4 m/s: beyond.
-        d.wind_speed_scale = Some(Distribution::Fixed { value: 21.5 });
+        let mut d = DispersionsFile {
+            wind_speed_scale: Some(Distribution::Fixed { value: 21.5 }),
+            ..DispersionsFile::default()
+        };
         assert!(check_dispersion_winds(&logistic(46.5), &d).is_ok());
         d.wind_speed_scale = Some(Distribution::Uniform {
             min: 0.5,
