@@ -8,6 +8,7 @@ pub mod dispersion;
 pub mod faults;
 pub mod file;
 mod gnc_file;
+pub mod limits;
 pub mod onboard;
 pub mod path;
 mod raw;
@@ -262,6 +263,11 @@ pub fn parse_yaml(yaml: &str, source_name: &str) -> Result<ScenarioFile, Scenari
             };
             message = "the key appears twice in its section; keep one".to_owned();
         }
+        // A check across an entry's fields names the field in its message: move it to the path.
+        if let Some((sub, rest)) = faults::split_field_message(&message) {
+            field = format!("{}.{sub}", field.trim_end_matches('.'));
+            message = rest.to_owned();
+        }
         ScenarioError::Parse {
             source_name: source_name.to_owned(),
             field: if field.is_empty() || field == "." {
@@ -382,6 +388,7 @@ pub fn resolve(mut file: ScenarioFile, base_dir: Option<&Path>) -> Result<Scenar
     file.dispersions
         .validate()
         .map_err(|(field, message)| ScenarioError::Invalid { field, message })?;
+    limits::check_dispersion_winds(&environment.wind, &file.dispersions)?;
     let dispersions = file.dispersions.clone();
     let faults = faults::resolve(&file.faults)?;
 
