@@ -22,6 +22,8 @@ pub mod validation;
 
 pub use error::ScenarioError;
 pub use profile::{EnvRow, VehicleRow, env_profile, vehicle_profile};
-pub use run::{EventKind, Observer, RunEvent, RunResult, RunStatus, Sample, fly, phase_name};
+pub use run::{
+    CanopyPose, EventKind, Observer, RunEvent, RunResult, RunStatus, Sample, fly, phase_name,
+};
 pub use scenario::{Scenario, ScenarioFile};
 pub use trim::{ModeReport, TrimReport, trim_report};

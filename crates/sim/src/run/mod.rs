@@ -18,6 +18,7 @@ pub mod rng;
 mod ticker;
 
 use gnc::Phase;
+use nalgebra::{UnitQuaternion, Vector3};
 use parafoil_dyn::{AeroOutput, Controls, SixDofState};
 use serde::Serialize;
 use titan_env::EnvSample;
@@ -255,8 +256,11 @@ pub struct Sample<'a> {
     pub time_s: f64,
     /// Altitude above the reference sphere, m.
     pub altitude_m: f64,
-    /// 6-DOF truth state.
+    /// 6-DOF truth state: the rigid vehicle's (at its mass centre B), or the payload's for
+    /// a multibody model (at the payload centre P, payload axes).
     pub state: &'a SixDofState,
+    /// The canopy's pose for a multibody model; None for the single-body models.
+    pub canopy: Option<CanopyPose>,
     /// Environment at the vehicle.
     pub env: &'a EnvSample,
     /// Aerodynamic forces, moments and air data.
@@ -267,6 +271,16 @@ pub struct Sample<'a> {
     pub phase: Phase,
     /// GNC telemetry: its estimates and guidance internals (the truth is in `state` and `env`).
     pub telemetry: &'a gnc::Telemetry,
+}
+
+/// Where the canopy of a multibody vehicle is ([`Sample::canopy`]): the second body, which
+/// the payload's [`SixDofState`] does not place.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CanopyPose {
+    /// Position of the canopy centroid K, NED frame at the target, m.
+    pub position_ned_m: Vector3<f64>,
+    /// Rotation from the canopy frame (FRD) to NED.
+    pub attitude: UnitQuaternion<f64>,
 }
 
 /// Receives samples and events of a run; reads, never steers. `()` records nothing.

@@ -15,7 +15,7 @@ use titan_env::{EnvSample, EnvSampler, LocalExpansion, frame};
 use super::flight::{Deployment, Started, StepPlan, deploy, extend_and_expand};
 use super::plant::{Plant, fly_plant};
 use super::ticker::GroundCrossing;
-use super::{Observer, RunResult};
+use super::{CanopyPose, Observer, RunResult};
 use crate::{Scenario, ScenarioError};
 
 /// The longest step the multibody model takes, s. At 0.1 s the canopy's fast relative modes
@@ -61,6 +61,16 @@ struct MultibodyPlant<'s> {
     scenario: &'s Scenario,
 }
 
+impl MultibodyPlant<'_> {
+    /// The canopy's pose in `state`, for the observer's samples.
+    fn canopy_pose(&self, state: &MultibodyState) -> CanopyPose {
+        CanopyPose {
+            position_ned_m: self.model.canopy_position_ned_m(state),
+            attitude: state.canopy_attitude,
+        }
+    }
+}
+
 impl Plant for MultibodyPlant<'_> {
     type State = MultibodyState;
     type StepEnv = (LocalExpansion, EnvSample);
@@ -92,10 +102,11 @@ impl Plant for MultibodyPlant<'_> {
     ) -> GncOutput {
         let v_ned = state.velocity_ned_m_s();
         d.ticker
-            .tick_with(t, state.position_ned_m, v_ned, here, || {
+            .tick_two_body(t, state.position_ned_m, v_ned, here, || {
                 (
                     self.model.payload_state(state),
                     self.model.aero(state, here),
+                    Some(self.canopy_pose(state)),
                 )
             })
     }
@@ -134,7 +145,7 @@ impl Plant for MultibodyPlant<'_> {
         // The touchdown of the payload centre.
         let c = GroundCrossing::of_step(t, h, alt, (&p, &next.position_ned_m), (&v, &v_next))?;
         let perturbation = &d.perturbation;
-        Some(d.ticker.landed(&c, unreachable, || {
+        Some(d.ticker.landed_two_body(&c, unreachable, || {
             let env = self
                 .scenario
                 .environment
@@ -144,7 +155,10 @@ impl Plant for MultibodyPlant<'_> {
             six.position_ned_m = c.position_ned_m;
             six.velocity_body_m_s = next.attitude.inverse() * c.velocity_ned_m_s;
             let aero = self.model.aero(next, &env);
-            (six, env, aero)
+            // The canopy where the payload touches down: the end state moved back with P.
+            let mut canopy = self.canopy_pose(next);
+            canopy.position_ned_m += c.position_ned_m - next.position_ned_m;
+            (six, env, aero, Some(canopy))
         }))
     }
 

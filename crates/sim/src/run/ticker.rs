@@ -11,7 +11,7 @@ use titan_env::frame;
 
 use super::descent::crossing_fraction;
 use super::faults::Faults;
-use super::{EventKind, Observer, RunEvent, RunResult, RunStatus, Sample, phase_name};
+use super::{CanopyPose, EventKind, Observer, RunEvent, RunResult, RunStatus, Sample, phase_name};
 
 /// Appends the events the GNC raised during its last tick, and keeps `unreachable` (the
 /// predicted miss while the GNC judges the target out of reach) up to date.
@@ -131,6 +131,22 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
         here: &EnvSample,
         sample: impl FnOnce() -> (SixDofState, AeroOutput),
     ) -> GncOutput {
+        self.tick_two_body(t, position_ned_m, v_ned, here, || {
+            let (state, aero) = sample();
+            (state, aero, None)
+        })
+    }
+
+    /// [`Ticker::tick_with`] for a vehicle whose observer samples also place the canopy
+    /// (the third member of what `sample` returns; None for a single body).
+    pub(super) fn tick_two_body(
+        &mut self,
+        t: f64,
+        position_ned_m: Vector3<f64>,
+        v_ned: Vector3<f64>,
+        here: &EnvSample,
+        sample: impl FnOnce() -> (SixDofState, AeroOutput, Option<CanopyPose>),
+    ) -> GncOutput {
         let truth = TruthSample::from_air_velocity(
             t,
             position_ned_m,
@@ -167,11 +183,12 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
             self.observer.plan(t, self.gnc.waypoints());
         }
         if self.observer.wants_samples() {
-            let (state, aero) = sample();
+            let (state, aero, canopy) = sample();
             self.observer.sample(&Sample {
                 time_s: t,
                 altitude_m: truth.altitude_m,
                 state: &state,
+                canopy,
                 env: here,
                 aero: &aero,
                 command,
@@ -285,14 +302,29 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
         unreachable: bool,
         sample: impl FnOnce() -> (SixDofState, EnvSample, AeroOutput),
     ) -> RunResult {
+        self.landed_two_body(c, unreachable, || {
+            let (state, env, aero) = sample();
+            (state, env, aero, None)
+        })
+    }
+
+    /// [`Ticker::landed`] for a vehicle whose touchdown sample also places the canopy (the
+    /// last member of what `sample` returns; None for a single body).
+    pub(super) fn landed_two_body(
+        &mut self,
+        c: &GroundCrossing,
+        unreachable: bool,
+        sample: impl FnOnce() -> (SixDofState, EnvSample, AeroOutput, Option<CanopyPose>),
+    ) -> RunResult {
         let status = self.touchdown(c.time_s, &c.position_ned_m, unreachable);
         if self.observer.wants_samples() {
-            let (state, env, aero) = sample();
+            let (state, env, aero, canopy) = sample();
             let telemetry = self.gnc.telemetry();
             self.observer.sample(&Sample {
                 time_s: c.time_s,
                 altitude_m: 0.0,
                 state: &state,
+                canopy,
                 env: &env,
                 aero: &aero,
                 command: self.last_cmd,

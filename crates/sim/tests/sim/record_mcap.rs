@@ -781,3 +781,104 @@ fn inspect_reports_counts_and_times_from_the_index() {
     let err = record::inspect(&f.csv).expect_err("not MCAP");
     assert!(err.to_string().contains("case.csv"), "{err}");
 }
+
+/// A multibody run draws two bodies: `/tf` places `payload` (at P) and `canopy` (at K) in
+/// `ned` at every recorded tick, and the scene draws each body in its own frame. Read back
+/// through the crate's own reader (`record::read_json_messages`), the canopy frame sits where
+/// the joint geometry puts it relative to the payload: K = P + R_p e_P - R_c e_C, with the arms
+/// e_P = Q - P and e_C = Q - K of the undeflected vehicle (`parafoil_dyn::Vehicle`), and the
+/// lines of both bodies meet at the confluence point Q. Tolerance 3 mm: the two translations
+/// are rounded to 1 mm per axis (at most 0.87 mm each), the quaternions to 1e-7 (2e-7 rad
+/// over arms of a few metres: micrometres).
+#[test]
+fn a_multibody_recording_places_the_canopy_frame_where_the_joint_puts_it() {
+    let yaml = format!("{SHORT}vehicle: {{model: multibody_9dof}}\n");
+    let scenario = Scenario::from_yaml_str(&yaml, "short9", None).unwrap();
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("nine.mcap");
+    let mut rec = McapRecorder::create(&path, &scenario, 10.0).unwrap();
+    let result = fly(&scenario, 1, 0, &mut rec).unwrap();
+    assert_eq!(result.status, titan_sim::RunStatus::Landed, "{result:?}");
+    rec.finish().unwrap();
+
+    let vehicle = parafoil_dyn::Vehicle::new(&scenario.vehicle).unwrap();
+    let q_point = vehicle.r_confluence_m();
+    let e_p = q_point - vehicle.r_payload_m();
+    let e_c = q_point - vehicle.r_canopy_m();
+
+    // The scene: the canopy (cells about K, lines from Q) in `canopy`, the payload (box at P,
+    // its line from Q) in `payload`.
+    let scene = record::read_json_messages(&path, "/scene/vehicle").unwrap();
+    assert_eq!(scene.len(), 1);
+    let ents = scene[0].1["entities"].as_array().unwrap();
+    assert_eq!(ents.len(), 2);
+    let (canopy, payload) = (&ents[0], &ents[1]);
+    assert_eq!(canopy["frame_id"], "canopy");
+    assert_eq!(payload["frame_id"], "payload");
+    assert!(canopy["frame_locked"] == true && payload["frame_locked"] == true);
+    let cells = canopy["cubes"].as_array().unwrap();
+    assert_eq!(cells.len(), 7);
+    // The cells' mean is the arc centroid K, the frame's origin (midpoint rule, a few mm).
+    let mean: Vector3<f64> = cells.iter().map(pos).sum::<Vector3<f64>>() / 7.0;
+    assert!(mean.norm() < 0.01, "cells' mean {mean:?} off K");
+    assert!(pos(&payload["cubes"][0]).norm() < 1e-12);
+    let point = |p: &Value| Vector3::new(num(p, "x"), num(p, "y"), num(p, "z"));
+    let q_in_canopy = point(&canopy["lines"][0]["points"][0]);
+    let q_in_payload = point(&payload["lines"][0]["points"][0]);
+    assert!(
+        (q_in_canopy - e_c).norm() < 1e-9,
+        "{q_in_canopy:?} vs {e_c:?}"
+    );
+    assert!(
+        (q_in_payload - e_p).norm() < 1e-9,
+        "{q_in_payload:?} vs {e_p:?}"
+    );
+
+    // The frames, paired by time; no single-body `body` frame.
+    let tf = record::read_json_messages(&path, "/tf").unwrap();
+    let frame = |v: &Value| {
+        let (t, r) = (&v["translation"], &v["rotation"]);
+        let q = Quaternion::new(num(r, "w"), num(r, "x"), num(r, "y"), num(r, "z"));
+        (point(t), UnitQuaternion::from_quaternion(q))
+    };
+    let mut pairs = BTreeMap::new();
+    for (ns, v) in &tf {
+        assert_eq!(v["parent_frame_id"], "ned");
+        let slot: &mut (Option<_>, Option<_>) = pairs.entry(*ns).or_default();
+        match v["child_frame_id"].as_str().unwrap() {
+            "payload" => slot.0 = Some(frame(v)),
+            "canopy" => slot.1 = Some(frame(v)),
+            other => panic!("unexpected frame {other}"),
+        }
+    }
+    let n = pairs.len() as f64;
+    assert!(
+        (n - (result.flight_time_s * 10.0)).abs() <= 3.0,
+        "{n} ticks in {} s",
+        result.flight_time_s
+    );
+    let mut worst = 0.0_f64;
+    let mut most_relative = 0.0_f64;
+    for (ns, (p, c)) in &pairs {
+        let ((p, r_p), (k, r_c)) = (p.expect("payload frame"), c.expect("canopy frame"));
+        let k_joint = p + r_p * e_p - r_c * e_c;
+        worst = worst.max((k - k_joint).norm());
+        // The lines' ends at Q, carried into `ned` by each body's frame.
+        let q_gap = (p + r_p * q_in_payload) - (k + r_c * q_in_canopy);
+        assert!(q_gap.norm() < 3e-3, "Q apart by {q_gap:?} at {ns} ns");
+        most_relative = most_relative.max(r_p.angle_to(&r_c));
+    }
+    assert!(
+        worst < 3e-3,
+        "canopy frame {worst} m off the joint geometry"
+    );
+    // The two bodies move relative to each other (the canopy is not the payload's copy).
+    assert!(
+        most_relative > 1e-3,
+        "largest relative rotation {most_relative} rad"
+    );
+    // The last transforms are the touchdown's: the payload at the landing point.
+    let (p_end, _) = pairs.values().last().unwrap().0.unwrap();
+    assert!((p_end.x - result.landing_north_m).abs() < 2e-3);
+    assert!((p_end.y - result.landing_east_m).abs() < 2e-3);
+}

@@ -8,7 +8,10 @@
 //!   one fixed transform on `/tf_static` (a 180 deg turn about the north-east bisector). Every
 //!   position in the scene is published in `ned` exactly as the simulator computes it.
 //! - `body`: forward-right-down at the solid mass centre B, placed in `ned` on `/tf` at every
-//!   recorded tick (translation = position, rotation = attitude).
+//!   recorded tick (translation = position, rotation = attitude). Single-body models only.
+//! - `payload` and `canopy` (multibody models, instead of `body`): forward-right-down at the
+//!   payload centre P and at the canopy centroid K, each placed in `ned` on `/tf` at every
+//!   recorded tick with its own body's position and attitude.
 //!
 //! The ground plane is flat: far from the target the real (spherical) surface lies below it
 //! by d^2 / (2 R_Titan), so only the end of the descent sits on it.
@@ -17,7 +20,9 @@
 //! Scene (`foxglove.SceneUpdate`):
 //! - `/scene/environment`: ground plane sized to the flight and the target; one message at
 //!   time 0, written when the run ends.
-//! - `/scene/vehicle`: canopy cells, lines and payload in `body`, frame-locked; once.
+//! - `/scene/vehicle`: canopy cells, lines and payload in `body`, frame-locked; once. For a
+//!   multibody model two entities: the canopy with its lines in `canopy`, the payload in
+//!   `payload`.
 //! - `/scene/guidance`: the carrot waypoint aimed at and the latest 60 carrots aimed at since
 //!   the last replan; at 1 Hz and at phase changes.
 //! - `/scene/plan`: the guidance plan's waypoints joined in flight order; at every plan
@@ -45,7 +50,7 @@ use std::io::BufWriter;
 use std::path::Path;
 
 use gnc::Phase;
-use nalgebra::Vector3;
+use nalgebra::{UnitQuaternion, Vector3};
 use parafoil_dyn::Vehicle;
 use serde::Serialize;
 use serde_json::Value;
@@ -88,6 +93,8 @@ pub const TOPIC_SCENE_PATH: &str = "/scene/path";
 const WORLD: &str = "world";
 const NED: &str = "ned";
 const BODY: &str = "body";
+const CANOPY: &str = "canopy";
+const PAYLOAD: &str = "payload";
 
 /// Spacing of the points of the flown-path line, s.
 const PATH_SPACING_S: f64 = 0.5;
@@ -142,6 +149,8 @@ pub struct McapRecorder {
     last_guidance_s: f64,
     samples: u64,
     plans: u32,
+    /// Whether the vehicle is two bodies (a multibody model): frames `payload` and `canopy`.
+    two_body: bool,
 }
 
 impl McapRecorder {
@@ -181,6 +190,7 @@ impl McapRecorder {
             last_guidance_s: f64::NEG_INFINITY,
             samples: 0,
             plans: 0,
+            two_body: scenario.joint.is_some(),
         };
         // From here on, dropping `rec` on error removes the temporary file.
         let options = ::mcap::WriteOptions::new()
@@ -263,10 +273,33 @@ impl McapRecorder {
                 rotation: quat(&scene::world_from_ned()),
             },
         )?;
+        let shape = if self.two_body {
+            scene::two_body_scene(scenario, vehicle)
+        } else {
+            scene::vehicle_scene(scenario, vehicle)
+        };
+        self.put_json(self.ids.scene_vehicle, 0, &shape)
+    }
+
+    /// The `/tf` transform placing `frame` in `ned` at `ns`: translation `position` (m,
+    /// rounded to mm) and rotation `attitude` (frame to NED).
+    fn put_frame(
+        &mut self,
+        ns: u64,
+        frame: &'static str,
+        position: &Vector3<f64>,
+        attitude: &UnitQuaternion<f64>,
+    ) -> ::mcap::McapResult<()> {
         self.put_json(
-            self.ids.scene_vehicle,
-            0,
-            &scene::vehicle_scene(scenario, vehicle),
+            self.ids.tf,
+            ns,
+            &FrameTransform {
+                timestamp: Time::from_ns(ns),
+                parent_frame_id: NED,
+                child_frame_id: frame,
+                translation: v3(&position.map(|x| round_to(x, 1e-3))),
+                rotation: quat_rounded(attitude),
+            },
         )
     }
 
@@ -289,18 +322,21 @@ impl McapRecorder {
         self.samples += 1;
         let e = |e: ::mcap::McapError| e.to_string();
 
-        self.put_json(
-            self.ids.tf,
-            ns,
-            &FrameTransform {
-                timestamp: Time::from_ns(ns),
-                parent_frame_id: NED,
-                child_frame_id: BODY,
-                translation: v3(&s.state.position_ned_m.map(|x| round_to(x, 1e-3))),
-                rotation: quat_rounded(&s.state.attitude),
-            },
-        )
-        .map_err(e)?;
+        let (position, attitude) = (&s.state.position_ned_m, &s.state.attitude);
+        match (self.two_body, s.canopy) {
+            (false, _) => self.put_frame(ns, BODY, position, attitude).map_err(e)?,
+            (true, Some(c)) => {
+                self.put_frame(ns, PAYLOAD, position, attitude).map_err(e)?;
+                self.put_frame(ns, CANOPY, &c.position_ned_m, &c.attitude)
+                    .map_err(e)?;
+            }
+            (true, None) => {
+                return Err(format!(
+                    "the sample at {} s of a multibody run has no canopy pose",
+                    s.time_s
+                ));
+            }
+        }
 
         let tick = Tick::new(s);
         let mut buf = std::mem::take(&mut self.buf);

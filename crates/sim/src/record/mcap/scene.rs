@@ -6,10 +6,10 @@ use nalgebra::{UnitQuaternion, Vector3};
 use parafoil_dyn::Vehicle;
 
 use super::foxglove::{
-    Cylinder, Entity, KeyValue, LINE_LIST, LINE_STRIP, Pose, SceneUpdate, Shape, V3, at, ball,
-    label, line, quat, rgba, to_cm, v3,
+    Color, Cylinder, Entity, KeyValue, LINE_LIST, LINE_STRIP, Pose, SceneUpdate, Shape, V3, at,
+    ball, label, line, quat, rgba, to_cm, v3,
 };
-use super::{BODY, NED, WORLD};
+use super::{BODY, CANOPY, NED, PAYLOAD, WORLD};
 use crate::Scenario;
 use crate::phase_name;
 
@@ -24,63 +24,94 @@ pub(super) fn world_from_ned() -> UnitQuaternion<f64> {
     UnitQuaternion::from_axis_angle(&axis, std::f64::consts::PI)
 }
 
-/// The vehicle in the body frame: canopy cells along the arc of the lines, the lines, the
-/// payload box, and markers at B (origin) and the canopy centroid K.
-pub(super) fn vehicle_scene(scenario: &Scenario, vehicle: &Vehicle) -> SceneUpdate {
+/// The canopy cells of `scenario`'s vehicle in the body frame: (centre, orientation) of each,
+/// along the arc of the lines from the confluence point `q_point` (m, FRD).
+fn canopy_cells(
+    scenario: &Scenario,
+    q_point: &Vector3<f64>,
+) -> Vec<(Vector3<f64>, UnitQuaternion<f64>)> {
     let c = &scenario.vehicle.canopy;
-    let p = &scenario.vehicle.payload;
-    let q_point = vehicle.r_confluence_m();
     let cells = 7;
     let rigging = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), c.rigging_rad);
-    let mut body = Entity::new(0, BODY, "vehicle");
-    body.frame_locked = true;
-    let mut rigging_lines = Vec::new();
-    for i in 0..cells {
-        // The model's canopy: an arc of length b and radius b / (2 eps) whose apex is
-        // one line length above the confluence point (parafoil-dyn `CanopyShape`).
-        let along = c.span_m * ((i as f64 + 0.5) / cells as f64 - 0.5);
-        let (theta, y, sag) = if c.anhedral_rad > 1e-6 {
-            let radius = c.span_m / (2.0 * c.anhedral_rad);
-            let theta = along / radius;
-            (theta, radius * theta.sin(), radius * (1.0 - theta.cos()))
-        } else {
-            (0.0, along, 0.0)
-        };
-        let centre = q_point + Vector3::new(0.0, y, -c.line_length_m + sag);
-        let roll = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), theta);
-        body.cubes.push(Shape {
-            pose: Pose {
-                position: v3(&centre),
-                orientation: quat(&(roll * rigging)),
-            },
-            size: V3 {
-                x: c.chord_m,
-                y: c.span_m / cells as f64,
-                z: c.thickness_m,
-            },
-            color: rgba(0.95, 0.55, 0.1, 0.95),
-        });
-        rigging_lines.push(v3(q_point));
-        rigging_lines.push(v3(&centre));
+    (0..cells)
+        .map(|i| {
+            // The model's canopy: an arc of length b and radius b / (2 eps) whose apex is
+            // one line length above the confluence point (parafoil-dyn `CanopyShape`).
+            let along = c.span_m * ((i as f64 + 0.5) / cells as f64 - 0.5);
+            let (theta, y, sag) = if c.anhedral_rad > 1e-6 {
+                let radius = c.span_m / (2.0 * c.anhedral_rad);
+                let theta = along / radius;
+                (theta, radius * theta.sin(), radius * (1.0 - theta.cos()))
+            } else {
+                (0.0, along, 0.0)
+            };
+            let centre = q_point + Vector3::new(0.0, y, -c.line_length_m + sag);
+            let roll = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), theta);
+            (centre, roll * rigging)
+        })
+        .collect()
+}
+
+/// A canopy cell at `centre` (m) with orientation `q` in its entity's frame.
+fn cell(
+    scenario: &Scenario,
+    centre: &Vector3<f64>,
+    q: &UnitQuaternion<f64>,
+    cells: usize,
+) -> Shape {
+    let c = &scenario.vehicle.canopy;
+    Shape {
+        pose: Pose {
+            position: v3(centre),
+            orientation: quat(q),
+        },
+        size: V3 {
+            x: c.chord_m,
+            y: c.span_m / cells as f64,
+            z: c.thickness_m,
+        },
+        color: rgba(0.95, 0.55, 0.1, 0.95),
     }
-    let payload = vehicle.r_payload_m();
-    rigging_lines.push(v3(q_point));
-    rigging_lines.push(v3(&(payload - Vector3::new(0.0, 0.0, 0.5 * p.height_m))));
-    body.lines.push(line(
-        LINE_LIST,
-        rigging_lines,
-        1.0,
-        rgba(0.85, 0.85, 0.85, 1.0),
-    ));
-    body.cubes.push(Shape {
-        pose: at(payload),
+}
+
+/// The payload box at `centre` (m) in its entity's frame.
+fn payload_box(scenario: &Scenario, centre: &Vector3<f64>) -> Shape {
+    let p = &scenario.vehicle.payload;
+    Shape {
+        pose: at(centre),
         size: V3 {
             x: p.length_m,
             y: p.width_m,
             z: p.height_m,
         },
         color: rgba(0.75, 0.75, 0.8, 1.0),
-    });
+    }
+}
+
+fn line_colour() -> Color {
+    rgba(0.85, 0.85, 0.85, 1.0)
+}
+
+/// The vehicle in the body frame: canopy cells along the arc of the lines, the lines, the
+/// payload box, and markers at B (origin) and the canopy centroid K.
+pub(super) fn vehicle_scene(scenario: &Scenario, vehicle: &Vehicle) -> SceneUpdate {
+    let p = &scenario.vehicle.payload;
+    let q_point = vehicle.r_confluence_m();
+    let mut body = Entity::new(0, BODY, "vehicle");
+    body.frame_locked = true;
+    let mut rigging_lines = Vec::new();
+    let cells = canopy_cells(scenario, q_point);
+    for (centre, q) in &cells {
+        body.cubes.push(cell(scenario, centre, q, cells.len()));
+        rigging_lines.push(v3(q_point));
+        rigging_lines.push(v3(centre));
+    }
+    let payload = vehicle.r_payload_m();
+    rigging_lines.push(v3(q_point));
+    rigging_lines.push(v3(&(payload - Vector3::new(0.0, 0.0, 0.5 * p.height_m))));
+    body.lines
+        .push(line(LINE_LIST, rigging_lines, 1.0, line_colour()));
+    body.cubes.push(payload_box(scenario, payload));
     body.spheres
         .push(ball(v3(&Vector3::zeros()), 0.12, rgba(1.0, 1.0, 0.0, 1.0)));
     body.spheres.push(ball(
@@ -94,6 +125,49 @@ pub(super) fn vehicle_scene(scenario: &Scenario, vehicle: &Vehicle) -> SceneUpda
         rgba(1.0, 1.0, 1.0, 1.0),
     ));
     SceneUpdate::of(vec![body])
+}
+
+/// The two bodies of a multibody vehicle, each frame-locked to its own frame: the canopy
+/// cells, their lines to the confluence point Q and a marker at the centroid K in `canopy`
+/// (origin K, canopy FRD axes), and the payload box with its line up to Q in `payload`
+/// (origin the payload centre P, payload FRD axes). Drawn in the undeflected geometry, which
+/// fixes each body's shape in its own frame.
+pub(super) fn two_body_scene(scenario: &Scenario, vehicle: &Vehicle) -> SceneUpdate {
+    let p = &scenario.vehicle.payload;
+    let k = vehicle.r_canopy_m();
+    let q_point = vehicle.r_confluence_m();
+    let mut canopy = Entity::new(0, CANOPY, "canopy");
+    canopy.frame_locked = true;
+    let mut lines = Vec::new();
+    let cells = canopy_cells(scenario, q_point);
+    for (centre, q) in &cells {
+        let centre = centre - k;
+        canopy.cubes.push(cell(scenario, &centre, q, cells.len()));
+        lines.push(v3(&(q_point - k)));
+        lines.push(v3(&centre));
+    }
+    canopy
+        .lines
+        .push(line(LINE_LIST, lines, 1.0, line_colour()));
+    canopy
+        .spheres
+        .push(ball(v3(&Vector3::zeros()), 0.12, rgba(1.0, 0.0, 1.0, 1.0)));
+    canopy.texts.push(label(
+        &Vector3::new(0.0, 0.0, -1.0),
+        "parafoil",
+        rgba(1.0, 1.0, 1.0, 1.0),
+    ));
+    let mut payload = Entity::new(0, PAYLOAD, "payload");
+    payload.frame_locked = true;
+    let top = Vector3::new(0.0, 0.0, -0.5 * p.height_m);
+    payload.lines.push(line(
+        LINE_LIST,
+        vec![v3(&(q_point - vehicle.r_payload_m())), v3(&top)],
+        1.0,
+        line_colour(),
+    ));
+    payload.cubes.push(payload_box(scenario, &Vector3::zeros()));
+    SceneUpdate::of(vec![canopy, payload])
 }
 
 /// Ground plane (sized to the flown path `points`, in `ned`) and target, at time 0.
