@@ -204,7 +204,7 @@ fn summary_has_the_documented_keys_and_rerun_reproduces_a_row() {
 #[test]
 fn a_diverging_run_is_a_row_and_the_others_finish() {
     // A 0.222 s step (one per 4.5 Hz GNC tick) is stable for the nominal payload (fastest
-    // root -11.8 /s at the surface: |lambda dt| = 2.6 against RK4's 2.79) and unstable for
+    // root -10.8 /s at the surface: |lambda dt| = 2.4 against RK4's 2.79) and unstable for
     // the lighter ones (mass x 0.005 and up), whose roots are faster.
     let d = tempfile::tempdir().unwrap();
     let s = scenario(

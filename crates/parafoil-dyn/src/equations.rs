@@ -36,10 +36,13 @@
 //! paper's eq. 7; the tests check it through invariants (momentum, angular momentum and energy
 //! conservation in free motion, steady glide balance, Galilean invariance under constant wind).
 //!
-//! The steady Munk moment, the part v_r x (M_a v_r) of v_r x p_a, is kept only with
+//! The Munk moment about the apparent-mass centre K, v_K x (M_a v_K) with v_K = v_r + w x r_K
+//! the air velocity of K, is kept only with
 //! [`VehicleParams::munk_moment`](crate::VehicleParams::munk_moment) (default off: Table 3's C_m
-//! was identified in flight and already contains it). Only with it on is the model exactly
-//! energy-conserving in free motion.
+//! and damping derivatives were identified in flight and already contain it). Off, the term
+//! v_r x p_a becomes v_r x p_a - v_K x p_a = p_a x (w x r_K), as the paper's eq. 7 writes the
+//! apparent-mass moment about K (docs/physics.md sections 1, row 11, and 12). Only with it on
+//! is the model exactly energy-conserving in free motion.
 //!
 //! External loads: aerodynamics ([`crate::aero`]) from the stage density; the solid weight
 //! m g at B; buoyancy plus Froude-Krylov force ρ V (dW/dt - g) on the payload volume at its
@@ -232,8 +235,9 @@ pub fn derivative<T: Real>(
         .add(z_cross(zk, &f_at_k))
         .add(z_cross(zp, &f_at_p));
 
-    // v_r x p_a, or without the steady Munk part v_r x M_a v_r: v_r x M_a (w x r_K).
-    let without = || v_r.cross(m_a.mul_lanes(&w_x_rk));
+    // v_r x p_a, or without the whole Munk moment about K, v_K x p_a (eq. 7, docs/physics.md
+    // section 12): (v_r - v_K) x p_a = p_a x (w x r_K).
+    let without = || p_a.cross(w_x_rk);
     let munk_like = if !veh.munk.any_gt(0.5) {
         without()
     } else if T::LANES == 1 {
@@ -402,6 +406,91 @@ pub(crate) mod tests {
         let mut rolled = fast;
         rolled.attitude = UnitQuaternion::from_euler_angles(0.6, -0.3, 2.0);
         check_lanes([rolled, fast], [calm, calm]);
+    }
+
+    /// Correction 11 (eq. 7, docs/physics.md section 12): with the Munk moment off the model
+    /// drops exactly the Munk moment about the apparent-mass centre K, v_K x M_a v_K with
+    /// v_K = v_r + w x r_K, for any rates, and nothing else: the generalised force of the
+    /// difference between the two switches, M (dnu_on - dnu_off), is [0; -v_K x M_a v_K].
+    /// Tolerance 1e-9 of the term's size: the roundoff of two 3x3 LDL^T solves.
+    #[test]
+    fn munk_off_drops_the_whole_munk_moment_about_the_apparent_mass_centre() {
+        let on = SixDof::new(&VehicleParams {
+            munk_moment: true,
+            ..VehicleParams::default()
+        })
+        .unwrap();
+        let off = SixDof::new(&VehicleParams::default()).unwrap();
+        let rho = 3.5;
+        let e = env(rho, Vector3::new(1.0, 20.0, 0.3));
+        let veh = off.vehicle();
+        let (m6, m_a, r_k) = (
+            veh.mass_matrix(rho),
+            veh.apparent_mass_kg(rho),
+            *veh.r_canopy_m(),
+        );
+        let (mass_on, mass_off) = (on.mass_matrix(rho).unwrap(), off.mass_matrix(rho).unwrap());
+        let mut s = glide(&off, rho);
+        s.attitude = UnitQuaternion::from_euler_angles(0.2, -0.1, 0.7);
+        for w in [
+            Vector3::zeros(),
+            Vector3::new(0.3, 0.0, 0.0),
+            Vector3::new(0.0, -0.2, 0.0),
+            Vector3::new(0.0, 0.0, 0.25),
+            Vector3::new(0.1, -0.05, 0.2),
+        ] {
+            s.rates_body_rad_s = w;
+            let d_on = on.derivative_with(&s, &s.deflection, &e, &mass_on);
+            let d_off = off.derivative_with(&s, &s.deflection, &e, &mass_off);
+            let dnu = nalgebra::Vector6::from_iterator(
+                (d_on.velocity_rate_body_m_s2 - d_off.velocity_rate_body_m_s2)
+                    .iter()
+                    .chain((d_on.rates_rate_body_rad_s2 - d_off.rates_rate_body_rad_s2).iter())
+                    .copied(),
+            );
+            let g = m6 * dnu;
+            let wind_b = s.attitude.inverse() * e.wind_ned_m_s;
+            let v_k = s.velocity_body_m_s - wind_b + w.cross(&r_k);
+            let munk_k = v_k.cross(&(m_a * v_k));
+            let scale = munk_k.norm().max(1.0);
+            assert!(g.fixed_rows::<3>(0).norm() < 1e-9 * scale, "force {g:?}");
+            let moment = g.fixed_rows::<3>(3).into_owned();
+            assert!(
+                (moment + munk_k).norm() < 1e-9 * scale,
+                "w {w:?}: {moment:?} against -{munk_k:?}"
+            );
+        }
+    }
+
+    /// The remainder the former convention left (dropping only v_r x M_a v_r):
+    /// v_K x M_a v_K minus v_r x M_a v_r. With rigging 0 (M_a = diag(A, B, C)), v_r = V (cos a, 0, sin a) and a
+    /// roll rate p about B, the hand calculation of docs/physics.md section 12 gives the roll
+    /// moment (B - C) p z_K V sin a and the yaw moment (A - B) p z_K V cos a (w x r_K lies on
+    /// y, so its own Munk couple vanishes). Checked to 1e-12 relative on the model's M_a, r_K.
+    #[test]
+    fn the_former_remainder_matches_the_hand_calculation() {
+        let mut p = VehicleParams::default();
+        p.canopy.rigging_rad = 0.0;
+        let veh = SixDof::new(&p).unwrap();
+        let veh = veh.vehicle();
+        let rho = 5.43;
+        let m_a = veh.apparent_mass_kg(rho);
+        let z_k = veh.r_canopy_m().z;
+        let (a, b, c) = (m_a[(0, 0)], m_a[(1, 1)], m_a[(2, 2)]);
+        assert!(m_a[(0, 2)].abs() < 1e-12 * a, "diagonal at rigging 0");
+        let (v, alpha, roll_rate) = (7.7, 22.2_f64.to_radians(), 0.2);
+        let v_r = Vector3::new(v * alpha.cos(), 0.0, v * alpha.sin());
+        let v_k = v_r + Vector3::new(roll_rate, 0.0, 0.0).cross(veh.r_canopy_m());
+        let rem = v_k.cross(&(m_a * v_k)) - v_r.cross(&(m_a * v_r));
+        let hand = Vector3::new(
+            (b - c) * roll_rate * z_k * v * alpha.sin(),
+            0.0,
+            (a - b) * roll_rate * z_k * v * alpha.cos(),
+        );
+        assert!(
+            (rem - hand).norm() < 1e-12 * hand.norm(),
+            "{rem:?} vs {hand:?}"
+        );
     }
 
     #[test]

@@ -213,13 +213,12 @@ pub(crate) fn stage_terms(
         + wdot_c * (rho * c.enclosed_air_volume)
         + rc.tr_mul(&c.external.canopy_force_ned_n);
     let g_cv = f_c - wc.cross(&p_a) + ma * wc.cross(&v_k) - ma * a_w;
-    // Munk moment v_rK x M_a v_rK; off, the rigid model's convention (section 12): drop
-    // only the part computed with the air velocity of the rigid model's point B.
+    // Munk moment v_rK x M_a v_rK about K; off, dropped whole, as eq. 7 and the rigid model
+    // do (docs/physics.md sections 12 and 27).
     let munk = if c.munk {
         v_rk.cross(&p_a)
     } else {
-        let v_rb = v_rk - wc.cross(&Vector3::new(0.0, 0.0, c.z_canopy_from_b));
-        v_rk.cross(&p_a) - v_rb.cross(&(ma * v_rb))
+        Vector3::zeros()
     };
 
     // Joint torque on the canopy (payload axes): -(K phi + C w_rel), the opposite on the payload.

@@ -120,8 +120,6 @@ pub struct MultibodyConstants {
     /// z of Q from P (payload axes) and from K (canopy axes), m.
     pub(crate) ep_z: f64,
     pub(crate) ec_z: f64,
-    /// z of K from the rigid model's B, m (for the Munk convention).
-    pub(crate) z_canopy_from_b: f64,
     pub(crate) canopy_mass: f64,
     pub(crate) canopy_inertia: Matrix3<f64>,
     pub(crate) enclosed_air_volume: f64,
@@ -171,7 +169,6 @@ impl Multibody {
             munk: p.munk_moment,
             ep_z: z_q - vehicle.z_payload_m(),
             ec_z: z_q - vehicle.z_canopy_m(),
-            z_canopy_from_b: vehicle.z_canopy_m(),
             canopy_mass: p.canopy.mass_kg,
             canopy_inertia: unit * p.canopy.mass_kg,
             enclosed_air_volume: vehicle.enclosed_air_volume_m3(),
