@@ -18,10 +18,9 @@ use super::ticker::GroundCrossing;
 use super::{CanopyPose, Observer, RunResult};
 use crate::{Scenario, ScenarioError};
 
-/// The longest step the multibody model takes, s. At 0.1 s the canopy's fast relative modes
-/// at deployment altitude make RK4 diverge within a second; at 0.05 s halving the step moves
-/// the landings of 20 runs of the default scenario by at most 2.2 m (median 0.2 m), against the
-/// 10 m requirement (docs/physics.md section 27).
+/// The longest step the multibody model takes, s: longer steps put the canopy's fast relative
+/// modes at deployment altitude outside RK4's stability region, and at this one step halving
+/// moves the landings by less than the 10 m requirement (docs/physics.md section 27).
 pub(super) const MAX_STEP_S: f64 = 0.05;
 
 /// Flies one descent of `scenario` with the multibody vehicle of joint `kind`, random streams
