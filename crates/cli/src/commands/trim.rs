@@ -57,9 +57,17 @@ fn write_report(out: &mut impl Write, name: &str, r: &TrimReport) -> std::io::Re
     )?;
     writeln!(out, "  trim residual   {:>9.1e}", r.residual)?;
     writeln!(out, "modes of the linearised dynamics (slowest first):")?;
+    // The multibody models' mode names are longer than the rigid body's: one column fits all.
+    let w = r
+        .modes
+        .iter()
+        .map(|m| m.name.len())
+        .max()
+        .unwrap_or(0)
+        .max(24);
     writeln!(
         out,
-        "  {:<24} {:>11} {:>11} {:>9} {:>8} {:>11}",
+        "  {:<w$} {:>11} {:>11} {:>9} {:>8} {:>11}",
         "mode", "re_1/s", "im_rad/s", "period_s", "damping", "t_half_s"
     )?;
     for m in &r.modes {
@@ -74,7 +82,7 @@ fn write_report(out: &mut impl Write, name: &str, r: &TrimReport) -> std::io::Re
         };
         writeln!(
             out,
-            "  {:<24} {:>11.4} {:>11.4} {:>9} {:>8.3} {:>11}",
+            "  {:<w$} {:>11.4} {:>11.4} {:>9} {:>8.3} {:>11}",
             m.name, m.re, m.im, period, m.damping_ratio, t_half
         )?;
     }
