@@ -460,7 +460,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
                     &c.velocity_ned_m_s,
                 );
                 let aero = model.aero(&state, &env);
-                (state, env, aero)
+                (state, env, aero, None)
             }));
         }
         self.state = next;

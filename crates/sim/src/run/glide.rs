@@ -110,7 +110,7 @@ impl Plant for PointMassPlant<'_> {
         d.ticker.tick_with(t, p, v, here, || {
             let six = self.vehicle.six_dof_state(state, &here.wind_ned_m_s);
             let aero = aero_output(&self.vehicle, state, &six, here);
-            (six, aero)
+            (six, aero, None)
         })
     }
 
@@ -180,7 +180,7 @@ impl Plant for PointMassPlant<'_> {
             let mut six = self.vehicle.six_dof_state(&td, &td_env.wind_ned_m_s);
             six.position_ned_m = c.position_ned_m;
             let aero = aero_output(&self.vehicle, &td, &six, &td_env);
-            (six, td_env, aero)
+            (six, td_env, aero, None)
         }))
     }
 

@@ -101,7 +101,7 @@ impl Plant for MultibodyPlant<'_> {
     ) -> GncOutput {
         let v_ned = state.velocity_ned_m_s();
         d.ticker
-            .tick_two_body(t, state.position_ned_m, v_ned, here, || {
+            .tick_with(t, state.position_ned_m, v_ned, here, || {
                 (
                     self.model.payload_state(state),
                     self.model.aero(state, here),
@@ -144,7 +144,7 @@ impl Plant for MultibodyPlant<'_> {
         // The touchdown of the payload centre.
         let c = GroundCrossing::of_step(t, h, alt, (&p, &next.position_ned_m), (&v, &v_next))?;
         let perturbation = &d.perturbation;
-        Some(d.ticker.landed_two_body(&c, unreachable, || {
+        Some(d.ticker.landed(&c, unreachable, || {
             let env = self
                 .scenario
                 .environment

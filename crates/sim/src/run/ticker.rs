@@ -116,30 +116,14 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
     ) -> GncOutput {
         let v_ned = state.velocity_ned_m_s();
         self.tick_with(t, state.position_ned_m, v_ned, here, || {
-            (*state, model.aero(state, here))
+            (*state, model.aero(state, here), None)
         })
     }
 
     /// [`Ticker::tick`] on the truth at `position_ned_m` (m, NED) moving at `v_ned` (m/s,
-    /// NED), with the state and aerodynamic breakdown for the observer from `sample` (called
-    /// only when the observer wants samples).
+    /// NED), with the state, aerodynamic breakdown and (for a multibody vehicle) canopy pose
+    /// for the observer from `sample` (called only when the observer wants samples).
     pub(super) fn tick_with(
-        &mut self,
-        t: f64,
-        position_ned_m: Vector3<f64>,
-        v_ned: Vector3<f64>,
-        here: &EnvSample,
-        sample: impl FnOnce() -> (SixDofState, AeroOutput),
-    ) -> GncOutput {
-        self.tick_two_body(t, position_ned_m, v_ned, here, || {
-            let (state, aero) = sample();
-            (state, aero, None)
-        })
-    }
-
-    /// [`Ticker::tick_with`] for a vehicle whose observer samples also place the canopy
-    /// (the third member of what `sample` returns; None for a single body).
-    pub(super) fn tick_two_body(
         &mut self,
         t: f64,
         position_ned_m: Vector3<f64>,
@@ -294,23 +278,10 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
     }
 
     /// Ends a run at its ground crossing `c`: records the touchdown, shows an observer that
-    /// wants samples the touchdown sample that `sample` builds (state, environment and loads
-    /// there), and returns the row; `unreachable` as for [`Ticker::touchdown`].
+    /// wants samples the touchdown sample that `sample` builds (state, environment, loads and,
+    /// for a multibody vehicle, the canopy pose there), and returns the row; `unreachable` as
+    /// for [`Ticker::touchdown`].
     pub(super) fn landed(
-        &mut self,
-        c: &GroundCrossing,
-        unreachable: bool,
-        sample: impl FnOnce() -> (SixDofState, EnvSample, AeroOutput),
-    ) -> RunResult {
-        self.landed_two_body(c, unreachable, || {
-            let (state, env, aero) = sample();
-            (state, env, aero, None)
-        })
-    }
-
-    /// [`Ticker::landed`] for a vehicle whose touchdown sample also places the canopy (the
-    /// last member of what `sample` returns; None for a single body).
-    pub(super) fn landed_two_body(
         &mut self,
         c: &GroundCrossing,
         unreachable: bool,
