@@ -151,3 +151,66 @@ fn bad_parameters_exit_2_naming_them_and_write_nothing() {
         .code(2)
         .stderr(predicate::str::contains("--points-range"));
 }
+
+/// `--screen` flies every point in the screening form (the point mass with a 1 Hz GNC): the
+/// point folders' scenarios say so, `sweep.json` records it, and `merge` refuses to join a
+/// screened slice with a full one. A multibody scenario, which the point mass cannot fly,
+/// is refused naming the field, with nothing written.
+#[test]
+fn a_screened_sweep_flies_the_point_mass_at_1_hz_and_merges_only_with_screened_slices() {
+    let d = tempfile::tempdir().unwrap();
+    let s = scenario(d.path(), SHORT);
+    let grid = ["--param", "vehicle.payload.mass_kg=180,220"];
+    sweep(
+        d.path(),
+        &s,
+        "screened",
+        &[&grid[..], &["--screen"]].concat(),
+    );
+    let yaml = read(d.path(), "screened/points/p0001/scenario.yaml");
+    for setting in ["model: point_mass", "rate_hz: 1.0", "step_s: 1.0"] {
+        assert!(yaml.contains(setting), "{setting} missing:\n{yaml}");
+    }
+    assert!(read(d.path(), "screened/sweep.json").contains("\"screen\": true"));
+    let csv = read(d.path(), "screened/sweep.csv");
+    assert_eq!(csv.lines().count(), 3, "{csv}");
+
+    sweep(
+        d.path(),
+        &s,
+        "full",
+        &[&grid[..], &["--points-range", "1..2"]].concat(),
+    );
+    sweep(
+        d.path(),
+        &s,
+        "head",
+        &[&grid[..], &["--screen", "--points-range", "0..1"]].concat(),
+    );
+    titan_sim()
+        .arg("merge")
+        .arg(d.path().join("head"))
+        .arg(d.path().join("full"))
+        .arg("--out")
+        .arg(d.path().join("mixed"))
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("screening"));
+
+    let nine = scenario(
+        d.path(),
+        &format!(
+            "{SHORT}vehicle: {{model: multibody_9dof, joint: {{yaw_stiffness_n_m_rad: 17}}}}\n"
+        ),
+    );
+    let out = d.path().join("never");
+    titan_sim()
+        .args(["sweep", &nine, "--quiet", "--runs", "2", "--screen"])
+        .args(grid)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("--screen").and(predicate::str::contains("vehicle")));
+    assert!(!out.exists());
+}

@@ -241,6 +241,11 @@ pub struct SweepArgs {
     /// Also fly each run's unguided parachute descent (delivery-error reduction per point).
     #[arg(long)]
     pub baseline: bool,
+    /// Screen the grid cheaply: fly every point with the point mass and a 1 Hz GNC
+    /// (`vehicle.model: point_mass`, `gnc.rate_hz: 1`, 1 s steps and turbulence clock), then
+    /// confirm the chosen point with the 6-DOF.
+    #[arg(long)]
+    pub screen: bool,
     /// Worker threads (default: one per core).
     #[arg(long)]
     pub threads: Option<usize>,

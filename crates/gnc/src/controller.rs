@@ -44,9 +44,10 @@ pub struct ControllerConfig {
     /// Authority limit |delta_a| at the reference airspeed, scaled by `V_ref / V` (default 0.3:
     /// about 3 deg/s of steady turn at any altitude for the paper's vehicle).
     pub scheduled_max_delta_a: f64,
-    /// Gain alpha of the alpha-beta heading tracker, 0..1 (default 0.12).
+    /// Gain alpha of the alpha-beta heading tracker per sample at the design rate of 10 Hz,
+    /// 0..1 (default 0.12; [`crate::Gnc`] keeps the tracker's poles at other rates).
     pub heading_filter_alpha: f64,
-    /// Gain beta of the alpha-beta heading tracker, 0..1 (default 0.006).
+    /// Gain beta of the alpha-beta heading tracker per sample at 10 Hz, 0..1 (default 0.006).
     pub heading_filter_beta: f64,
     /// Bound on the desired-heading rate fed forward to the damping term, rad/s (default 0.08).
     pub max_desired_rate_rad_s: f64,

@@ -115,7 +115,8 @@ impl DensityModel {
 /// Density-estimator settings.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DensityEstimatorConfig {
-    /// Fading-memory factor beta, 0 <= beta < 1 (default 0.8, paper).
+    /// Fading-memory factor beta per sample at the design rate of 10 Hz, 0 <= beta < 1
+    /// (default 0.8, paper; [`crate::Gnc`] keeps its memory per second at other rates).
     pub beta: f64,
     /// Onboard density model (default: corrected eq. 2).
     pub model: DensityModel,

@@ -75,6 +75,7 @@ pub mod guidance;
 pub mod navigation;
 pub mod planner;
 pub mod quasi_steady;
+pub mod rate;
 pub mod sensors;
 pub mod system;
 pub mod wind_estimator;

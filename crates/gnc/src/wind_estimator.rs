@@ -17,7 +17,8 @@ use crate::sensors::Measurements;
 /// Wind-estimator settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WindEstimatorConfig {
-    /// Window length k1, samples (default 100; one sample per GNC tick).
+    /// Window length k1, samples at the design rate of 10 Hz (default 100, i.e. 10 s; one
+    /// sample per GNC tick, and [`crate::Gnc`] keeps the 10 s at other rates).
     pub window_samples: usize,
 }
 

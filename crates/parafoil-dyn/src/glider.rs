@@ -20,6 +20,7 @@ use nalgebra::{UnitQuaternion, Vector3};
 use titan_env::{EnvSample, UniformEnv};
 
 use crate::point_mass::{PointMassParams, PointMassState, sampled_derivative};
+use crate::rk4::{Rk4Midpoint, Stage};
 use crate::{ActuatorParams, Controls, DynError, SixDof, SixDofState, Trim, trim};
 
 /// Symmetric deflections of the coefficient table, fractions of full deflection: few, since
@@ -231,13 +232,27 @@ impl PointMassVehicle {
         let target = self.steady_bank_rad(mean.delta_a);
         let tau = self.bank_time_constant_s;
         let bank0 = state.bank_rad;
-        let bank_at = |s: f64| target + (bank0 - target) * titan_env::fastmath::exp(-s / tau);
-        let glide = crate::rk4::rk4_step(&state.glide, t_s, dt_s, |t, s: &PointMassState| {
-            sampled_derivative(&params, s, bank_at(t - t_s), |p, v| env(t, p, v))
-        });
+        // The stages sit at 0, dt/2 and dt: one exponential for each of the two later ones.
+        let decay = [
+            titan_env::fastmath::exp(-0.5 * dt_s / tau),
+            titan_env::fastmath::exp(-dt_s / tau),
+        ];
+        let bank_at = |stage: Stage| match stage.index {
+            1 => bank0,
+            2 | 3 => target + (bank0 - target) * decay[0],
+            _ => target + (bank0 - target) * decay[1],
+        };
+        let mut at = |stage: Stage, s: &PointMassState| {
+            let t = t_s + stage.offset_s;
+            sampled_derivative(&params, s, bank_at(stage), |p, v| env(t, p, v))
+        };
+        let glide = Rk4Midpoint::begin(&state.glide, dt_s, &mut at).finish(&mut at);
         PointMassVehicleState {
             glide,
-            bank_rad: bank_at(dt_s),
+            bank_rad: bank_at(Stage {
+                index: 4,
+                offset_s: dt_s,
+            }),
             deflection: next,
         }
     }

@@ -97,6 +97,15 @@ impl Scenario {
         })
     }
 
+    /// The screening form of this scenario: the point mass with a 1 Hz GNC, for cheap trade
+    /// studies to confirm with the 6-DOF (`titan-sim sweep --screen`; docs/physics.md
+    /// section 25).
+    fn screening(&self) -> PyResult<Self> {
+        Ok(Self {
+            inner: titan_sim::scenario::screening::screening(&self.inner).map_err(to_py_err)?,
+        })
+    }
+
     /// The value at dotted `path`, e.g. `"vehicle.payload.mass_kg"`.
     fn __getitem__<'py>(&self, py: Python<'py>, path: &str) -> PyResult<Bound<'py, PyAny>> {
         json_to_py(py, &path::get(&self.inner, path).map_err(to_py_err)?)

@@ -12,6 +12,7 @@ use titan_sim::campaign::sweep_table::{
     write_sweep_plot,
 };
 use titan_sim::campaign::{Outcome, output::write_text};
+use titan_sim::scenario::screening::screening;
 
 use super::mc::{prepare_out_dir, progress_bar, write_outputs};
 use crate::cli::SweepArgs;
@@ -19,7 +20,10 @@ use crate::input::{BadInput, load_scenario};
 
 /// `titan-sim sweep`.
 pub fn run(args: &SweepArgs) -> Result<()> {
-    let scenario = load_scenario(args.file.as_deref())?;
+    let mut scenario = load_scenario(args.file.as_deref())?;
+    if args.screen {
+        scenario = screening(&scenario).map_err(|e| BadInput(format!("--screen: {e}")))?;
+    }
     let params = args
         .params
         .iter()
@@ -50,7 +54,10 @@ pub fn run(args: &SweepArgs) -> Result<()> {
         write_point(&out, p, args.baseline)
     })?;
     bar.finish_and_clear();
-    let info = SweepInfo::of(&sweep, &scenario.file.name);
+    let info = SweepInfo {
+        screen: args.screen,
+        ..SweepInfo::of(&sweep, &scenario.file.name)
+    };
     let paths: Vec<String> = sweep.params().iter().map(|p| p.path.clone()).collect();
     let columns = sweep_columns(&paths);
     let rows: Vec<Vec<String>> = flown.iter().map(sweep_fields).collect();
@@ -186,12 +193,13 @@ pub fn merge(dirs: &[std::path::PathBuf], out: &Path) -> Result<()> {
                     && a.seed == b.seed
                     && a.runs == b.runs
                     && a.baseline == b.baseline
+                    && a.screen == b.screen
                     && a.params == b.params
                     && a.total_points == b.total_points
             };
             if !same(first, &info) {
                 return Err(BadInput(format!(
-                    "{}: a different sweep (scenario, seed, runs, baseline or grid) than {}",
+                    "{}: a different sweep (scenario, seed, runs, baseline, screening or grid) than {}",
                     dir.display(),
                     dirs[0].display()
                 ))

@@ -33,7 +33,9 @@ pub struct GncConfig {
     /// Guided or fixed controls (default guided).
     pub mode: GncMode,
     /// Rate at which the runner calls [`crate::Gnc::tick`], Hz (default 10). The wind estimator takes
-    /// one sample per tick.
+    /// one sample per tick; its window, the density filter's memory and the heading tracker's
+    /// gains are designed per sample at 10 Hz and keep their time behaviour at other rates
+    /// ([`crate::rate`]).
     pub rate_hz: f64,
     /// Point-mass model of the vehicle used for planning (default: approximate trim of the
     /// paper vehicle; replace with the 6-DOF trim's C_L, C_D).

@@ -29,14 +29,15 @@ pub use screen::{FROZEN_REPEATS, SensorChannel, SensorFaultKind};
 pub use telemetry::{GncOutput, Telemetry};
 
 use crate::calibration::GlideCalibration;
-use crate::controller::HeadingController;
-use crate::density_estimator::DensityEstimator;
+use crate::controller::{ControllerConfig, HeadingController};
+use crate::density_estimator::{DensityEstimator, DensityEstimatorConfig};
 use crate::error::GncError;
 use crate::guidance::{Loiter, Phase, PlanningWind, Weave, WeaveOffset};
 use crate::navigation::NavFilter;
 use crate::planner::{EnergyPattern, Plan, Planner, Waypoint};
+use crate::rate;
 use crate::sensors::Measurements;
-use crate::wind_estimator::WindEstimator;
+use crate::wind_estimator::{WindEstimator, WindEstimatorConfig};
 
 /// The GNC system of one run.
 #[derive(Debug, Clone)]
@@ -89,9 +90,25 @@ impl Gnc {
     pub fn new(config: GncConfig) -> Result<Self, GncError> {
         config.validate()?;
         let nav = NavFilter::new(config.navigation, &config.sensors)?;
-        let wind = WindEstimator::new(config.wind)?;
-        let density = DensityEstimator::new(config.density.clone())?;
-        let controller = HeadingController::new(config.control)?;
+        // The per-sample filters keep their designed time behaviour at this tick rate.
+        let rate = config.rate_hz;
+        let wind = WindEstimator::new(WindEstimatorConfig {
+            window_samples: rate::window_samples_at(config.wind.window_samples, rate),
+        })?;
+        let density = DensityEstimator::new(DensityEstimatorConfig {
+            beta: rate::fading_memory_at(config.density.beta, rate),
+            ..config.density.clone()
+        })?;
+        let (heading_filter_alpha, heading_filter_beta) = rate::alpha_beta_at(
+            config.control.heading_filter_alpha,
+            config.control.heading_filter_beta,
+            rate,
+        );
+        let controller = HeadingController::new(ControllerConfig {
+            heading_filter_alpha,
+            heading_filter_beta,
+            ..config.control
+        })?;
         let calibration = GlideCalibration::new(
             config.calibration,
             config.vehicle,

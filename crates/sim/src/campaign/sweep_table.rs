@@ -22,6 +22,10 @@ pub struct SweepInfo {
     pub runs: u64,
     /// Whether the unguided baseline was flown.
     pub baseline: bool,
+    /// Whether the grid was flown in the scenario's screening form
+    /// ([`crate::scenario::screening`]); false in folders written before it existed.
+    #[serde(default)]
+    pub screen: bool,
     /// The swept parameters: path and values, as given.
     pub params: Vec<(String, Vec<serde_json::Value>)>,
     /// Points of the whole grid.
@@ -43,6 +47,7 @@ impl SweepInfo {
             seed: sweep.seed(),
             runs: sweep.runs(),
             baseline: sweep.baseline(),
+            screen: false,
             params: sweep
                 .params()
                 .iter()

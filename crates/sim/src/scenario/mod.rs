@@ -12,6 +12,7 @@ pub mod limits;
 pub mod onboard;
 pub mod path;
 mod raw;
+pub mod screening;
 pub mod tables;
 pub mod units;
 mod vehicle_file;
