@@ -49,6 +49,26 @@ def test_python_and_cli_sweeps_agree_bit_for_bit(short, tmp_path):
             assert (math.isnan(py) and row[col] == "") or float(row[col]) == py, (col, i)
 
 
+def test_the_screening_form_is_the_cli_screen_bit_for_bit(short, tmp_path):
+    screened = short.screening()
+    assert screened["vehicle.model"] == "point_mass"
+    assert screened["gnc.rate_hz"] == 1.0
+    assert screened["integration.step_s"] == 1.0
+    assert short["vehicle.model"] == "rigid_6dof", "the original scenario is unchanged"
+    path = tmp_path / "s.yaml"
+    path.write_text(SHORT_YAML)
+    cmd = [cli_binary(), "sweep", str(path), "--screen", "--runs", "3", "--seed", "5", "--quiet"]
+    subprocess.run(cmd + ["--param", "vehicle.payload.mass_kg=180,220", "--out", str(tmp_path / "o")], check=True)
+    rows = list(csv.DictReader(open(tmp_path / "o" / "sweep.csv")))
+    df = titan_sim.sweep(screened, {"vehicle.payload.mass_kg": [180, 220]}, runs=3, seed=5)
+    assert len(rows) == 2
+    for i, row in enumerate(rows):
+        for col in ["cep50_m", "mean_flight_time_s"]:
+            assert float(row[col]) == df[col][i], (col, i)
+    # A 2.5 km descent guided at 1 Hz still lands within a few hundred metres.
+    assert (df["cep50_m"] < 500).all()
+
+
 @pytest.mark.parametrize(
     "params, needle",
     [
