@@ -94,6 +94,9 @@ pub struct GlideCalibration {
     config: GlideCalibrationConfig,
     nominal: PointMassParams,
     density: DensityModel,
+    /// The nominal C_D / C_L and sqrt(C_L^2 + C_D^2), about which the corrections are bounded.
+    nominal_ratio: f64,
+    nominal_force_coefficient: f64,
     ratio: f64,
     force_coefficient: f64,
     quiet_s: f64,
@@ -115,6 +118,8 @@ impl GlideCalibration {
             config,
             nominal,
             density,
+            nominal_ratio: nominal.cd / nominal.cl,
+            nominal_force_coefficient: nominal.cl.hypot(nominal.cd),
             ratio: nominal.cd / nominal.cl,
             force_coefficient: nominal.cl.hypot(nominal.cd),
             quiet_s: 0.0,
@@ -159,7 +164,7 @@ impl GlideCalibration {
         let (sin_g, cos_g) = titan_env::fastmath::sin_cos(gamma);
         let ratio = (-g_eff * sin_g - v_dot) / (g_eff * cos_g);
         let cr = 2.0 * p.mass_kg * g_eff / (rho * p.area_m2 * v * v);
-        let (r0, c0) = (p.cd / p.cl, p.cl.hypot(p.cd));
+        let (r0, c0) = (self.nominal_ratio, self.nominal_force_coefficient);
         let k = c.max_correction;
         self.ratio = (self.ratio + a * (ratio - self.ratio)).clamp(r0 * (1.0 - k), r0 * (1.0 + k));
         self.force_coefficient = (self.force_coefficient + a * (cr - self.force_coefficient))

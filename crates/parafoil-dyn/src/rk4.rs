@@ -61,23 +61,23 @@ impl<S: Integrable> Rk4Midpoint<S> {
     #[inline(always)]
     pub fn begin(start: &S, dt_s: f64, mut f: impl FnMut(Stage, &S) -> S::Derivative) -> Self {
         let half = 0.5 * dt_s;
-        let mut k: [Option<S::Derivative>; 2] = [None, None];
-        for (j, index) in [1_u8, 2].into_iter().enumerate() {
-            let (y, offset_s) = match k[0] {
-                Some(k1) => (start.advance(&k1, S::Real::splat(half)), half),
-                None => (*start, 0.0),
+        let mut k1: Option<S::Derivative> = None;
+        let mut y = *start;
+        for (index, offset_s) in [(1_u8, 0.0), (2, half)] {
+            let k = f(Stage { index, offset_s }, &y);
+            let Some(k1) = k1 else {
+                y = start.advance(&k, S::Real::splat(half));
+                k1 = Some(k);
+                continue;
             };
-            k[j] = Some(f(Stage { index, offset_s }, &y));
+            return Self {
+                start: *start,
+                k1,
+                k2: k,
+                dt_s,
+            };
         }
-        let [Some(k1), Some(k2)] = k else {
-            unreachable!("the loop evaluates both stages")
-        };
-        Self {
-            start: *start,
-            k1,
-            k2,
-            dt_s,
-        }
+        unreachable!("the loop returns at its second stage")
     }
 
     /// The step, s.
@@ -105,19 +105,21 @@ impl<S: Integrable> Rk4Midpoint<S> {
         let dt = self.dt_s;
         let half = 0.5 * dt;
         let splat = S::Real::splat;
-        let mut k = [self.k2; 2];
-        for (j, index) in [3_u8, 4].into_iter().enumerate() {
-            let (from, offset_s) = if j == 0 { (self.k2, half) } else { (k[0], dt) };
-            let y = self.start.advance(&from, splat(offset_s));
-            k[j] = f(Stage { index, offset_s }, &y);
-        }
-        let [k3, k4] = k;
-        self.start
+        // The combination y0 + dt/6 k1 + dt/3 k2 + dt/3 k3 + dt/6 k4 is accumulated in that
+        // order as each stage is known, so no stage's derivative is stored.
+        let mut sum = self
+            .start
             .advance(&self.k1, splat(dt / 6.0))
-            .advance(&self.k2, splat(dt / 3.0))
-            .advance(&k3, splat(dt / 3.0))
-            .advance(&k4, splat(dt / 6.0))
-            .renormalize()
+            .advance(&self.k2, splat(dt / 3.0));
+        let mut y = self.start.advance(&self.k2, splat(half));
+        for (index, offset_s, weight) in [(3_u8, half, dt / 3.0), (4, dt, dt / 6.0)] {
+            let k = f(Stage { index, offset_s }, &y);
+            sum = sum.advance(&k, splat(weight));
+            if index == 3 {
+                y = self.start.advance(&k, splat(dt));
+            }
+        }
+        sum.renormalize()
     }
 }
 

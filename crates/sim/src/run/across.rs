@@ -35,7 +35,7 @@ pub(super) fn across_tick<O, T, const N: usize>(
     let mut starts = [start; N];
     let mut outs = [flights[0].tick_here(&start.1); N];
     for i in 1..N {
-        starts[i] = flights[i].step_start();
+        flights[i].step_start_into(&mut starts[i]);
         outs[i] = flights[i].tick_here(&starts[i].1);
     }
     let next = step_across(flights, batch, &starts, &mut outs);

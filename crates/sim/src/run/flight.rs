@@ -385,6 +385,7 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
 
     /// Draws the turbulence over the coming interval and expands the environment about the
     /// current point ([`extend_and_expand`]): the expansion and the sample at the step's start.
+    #[inline(always)]
     pub(super) fn step_start(&mut self) -> (LocalExpansion, EnvSample) {
         let v_ned = self.state.velocity_ned_m_s();
         extend_and_expand(
@@ -396,6 +397,12 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
             &self.state.position_ned_m,
             &v_ned,
         )
+    }
+
+    /// [`Flight::step_start`] written into `out`: a batch's lanes fill their slots in place
+    /// rather than copy the large pair from a returned temporary.
+    pub(super) fn step_start_into(&mut self, out: &mut (LocalExpansion, EnvSample)) {
+        *out = self.step_start();
     }
 
     /// The tick inside a step across a tick, at its midpoint state `mid` (time `t_mid`, s):
