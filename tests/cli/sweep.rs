@@ -161,12 +161,16 @@ fn a_screened_sweep_flies_the_point_mass_at_1_hz_and_merges_only_with_screened_s
     let d = tempfile::tempdir().unwrap();
     let s = scenario(d.path(), SHORT);
     let grid = ["--param", "vehicle.payload.mass_kg=180,220"];
-    sweep(
-        d.path(),
-        &s,
-        "screened",
-        &[&grid[..], &["--screen"]].concat(),
-    );
+    titan_sim()
+        .args([
+            "sweep", &s, "--quiet", "--seed", "5", "--runs", "3", "--screen",
+        ])
+        .args(grid)
+        .arg("--out")
+        .arg(d.path().join("screened"))
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("screened: point mass, 1 Hz GNC"));
     let yaml = read(d.path(), "screened/points/p0001/scenario.yaml");
     for setting in ["model: point_mass", "rate_hz: 1.0", "step_s: 1.0"] {
         assert!(yaml.contains(setting), "{setting} missing:\n{yaml}");

@@ -117,12 +117,17 @@ fn print_table(
     let mut o = std::io::stdout().lock();
     writeln!(
         o,
-        "{}: {} of {} grid points, {} runs each (seed {})",
+        "{}: {} of {} grid points, {} runs each (seed {}){}",
         info.scenario,
         rows.len(),
         info.total_points,
         info.runs,
-        info.seed
+        info.seed,
+        if info.screen {
+            ", screened: point mass, 1 Hz GNC"
+        } else {
+            ""
+        }
     )?;
     let shown = [
         "landed",
