@@ -114,14 +114,16 @@ impl GlideCalibration {
         config.validate()?;
         nominal.validate()?;
         density.validate()?;
+        let (nominal_ratio, nominal_force_coefficient) =
+            (nominal.cd / nominal.cl, nominal.cl.hypot(nominal.cd));
         Ok(Self {
             config,
             nominal,
             density,
-            nominal_ratio: nominal.cd / nominal.cl,
-            nominal_force_coefficient: nominal.cl.hypot(nominal.cd),
-            ratio: nominal.cd / nominal.cl,
-            force_coefficient: nominal.cl.hypot(nominal.cd),
+            nominal_ratio,
+            nominal_force_coefficient,
+            ratio: nominal_ratio,
+            force_coefficient: nominal_force_coefficient,
             quiet_s: 0.0,
             samples: 0,
         })
