@@ -32,7 +32,7 @@ use titan_env::constants::MEAN_RADIUS_M;
 
 use crate::density_estimator::DensityModel;
 use crate::error::{GncError, in_range, non_negative, positive};
-use crate::sensors::Measurements;
+use crate::sensors::{AirKinematics, Measurements};
 
 /// Glide-calibration settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -129,12 +129,14 @@ impl GlideCalibration {
         })
     }
 
-    /// Adds the measurements `m` taken `dt_s` (s) after the previous ones, with the previous
-    /// tick's command `last_delta_a`, the estimated altitude `altitude_m` (m) and the measured
-    /// climb rate `climb_rate_m_s` (m/s). Gravity is Titan's spherical field at that altitude.
+    /// Adds the measurements `m` (with their air kinematics `air`, [`Measurements::air_kinematics`])
+    /// taken `dt_s` (s) after the previous ones, with the previous tick's command `last_delta_a`,
+    /// the estimated altitude `altitude_m` (m) and the measured climb rate `climb_rate_m_s`
+    /// (m/s). Gravity is Titan's spherical field at that altitude.
     pub fn update(
         &mut self,
         m: &Measurements,
+        air: &AirKinematics,
         last_delta_a: f64,
         altitude_m: f64,
         climb_rate_m_s: f64,
@@ -163,7 +165,7 @@ impl GlideCalibration {
         let a = dt_s / (c.time_constant_s + dt_s);
         let p = &self.nominal;
         let g_eff = p.effective_gravity_m_s2(rho, gravity_m_s2);
-        let (sin_g, cos_g) = titan_env::fastmath::sin_cos(gamma);
+        let (sin_g, cos_g) = air.sin_cos_gamma;
         let ratio = (-g_eff * sin_g - v_dot) / (g_eff * cos_g);
         let cr = 2.0 * p.mass_kg * g_eff / (rho * p.area_m2 * v * v);
         let (r0, c0) = (self.nominal_ratio, self.nominal_force_coefficient);

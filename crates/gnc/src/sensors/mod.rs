@@ -155,10 +155,28 @@ impl Measurements {
     /// Measured air-relative velocity, m/s NED, from airspeed, flight-path angle and heading.
     #[inline]
     pub fn air_velocity_ned(&self) -> Vector3<f64> {
-        air_velocity(
-            self.airspeed_m_s,
-            self.flight_path_angle_rad,
-            self.heading_rad,
-        )
+        self.air_kinematics().velocity_ned_m_s
     }
+
+    /// Measured air-relative velocity with the sine and cosine of the flight-path angle
+    /// behind it: one evaluation serves every estimator of a tick.
+    #[inline]
+    pub fn air_kinematics(&self) -> AirKinematics {
+        let (sg, cg) = titan_env::fastmath::sin_cos(self.flight_path_angle_rad);
+        let (sc, cc) = titan_env::fastmath::sin_cos(self.heading_rad);
+        let v = self.airspeed_m_s;
+        AirKinematics {
+            velocity_ned_m_s: Vector3::new(v * cg * cc, v * cg * sc, -v * sg),
+            sin_cos_gamma: (sg, cg),
+        }
+    }
+}
+
+/// The measured air-relative motion of one tick ([`Measurements::air_kinematics`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AirKinematics {
+    /// Air-relative velocity, m/s NED ([`air_velocity`] of the measured air data).
+    pub velocity_ned_m_s: Vector3<f64>,
+    /// (sin, cos) of the measured air-relative flight-path angle.
+    pub sin_cos_gamma: (f64, f64),
 }

@@ -9,8 +9,14 @@ use crate::planner::{EnergyPattern, Waypoint};
 use crate::sensors::Measurements;
 
 impl Gnc {
-    /// Guidance and control; returns (delta_a, delta_s, course, heading command, excess).
-    pub(super) fn guide(&mut self, m: &Measurements, dt: f64) -> (f64, f64, f64, f64, f64) {
+    /// Guidance and control on the measurements `m`, whose flight-path angle has the cosine
+    /// `cos_gamma`; returns (delta_a, delta_s, course, heading command, excess).
+    pub(super) fn guide(
+        &mut self,
+        m: &Measurements,
+        cos_gamma: f64,
+        dt: f64,
+    ) -> (f64, f64, f64, f64, f64) {
         let t = m.time_s;
         let (n, e, h) = (self.nav.north_m(), self.nav.east_m(), self.nav.altitude_m());
         let w = self.wind.estimate();
@@ -174,7 +180,7 @@ impl Gnc {
                     Phase::Flare => self.flare_course_rad,
                 }
             };
-            let vh = m.airspeed_m_s * titan_env::fastmath::sin_cos(m.flight_path_angle_rad).1;
+            let vh = m.airspeed_m_s * cos_gamma;
             let heading_cmd = wind_corrected_heading(course_cmd, vh, w.x, w.y);
             let max_rate = self.config.control.max_desired_rate_rad_s;
             self.guidance_rate_rad_s = match self.last_guidance_s {

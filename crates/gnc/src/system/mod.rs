@@ -245,10 +245,12 @@ impl Gnc {
         let substituted = self.screen.substituted();
 
         self.nav.update(&m);
+        let air = m.air_kinematics();
         // The wind estimate and the glide calibration learn from the difference of the two
         // velocity sources: a substituted one would teach them their own estimate.
         if !substituted {
-            self.wind.update(&m);
+            self.wind
+                .add_sample(m.velocity_ned_m_s - air.velocity_ned_m_s);
         }
         self.density
             .update(m.altimeter_m.unwrap_or_else(|| self.nav.altitude_m()));
@@ -257,13 +259,13 @@ impl Gnc {
         let climb = titan_env::frame::climb_rate_m_s(&self.nav.position_ned(), &m.velocity_ned_m_s);
         if !substituted {
             self.calibration
-                .update(&m, self.last_delta_a, h_est, climb, dt);
+                .update(&m, &air, self.last_delta_a, h_est, climb, dt);
         }
         self.planning_params = self.calibration.params();
 
         let (mut delta_a, delta_s, course_cmd, heading_cmd, excess) = match self.config.mode {
             GncMode::Off { delta_a, delta_s } => (delta_a, delta_s, f64::NAN, f64::NAN, f64::NAN),
-            GncMode::Guided => self.guide(&m, dt),
+            GncMode::Guided => self.guide(&m, air.sin_cos_gamma.1, dt),
         };
         if self.screen.blind() && self.config.mode == GncMode::Guided {
             // Without a velocity source the heading is unknown: fly straight on the heading

@@ -1,6 +1,6 @@
 //! Tests of the three perturbation layers and of their sum.
 
-use super::turbulence::{SAMPLE_EDGE_TOLERANCE, TurbulenceState};
+use super::turbulence::{SAMPLE_EDGE_TOLERANCE, TurbulenceSegment, TurbulenceState};
 use super::*;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -221,6 +221,41 @@ fn turbulence_is_continuous_and_rate_is_slope() {
     // (At 2.0 s exactly the value is x19 + 1 * (x20 - x19): equal up to one rounding.)
     assert!((p.offset_ned_m_s(50.0, alt) - p.offset_ned_m_s(2.0, alt)).norm() < 1e-15);
     assert_eq!(p.offset_rate_ned_m_s2(50.0, alt, 0.0), Vector3::zeros());
+}
+
+#[test]
+fn a_remembered_turbulence_piece_is_the_lookup_at_every_draw() {
+    // The memo of `segment` must never hand out a piece from before a draw (the first one
+    // included), at the step and midpoint times a run looks up several times between draws.
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let mut tb = TurbulenceState::new(TurbulenceConfig::default());
+    let bits = |p: TurbulenceSegment, t: f64| {
+        let (x, dx) = p.eval(p.position(t));
+        [x, dx]
+            .concat()
+            .into_iter()
+            .map(f64::to_bits)
+            .collect::<Vec<_>>()
+    };
+    for k in 0..40 {
+        let t = 0.2 * k as f64;
+        for probe in [t, t + 0.1, t] {
+            assert_eq!(
+                bits(tb.segment(probe), probe),
+                bits(tb.lookup(probe), probe),
+                "t {probe}"
+            );
+        }
+        tb.advance(t + 0.1, 8.0, 2_000.0, &mut rng);
+        for probe in [t, t, t + 0.1] {
+            assert_eq!(
+                bits(tb.segment(probe), probe),
+                bits(tb.lookup(probe), probe),
+                "t {probe}"
+            );
+        }
+        tb.advance(t + 0.2, 8.0, 2_000.0, &mut rng);
+    }
 }
 
 #[test]

@@ -1,5 +1,7 @@
 //! Layer 2: Dryden-like turbulence, an AR(1) process per NED axis on its own fixed clock.
 
+use std::cell::Cell;
+
 use rand::Rng;
 
 use super::{Ramp, normal};
@@ -144,6 +146,22 @@ pub(super) struct TurbulenceState {
     inv_interval: f64,
     /// `config.sigma_m_s` in precomputed form.
     pub(super) sigma: Ramp,
+    /// The latest lookup of [`TurbulenceState::segment`].
+    memo: SegmentMemo,
+}
+
+/// The latest segment lookup with its key (the time's bits and the newest sample index):
+/// a run step looks up each of its two times several times between draws (the step's start,
+/// its tick, its first stages; the midpoint tick and the later stages), and the same key
+/// always finds the same piece. Not part of the state's value: clones start from it,
+/// comparisons ignore it.
+#[derive(Debug, Clone, Default)]
+struct SegmentMemo(Cell<Option<(u64, u64, TurbulenceSegment)>>);
+
+impl PartialEq for SegmentMemo {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 impl TurbulenceState {
@@ -155,6 +173,7 @@ impl TurbulenceState {
             ring: [[0.0; 3]; TURBULENCE_HISTORY],
             inv_interval: 1.0 / config.sample_interval_s,
             sigma: config.sigma_ramp(),
+            memo: SegmentMemo::default(),
         }
     }
 
@@ -237,6 +256,20 @@ impl TurbulenceState {
     /// newest or older than the retained history.
     #[inline]
     pub(super) fn segment(&self, t_s: f64) -> TurbulenceSegment {
+        let key = (t_s.to_bits(), self.newest);
+        if let Some((t_bits, newest, piece)) = self.memo.0.get()
+            && (t_bits, newest) == key
+        {
+            return piece;
+        }
+        let piece = self.lookup(t_s);
+        self.memo.0.set(Some((key.0, key.1, piece)));
+        piece
+    }
+
+    /// The lookup behind [`TurbulenceState::segment`].
+    #[inline]
+    pub(super) fn lookup(&self, t_s: f64) -> TurbulenceSegment {
         let inv_dt = self.inv_interval;
         let held = |origin_s: f64, x0: [f64; 3], lo: f64, hi: f64| TurbulenceSegment {
             origin_s,
