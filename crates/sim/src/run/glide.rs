@@ -39,7 +39,7 @@ pub(super) fn fly_point_mass<O: Observer + ?Sized>(
         Some(nominal) => nominal.rescaled(&d.model, &d.trim, volume),
         None => PointMassVehicle::from_straight_trim(&d.model, &d.trim, volume),
     };
-    let state = PointMassVehicleState {
+    let state = Located::new(PointMassVehicleState {
         glide: PointMassState::from_ned(
             &d.position_ned_m,
             d.airspeed_m_s,
@@ -48,7 +48,7 @@ pub(super) fn fly_point_mass<O: Observer + ?Sized>(
         ),
         bank_rad: 0.0,
         deflection: Controls::NEUTRAL,
-    };
+    });
     let period = d.ticker.gnc.period_s();
     let plan = StepPlan::new(period, scenario.integration.step_s);
     let steps = if plan.across_tick {
@@ -61,6 +61,26 @@ pub(super) fn fly_point_mass<O: Observer + ?Sized>(
     Ok(fly_plant(d, &plant, state, steps, max_time))
 }
 
+/// A point-mass state with its target-NED position (m) and air-relative velocity (m/s),
+/// evaluated once: a step's end state is the next step's start, its tick's truth and the
+/// end of its ground-crossing test.
+#[derive(Debug, Clone, Copy)]
+struct Located {
+    vehicle: PointMassVehicleState,
+    position_ned_m: Vector3<f64>,
+    air_velocity_ned_m_s: Vector3<f64>,
+}
+
+impl Located {
+    fn new(vehicle: PointMassVehicleState) -> Self {
+        Self {
+            position_ned_m: vehicle.glide.position_ned(),
+            air_velocity_ned_m_s: vehicle.glide.air_velocity_ned(),
+            vehicle,
+        }
+    }
+}
+
 /// The point-mass vehicle in the scenario it flies.
 struct PointMassPlant<'s> {
     vehicle: PointMassVehicle,
@@ -68,7 +88,7 @@ struct PointMassPlant<'s> {
 }
 
 impl Plant for PointMassPlant<'_> {
-    type State = PointMassVehicleState;
+    type State = Located;
     type StepEnv = EnvSample;
 
     fn step_env<O: Observer + ?Sized>(
@@ -82,20 +102,17 @@ impl Plant for PointMassPlant<'_> {
         // airspeed now, as in the 6-DOF run (`flight::extend_and_expand`); the point mass
         // knows its airspeed, so one sample of the environment serves the sensors and the
         // step.
+        let glide = &state.vehicle.glide;
         d.perturbation.advance(
             t + h,
-            state.glide.airspeed_m_s,
-            state.glide.altitude_m(),
+            glide.airspeed_m_s,
+            glide.altitude_m(),
             &mut d.turbulence_rng,
         );
         self.scenario
             .environment
             .sampler(Some(&d.perturbation))
-            .sample(
-                t,
-                &state.glide.position_ned(),
-                &state.glide.air_velocity_ned(),
-            )
+            .sample(t, &state.position_ned_m, &state.air_velocity_ned_m_s)
     }
 
     fn tick<O: Observer + ?Sized>(
@@ -105,8 +122,9 @@ impl Plant for PointMassPlant<'_> {
         here: &EnvSample,
         t: f64,
     ) -> gnc::GncOutput {
-        let p = state.glide.position_ned();
-        let v = state.glide.air_velocity_ned() + here.wind_ned_m_s;
+        let p = state.position_ned_m;
+        let v = state.air_velocity_ned_m_s + here.wind_ned_m_s;
+        let state = &state.vehicle;
         d.ticker.tick_with(t, p, v, here, || {
             let six = self.vehicle.six_dof_state(state, &here.wind_ned_m_s);
             let aero = aero_output(&self.vehicle, state, &six, here);
@@ -127,17 +145,21 @@ impl Plant for PointMassPlant<'_> {
         // point a couple of metres, over which density, wind and gravity change by parts in
         // 1e4 of what the point mass is sensitive to, and sampling it is most of a stage's
         // cost.
-        self.vehicle.step(state, command, t, h, |_, _, _| *here)
+        Located::new(
+            self.vehicle
+                .step(&state.vehicle, command, t, h, |_, _, _| *here),
+        )
     }
 
     fn step_end<O: Observer + ?Sized>(
         &self,
         d: &mut Deployment<'_, O>,
-        (state, next): (&Self::State, &Self::State),
+        (state, located): (&Self::State, &Self::State),
         t: f64,
         h: f64,
         unreachable: bool,
     ) -> Option<RunResult> {
+        let next = &located.vehicle;
         let g = &next.glide;
         let finite = [
             g.airspeed_m_s,
@@ -150,7 +172,7 @@ impl Plant for PointMassPlant<'_> {
         ]
         .iter()
         .all(|x| x.is_finite());
-        let (p, air) = (state.glide.position_ned(), state.glide.air_velocity_ned());
+        let (p, air) = (state.position_ned_m, state.air_velocity_ned_m_s);
         if !finite || g.airspeed_m_s > 1.0e3 || g.airspeed_m_s <= 0.0 {
             let unphysical = finite.then_some("airspeed outside 0 to 1 km/s");
             return Some(d.ticker.diverged(t, h, unphysical, p, air));
@@ -159,9 +181,9 @@ impl Plant for PointMassPlant<'_> {
         let mut c = GroundCrossing::of_step(
             t,
             h,
-            (state.glide.altitude_m(), g.altitude_m()),
-            (&p, &g.position_ned()),
-            (&air, &g.air_velocity_ned()),
+            (state.vehicle.glide.altitude_m(), g.altitude_m()),
+            (&p, &located.position_ned_m),
+            (&air, &located.air_velocity_ned_m_s),
         )?;
         let td_env = self
             .scenario
@@ -190,8 +212,7 @@ impl Plant for PointMassPlant<'_> {
         state: &Self::State,
         t: f64,
     ) -> (Vector3<f64>, Vector3<f64>) {
-        let p = state.glide.position_ned();
-        let air = state.glide.air_velocity_ned();
+        let (p, air) = (state.position_ned_m, state.air_velocity_ned_m_s);
         let wind = self
             .scenario
             .environment
