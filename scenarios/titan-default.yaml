@@ -173,6 +173,10 @@ gnc:
   # deployment altitude) or `{model: coefficients, cl, cd}`. Calibrated in flight either way.
   planning_vehicle:
     model: nominal_trim
+  # The planner's quasi-steady descent steps, s: above the terminal approach and in it.
+  planner:
+    step_s: 4.0
+    terminal_step_s: 1.0
 
 # What `titan-sim mc` scatters from run to run (each quantity from its own random stream).
 # Distributions: {model: fixed, value}, {model: uniform, min, max},

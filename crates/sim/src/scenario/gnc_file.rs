@@ -32,6 +32,29 @@ pub struct GncFile {
     pub planning_vehicle: PlanningVehicleFile,
     /// The course law of the guided phases.
     pub guidance: GuidanceLawFile,
+    /// The motion planner's integration steps.
+    pub planner: PlannerFile,
+}
+
+/// `gnc.planner:` the steps of the planner's quasi-steady descent simulation (docs/physics.md
+/// section 10): what a plan costs, and how finely it resolves the path.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlannerFile {
+    /// Step above the terminal approach, s (4), in [0.01, 10].
+    pub step_s: Positive,
+    /// Step in the terminal approach, s (1), in [0.01, 10]; the smaller of the two is used.
+    pub terminal_step_s: Positive,
+}
+
+impl Default for PlannerFile {
+    fn default() -> Self {
+        let paper = gnc::guidance::GuidanceConfig::default();
+        Self {
+            step_s: pos(paper.plan_step_s),
+            terminal_step_s: pos(paper.terminal_plan_step_s),
+        }
+    }
 }
 
 /// `gnc.guidance:`, chosen by `law:` (docs/physics.md section 23).
@@ -107,6 +130,7 @@ impl Default for GncFile {
             density_model: DensityModelFile::default(),
             planning_vehicle: PlanningVehicleFile::NominalTrim,
             guidance: GuidanceLawFile::Planner,
+            planner: PlannerFile::default(),
         }
     }
 }

@@ -90,6 +90,19 @@ impl Onboard {
                 }
             }
         };
+        for (field, value) in [
+            ("gnc.planner.step_s", file.planner.step_s.get()),
+            (
+                "gnc.planner.terminal_step_s",
+                file.planner.terminal_step_s.get(),
+            ),
+        ] {
+            if !(0.01..=10.0).contains(&value) {
+                return Err(invalid(field, format!("{value} s is outside [0.01, 10] s")));
+            }
+        }
+        config.guidance.plan_step_s = file.planner.step_s.get();
+        config.guidance.terminal_plan_step_s = file.planner.terminal_step_s.get();
         config.density.model = gnc::DensityModel::Exponential(titan_env::Exponential {
             rho0_kg_m3: file.density_model.rho0_kg_m3.get(),
             scale_height_m: file.density_model.scale_height_m.get(),

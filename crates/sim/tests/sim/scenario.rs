@@ -132,6 +132,29 @@ fn parse_error_names_field_line_and_column() {
 }
 
 #[test]
+fn planner_steps_are_read_and_out_of_range_ones_refused_by_name() {
+    let s = Scenario::from_yaml_str(
+        "gnc:\n  planner: {step_s: 8, terminal_step_s: 2}\n",
+        "x",
+        None,
+    )
+    .unwrap();
+    let guidance = &s.gnc().guidance;
+    assert_eq!(
+        (guidance.plan_step_s, guidance.terminal_plan_step_s),
+        (8.0, 2.0)
+    );
+    for (yaml, field) in [
+        ("step_s: 30", "gnc.planner.step_s"),
+        ("terminal_step_s: 0.001", "gnc.planner.terminal_step_s"),
+    ] {
+        let text = format!("gnc:\n  planner: {{{yaml}}}\n");
+        let err = Scenario::from_yaml_str(&text, "x", None).unwrap_err();
+        assert!(err.to_string().contains(field), "{err}");
+    }
+}
+
+#[test]
 fn too_coarse_step_is_rejected() {
     let err = Scenario::from_yaml_str("integration:\n  step_s: 5\n", "x", None).unwrap_err();
     assert!(err.to_string().contains("integration.step_s"), "{err}");
