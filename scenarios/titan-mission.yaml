@@ -50,6 +50,7 @@ mission:
     enabled: true
     mass_per_drag_area_kg_m2: 41.6
     parafoil_deploy_altitude_m: 40000.0
+    step_s: 0.2                   # RK4 step of the drogue descent
   # The Huygens-like baseline: the same entry under Huygens' stabilizer all the way down.
   baseline_mass_per_drag_area_kg_m2: 41.6
   max_flight_time_s: 30000.0

@@ -145,19 +145,19 @@ pub fn fly_down(
 }
 
 /// Flies a parachute (`params`) from `start` at time `t0_s` (s) down to `until_alt_m` (m)
-/// through `air`, in steps of [`PARACHUTE_STEP_S`], the turbulence drawn over each step
-/// from the airspeed at its start. Returns the state and time at `until_alt_m`; `None` if it
-/// did not get there by the time `end_time_s` (s).
+/// through `air`, in RK4 steps of `step_s` (s), the turbulence drawn over each step from the
+/// airspeed at its start. Returns the state and time at `until_alt_m`; `None` if it did not
+/// get there by the time `end_time_s` (s).
 pub fn descend<R: rand::Rng + ?Sized>(
     air: &mut Air<'_, R>,
     params: &DrogueParams,
-    start: DrogueState,
-    t0_s: f64,
+    (start, t0_s): (DrogueState, f64),
     until_alt_m: f64,
     end_time_s: f64,
+    step_s: f64,
 ) -> Option<(DrogueState, f64)> {
     let env = air.env;
-    let h = PARACHUTE_STEP_S;
+    let h = step_s;
     let step = |t: f64, s: &DrogueState, alt: f64| {
         let wind = env
             .sampler(Some(air.perturbation))
@@ -191,7 +191,14 @@ pub fn parachute_landing<R: rand::Rng + ?Sized>(
         perturbation,
         turbulence_rng,
     };
-    let (end, t) = descend(&mut air, params, start, 0.0, 0.0, max_time_s)?;
+    let (end, t) = descend(
+        &mut air,
+        params,
+        (start, 0.0),
+        0.0,
+        max_time_s,
+        PARACHUTE_STEP_S,
+    )?;
     let p = end.position_ned_m;
     Some(ParachuteLanding {
         north_m: p.x,

@@ -195,10 +195,10 @@ pub(super) fn deploy<'o, O: Observer + ?Sized>(
             match descend(
                 &mut air,
                 &params,
-                start,
-                0.0,
+                (start, 0.0),
                 stage.parafoil_deploy_altitude_m,
                 mission.max_flight_time_s,
+                stage.step_s,
             ) {
                 Some((s, t)) => (s.position_ned_m, Some(s.velocity_ned_m_s), t),
                 None => {

@@ -428,6 +428,9 @@ pub struct DrogueFile {
     pub mass_per_drag_area_kg_m2: Positive,
     /// Altitude at which the parafoil opens, m (40 000: the paper's).
     pub parafoil_deploy_altitude_m: Altitude,
+    /// RK4 step of the drogue descent, s (0.2, [`crate::run::descent::PARACHUTE_STEP_S`]), in
+    /// [0.01, 2]: the drogue's speed relaxes to terminal in v_t / g, 5-40 s above 10 km.
+    pub step_s: Positive,
 }
 
 impl Default for DrogueFile {
@@ -436,6 +439,7 @@ impl Default for DrogueFile {
             enabled: false,
             mass_per_drag_area_kg_m2: pos(41.6),
             parafoil_deploy_altitude_m: alt(40_000.0),
+            step_s: pos(crate::run::descent::PARACHUTE_STEP_S),
         }
     }
 }

@@ -130,6 +130,8 @@ pub struct DrogueStage {
     pub mass_per_drag_area_kg_m2: f64,
     /// Altitude at which the parafoil opens, m.
     pub parafoil_deploy_altitude_m: f64,
+    /// RK4 step of the descent, s.
+    pub step_s: f64,
 }
 
 /// Numerical integration settings.
@@ -417,8 +419,16 @@ pub fn resolve(mut file: ScenarioFile, base_dir: Option<&Path>) -> Result<Scenar
         drogue: m.drogue.enabled.then(|| DrogueStage {
             mass_per_drag_area_kg_m2: m.drogue.mass_per_drag_area_kg_m2.get(),
             parafoil_deploy_altitude_m: m.drogue.parafoil_deploy_altitude_m.get(),
+            step_s: m.drogue.step_s.get(),
         }),
     };
+    let drogue_step_s = m.drogue.step_s.get();
+    if !(0.01..=2.0).contains(&drogue_step_s) {
+        return Err(invalid(
+            "mission.drogue.step_s",
+            format!("{drogue_step_s} s is outside [0.01, 2] s"),
+        ));
+    }
     if let Some(d) = &mission.drogue
         && d.parafoil_deploy_altitude_m >= mission.initial_altitude_m
     {

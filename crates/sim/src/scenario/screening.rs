@@ -6,7 +6,8 @@
 //! The GNC's per-sample filters keep their time behaviour at the lower rate
 //! ([`gnc::rate`]); the point mass then takes one RK4 step per tick, the turbulence clock
 //! runs at the tick rate, since the point mass holds the environment over its step anyway,
-//! and the planner simulates the descent with steps twice the design's.
+//! the drogue descent before deployment steps at the tick period too, and the planner
+//! simulates the descent with steps twice the design's.
 
 use serde_json::Value;
 
@@ -21,7 +22,7 @@ pub const SCREENING_GNC_RATE_HZ: f64 = 1.0;
 pub const SCREENING_PLANNER_STEPS_S: (f64, f64) = (8.0, 2.0);
 
 /// The settings the screening form changes, as (dotted path, value).
-pub fn screening_settings() -> [(&'static str, Value); 6] {
+pub fn screening_settings() -> [(&'static str, Value); 7] {
     let period = Value::from(1.0 / SCREENING_GNC_RATE_HZ);
     let (plan, terminal) = SCREENING_PLANNER_STEPS_S;
     [
@@ -30,6 +31,7 @@ pub fn screening_settings() -> [(&'static str, Value); 6] {
         ("gnc.planner.step_s", Value::from(plan)),
         ("gnc.planner.terminal_step_s", Value::from(terminal)),
         ("integration.step_s", period.clone()),
+        ("mission.drogue.step_s", period.clone()),
         (
             "environment.wind.perturbations.turbulence.sample_interval_s",
             period,

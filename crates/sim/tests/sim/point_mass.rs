@@ -54,11 +54,11 @@ fn point_mass_lands_like_the_rigid_body_on_the_default_campaign() {
     }
 }
 
-/// The screening form flies the point mass at a 1 Hz GNC with one step per tick, the
-/// turbulence on the tick's clock and the planner at twice the design's steps, and changes
-/// nothing else of the scenario.
+/// The screening form flies the point mass at a 1 Hz GNC with one step per tick, the drogue
+/// and the turbulence on the tick's clock and the planner at twice the design's steps, and
+/// changes nothing else of the scenario.
 #[test]
-fn the_screening_form_changes_only_its_six_settings() {
+fn the_screening_form_changes_only_its_seven_settings() {
     let nominal = scenario("");
     let s = screening(&nominal).unwrap();
     assert_eq!(path::get(&s, "vehicle.model").unwrap(), "point_mass");
@@ -66,6 +66,7 @@ fn the_screening_form_changes_only_its_six_settings() {
     assert_eq!(path::get(&s, "gnc.planner.step_s").unwrap(), 8.0);
     assert_eq!(path::get(&s, "gnc.planner.terminal_step_s").unwrap(), 2.0);
     assert_eq!(path::get(&s, "integration.step_s").unwrap(), 1.0);
+    assert_eq!(path::get(&s, "mission.drogue.step_s").unwrap(), 1.0);
     let clock = "environment.wind.perturbations.turbulence.sample_interval_s";
     assert_eq!(path::get(&s, clock).unwrap(), 1.0);
     // Restored in reverse order: a 1 s step is refused at the nominal 10 Hz.

@@ -69,3 +69,33 @@ fn embedded_full_descent_scenario_starts_at_140_km_with_a_drogue() {
     assert_eq!(d.parafoil_deploy_altitude_m, 40_000.0);
     assert!(Scenario::embedded("no-such").is_none());
 }
+
+/// The drogue's step (`mission.drogue.step_s`) is a numerical setting, not physics: from the
+/// mission's 145 km entry, 1 s steps (the screening form's) open the parafoil within 10 m of
+/// where 0.2 s steps do, after tens of kilometres of drift. RK4's error in the speed's
+/// relaxation to terminal (v_t / g, 5-40 s above 40 km) is O((h / tau)^4) per step.
+#[test]
+fn a_coarser_drogue_step_moves_the_deployment_by_metres() {
+    use titan_sim::scenario::path;
+    let fine = Scenario::embedded("titan-mission").unwrap().unwrap();
+    let coarse = path::set(&fine, "mission.drogue.step_s", 1.0.into()).unwrap();
+    for run in 0..3 {
+        let (a, b) = (
+            fly(&fine, 9001, run, &mut ()).unwrap(),
+            fly(&coarse, 9001, run, &mut ()).unwrap(),
+        );
+        let shift = (a.deploy_north_m - b.deploy_north_m).hypot(a.deploy_east_m - b.deploy_east_m);
+        let drift = (a.deploy_north_m - fine.mission.initial_position_ned_m.x)
+            .hypot(a.deploy_east_m - fine.mission.initial_position_ned_m.y);
+        assert!(shift < 10.0, "run {run}: {shift} m");
+        assert!(drift > 10_000.0, "run {run}: drift {drift} m");
+        // At 40 km to the linear interpolation of the crossing within a step (~1e-5 m).
+        assert!(
+            (b.deploy_altitude_m - 40_000.0).abs() < 1e-3,
+            "{}",
+            b.deploy_altitude_m
+        );
+    }
+    let err = path::set(&fine, "mission.drogue.step_s", 5.0.into()).unwrap_err();
+    assert!(err.to_string().contains("mission.drogue.step_s"), "{err}");
+}
