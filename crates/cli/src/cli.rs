@@ -242,8 +242,9 @@ pub struct SweepArgs {
     #[arg(long)]
     pub baseline: bool,
     /// Screen the grid cheaply: fly every point with the point mass and a 1 Hz GNC
-    /// (`vehicle.model: point_mass`, `gnc.rate_hz: 1`, 1 s steps and turbulence clock), then
-    /// confirm the chosen point with the 6-DOF.
+    /// (`vehicle.model: point_mass`, `gnc.rate_hz: 1`, 1 s steps for it and the drogue, the
+    /// turbulence clock at 1 s, the planner at twice its steps), then confirm the chosen point
+    /// with the 6-DOF.
     #[arg(long)]
     pub screen: bool,
     /// Worker threads (default: one per core).
