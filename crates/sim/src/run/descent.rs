@@ -12,7 +12,8 @@ use titan_env::{EnvSampler, Environment, WindPerturbation, frame};
 use super::rng::{Purpose, stream};
 use crate::Scenario;
 
-/// Integration step of the parachute point mass, s. Its velocity relaxes to terminal in
+/// Integration step of the parachute point mass, s: the baseline's, the Huygens replay's and
+/// the drogue stage's default (`mission.drogue.step_s`). Its velocity relaxes to terminal in
 /// v_t / g ~ 3-40 s, so 0.2 s resolves it with RK4 (checked in the tests: halving it moves the
 /// landing point by well under a metre).
 pub const PARACHUTE_STEP_S: f64 = 0.2;
