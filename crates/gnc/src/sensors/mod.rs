@@ -97,8 +97,13 @@ impl TruthSample {
 /// `chi` (rad): `V (cos g cos chi, cos g sin chi, -sin g)`.
 #[inline]
 pub fn air_velocity(v: f64, gamma: f64, chi: f64) -> Vector3<f64> {
-    let (sg, cg) = titan_env::fastmath::sin_cos(gamma);
-    let (sc, cc) = titan_env::fastmath::sin_cos(chi);
+    let fm = titan_env::fastmath::sin_cos;
+    velocity_of(v, fm(gamma), fm(chi))
+}
+
+/// `V (cos g cos chi, cos g sin chi, -sin g)` from the (sin, cos) pairs of gamma and chi.
+#[inline]
+fn velocity_of(v: f64, (sg, cg): (f64, f64), (sc, cc): (f64, f64)) -> Vector3<f64> {
     Vector3::new(v * cg * cc, v * cg * sc, -v * sg)
 }
 
@@ -162,12 +167,11 @@ impl Measurements {
     /// behind it: one evaluation serves every estimator of a tick.
     #[inline]
     pub fn air_kinematics(&self) -> AirKinematics {
-        let (sg, cg) = titan_env::fastmath::sin_cos(self.flight_path_angle_rad);
-        let (sc, cc) = titan_env::fastmath::sin_cos(self.heading_rad);
-        let v = self.airspeed_m_s;
+        let fm = titan_env::fastmath::sin_cos;
+        let gamma = fm(self.flight_path_angle_rad);
         AirKinematics {
-            velocity_ned_m_s: Vector3::new(v * cg * cc, v * cg * sc, -v * sg),
-            sin_cos_gamma: (sg, cg),
+            velocity_ned_m_s: velocity_of(self.airspeed_m_s, gamma, fm(self.heading_rad)),
+            sin_cos_gamma: gamma,
         }
     }
 }
