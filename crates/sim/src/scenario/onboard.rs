@@ -20,10 +20,22 @@ pub struct Onboard {
     config: gnc::GncConfig,
 }
 
+/// Configuration fields that the `gnc:` section spells differently, as (config, file).
+const FILE_NAMES: [(&str, &str); 2] = [
+    ("guidance.plan_step_s", "planner.step_s"),
+    ("guidance.terminal_plan_step_s", "planner.terminal_step_s"),
+];
+
 /// Maps a GNC validation error to the scenario field it names.
 pub(super) fn gnc_error(e: &gnc::GncError) -> ScenarioError {
     match e {
-        gnc::GncError::InvalidConfig { field, .. } => invalid(&format!("gnc.{field}"), e),
+        gnc::GncError::InvalidConfig { field, .. } => {
+            let file = FILE_NAMES
+                .iter()
+                .find(|(config, _)| config == field)
+                .map_or(*field, |(_, file)| file);
+            invalid(&format!("gnc.{file}"), e)
+        }
         _ => invalid("gnc", e),
     }
 }
@@ -90,17 +102,7 @@ impl Onboard {
                 }
             }
         };
-        for (field, value) in [
-            ("gnc.planner.step_s", file.planner.step_s.get()),
-            (
-                "gnc.planner.terminal_step_s",
-                file.planner.terminal_step_s.get(),
-            ),
-        ] {
-            if !(0.01..=10.0).contains(&value) {
-                return Err(invalid(field, format!("{value} s is outside [0.01, 10] s")));
-            }
-        }
+        // Their range is checked with the rest of the configuration, below.
         config.guidance.plan_step_s = file.planner.step_s.get();
         config.guidance.terminal_plan_step_s = file.planner.terminal_step_s.get();
         config.density.model = gnc::DensityModel::Exponential(titan_env::Exponential {
