@@ -1,8 +1,10 @@
 //! The per-tick path allocates nothing once the plan exists (only replanning may, while its
 //! waypoint buffer grows). Counted with a global allocator wrapper, so this test is a binary of
-//! its own: other tests running beside it would allocate into the count.
+//! its own, and only on the test's own thread: the harness's main thread may allocate while
+//! it waits.
 
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use gnc::{Gnc, GncConfig, SensorConfig, SensorRngs, Sensors, TruthSample};
@@ -13,9 +15,17 @@ use rand_chacha::ChaCha8Rng;
 struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    /// Whether this thread's allocations are counted (const-initialised: reading it allocates
+    /// nothing).
+    static COUNTED: Cell<bool> = const { Cell::new(false) };
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        if COUNTED.with(Cell::get) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -49,11 +59,13 @@ fn ticks_between_replans_do_not_allocate() {
     // First tick plans (allocates the waypoint buffer).
     gnc.tick(&sensors.measure(&truth(0.0), &mut r));
     assert!(!gnc.waypoints().is_empty());
+    COUNTED.with(|c| c.set(true));
     let before = ALLOCATIONS.load(Ordering::Relaxed);
     for k in 1..2000 {
         gnc.tick(&sensors.measure(&truth(k as f64 * 0.1), &mut r));
     }
     let after = ALLOCATIONS.load(Ordering::Relaxed);
+    COUNTED.with(|c| c.set(false));
     assert_eq!(
         after - before,
         0,
