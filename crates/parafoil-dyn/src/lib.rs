@@ -89,7 +89,7 @@ pub use multibody::modes::{
 };
 pub use multibody::{ExternalLoads, JointKind, JointParams, Multibody, MultibodyState};
 pub use params::{ActuatorParams, AeroCoefficients, CanopyParams, PayloadParams, VehicleParams};
-pub use rk4::{Integrable, Rk4Midpoint, rk4_step, rk4_step_from};
+pub use rk4::{Integrable, RightHandSide, Rk4Midpoint, rk4_step, rk4_step_from};
 pub use sixdof::{AcrossTick, DEFAULT_STEP_S, SixDof, SixDofDerivative};
 pub use state::SixDofState;
 pub use stepper::{HalfStep, VehicleBatch};

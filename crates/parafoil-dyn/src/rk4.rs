@@ -32,6 +32,24 @@ pub trait Integrable: Copy {
     }
 }
 
+/// What an RK4 step evaluates at each stage: the derivative at `stage` of the stage state `y`.
+///
+/// Every closure `FnMut(Stage, &S) -> S::Derivative` is one. A large right-hand side (the
+/// 6-DOF in lanes) implements it on a struct with an `#[inline(always)]` method instead, so
+/// that it is compiled into each caller, and with each caller's target features, rather than
+/// once as a shared closure compiled for the baseline instruction set.
+pub trait RightHandSide<S: Integrable> {
+    /// The derivative at `stage` of state `y` (the state's units per second).
+    fn eval(&mut self, stage: Stage, y: &S) -> S::Derivative;
+}
+
+impl<S: Integrable, F: FnMut(Stage, &S) -> S::Derivative> RightHandSide<S> for F {
+    #[inline(always)]
+    fn eval(&mut self, stage: Stage, y: &S) -> S::Derivative {
+        self(stage, y)
+    }
+}
+
 /// One RK4 stage: which of the four (1-4) and its offset from the step's start, s (0, h/2,
 /// h/2, h).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -59,12 +77,12 @@ impl<S: Integrable> Rk4Midpoint<S> {
     /// The first half of a step of `dt_s` (s) from `start`: stages 1 and 2,
     /// `f(stage 1, start)` and `f(stage 2, start + dt_s/2 k1)`.
     #[inline(always)]
-    pub fn begin(start: &S, dt_s: f64, mut f: impl FnMut(Stage, &S) -> S::Derivative) -> Self {
+    pub fn begin(start: &S, dt_s: f64, f: &mut impl RightHandSide<S>) -> Self {
         let half = 0.5 * dt_s;
         let mut k1: Option<S::Derivative> = None;
         let mut y = *start;
         for (index, offset_s) in [(1_u8, 0.0), (2, half)] {
-            let k = f(Stage { index, offset_s }, &y);
+            let k = f.eval(Stage { index, offset_s }, &y);
             let Some(k1) = k1 else {
                 y = start.advance(&k, S::Real::splat(half));
                 k1 = Some(k);
@@ -101,7 +119,7 @@ impl<S: Integrable> Rk4Midpoint<S> {
     /// Completes the step: stages 3 and 4, `f(stage 3, y0 + dt/2 k2)` and
     /// `f(stage 4, y0 + dt k3)`, then the RK4 combination, renormalised.
     #[inline(always)]
-    pub fn finish(&self, mut f: impl FnMut(Stage, &S) -> S::Derivative) -> S {
+    pub fn finish(&self, f: &mut impl RightHandSide<S>) -> S {
         let dt = self.dt_s;
         let half = 0.5 * dt;
         let splat = S::Real::splat;
@@ -113,7 +131,7 @@ impl<S: Integrable> Rk4Midpoint<S> {
             .advance(&self.k2, splat(dt / 3.0));
         let mut y = self.start.advance(&self.k2, splat(half));
         for (index, offset_s, weight) in [(3_u8, half, dt / 3.0), (4, dt, dt / 6.0)] {
-            let k = f(Stage { index, offset_s }, &y);
+            let k = f.eval(Stage { index, offset_s }, &y);
             sum = sum.advance(&k, splat(weight));
             if index == 3 {
                 y = self.start.advance(&k, splat(dt));
@@ -136,7 +154,7 @@ where
         1 => f(t_s, s),
         _ => f(t_s + stage.offset_s, s),
     };
-    Rk4Midpoint::begin(state, dt_s, &mut at).finish(at)
+    Rk4Midpoint::begin(state, dt_s, &mut at).finish(&mut at)
 }
 
 /// [`rk4_step`] with the first stage's derivative `k1` = f(t_s, state) already evaluated by
@@ -151,7 +169,7 @@ where
         1 => *k1,
         _ => f(t_s + stage.offset_s, s),
     };
-    Rk4Midpoint::begin(state, dt_s, &mut at).finish(at)
+    Rk4Midpoint::begin(state, dt_s, &mut at).finish(&mut at)
 }
 
 impl Integrable for f64 {

@@ -24,7 +24,7 @@ use crate::equations::{StageEnv, StageRates, StageState, derivative, rotation_bo
 use crate::mass_matrix::{MassAtDensity, MassModel, valid_density};
 use crate::params::ActuatorParams;
 use crate::real::{M3, Real, V3, per_lane};
-use crate::rk4::{Integrable, Rk4Midpoint, Stage};
+use crate::rk4::{Integrable, RightHandSide, Rk4Midpoint, Stage};
 use crate::state::SixDofState;
 use crate::vehicle_constants::VehicleConstants;
 
@@ -268,23 +268,21 @@ impl<T: Real, const N: usize> VehicleBatch<T, N> {
             self.actuators[i].advance_with_decay(&d_start[i], &commands[i], dt_s, decay)
         });
         let inv_dt = if dt_s != 0.0 { 1.0 / dt_s } else { 0.0 };
-        // Each lane's deflection at `stage`: linear between the step's ends.
-        let deflection_at = |stage: Stage| -> [Controls; N] {
-            if stage.index == 1 {
-                return d_start;
-            }
-            per_lane(Controls::NEUTRAL, |i| {
-                let t = t_s[i] + stage.offset_s;
-                d_start[i].lerp(&d_end[i], (t - t_s[i]) * inv_dt)
-            })
-        };
         let kin = Kinematics::pack(&states);
         let at_start = StageEnv::pack(|i| StageEnv::from(first[i]));
-        let mut stage = |stage: Stage, k: &Kinematics<T>| {
-            let deflection = deflection_at(stage);
-            self.stage(stage, k, &t_s, &deflection, &env, Some(&at_start), &mass)
+        let mut stages = Stages {
+            batch: self,
+            t_s: &t_s,
+            deflection: Deflection::Ramp {
+                start: &d_start,
+                end: &d_end,
+                inv_dt,
+            },
+            env: &env,
+            at_start: Some(&at_start),
+            mass: &mass,
         };
-        let next = Rk4Midpoint::begin(&kin, dt_s, &mut stage).finish(stage);
+        let next = Rk4Midpoint::begin(&kin, dt_s, &mut stages).finish(&mut stages);
         Some(per_lane(SixDofState::nan(), |i| next.lane(i, d_end[i])))
     }
 
@@ -314,18 +312,19 @@ impl<T: Real, const N: usize> VehicleBatch<T, N> {
         let d_start: [Controls; N] = per_lane(Controls::NEUTRAL, |i| states[i].deflection);
         let kin = Kinematics::pack(&states);
         let at_start = StageEnv::pack(|i| StageEnv::from(first[i]));
-        let rk4 = Rk4Midpoint::begin(&kin, dt_s, |stage, k| {
-            let deflection = if stage.index == 1 { &d_start } else { &d_mid };
-            self.stage(
-                stage,
-                k,
-                &t_s,
-                deflection,
-                &first_half,
-                Some(&at_start),
-                &mass,
-            )
-        });
+        let mut stages = Stages {
+            batch: self,
+            t_s: &t_s,
+            deflection: Deflection::Switch {
+                before: &d_start,
+                from: &d_mid,
+                stage: 2,
+            },
+            env: &first_half,
+            at_start: Some(&at_start),
+            mass: &mass,
+        };
+        let rk4 = Rk4Midpoint::begin(&kin, dt_s, &mut stages);
         Some(HalfStep {
             rk4,
             mass,
@@ -333,6 +332,75 @@ impl<T: Real, const N: usize> VehicleBatch<T, N> {
             t_s,
             decay,
         })
+    }
+}
+
+/// Each lane's actuator deflection at the stages of one RK4 step (or half step).
+#[derive(Clone, Copy)]
+enum Deflection<'a, const N: usize> {
+    /// `before` up to the stage before `stage`, `from` from stage `stage` on.
+    Switch {
+        before: &'a [Controls; N],
+        from: &'a [Controls; N],
+        stage: u8,
+    },
+    /// Linear from `start` at the step's start to `end` at its end, `inv_dt` the inverse of
+    /// the step (1/s, 0 for an empty step).
+    Ramp {
+        start: &'a [Controls; N],
+        end: &'a [Controls; N],
+        inv_dt: f64,
+    },
+}
+
+/// The batch's right-hand side over the stages of one step: [`VehicleBatch::stage`] with its
+/// arguments. Its `eval` is always inlined, so that the campaign driver's one
+/// target-feature entry compiles the whole 6-DOF right-hand side with its instruction set.
+struct Stages<'a, T, const N: usize, E: ?Sized> {
+    batch: &'a VehicleBatch<T, N>,
+    t_s: &'a [f64; N],
+    deflection: Deflection<'a, N>,
+    env: &'a [&'a E; N],
+    at_start: Option<&'a StageEnv<T>>,
+    mass: &'a MassAtDensity<T>,
+}
+
+impl<T: Real, const N: usize, E: EnvSampler + ?Sized> RightHandSide<Kinematics<T>>
+    for Stages<'_, T, N, E>
+{
+    #[inline(always)]
+    fn eval(&mut self, stage: Stage, k: &Kinematics<T>) -> StageRates<T> {
+        let ramp;
+        let deflection = match self.deflection {
+            Deflection::Switch {
+                before,
+                from,
+                stage: switch,
+            } => {
+                if stage.index < switch {
+                    before
+                } else {
+                    from
+                }
+            }
+            Deflection::Ramp { start, .. } if stage.index == 1 => start,
+            Deflection::Ramp { start, end, inv_dt } => {
+                ramp = per_lane(Controls::NEUTRAL, |i| {
+                    let t = self.t_s[i] + stage.offset_s;
+                    start[i].lerp(&end[i], (t - self.t_s[i]) * inv_dt)
+                });
+                &ramp
+            }
+        };
+        self.batch.stage(
+            stage,
+            k,
+            self.t_s,
+            deflection,
+            self.env,
+            self.at_start,
+            self.mass,
+        )
     }
 }
 
@@ -376,22 +444,18 @@ impl<T: Real, const N: usize> HalfStep<T, N> {
             let actuator = &batch.actuators[i];
             actuator.advance_with_decay(&self.d_mid[i], &commands[i], half, self.decay[i])
         });
-        let next = self.rk4.finish(|stage, k| {
-            // The third stage keeps the midpoint's deflection, the fourth takes the step end's.
-            let deflection = if stage.index == 3 {
-                &self.d_mid
-            } else {
-                &d_end
-            };
-            batch.stage(
-                stage,
-                k,
-                &self.t_s,
-                deflection,
-                &second_half,
-                None,
-                &self.mass,
-            )
+        // The third stage keeps the midpoint's deflection, the fourth takes the step end's.
+        let next = self.rk4.finish(&mut Stages {
+            batch,
+            t_s: &self.t_s,
+            deflection: Deflection::Switch {
+                before: &self.d_mid,
+                from: &d_end,
+                stage: 4,
+            },
+            env: &second_half,
+            at_start: None,
+            mass: &self.mass,
         });
         per_lane(SixDofState::nan(), |i| next.lane(i, d_end[i]))
     }

@@ -411,7 +411,7 @@ impl Multibody {
             derivative(&self.constants, &mass, k, &[d.delta_a, d.delta_s], &e)
         };
         let k0 = self.kinematics(state);
-        let next = Rk4Midpoint::begin(&k0, dt_s, &mut f).finish(f);
+        let next = Rk4Midpoint::begin(&k0, dt_s, &mut f).finish(&mut f);
         self.state_of(&next, d1)
     }
 
