@@ -260,13 +260,9 @@ impl SixDof {
         env: &E,
         first: &EnvSample,
     ) -> SixDofState {
-        match self
-            .single
-            .step([state], &[*command], [t_s], dt_s, [env], [first])
-        {
-            Some([next]) => next,
-            None => SixDofState::nan(),
-        }
+        self.single
+            .step_one(state, command, t_s, dt_s, env, first)
+            .unwrap_or_else(SixDofState::nan)
     }
 
     /// One RK4 step of `dt_s` (s) from `state` at `t_s` (s) across a control tick at its
@@ -326,14 +322,9 @@ impl SixDof {
         first_half: &E,
         first: &EnvSample,
     ) -> Option<AcrossTick> {
-        let half = self.single.begin_across_tick(
-            [state],
-            &[*command],
-            [t_s],
-            dt_s,
-            [first_half],
-            [first],
-        )?;
+        let half = self
+            .single
+            .begin_one(state, command, t_s, dt_s, first_half, first)?;
         Some(AcrossTick { half })
     }
 
@@ -416,8 +407,7 @@ impl AcrossTick {
         second_half: &E,
         command: &Controls,
     ) -> SixDofState {
-        let [next] = self.half.finish(&model.single, [second_half], &[*command]);
-        next
+        self.half.finish_one(&model.single, second_half, command)
     }
 }
 

@@ -139,6 +139,38 @@ impl VehicleBatch<f64, 1> {
         }
     }
 
+    /// [`VehicleBatch::begin_across_tick`] for the one vehicle, compiled once per
+    /// environment type rather than inlined into each caller: single runs are not the
+    /// campaign's hot path, and each inlined copy of the right-hand side costs compile time.
+    #[inline(never)]
+    pub fn begin_one<E: EnvSampler + ?Sized>(
+        &self,
+        state: &SixDofState,
+        command: &Controls,
+        t_s: f64,
+        dt_s: f64,
+        first_half: &E,
+        first: &EnvSample,
+    ) -> Option<HalfStep<f64, 1>> {
+        self.begin_across_tick([state], &[*command], [t_s], dt_s, [first_half], [first])
+    }
+
+    /// [`VehicleBatch::step`] for the one vehicle, out of line like
+    /// [`VehicleBatch::begin_one`]. None if the step-start density is negative or not finite.
+    #[inline(never)]
+    pub fn step_one<E: EnvSampler + ?Sized>(
+        &self,
+        state: &SixDofState,
+        command: &Controls,
+        t_s: f64,
+        dt_s: f64,
+        env: &E,
+        first: &EnvSample,
+    ) -> Option<SixDofState> {
+        self.step([state], &[*command], [t_s], dt_s, [env], [first])
+            .map(|[next]| next)
+    }
+
     /// The vehicle's constants.
     pub(crate) fn constants(&self) -> &VehicleConstants<f64> {
         &self.constants
@@ -458,6 +490,21 @@ impl<T: Real, const N: usize> HalfStep<T, N> {
             mass: &self.mass,
         });
         per_lane(SixDofState::nan(), |i| next.lane(i, d_end[i]))
+    }
+}
+
+impl HalfStep<f64, 1> {
+    /// [`HalfStep::finish`] for the one vehicle, out of line like
+    /// [`VehicleBatch::begin_one`].
+    #[inline(never)]
+    pub fn finish_one<E: EnvSampler + ?Sized>(
+        &self,
+        batch: &VehicleBatch<f64, 1>,
+        second_half: &E,
+        command: &Controls,
+    ) -> SixDofState {
+        let [next] = self.finish(batch, [second_half], &[*command]);
+        next
     }
 }
 

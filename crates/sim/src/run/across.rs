@@ -5,12 +5,95 @@
 //! step's end) are [`Flight`]'s own.
 
 use gnc::GncOutput;
-use parafoil_dyn::real::{Real, per_lane};
-use parafoil_dyn::{Controls, SixDofState, VehicleBatch};
+use parafoil_dyn::real::{F64x2, F64x4, Real, per_lane};
+use parafoil_dyn::{Controls, HalfStep, SixDofState, VehicleBatch};
 use titan_env::{EnvSample, LocalEnv, LocalExpansion};
 
 use super::flight::{Flight, command_of};
 use super::{Observer, RunResult};
+
+/// How the dynamics of `N` runs in the lanes of a type are stepped. A batch's lanes inline
+/// the stepper, and with it the whole right-hand side, into the campaign driver, which
+/// compiles them with its instruction set ([`super::batch`]); one `f64` vehicle calls the
+/// stepper's out-of-line one-vehicle entries, so that every single run shares one compiled
+/// copy of the right-hand side instead of one per caller.
+pub(super) trait Lanes<const N: usize>: Real {
+    /// [`VehicleBatch::begin_across_tick`].
+    fn begin(
+        batch: &VehicleBatch<Self, N>,
+        states: [&SixDofState; N],
+        commands: &[Controls; N],
+        t_s: [f64; N],
+        dt_s: f64,
+        first_half: [&LocalEnv<'_>; N],
+        first: [&EnvSample; N],
+    ) -> Option<HalfStep<Self, N>>;
+
+    /// [`HalfStep::finish`].
+    fn finish(
+        half: &HalfStep<Self, N>,
+        batch: &VehicleBatch<Self, N>,
+        second_half: [&LocalEnv<'_>; N],
+        commands: &[Controls; N],
+    ) -> [SixDofState; N];
+}
+
+impl Lanes<1> for f64 {
+    #[inline(always)]
+    fn begin(
+        batch: &VehicleBatch<f64, 1>,
+        [state]: [&SixDofState; 1],
+        [command]: &[Controls; 1],
+        [t_s]: [f64; 1],
+        dt_s: f64,
+        [first_half]: [&LocalEnv<'_>; 1],
+        [first]: [&EnvSample; 1],
+    ) -> Option<HalfStep<f64, 1>> {
+        batch.begin_one(state, command, t_s, dt_s, first_half, first)
+    }
+
+    #[inline(always)]
+    fn finish(
+        half: &HalfStep<f64, 1>,
+        batch: &VehicleBatch<f64, 1>,
+        [second_half]: [&LocalEnv<'_>; 1],
+        [command]: &[Controls; 1],
+    ) -> [SixDofState; 1] {
+        [half.finish_one(batch, second_half, command)]
+    }
+}
+
+/// The lanes of a batch: the stepper inlined into the caller.
+macro_rules! inlined_lanes {
+    ($t:ty, $n:literal) => {
+        impl Lanes<$n> for $t {
+            #[inline(always)]
+            fn begin(
+                batch: &VehicleBatch<$t, $n>,
+                states: [&SixDofState; $n],
+                commands: &[Controls; $n],
+                t_s: [f64; $n],
+                dt_s: f64,
+                first_half: [&LocalEnv<'_>; $n],
+                first: [&EnvSample; $n],
+            ) -> Option<HalfStep<$t, $n>> {
+                batch.begin_across_tick(states, commands, t_s, dt_s, first_half, first)
+            }
+
+            #[inline(always)]
+            fn finish(
+                half: &HalfStep<$t, $n>,
+                batch: &VehicleBatch<$t, $n>,
+                second_half: [&LocalEnv<'_>; $n],
+                commands: &[Controls; $n],
+            ) -> [SixDofState; $n] {
+                half.finish(batch, second_half, commands)
+            }
+        }
+    };
+}
+inlined_lanes!(F64x2, 2);
+inlined_lanes!(F64x4, 4);
 
 /// Each lane's environment expansion and sample at its step's start
 /// ([`Flight::step_start`]).
@@ -27,7 +110,7 @@ pub(super) fn across_tick<O, T, const N: usize>(
     ended: &mut [Option<RunResult>; N],
 ) where
     O: Observer + ?Sized,
-    T: Real,
+    T: Lanes<N>,
 {
     // Lane 0 seeds the arrays (no placeholder values, no Options to unwrap and copy); the
     // runs are independent, so the order of their steps' starts and ticks does not matter.
@@ -55,11 +138,12 @@ fn step_across<O, T, const N: usize>(
 ) -> [SixDofState; N]
 where
     O: Observer + ?Sized,
-    T: Real,
+    T: Lanes<N>,
 {
     let begun = {
         let firsts = attached(starts, flights, |i| flights[i].t);
-        batch.begin_across_tick(
+        T::begin(
+            batch,
             per_lane(&flights[0].state, |i| &flights[i].state),
             &commands(outs),
             per_lane(0.0, |i| flights[i].t),
@@ -78,7 +162,8 @@ where
         flights[i].mid_tick(&starts[i].0, &mids[i], t_mid, &mut outs[i]);
     }
     let seconds = attached(starts, flights, |i| half.midpoint_time_s(i));
-    half.finish(
+    T::finish(
+        half,
         batch,
         per_lane(&seconds[0], |i| &seconds[i]),
         &commands(outs),

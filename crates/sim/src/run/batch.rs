@@ -7,10 +7,10 @@
 //! batch is bit-identical to the same run flown alone ([`crate::fly`]): batching, like the
 //! thread count, changes no row of a campaign (tests below and in `tests/`).
 
-use parafoil_dyn::real::{F64x2, F64x4, Real, per_lane};
+use parafoil_dyn::real::{F64x2, F64x4, per_lane};
 use parafoil_dyn::{SixDof, VehicleBatch};
 
-use super::across::across_tick;
+use super::across::{Lanes, across_tick};
 use super::flight::{Flight, Started};
 use crate::scenario::file::VehicleModel;
 use crate::{RunResult, Scenario, ScenarioError};
@@ -59,7 +59,11 @@ fn fly_avx2(jobs: &[(u64, Scenario)], seed: u64, done: &mut Done<'_>) {
 /// of `T`, and hands each run's outcome to `done` with the run's position in `jobs`, in the
 /// order they end.
 #[inline(always)]
-fn fly_lanes<T: Real, const N: usize>(jobs: &[(u64, Scenario)], seed: u64, done: &mut Done<'_>) {
+fn fly_lanes<T: Lanes<N>, const N: usize>(
+    jobs: &[(u64, Scenario)],
+    seed: u64,
+    done: &mut Done<'_>,
+) {
     // The Monte Carlo records nothing while flying: one unit observer per run.
     let mut observers = vec![(); jobs.len()];
     let mut observers = observers.iter_mut();
