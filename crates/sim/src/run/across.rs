@@ -12,14 +12,21 @@ use titan_env::{EnvSample, LocalEnv, LocalExpansion};
 use super::flight::{Flight, command_of};
 use super::{Observer, RunResult};
 
-/// How the dynamics of `N` runs in the lanes of a type are stepped. A batch's lanes inline
-/// the stepper, and with it the whole right-hand side, into the campaign driver, which
-/// compiles them with its instruction set ([`super::batch`]); one `f64` vehicle calls the
-/// stepper's out-of-line one-vehicle entries, so that every single run shares one compiled
-/// copy of the right-hand side instead of one per caller.
+/// How the dynamics of `N` runs in the lanes of a type are stepped: each lane type's step
+/// is compiled once, out of line, and the four-lane one with AVX2, so that neither the
+/// campaign driver nor a single run inlines its own copy of the whole right-hand side (each
+/// copy costs compile time, and only these functions choose the instruction set the stepper
+/// is compiled for). One `f64` vehicle calls the stepper's one-vehicle entries.
+///
+/// # Safety
+/// [`F64x4`]'s methods are compiled for AVX2: call them only where the CPU has it
+/// ([`super::batch::fly_batch`] checks). The other lane types have no requirement.
 pub(super) trait Lanes<const N: usize>: Real {
     /// [`VehicleBatch::begin_across_tick`].
-    fn begin(
+    ///
+    /// # Safety
+    /// The CPU has the lane type's instruction set (see the trait).
+    unsafe fn begin(
         batch: &VehicleBatch<Self, N>,
         states: [&SixDofState; N],
         commands: &[Controls; N],
@@ -30,7 +37,10 @@ pub(super) trait Lanes<const N: usize>: Real {
     ) -> Option<HalfStep<Self, N>>;
 
     /// [`HalfStep::finish`].
-    fn finish(
+    ///
+    /// # Safety
+    /// The CPU has the lane type's instruction set (see the trait).
+    unsafe fn finish(
         half: &HalfStep<Self, N>,
         batch: &VehicleBatch<Self, N>,
         second_half: [&LocalEnv<'_>; N],
@@ -40,7 +50,7 @@ pub(super) trait Lanes<const N: usize>: Real {
 
 impl Lanes<1> for f64 {
     #[inline(always)]
-    fn begin(
+    unsafe fn begin(
         batch: &VehicleBatch<f64, 1>,
         [state]: [&SixDofState; 1],
         [command]: &[Controls; 1],
@@ -53,7 +63,7 @@ impl Lanes<1> for f64 {
     }
 
     #[inline(always)]
-    fn finish(
+    unsafe fn finish(
         half: &HalfStep<f64, 1>,
         batch: &VehicleBatch<f64, 1>,
         [second_half]: [&LocalEnv<'_>; 1],
@@ -63,12 +73,14 @@ impl Lanes<1> for f64 {
     }
 }
 
-/// The lanes of a batch: the stepper inlined into the caller.
-macro_rules! inlined_lanes {
-    ($t:ty, $n:literal) => {
+/// The step of a lane type that is not one vehicle: the stepper, out of line, compiled with
+/// the target features listed (`$feature`, if any).
+macro_rules! batch_lanes {
+    ($t:ty, $n:literal $(, $feature:literal)?) => {
         impl Lanes<$n> for $t {
-            #[inline(always)]
-            fn begin(
+            $(#[target_feature(enable = $feature)])?
+            #[inline(never)]
+            unsafe fn begin(
                 batch: &VehicleBatch<$t, $n>,
                 states: [&SixDofState; $n],
                 commands: &[Controls; $n],
@@ -80,8 +92,9 @@ macro_rules! inlined_lanes {
                 batch.begin_across_tick(states, commands, t_s, dt_s, first_half, first)
             }
 
-            #[inline(always)]
-            fn finish(
+            $(#[target_feature(enable = $feature)])?
+            #[inline(never)]
+            unsafe fn finish(
                 half: &HalfStep<$t, $n>,
                 batch: &VehicleBatch<$t, $n>,
                 second_half: [&LocalEnv<'_>; $n],
@@ -92,8 +105,10 @@ macro_rules! inlined_lanes {
         }
     };
 }
-inlined_lanes!(F64x2, 2);
-inlined_lanes!(F64x4, 4);
+batch_lanes!(F64x2, 2);
+// AVX2 without FMA: every operation rounds as the scalar code's does.
+#[cfg(target_arch = "x86_64")]
+batch_lanes!(F64x4, 4, "avx2");
 
 /// Each lane's environment expansion and sample at its step's start
 /// ([`Flight::step_start`]).
@@ -142,15 +157,18 @@ where
 {
     let begun = {
         let firsts = attached(starts, flights, |i| flights[i].t);
-        T::begin(
-            batch,
-            per_lane(&flights[0].state, |i| &flights[i].state),
-            &commands(outs),
-            per_lane(0.0, |i| flights[i].t),
-            flights[0].plan.step_s,
-            per_lane(&firsts[0], |i| &firsts[i]),
-            per_lane(&starts[0].1, |i| &starts[i].1),
-        )
+        // SAFETY: the batch driver flies a lane type only on a CPU with its instruction set.
+        unsafe {
+            T::begin(
+                batch,
+                per_lane(&flights[0].state, |i| &flights[i].state),
+                &commands(outs),
+                per_lane(0.0, |i| flights[i].t),
+                flights[0].plan.step_s,
+                per_lane(&firsts[0], |i| &firsts[i]),
+                per_lane(&starts[0].1, |i| &starts[i].1),
+            )
+        }
     };
     // Borrowed, not moved out: the lanes' half-step state is large.
     let Some(half) = &begun else {
@@ -162,12 +180,15 @@ where
         flights[i].mid_tick(&starts[i].0, &mids[i], t_mid, &mut outs[i]);
     }
     let seconds = attached(starts, flights, |i| half.midpoint_time_s(i));
-    T::finish(
-        half,
-        batch,
-        per_lane(&seconds[0], |i| &seconds[i]),
-        &commands(outs),
-    )
+    // SAFETY: as for the first half.
+    unsafe {
+        T::finish(
+            half,
+            batch,
+            per_lane(&seconds[0], |i| &seconds[i]),
+            &commands(outs),
+        )
+    }
 }
 
 /// The step when a lane's step-start density is one the mass matrix rejects: one run alone
