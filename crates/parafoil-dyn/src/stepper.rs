@@ -314,7 +314,11 @@ impl<T: Real, const N: usize> VehicleBatch<T, N> {
             at_start: Some(&at_start),
             mass: &mass,
         };
-        let next = Rk4Midpoint::begin(&kin, dt_s, &mut stages).finish(&mut stages);
+        // One closure for both halves: its body, the whole right-hand side, stays one function
+        // that both call (a whole step is not the campaign's hot path; a copy per half would
+        // only cost compile time).
+        let mut stage = |stage: Stage, k: &Kinematics<T>| stages.eval(stage, k);
+        let next = Rk4Midpoint::begin(&kin, dt_s, &mut stage).finish(&mut stage);
         Some(per_lane(SixDofState::nan(), |i| next.lane(i, d_end[i])))
     }
 
