@@ -193,35 +193,6 @@ fn rk4_step_uniform_env(bencher: divan::Bencher) {
     bench_step(bencher, &setup().0, DEFAULT_STEP_S, 0.0, &env);
 }
 
-/// The same step called from code compiled for AVX2 (no FMA, so the same bits), as the Monte
-/// Carlo's campaign driver calls it: the library compiles for the baseline target, and the
-/// stepper inlines into the driver's AVX2 entry. Skipped (returns at once) without AVX2.
-#[cfg(target_arch = "x86_64")]
-#[divan::bench(sample_count = 200, sample_size = 500)]
-fn rk4_step_uniform_env_avx2(bencher: divan::Bencher) {
-    if !std::is_x86_feature_detected!("avx2") {
-        return;
-    }
-    let env = titan_env::UniformEnv::new(3.5, 1.34, Vector3::new(0.0, 3.0, 0.0));
-    let (model, s) = setup();
-    let cmd = Controls::new(0.3, 0.1);
-
-    #[target_feature(enable = "avx2")]
-    fn step(
-        model: &SixDof,
-        s: &parafoil_dyn::SixDofState,
-        cmd: &Controls,
-        env: &titan_env::UniformEnv,
-    ) -> parafoil_dyn::SixDofState {
-        model.step(s, cmd, 0.0, DEFAULT_STEP_S, env)
-    }
-
-    bencher.bench_local(|| {
-        // SAFETY: the CPU has AVX2, checked above.
-        unsafe { step(&model, black_box(&s), black_box(&cmd), black_box(&env)) }
-    });
-}
-
 /// One step in titan-env's nominal environment (exponential atmosphere, inverse-square gravity,
 /// logistic wind), at one 10 Hz GNC period, 0.1 s.
 #[divan::bench(sample_count = 200, sample_size = 500)]
