@@ -260,9 +260,13 @@ impl SixDof {
         env: &E,
         first: &EnvSample,
     ) -> SixDofState {
-        self.single
-            .step_one(state, command, t_s, dt_s, env, first)
-            .unwrap_or_else(SixDofState::nan)
+        match self
+            .single
+            .step([state], &[*command], [t_s], dt_s, [env], [first])
+        {
+            Some([next]) => next,
+            None => SixDofState::nan(),
+        }
     }
 
     /// One RK4 step of `dt_s` (s) from `state` at `t_s` (s) across a control tick at its

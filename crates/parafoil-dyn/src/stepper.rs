@@ -155,22 +155,6 @@ impl VehicleBatch<f64, 1> {
         self.begin_across_tick([state], &[*command], [t_s], dt_s, [first_half], [first])
     }
 
-    /// [`VehicleBatch::step`] for the one vehicle, out of line like
-    /// [`VehicleBatch::begin_one`]. None if the step-start density is negative or not finite.
-    #[inline(never)]
-    pub fn step_one<E: EnvSampler + ?Sized>(
-        &self,
-        state: &SixDofState,
-        command: &Controls,
-        t_s: f64,
-        dt_s: f64,
-        env: &E,
-        first: &EnvSample,
-    ) -> Option<SixDofState> {
-        self.step([state], &[*command], [t_s], dt_s, [env], [first])
-            .map(|[next]| next)
-    }
-
     /// The vehicle's constants.
     pub(crate) fn constants(&self) -> &VehicleConstants<f64> {
         &self.constants
@@ -300,24 +284,25 @@ impl<T: Real, const N: usize> VehicleBatch<T, N> {
             self.actuators[i].advance_with_decay(&d_start[i], &commands[i], dt_s, decay)
         });
         let inv_dt = if dt_s != 0.0 { 1.0 / dt_s } else { 0.0 };
+        // Each lane's deflection at `stage`: linear between the step's ends.
+        let deflection_at = |stage: Stage| -> [Controls; N] {
+            if stage.index == 1 {
+                return d_start;
+            }
+            per_lane(Controls::NEUTRAL, |i| {
+                let t = t_s[i] + stage.offset_s;
+                d_start[i].lerp(&d_end[i], (t - t_s[i]) * inv_dt)
+            })
+        };
         let kin = Kinematics::pack(&states);
         let at_start = StageEnv::pack(|i| StageEnv::from(first[i]));
-        let mut stages = Stages {
-            batch: self,
-            t_s: &t_s,
-            deflection: Deflection::Ramp {
-                start: &d_start,
-                end: &d_end,
-                inv_dt,
-            },
-            env: &env,
-            at_start: Some(&at_start),
-            mass: &mass,
-        };
         // One closure for both halves: its body, the whole right-hand side, stays one function
-        // that both call (a whole step is not the campaign's hot path; a copy per half would
-        // only cost compile time).
-        let mut stage = |stage: Stage, k: &Kinematics<T>| stages.eval(stage, k);
+        // that both call, compiled for the baseline (a whole step is not the campaign's hot
+        // path, which steps across ticks in `Stages`).
+        let mut stage = |stage: Stage, k: &Kinematics<T>| {
+            let deflection = deflection_at(stage);
+            self.stage(stage, k, &t_s, &deflection, &env, Some(&at_start), &mass)
+        };
         let next = Rk4Midpoint::begin(&kin, dt_s, &mut stage).finish(&mut stage);
         Some(per_lane(SixDofState::nan(), |i| next.lane(i, d_end[i])))
     }
@@ -351,10 +336,10 @@ impl<T: Real, const N: usize> VehicleBatch<T, N> {
         let mut stages = Stages {
             batch: self,
             t_s: &t_s,
-            deflection: Deflection::Switch {
+            deflection: Deflection {
                 before: &d_start,
                 from: &d_mid,
-                stage: 2,
+                from_stage: 2,
             },
             env: &first_half,
             at_start: Some(&at_start),
@@ -371,27 +356,19 @@ impl<T: Real, const N: usize> VehicleBatch<T, N> {
     }
 }
 
-/// Each lane's actuator deflection at the stages of one RK4 step (or half step).
+/// Each lane's actuator deflection at the stages of one half step: `before` up to the stage
+/// before `from_stage`, `from` from stage `from_stage` on.
 #[derive(Clone, Copy)]
-enum Deflection<'a, const N: usize> {
-    /// `before` up to the stage before `stage`, `from` from stage `stage` on.
-    Switch {
-        before: &'a [Controls; N],
-        from: &'a [Controls; N],
-        stage: u8,
-    },
-    /// Linear from `start` at the step's start to `end` at its end, `inv_dt` the inverse of
-    /// the step (1/s, 0 for an empty step).
-    Ramp {
-        start: &'a [Controls; N],
-        end: &'a [Controls; N],
-        inv_dt: f64,
-    },
+struct Deflection<'a, const N: usize> {
+    before: &'a [Controls; N],
+    from: &'a [Controls; N],
+    from_stage: u8,
 }
 
-/// The batch's right-hand side over the stages of one step: [`VehicleBatch::stage`] with its
-/// arguments. Its `eval` is always inlined, so that the campaign driver's one
-/// target-feature entry compiles the whole 6-DOF right-hand side with its instruction set.
+/// The batch's right-hand side over the stages of one half step across a tick:
+/// [`VehicleBatch::stage`] with its arguments. Its `eval` is always inlined, so that the
+/// function that steps the lanes (compiled for AVX2 with four of them) compiles the whole 6-DOF
+/// right-hand side with its own instruction set.
 struct Stages<'a, T, const N: usize, E: ?Sized> {
     batch: &'a VehicleBatch<T, N>,
     t_s: &'a [f64; N],
@@ -406,27 +383,11 @@ impl<T: Real, const N: usize, E: EnvSampler + ?Sized> RightHandSide<Kinematics<T
 {
     #[inline(always)]
     fn eval(&mut self, stage: Stage, k: &Kinematics<T>) -> StageRates<T> {
-        let ramp;
-        let deflection = match self.deflection {
-            Deflection::Switch {
-                before,
-                from,
-                stage: switch,
-            } => {
-                if stage.index < switch {
-                    before
-                } else {
-                    from
-                }
-            }
-            Deflection::Ramp { start, .. } if stage.index == 1 => start,
-            Deflection::Ramp { start, end, inv_dt } => {
-                ramp = per_lane(Controls::NEUTRAL, |i| {
-                    let t = self.t_s[i] + stage.offset_s;
-                    start[i].lerp(&end[i], (t - self.t_s[i]) * inv_dt)
-                });
-                &ramp
-            }
+        let d = self.deflection;
+        let deflection = if stage.index < d.from_stage {
+            d.before
+        } else {
+            d.from
         };
         self.batch.stage(
             stage,
@@ -484,10 +445,10 @@ impl<T: Real, const N: usize> HalfStep<T, N> {
         let next = self.rk4.finish(&mut Stages {
             batch,
             t_s: &self.t_s,
-            deflection: Deflection::Switch {
+            deflection: Deflection {
                 before: &self.d_mid,
                 from: &d_end,
-                stage: 4,
+                from_stage: 4,
             },
             env: &second_half,
             at_start: None,
