@@ -230,16 +230,14 @@ impl Sweep {
         let points = range
             .map(|index| {
                 let values = grid_values(&params, index);
-                let mut scenario = nominal.clone();
-                for (p, v) in params.iter().zip(&values) {
-                    scenario = path::set(&scenario, &p.path, v.clone()).map_err(|source| {
-                        SweepError::Point {
+                let settings = params.iter().zip(&values);
+                let scenario =
+                    path::set_all(nominal, settings.map(|(p, v)| (p.path.as_str(), v.clone())))
+                        .map_err(|source| SweepError::Point {
                             point: index,
                             values: describe(&params, &values),
                             source,
-                        }
-                    })?;
-                }
+                        })?;
                 Ok(SweepPoint {
                     index,
                     values,

@@ -58,9 +58,44 @@ pub fn get(scenario: &Scenario, path: &str) -> Result<Value, ScenarioError> {
 /// The scenario with the value at `path` replaced by `value`, validated like a file
 /// (unknown fields, wrong types and out-of-range numbers are errors naming the field).
 pub fn set(scenario: &Scenario, path: &str, value: Value) -> Result<Scenario, ScenarioError> {
-    let mut root = to_value(file_of(scenario, path)?);
+    set_all(scenario, [(path, value)])
+}
+
+/// The scenario with each `(path, value)` of `settings` applied in order, validated once like
+/// a file after the last (as [`set`]; a path that does not exist is an error naming it). One
+/// validation rather than one per setting, since resolving a scenario can be costly (a
+/// point-mass vehicle trims its 6-DOF model five times).
+pub fn set_all<'p>(
+    scenario: &Scenario,
+    settings: impl IntoIterator<Item = (&'p str, Value)>,
+) -> Result<Scenario, ScenarioError> {
+    let settings: Vec<(&str, Value)> = settings.into_iter().collect();
+    let first = settings.first().map_or("", |(p, _)| *p);
+    let mut root = to_value(file_of(scenario, first)?);
+    let mut paths = Vec::with_capacity(settings.len());
+    for (path, value) in settings {
+        insert(&mut root, path, value)?;
+        paths.push(path);
+    }
+    let file: ScenarioFile = serde_path_to_error::deserialize(root).map_err(|e| {
+        let field = e.path().to_string();
+        invalid(
+            if field.is_empty() || field == "." {
+                paths.join(", ")
+            } else {
+                field
+            }
+            .as_str(),
+            e.into_inner().to_string(),
+        )
+    })?;
+    resolve(file, None)
+}
+
+/// Puts `value` at the dotted `path` of the JSON form `root` of a scenario file.
+fn insert(root: &mut Value, path: &str, value: Value) -> Result<(), ScenarioError> {
     let keys: Vec<&str> = path.split('.').collect();
-    let mut node = &mut root;
+    let mut node = root;
     for (i, key) in keys.iter().enumerate() {
         let here = keys[..=i].join(".");
         let last = i + 1 == keys.len();
@@ -92,16 +127,5 @@ pub fn set(scenario: &Scenario, path: &str, value: Value) -> Result<Scenario, Sc
             _ => return Err(invalid(&here, "is not a section")),
         };
     }
-    let file: ScenarioFile = serde_path_to_error::deserialize(root).map_err(|e| {
-        let field = e.path().to_string();
-        invalid(
-            if field.is_empty() || field == "." {
-                path
-            } else {
-                &field
-            },
-            e.into_inner().to_string(),
-        )
-    })?;
-    resolve(file, None)
+    Ok(())
 }

@@ -45,7 +45,5 @@ pub fn screening_settings() -> [(&'static str, Value); 7] {
 /// The first setting the scenario refuses, naming its field (for example a multibody
 /// `vehicle.joint` section, which the point mass does not take).
 pub fn screening(scenario: &Scenario) -> Result<Scenario, ScenarioError> {
-    screening_settings()
-        .into_iter()
-        .try_fold(scenario.clone(), |s, (p, v)| path::set(&s, p, v))
+    path::set_all(scenario, screening_settings())
 }

@@ -202,3 +202,42 @@ fn a_dispersed_scenario_is_marked_and_has_no_file_form() {
     assert!(e.to_string().contains("dispersed"), "{e}");
     assert!(path::set(&flown, "vehicle.payload.mass_kg", serde_json::json!(150.0)).is_err());
 }
+
+/// Settings applied together equal the same settings applied one after another, and a bad
+/// setting among them is refused by its name: `set_all` validates once, at the end, what
+/// `set` validates each time.
+#[test]
+fn settings_applied_together_equal_settings_applied_in_turn() {
+    use serde_json::json;
+    use titan_sim::scenario::path;
+    let nominal = Scenario::default_scenario().unwrap();
+    let settings = [
+        ("vehicle.model", json!("point_mass")),
+        ("vehicle.payload.mass_kg", json!(180.0)),
+        ("gnc.rate_hz", json!(2.0)),
+    ];
+    let in_turn = settings
+        .iter()
+        .try_fold(nominal.clone(), |s, (p, v)| path::set(&s, p, v.clone()))
+        .unwrap();
+    let together = path::set_all(&nominal, settings.iter().map(|(p, v)| (*p, v.clone()))).unwrap();
+    assert_eq!(together.file, in_turn.file);
+    assert_eq!(together.point_mass, in_turn.point_mass);
+    assert_eq!(
+        path::get(&together, "vehicle.payload.mass_kg").unwrap(),
+        180.0
+    );
+    assert_ne!(together.file, nominal.file);
+
+    let e = path::set_all(
+        &nominal,
+        [
+            ("gnc.rate_hz", json!(2.0)),
+            ("vehicle.payload.mass_kgg", json!(1.0)),
+        ],
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("vehicle.payload.mass_kgg"), "{e}");
+    let e = path::set_all(&nominal, [("vehicle.payload.mass_kg", json!(-1.0))]).unwrap_err();
+    assert!(e.to_string().contains("vehicle.payload.mass_kg"), "{e}");
+}
