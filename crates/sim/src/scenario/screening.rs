@@ -42,8 +42,8 @@ pub fn screening_settings() -> [(&'static str, Value); 7] {
 /// `scenario` in its screening form ([`screening_settings`]), validated like a file.
 ///
 /// # Errors
-/// The first setting the scenario refuses, naming its field (for example a multibody
-/// `vehicle.joint` section, which the point mass does not take).
+/// What the scenario with all the settings applied fails on, naming the field (for example
+/// a multibody `vehicle.joint` section, which the point mass does not take).
 pub fn screening(scenario: &Scenario) -> Result<Scenario, ScenarioError> {
     path::set_all(scenario, screening_settings())
 }
