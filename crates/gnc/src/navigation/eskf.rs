@@ -10,7 +10,7 @@ use crate::error::GncError;
 use crate::sensors::{ImuSample, NavHandover, SensorConfig};
 
 /// Size of the error state.
-pub const STATE_DIM: usize = 21;
+pub const STATE_DIM: usize = 22;
 const P: usize = 0;
 const V: usize = 3;
 const TH: usize = 6;
@@ -20,6 +20,7 @@ const W: usize = 15;
 const BT: usize = 17;
 const KA: usize = 19;
 const AB: usize = 20;
+const WZ: usize = 21;
 /// Ticks of integrated displacement kept for delayed TRN fixes (12.8 s at 10 Hz).
 const HISTORY: usize = 128;
 /// TRN fixes one update can take.
@@ -44,6 +45,8 @@ pub struct NavSolution {
     pub attitude_sigma_rad: Vector3<f64>,
     /// Estimated horizontal wind (north, east), m/s.
     pub wind_ne_m_s: Vector2<f64>,
+    /// Estimated vertical wind (turbulence), m/s down.
+    pub wind_down_m_s: f64,
     /// Estimated accelerometer bias, m/s^2 body.
     pub accel_bias_m_s2: Vector3<f64>,
     /// Estimated gyro bias, rad/s body.
@@ -68,6 +71,8 @@ pub struct NavFilter {
     ba: Vector3<f64>,
     bg: Vector3<f64>,
     w: Vector2<f64>,
+    /// Vertical wind, m/s down: a first-order Gauss-Markov turbulence state.
+    wz: f64,
     bt: Vector2<f64>,
     ka: f64,
     /// The vehicle's angle-of-attack offset from the nominal trim direction, rad.
@@ -139,6 +144,7 @@ impl NavFilter {
             ba: Vector3::zeros(),
             bg: Vector3::zeros(),
             w: Vector2::zeros(),
+            wz: 0.0,
             bt: Vector2::zeros(),
             ka: 0.0,
             ab: 0.0,
@@ -196,6 +202,7 @@ impl NavFilter {
             .fill(s.nav_fix.registration_sigma_m.max(1e-3));
         d[KA] = s.altimeter.relative_bias_sigma.max(1e-6);
         d[AB] = self.config.angle_of_attack_offset_sigma_rad.max(1e-6);
+        d[WZ] = self.config.vertical_wind_sigma_m_s.max(1e-6);
         self.cov = Cov::from_diagonal(&d.component_mul(&d));
         self.initialized = true;
         self.last_time_s = time_s;
@@ -392,6 +399,18 @@ impl NavFilter {
         for i in 0..2 {
             self.cov[(W + i, W + i)] += qw;
         }
+        self.cov[(V + 2, V + 2)] += n.vertical_velocity_walk_m_s_rt_s.powi(2) * dt;
+        // The vertical wind decays over the turbulence's correlation time L / V (the air
+        // crossed per second): its row and column scale by phi, its variance refills to sigma^2.
+        let air = self.v - self.air_wind();
+        let tau = n.vertical_wind_length_m / air.norm().max(0.5);
+        let phi = (-dt / tau).exp();
+        self.wz *= phi;
+        for k in 0..STATE_DIM {
+            self.cov[(WZ, k)] *= phi;
+            self.cov[(k, WZ)] *= phi;
+        }
+        self.cov[(WZ, WZ)] += n.vertical_wind_sigma_m_s.powi(2) * (1.0 - phi * phi);
         self.acc_dt = 0.0;
         self.acc_dv_ned = Vector3::zeros();
         self.acc_blind_s = 0.0;
@@ -459,6 +478,7 @@ impl NavFilter {
         self.ba += dx.fixed_rows::<3>(BA);
         self.bg += dx.fixed_rows::<3>(BG);
         self.w += dx.fixed_rows::<2>(W);
+        self.wz += dx[WZ];
         self.bt += dx.fixed_rows::<2>(BT);
         self.ka += dx[KA];
         self.ab += dx[AB];
@@ -502,7 +522,9 @@ impl NavFilter {
             (P + 2, -k * down.z),
             (KA, agl),
         ];
-        let sigma = self.sensors.altimeter.sigma_m(range_m);
+        // The noise is relative to the true range: scaled by the predicted one, since scaling
+        // by the measured one would weight short readings more and bias the estimate low.
+        let sigma = self.sensors.altimeter.sigma_m(predicted);
         self.correct(&h, range_m - predicted, sigma * sigma);
     }
 
@@ -514,7 +536,7 @@ impl NavFilter {
             self.w = (self.v - a).xy();
             self.wind_initialized = true;
         }
-        let a = self.v - Vector3::new(self.w.x, self.w.y, 0.0);
+        let a = self.v - self.air_wind();
         let speed = a.norm();
         if speed < 0.5 {
             return;
@@ -531,6 +553,7 @@ impl NavFilter {
             (V + 2, u.z),
             (W, -u.x),
             (W + 1, -u.y),
+            (WZ, -u.z),
         ];
         self.correct(&h, airspeed_m_s - speed, sigma2);
 
@@ -548,7 +571,7 @@ impl NavFilter {
     /// air-relative velocity's component there is zero, or, with `offset`, the airspeed times
     /// the angle-of-attack offset state; within `sigma_rad` of the airspeed.
     fn correct_air_flow(&mut self, dir_body: &Vector3<f64>, offset: bool, sigma_rad: f64) {
-        let a = self.v - Vector3::new(self.w.x, self.w.y, 0.0);
+        let a = self.v - self.air_wind();
         let speed = a.norm();
         let e = self.q * dir_body;
         let value = e.dot(&a);
@@ -563,6 +586,7 @@ impl NavFilter {
             (TH + 2, ht.z),
             (W, -e.x),
             (W + 1, -e.y),
+            (WZ, -e.z),
             (AB, -speed),
         ];
         // Without the offset the last entry (the offset state's) is left out.
@@ -573,6 +597,12 @@ impl NavFilter {
         };
         let sigma = sigma_rad * speed;
         self.correct(&h[..len], r, sigma * sigma);
+    }
+
+    /// The estimated wind, m/s NED.
+    #[inline]
+    fn air_wind(&self) -> Vector3<f64> {
+        Vector3::new(self.w.x, self.w.y, self.wz)
     }
 
     /// The current estimate and its claimed uncertainty.
@@ -586,6 +616,7 @@ impl NavFilter {
             velocity_cov_m2_s2: self.cov.fixed_view::<3, 3>(V, V).into_owned(),
             attitude_sigma_rad: Vector3::new(th[(0, 0)], th[(1, 1)], th[(2, 2)]).map(f64::sqrt),
             wind_ne_m_s: self.w,
+            wind_down_m_s: self.wz,
             accel_bias_m_s2: self.ba,
             gyro_bias_rad_s: self.bg,
             altimeter_bias: self.ka,

@@ -5,14 +5,15 @@
 //! The nominal state (position and velocity in the target NED frame, the body -> NED attitude
 //! quaternion, the IMU biases, the horizontal wind, the TRN map-registration error and the
 //! altimeter's relative bias) is integrated at every GNC tick from the IMU's increments; the
-//! 21-element error state's covariance is propagated, and the measurements processed, on the
+//! 22-element error state's covariance is propagated, and the measurements processed, on the
 //! filter's own slower clock ([`NavConfig::update_interval_s`], default 2 s), which keeps a
 //! run's cost within 1.5 times that of the velocity-sensor navigation it replaced. The error state:
 //!
 //! ```text
 //! dx = [dp (3, m NED), dv (3, m/s NED), dth (3, rad, NED-frame small angles), dba (3, m/s^2
 //!       body), dbg (3, rad/s body), dw (2, m/s north/east), db_trn (2, m), dk_alt (1),
-//!       dalpha (1, rad: the angle-of-attack offset from the nominal trim)]
+//!       dalpha (1, rad: the angle-of-attack offset from the nominal trim), dw_z (1, m/s down:
+//!       the vertical wind, first-order Gauss-Markov)]
 //! ```
 //!
 //! Measurements: TRN fixes of the north-east position at their image time (a latency is
@@ -43,22 +44,32 @@ pub struct NavConfig {
     pub wind_walk_m_s_rt_s: f64,
     /// 1-sigma of the initial wind, m/s per axis (default 15).
     pub initial_wind_sigma_m_s: f64,
+    /// 1-sigma of the vertical wind, m/s (default 0.3: the turbulence aloft of the nominal
+    /// environment model), a first-order Gauss-Markov filter state.
+    pub vertical_wind_sigma_m_s: f64,
+    /// Correlation length of the vertical wind along the air path, m (default 533.4: the
+    /// Dryden length scale aloft); its correlation time is this over the airspeed.
+    pub vertical_wind_length_m: f64,
     /// 1-sigma of the sideslip pseudo-measurement, rad (default 0.2): the air-relative
     /// velocity lies along the nominal trim direction in body axes within this angle.
     pub sideslip_sigma_rad: f64,
-    /// 1-sigma of the angle-of-attack pseudo-measurement, rad (default 0.05): the air flows
+    /// 1-sigma of the angle-of-attack pseudo-measurement, rad (default 0.07): the air flows
     /// in the body's symmetry plane at the trim direction turned by the vehicle's offset
-    /// within this angle (the body's pitch oscillations, the brakes).
+    /// within this angle (the body's pitch oscillations, the brakes, the turns).
     pub angle_of_attack_sigma_rad: f64,
     /// 1-sigma of the vehicle's constant angle-of-attack offset from the nominal trim, rad
     /// (default 0.05: an aerodynamics unlike the nominal trims elsewhere), a filter state.
     pub angle_of_attack_offset_sigma_rad: f64,
-    /// Extra velocity process noise, m/s/sqrt(s) (default 0.03): the accelerometers' scale
-    /// factor and misalignment, and the body's oscillations between filter updates, which
-    /// the filter does not estimate.
+    /// Extra velocity process noise, m/s/sqrt(s) (default 0: the accelerometers' errors are
+    /// in the IMU model the filter assumes; raise it for dynamics the strapdown integration
+    /// at the GNC rate does not follow).
     pub velocity_walk_m_s_rt_s: f64,
-    /// Extra attitude process noise, rad/sqrt(s) (default 2e-4): the gyros' scale factor and
-    /// misalignment during turns.
+    /// Extra vertical-velocity process noise, m/s/sqrt(s) (default 0.003): the sink rate's
+    /// changes with the brakes and the turns, which the angle-of-attack constraint does not
+    /// follow.
+    pub vertical_velocity_walk_m_s_rt_s: f64,
+    /// Extra attitude process noise, rad/sqrt(s) (default 1e-5): the gyros' scale factor and
+    /// misalignment during turns (100 ppm of a 0.1 rad/s turn).
     pub attitude_walk_rad_rt_s: f64,
     /// Extra pitot noise, m/s (default 0.5): turbulence the wind model does not follow.
     pub airspeed_extra_sigma_m_s: f64,
@@ -77,11 +88,14 @@ impl Default for NavConfig {
             update_interval_s: 2.0,
             wind_walk_m_s_rt_s: 0.1,
             initial_wind_sigma_m_s: 15.0,
+            vertical_wind_sigma_m_s: 0.3,
+            vertical_wind_length_m: 533.4,
             sideslip_sigma_rad: 0.2,
-            angle_of_attack_sigma_rad: 0.05,
+            angle_of_attack_sigma_rad: 0.07,
             angle_of_attack_offset_sigma_rad: 0.05,
-            velocity_walk_m_s_rt_s: 0.03,
-            attitude_walk_rad_rt_s: 2e-4,
+            velocity_walk_m_s_rt_s: 0.0,
+            vertical_velocity_walk_m_s_rt_s: 0.003,
+            attitude_walk_rad_rt_s: 1e-5,
             airspeed_extra_sigma_m_s: 0.5,
             gate: 16.0,
             trim_air_direction_body: [a.cos(), 0.0, a.sin()],
@@ -106,6 +120,10 @@ impl NavConfig {
                 self.velocity_walk_m_s_rt_s,
             ),
             (
+                "navigation.vertical_velocity_walk_m_s_rt_s",
+                self.vertical_velocity_walk_m_s_rt_s,
+            ),
+            (
                 "navigation.attitude_walk_rad_rt_s",
                 self.attitude_walk_rad_rt_s,
             ),
@@ -119,6 +137,14 @@ impl NavConfig {
         positive(
             "navigation.initial_wind_sigma_m_s",
             self.initial_wind_sigma_m_s,
+        )?;
+        non_negative(
+            "navigation.vertical_wind_sigma_m_s",
+            self.vertical_wind_sigma_m_s,
+        )?;
+        positive(
+            "navigation.vertical_wind_length_m",
+            self.vertical_wind_length_m,
         )?;
         in_range(
             "navigation.sideslip_sigma_rad",

@@ -1,8 +1,9 @@
 //! The navigation filter's consistency over a Monte Carlo: its normalised estimation error
 //! squared (NEES) against the truth, averaged over the runs at each sampled time, lies in its
 //! two-sided 95% chi-square interval (Bar-Shalom, Li & Kirubarajan, *Estimation with
-//! Applications to Tracking and Navigation*, 2001, section 5.4.2) at most sampled times; an
-//! overconfident filter fails the same test.
+//! Applications to Tracking and Navigation*, 2001, section 5.4.2) at at least 90% of the
+//! sampled times; an overconfident filter fails the same test from above, a cautious one from
+//! below.
 
 use nalgebra::{Matrix3, Vector3};
 use titan_sim::campaign::draws;
@@ -111,18 +112,23 @@ fn consistency(nominal: &Scenario) -> [Verdict; 3] {
 }
 
 #[test]
-fn the_horizontal_navigation_is_consistent_over_100_dispersed_runs() {
-    // 100 runs of 2-dof NEES: the run average lies in [1.63, 2.41] with 95% probability for a
-    // consistent filter; at least 90% of the 50 sampled times must. (The 3-dof position and
-    // the velocity NEES are printed beside it: the vertical channel is overconfident, see
-    // docs/physics.md section 20.)
-    let [h, _, _] = consistency(&default_scenario());
-    assert!(
-        h.inside >= 0.9,
-        "horizontal NEES inside its interval at {:.2} of the times (median {:.2})",
-        h.inside,
-        h.median
-    );
+fn the_navigation_is_consistent_over_100_dispersed_runs() {
+    // 100 runs: the run average of a consistent filter's NEES lies in [1.63, 2.41] (2 dof)
+    // or [2.54, 3.50] (3 dof) with 95% probability at each time; at least 90% of the 50
+    // sampled times must. The filter was tuned on campaign seeds 1-6 (`nav_nees` example);
+    // this is the held-out seed.
+    let verdicts = consistency(&default_scenario());
+    for (name, v) in ["horizontal position", "position", "velocity"]
+        .iter()
+        .zip(verdicts)
+    {
+        assert!(
+            v.inside >= 0.9,
+            "{name} NEES inside its interval at {:.2} of the times (median {:.2})",
+            v.inside,
+            v.median
+        );
+    }
 }
 
 #[test]
@@ -141,4 +147,21 @@ fn an_overconfident_filter_fails_the_consistency_test() {
     let [h, p, _] = consistency(&overconfident);
     assert!(h.inside < 0.9 && h.median > 2.41, "{h:?}");
     assert!(p.inside < 0.9 && p.median > 3.5, "{p:?}");
+}
+
+#[test]
+fn a_cautious_filter_fails_the_consistency_test_from_below() {
+    // The flight computer assumes a camera three times worse than the hardware: its claimed
+    // position covariance is too large, and the NEES below its interval.
+    let cautious = default_scenario()
+        .with_gnc(|g| {
+            let f = &mut g.sensors.nav_fix;
+            f.match_sigma_px *= 3.0;
+            f.floor_sigma_m *= 3.0;
+            f.registration_sigma_m *= 3.0;
+        })
+        .unwrap();
+    let [h, p, _] = consistency(&cautious);
+    assert!(h.inside < 0.9 && h.median < 1.63, "{h:?}");
+    assert!(p.inside < 0.9 && p.median < 2.54, "{p:?}");
 }
