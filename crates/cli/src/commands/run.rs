@@ -134,9 +134,13 @@ fn write_summary(
     )?;
     writeln!(
         out,
-        "  final estimates    wind error {:.2} m/s, density error {:+.2}%",
+        "  final estimates    wind error {:.2} m/s, density error {:+.2}%, navigation error {:.1} m \
+         ({} TRN fixes taken, {} rejected)",
         r.final_wind_error_m_s,
-        100.0 * r.final_density_error
+        100.0 * r.final_density_error,
+        r.final_nav_error_m,
+        r.nav_fixes_used,
+        r.nav_fixes_rejected
     )?;
     let replans = r
         .events

@@ -87,6 +87,9 @@ pub fn run_columns(scenario: &Scenario, baseline: bool) -> Vec<String> {
             "final_density_error",
             "gnc_unreachable",
             "gnc_predicted_miss_m",
+            "final_nav_error_m",
+            "nav_fixes_used",
+            "nav_fixes_rejected",
         ]
         .map(String::from),
     );
@@ -137,6 +140,9 @@ pub fn run_fields(row: &RunRow, baseline: bool) -> Vec<String> {
     // 0/1, so that every column but status and reason reads as a number.
     f.push(u8::from(r.gnc_unreachable).to_string());
     f.push(r.gnc_predicted_miss_m.to_string());
+    f.push(r.final_nav_error_m.to_string());
+    f.push(r.nav_fixes_used.to_string());
+    f.push(r.nav_fixes_rejected.to_string());
     if baseline {
         match row.baseline {
             Some(b) => {

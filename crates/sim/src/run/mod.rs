@@ -200,6 +200,13 @@ pub struct RunResult {
     /// The miss the GNC predicted when it last judged the target out of reach, m (NaN when it
     /// judged the target reachable at the end).
     pub gnc_predicted_miss_m: f64,
+    /// Horizontal error of the navigation filter's position at the end, m (estimate minus
+    /// truth, norm; NaN before the filter started): what of the miss the navigation explains.
+    pub final_nav_error_m: f64,
+    /// Camera TRN fixes the navigation filter took over the flight.
+    pub nav_fixes_used: u32,
+    /// Camera TRN fixes its innovation gate rejected.
+    pub nav_fixes_rejected: u32,
     /// Events in time order.
     pub events: Vec<RunEvent>,
 }
@@ -236,6 +243,9 @@ impl RunResult {
             final_density_error: f64::NAN,
             gnc_unreachable: false,
             gnc_predicted_miss_m: f64::NAN,
+            final_nav_error_m: f64::NAN,
+            nav_fixes_used: 0,
+            nav_fixes_rejected: 0,
             events,
         }
     }

@@ -213,6 +213,12 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
                 (t.wind_ned(), t.density_kg_m3)
             });
         let wind_err = tel.wind_est_ned_m_s - wind_true;
+        let nav = self.gnc.navigation();
+        let nav_err = match (&self.last_truth, nav.is_initialized()) {
+            (Some(t), true) => (nav.position_ned() - t.position_ned_m).xy().norm(),
+            _ => f64::NAN,
+        };
+        let (fixes_used, fixes_rejected) = nav.fix_counts();
         let n = self.ticks.max(1) as f64;
         let mut events = std::mem::take(&mut self.events);
         events.sort_by(|a, b| a.time_s.total_cmp(&b.time_s));
@@ -238,6 +244,9 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
             final_density_error: tel.density_est_kg_m3 / density_true - 1.0,
             gnc_unreachable: self.unreachable.is_some(),
             gnc_predicted_miss_m: self.unreachable.unwrap_or(f64::NAN),
+            final_nav_error_m: nav_err,
+            nav_fixes_used: fixes_used,
+            nav_fixes_rejected: fixes_rejected,
             events,
         }
     }

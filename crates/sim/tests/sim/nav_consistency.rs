@@ -165,3 +165,34 @@ fn a_cautious_filter_fails_the_consistency_test_from_below() {
     assert!(h.inside < 0.9 && h.median < 1.63, "{h:?}");
     assert!(p.inside < 0.9 && p.median < 2.54, "{p:?}");
 }
+
+#[test]
+fn a_run_reports_its_navigation_error_and_the_fixes_it_took() {
+    // The short descent (5 km, ~1000 s) with the camera fixing at 1 Hz from 40 km, 5% of the
+    // fixes lost: about 0.95 fixes per second of flight, none rejected by a consistent
+    // filter, and a touchdown navigation error of the fix's 5 m floor and the map's 10 m
+    // registration (1 sigma each), far below 60 m. A camera that acquires only at 1 km takes
+    // those of the last ~200 s, about a fifth, fewer than a quarter.
+    use crate::gnc_support::{SHORT_DESCENT, held_out_campaign, scenario};
+    let all = held_out_campaign(&scenario(SHORT_DESCENT), 8, 2);
+    let late = held_out_campaign(
+        &scenario(&format!(
+            "{SHORT_DESCENT}gnc:\n  sensors:\n    nav_fix: {{max_altitude_m: 1000}}\n"
+        )),
+        8,
+        2,
+    );
+    for (a, l) in all.rows.iter().zip(&late.rows) {
+        let (a, l) = (&a.result, &l.result);
+        let rate = f64::from(a.nav_fixes_used) / a.flight_time_s;
+        assert!((0.85..=1.0).contains(&rate), "{rate} fixes per second");
+        assert_eq!(a.nav_fixes_rejected, 0);
+        assert!(a.final_nav_error_m < 60.0, "{}", a.final_nav_error_m);
+        assert!(
+            4 * l.nav_fixes_used < a.nav_fixes_used,
+            "{} fixes from 1 km against {}",
+            l.nav_fixes_used,
+            a.nav_fixes_used
+        );
+    }
+}
