@@ -106,10 +106,11 @@ vehicle:
   #           bend_stiffness_n_m_rad: 0.0, bend_damping_n_m_s_rad: 0.0}
 
 mission:
-  # Huygens' landing site, used only to report latitude/longitude.
+  # Huygens' landing site (10.25 deg S, 192.3 deg W), used only to report latitude/longitude;
+  # the longitude is east.
   target:
     latitude_deg: -10.25
-    longitude_deg: 192.3
+    longitude_deg: 167.7
   # The paper starts at {-30, 30, 40} km in a frame whose x axis lies along the strong wind:
   # 30 km upwind and 30 km crosswind of the target. Titan's strong wind is zonal and blows east,
   # so in NED the same geometry puts the deployment 30 km west and 30 km south of the target.

@@ -381,7 +381,8 @@ impl Default for MissionFile {
 pub struct TargetFile {
     /// Planetocentric latitude, degrees (default -10.25, Huygens' landing site).
     pub latitude_deg: Finite,
-    /// East longitude, degrees (default 192.3, Huygens' landing site).
+    /// East longitude, degrees (default 167.7: Huygens' landing site, 192.3 deg W in the west
+    /// longitudes Titan's maps use).
     pub longitude_deg: Finite,
 }
 
@@ -389,7 +390,7 @@ impl Default for TargetFile {
     fn default() -> Self {
         Self {
             latitude_deg: fin(-10.25),
-            longitude_deg: fin(192.3),
+            longitude_deg: fin(167.7),
         }
     }
 }
