@@ -331,6 +331,16 @@ impl SurfaceMap {
         (1.0 - fy) * south + fy * north
     }
 
+    /// Height above the ground, m, of a point at the spherical altitude `altitude_m` (m above
+    /// the reference sphere) over `north_m`, `east_m` (m, NED at the target): the altitude
+    /// less [`SurfaceMap::elevation_m`] there. Exactly `altitude_m` without an elevation
+    /// raster, so that a flat map changes no result by a bit. What a run touches down on
+    /// (height zero) and a radar altimeter ranges to.
+    #[inline]
+    pub fn height_above_ground_m(&self, altitude_m: f64, north_m: f64, east_m: f64) -> f64 {
+        altitude_m - self.elevation_m(north_m, east_m)
+    }
+
     /// The share of textured ground, in [0, 1], in the square footprint of half width
     /// `half_width_m` (m) centred at `north_m`, `east_m` (m, NED at the target), sides along
     /// north and east: what a nadir camera's TRN can match.

@@ -7,7 +7,7 @@
 use nalgebra::Vector3;
 use parafoil_dyn::drogue::{DrogueParams, DrogueState, rk4_step};
 use serde::Serialize;
-use titan_env::{EnvSampler, Environment, WindPerturbation, frame};
+use titan_env::{EnvSampler, Environment, SurfaceMap, WindPerturbation, frame};
 
 use super::rng::{Purpose, stream};
 use crate::Scenario;
@@ -93,6 +93,45 @@ impl DescentStep {
     }
 }
 
+/// Where a parachute descent stops.
+#[derive(Debug, Clone, Copy)]
+pub enum Floor<'a> {
+    /// A spherical altitude, m: the drogue's parafoil deployment, Huygens' flat ground.
+    Altitude(f64),
+    /// The terrain of an elevation model: a touchdown (the baseline's), where the height
+    /// above the map's ground crosses zero ([`SurfaceMap::height_above_ground_m`]).
+    Terrain(&'a SurfaceMap),
+}
+
+impl Floor<'_> {
+    /// Height above the floor, m, of a point at spherical altitude `altitude_m` (m) and
+    /// `position_ned_m` (m, NED): zero or less once the descent has reached it.
+    #[inline]
+    pub fn height_m(&self, altitude_m: f64, position_ned_m: &Vector3<f64>) -> f64 {
+        match *self {
+            Self::Altitude(a) => altitude_m - a,
+            Self::Terrain(map) => {
+                map.height_above_ground_m(altitude_m, position_ned_m.x, position_ned_m.y)
+            }
+        }
+    }
+
+    /// Fraction of `step` at which the descent reaches the floor: linear in the altitude
+    /// for an altitude floor (as [`DescentStep::fraction`]), in the height above the ground
+    /// under each end of the step for the terrain.
+    #[inline]
+    pub fn fraction(&self, step: &DescentStep) -> f64 {
+        match *self {
+            Self::Altitude(a) => step.fraction(a),
+            Self::Terrain(_) => crossing_fraction(
+                self.height_m(step.alt_before_m, &step.before.position_ned_m),
+                self.height_m(step.alt_after_m, &step.after.position_ned_m),
+                0.0,
+            ),
+        }
+    }
+}
+
 /// Fraction of a step from altitude `alt_before_m` to `alt_after_m` (m) at which it crosses
 /// `alt_m` (m): the linear interpolation every run loop finds its touchdown with.
 #[inline]
@@ -103,8 +142,9 @@ pub fn crossing_fraction(alt_before_m: f64, alt_after_m: f64, alt_m: f64) -> f64
 /// The parachute descent loop: from `start` (at altitude `start_alt_m`, m, as the caller
 /// has it) at `t0_s` (s), takes the steps `step` gives
 /// (`step(t, state, altitude)` returns the step length, s, and the state at its end) until the
-/// altitude falls to `until_alt_m` (m), showing each step to `each`. Returns the step that got
-/// there; `None` if the state went non-finite or the time reached `end_time_s` (s) first.
+/// descent reaches the floor `until` (its height above it zero or less), showing each step to
+/// `each`. Returns the step that got there; `None` if the state went non-finite or the time
+/// reached `end_time_s` (s) first.
 ///
 /// The drogue stage, the Huygens-like baseline and the Huygens replay all descend through
 /// it; only their dynamics and what they record of each step differ.
@@ -112,7 +152,7 @@ pub fn fly_down(
     start: DrogueState,
     start_alt_m: f64,
     t0_s: f64,
-    until_alt_m: f64,
+    until: Floor<'_>,
     end_time_s: f64,
     mut step: impl FnMut(f64, &DrogueState, f64) -> (f64, DrogueState),
     mut each: impl FnMut(&DescentStep),
@@ -135,7 +175,7 @@ pub fn fly_down(
             alt_after_m: next_alt,
         };
         each(&done);
-        if next_alt <= until_alt_m {
+        if until.height_m(next_alt, &next.position_ned_m) <= 0.0 {
             return Some(done);
         }
         s = next;
@@ -145,15 +185,15 @@ pub fn fly_down(
     None
 }
 
-/// Flies a parachute (`params`) from `start` at time `t0_s` (s) down to `until_alt_m` (m)
+/// Flies a parachute (`params`) from `start` at time `t0_s` (s) down to the floor `until`
 /// through `air`, in RK4 steps of `step_s` (s), the turbulence drawn over each step from the
-/// airspeed at its start. Returns the state and time at `until_alt_m`; `None` if it did not
-/// get there by the time `end_time_s` (s).
+/// airspeed at its start. Returns the state and time where it reaches the floor; `None` if it
+/// did not get there by the time `end_time_s` (s).
 pub fn descend<R: rand::Rng + ?Sized>(
     air: &mut Air<'_, R>,
     params: &DrogueParams,
     (start, t0_s): (DrogueState, f64),
-    until_alt_m: f64,
+    until: Floor<'_>,
     end_time_s: f64,
     step_s: f64,
 ) -> Option<(DrogueState, f64)> {
@@ -174,13 +214,15 @@ pub fn descend<R: rand::Rng + ?Sized>(
         )
     };
     let alt0 = frame::altitude_m(&start.position_ned_m);
-    let last = fly_down(start, alt0, t0_s, until_alt_m, end_time_s, step, |_| {})?;
-    Some(last.at(last.fraction(until_alt_m)))
+    let last = fly_down(start, alt0, t0_s, until, end_time_s, step, |_| {})?;
+    Some(last.at(until.fraction(&last)))
 }
 
-/// The landing of a parachute descent that starts at `start` (time 0).
+/// The landing of a parachute descent that starts at `start` (time 0), on the terrain of
+/// `ground`.
 pub fn parachute_landing<R: rand::Rng + ?Sized>(
     env: &Environment,
+    ground: &SurfaceMap,
     perturbation: &mut WindPerturbation,
     turbulence_rng: &mut R,
     params: &DrogueParams,
@@ -196,7 +238,7 @@ pub fn parachute_landing<R: rand::Rng + ?Sized>(
         &mut air,
         params,
         (start, 0.0),
-        0.0,
+        Floor::Terrain(ground),
         max_time_s,
         PARACHUTE_STEP_S,
     )?;
@@ -228,9 +270,10 @@ pub fn drifting_start(
     }
 }
 
-/// The Huygens-like baseline: the same deployment flown to the ground under an unguided
-/// parachute of the scenario's `mission.baseline_mass_per_drag_area_kg_m2`, through the same
-/// wind realisation (same random streams as the guided run).
+/// The Huygens-like baseline: the same deployment flown to the ground (the scenario's
+/// terrain) under an unguided parachute of the scenario's
+/// `mission.baseline_mass_per_drag_area_kg_m2`, through the same wind realisation (same
+/// random streams as the guided run).
 pub fn baseline_landing(s: &Scenario, seed: u64, run: u64) -> Option<ParachuteLanding> {
     let mass = s.vehicle.canopy.mass_kg + s.vehicle.payload.mass_kg;
     let params =
@@ -247,6 +290,7 @@ pub fn baseline_landing(s: &Scenario, seed: u64, run: u64) -> Option<ParachuteLa
     );
     parachute_landing(
         &s.environment,
+        s.surface(),
         &mut perturbation,
         &mut turbulence_rng,
         &params,

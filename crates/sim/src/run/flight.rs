@@ -5,7 +5,8 @@
 //! number of steps fits in a GNC period), or one step spans two GNC periods with the second
 //! tick at its midpoint ([`StepPlan`], [`SixDof::begin_across_tick`]). Turbulence and sensor
 //! noise advance on their own clocks, never on the integration step. Touchdown is found by
-//! interpolating within the step that crosses zero altitude.
+//! interpolating within the step whose height above the scenario's terrain (the spherical
+//! altitude less the elevation model's elevation under the vehicle) crosses zero.
 
 use gnc::{Gnc, GncOutput, SensorRngs, Sensors};
 use nalgebra::{UnitQuaternion, Vector3};
@@ -17,7 +18,7 @@ use titan_env::{
 };
 
 use super::across::across_tick;
-use super::descent::{Air, descend, drifting_start};
+use super::descent::{Air, Floor, descend, drifting_start};
 use super::rng::{Purpose, stream};
 use super::ticker::{GroundCrossing, Ticker};
 use super::{EventKind, Observer, RunEvent, RunResult, RunStatus};
@@ -196,7 +197,7 @@ pub(super) fn deploy<'o, O: Observer + ?Sized>(
                 &mut air,
                 &params,
                 (start, 0.0),
-                stage.parafoil_deploy_altitude_m,
+                Floor::Altitude(stage.parafoil_deploy_altitude_m),
                 mission.max_flight_time_s,
                 stage.step_s,
             ) {
@@ -412,8 +413,8 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
     /// The tick inside a step across a tick, at its midpoint state `mid` (time `t_mid`, s):
     /// draws the turbulence to the step's end from the airspeed there (in the first half's
     /// environment `local`), then ticks the GNC, which replaces `out`. No tick on a state that
-    /// touched down (the step's end is then below ground and the crossing is interpolated) or
-    /// went non-finite (the step's end is then reported as diverged).
+    /// touched down on the terrain (the step's end is then below it and the crossing is
+    /// interpolated) or went non-finite (the step's end is then reported as diverged).
     pub(super) fn mid_tick(
         &mut self,
         local: &LocalExpansion,
@@ -426,13 +427,20 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
             .attach(&self.perturbation, self.t)
             .sample(t_mid, &mid.position_ned_m, &mid_v)
             .wind_ned_m_s;
+        let mid_p = &mid.position_ned_m;
+        let mid_alt = frame::altitude_m(mid_p);
         self.perturbation.advance(
             self.t + self.plan.step_s,
             (mid_v - mid_wind).norm(),
-            frame::altitude_m(&mid.position_ned_m),
+            mid_alt,
             &mut self.turbulence_rng,
         );
-        if mid.is_finite() && frame::altitude_m(&mid.position_ned_m) > 0.0 {
+        let above_ground = self
+            .scenario
+            .surface()
+            .height_above_ground_m(mid_alt, mid_p.x, mid_p.y)
+            > 0.0;
+        if mid.is_finite() && above_ground {
             let e =
                 local
                     .attach(&self.perturbation, t_mid)
@@ -456,8 +464,9 @@ impl<'s, 'o, O: Observer + ?Sized> Flight<'s, 'o, O> {
             frame::altitude_m(&p),
             frame::altitude_m(&next.position_ned_m),
         );
+        let ground = &**self.scenario.surface();
         if let Some(c) =
-            GroundCrossing::of_step(t, h, alt, (&p, &next.position_ned_m), (&v, &v_next))
+            GroundCrossing::of_step(t, h, ground, alt, (&p, &next.position_ned_m), (&v, &v_next))
         {
             let (scenario, model, perturbation) = (self.scenario, &self.model, &self.perturbation);
             return Some(self.ticker.landed(&c, out.unreachable, || {

@@ -179,10 +179,12 @@ impl Plant for PointMassPlant<'_> {
             let unphysical = finite.then_some("airspeed outside 0 to 1 km/s");
             return Some(d.ticker.diverged(t, h, unphysical, p, air));
         }
-        // The crossing of the air-relative motion; the ground velocity adds the wind there.
+        // The crossing of the air-relative motion on the scenario's terrain; the ground
+        // velocity adds the wind there.
         let mut c = GroundCrossing::of_step(
             t,
             h,
+            self.scenario.surface(),
             (state.vehicle.glide.altitude_m(), g.altitude_m()),
             (&p, &located.position_ned_m),
             (&air, &located.air_velocity_ned_m_s),
@@ -196,7 +198,7 @@ impl Plant for PointMassPlant<'_> {
         Some(d.ticker.landed(&c, unreachable, || {
             let td = PointMassVehicleState {
                 glide: PointMassState {
-                    radius_m: titan_env::constants::MEAN_RADIUS_M,
+                    radius_m: titan_env::constants::MEAN_RADIUS_M + c.ground_altitude_m,
                     ..*g
                 },
                 ..*next

@@ -141,8 +141,10 @@ impl Plant for MultibodyPlant<'_> {
             frame::altitude_m(&p),
             frame::altitude_m(&next.position_ned_m),
         );
-        // The touchdown of the payload centre.
-        let c = GroundCrossing::of_step(t, h, alt, (&p, &next.position_ned_m), (&v, &v_next))?;
+        // The touchdown of the payload centre on the scenario's terrain.
+        let ground = &**self.scenario.surface();
+        let c =
+            GroundCrossing::of_step(t, h, ground, alt, (&p, &next.position_ned_m), (&v, &v_next))?;
         let perturbation = &d.perturbation;
         Some(d.ticker.landed(&c, unreachable, || {
             let env = self

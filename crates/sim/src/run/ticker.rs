@@ -6,8 +6,7 @@ use gnc::{Gnc, GncEventKind, GncOutput, SensorRngs, Sensors, TruthSample};
 use nalgebra::{UnitQuaternion, Vector3};
 use parafoil_dyn::{AeroOutput, Controls, SixDof, SixDofState};
 use rand_chacha::ChaCha8Rng;
-use titan_env::EnvSample;
-use titan_env::frame;
+use titan_env::{EnvSample, SurfaceMap, frame};
 
 use super::descent::crossing_fraction;
 use super::faults::Faults;
@@ -301,7 +300,7 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
             let telemetry = self.gnc.telemetry();
             self.observer.sample(&Sample {
                 time_s: c.time_s,
-                altitude_m: 0.0,
+                altitude_m: c.ground_altitude_m,
                 state: &state,
                 canopy,
                 env: &env,
@@ -342,7 +341,7 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
     }
 }
 
-/// Where a step from `t` (s) of `h` (s) crossed the ground, interpolated linearly in altitude.
+/// Where a step touched down on the terrain, interpolated linearly in the height above it.
 pub(super) struct GroundCrossing {
     /// Time of the crossing, s.
     pub(super) time_s: f64,
@@ -350,26 +349,47 @@ pub(super) struct GroundCrossing {
     pub(super) position_ned_m: Vector3<f64>,
     /// The velocity handed in, interpolated to the crossing, m/s (target NED).
     pub(super) velocity_ned_m_s: Vector3<f64>,
+    /// Elevation of the ground under the crossing, m above the reference sphere: the
+    /// touchdown's spherical altitude (0 on a flat map).
+    pub(super) ground_altitude_m: f64,
 }
 
 impl GroundCrossing {
-    /// The crossing of a step from `t` (s) of `h` (s) with altitudes `alt` (m), positions `p`
-    /// (m, NED) and velocities `v` (m/s, NED) at its start and end, or None if the end is
-    /// still above the ground.
+    /// The touchdown on the terrain of `ground` (the scenario's map, the truth) in a step from
+    /// `t` (s) of `h` (s) with spherical altitudes `alt` (m), positions `p` (m, NED) and
+    /// velocities `v` (m/s, NED) at its start and end, or None if the end is still above the
+    /// ground.
+    ///
+    /// The test and the interpolation are on the height above the terrain under each end (the
+    /// altitude less the map's elevation there), so a run lands on a plateau or a hillside
+    /// rather than on the reference sphere; on a flat map the heights are the altitudes, bit
+    /// for bit.
     pub(super) fn of_step(
         t: f64,
         h: f64,
+        ground: &SurfaceMap,
         alt: (f64, f64),
         p: (&Vector3<f64>, &Vector3<f64>),
         v: (&Vector3<f64>, &Vector3<f64>),
     ) -> Option<Self> {
-        if alt.1 > 0.0 {
+        let end = ground.height_above_ground_m(alt.1, p.1.x, p.1.y);
+        if end > 0.0 {
             return None;
         }
-        let f = crossing_fraction(alt.0, alt.1, 0.0);
+        let start = ground.height_above_ground_m(alt.0, p.0.x, p.0.y);
+        // A step that starts on or under the ground (only a deployment below the terrain
+        // does: every other step starts where the previous one ended above it) touches down
+        // at its start.
+        let f = if start > 0.0 {
+            crossing_fraction(start, end, 0.0)
+        } else {
+            0.0
+        };
+        let position_ned_m = p.0.lerp(p.1, f);
         Some(Self {
             time_s: t + f * h,
-            position_ned_m: p.0.lerp(p.1, f),
+            ground_altitude_m: ground.elevation_m(position_ned_m.x, position_ned_m.y),
+            position_ned_m,
             velocity_ned_m_s: v.0.lerp(v.1, f),
         })
     }

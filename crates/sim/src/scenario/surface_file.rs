@@ -31,8 +31,9 @@ pub struct SurfaceFile {
     /// `NODATA_value` cell takes the `outside` class.
     pub classes_file: PathBuf,
     /// Optional ESRI ASCII grid of ground elevations, m above the reference sphere, on its own
-    /// grid (relative to the scenario file; every cell given). Without it the ground is flat
-    /// at elevation 0.
+    /// grid (relative to the scenario file; every cell given): the ground every run touches
+    /// down on, the altimeter ranges to and the GNC's onboard map lands on. Without it the
+    /// ground is flat at elevation 0.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub elevation_file: Option<PathBuf>,
     /// The class assumed beyond the class grid (default `textured`).

@@ -237,6 +237,29 @@ fn elevation_holds_the_edge_beyond_the_raster() {
 }
 
 #[test]
+fn height_above_ground_is_the_altitude_less_the_elevation() {
+    let m = ramp();
+    assert_eq!(m.height_above_ground_m(100.0, 115.0, 215.0), 60.0);
+    assert_eq!(
+        m.height_above_ground_m(2.5, 105.0, 207.5),
+        0.0,
+        "on the ground"
+    );
+    assert_eq!(
+        m.height_above_ground_m(0.0, 115.0, 225.0),
+        -50.0,
+        "under it"
+    );
+    // Without an elevation raster the altitude itself, to the bit: a flat map moves no
+    // touchdown.
+    let flat = half_liquid(Textured);
+    for alt in [1234.5678, 1e-300, -0.0, -7.25] {
+        let h = flat.height_above_ground_m(alt, 3.0, -4.0);
+        assert_eq!(h.to_bits(), alt.to_bits(), "{alt}");
+    }
+}
+
+#[test]
 fn a_one_cell_elevation_raster_is_flat_at_its_value() {
     let dem = Raster {
         grid: Grid {

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 use nalgebra::Vector3;
 use parafoil_dyn::drogue::{DrogueParams, DrogueState, rk4_step};
 
-use crate::run::descent::{DescentStep, fly_down};
+use crate::run::descent::{DescentStep, Floor, fly_down};
 use titan_env::constants::MEAN_RADIUS_M;
 use titan_env::{
     Atmosphere, AtmosphereModel, EnvError, EnvSample, EnvSampler, Environment, GravityModel,
@@ -274,7 +274,8 @@ pub(super) fn fly_replay(
         start_state,
         start.altitude_m,
         start.time_s,
-        0.0,
+        // The replay's altitudes are the probe's above its landing site: the ground is at 0.
+        Floor::Altitude(0.0),
         config.max_time_s,
         step,
         each,
