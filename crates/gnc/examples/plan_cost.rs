@@ -36,6 +36,7 @@ fn main() {
                 cfg.wind_correlation_length_m,
             ),
             config: &cfg,
+            ground_altitude_m: 0.0,
         };
         let s = PlanStart {
             time_s: 0.0,

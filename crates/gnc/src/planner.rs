@@ -1,7 +1,9 @@
 //! Motion planner (paper section 10): simulates the point mass on spherical Titan, with the
 //! planning wind and the bank-angle limit, flying the guidance laws of [`crate::guidance`] from
 //! the current estimated state to the ground, and samples the simulated path into waypoints
-//! (north, east, altitude) that end at the predicted landing point.
+//! (north, east, altitude) that end at the predicted landing point. The ground is the target's
+//! ([`PlanningModel::ground_altitude_m`], the onboard map's elevation there): the simulated
+//! descent flares at the flare height above it and lands where it reaches it.
 //!
 //! The simulated point mass is quasi-steady ([`crate::quasi_steady`]): the steady glide or turn
 //! of the point-mass model at every step, positions and heading integrated with a step of
@@ -73,7 +75,8 @@ pub struct PlanStart {
 /// A planned path and what the planner concluded.
 #[derive(Debug, Clone, Default)]
 pub struct Plan {
-    /// Waypoints from the start to the predicted landing point (the last one, altitude 0).
+    /// Waypoints from the start to the predicted landing point (the last one at the spherical
+    /// altitude of the target's ground, [`PlanningModel::ground_altitude_m`]).
     pub waypoints: Vec<Waypoint>,
     /// Whether the simulated flight reached the ground within the duration bound.
     pub complete: bool,
@@ -162,7 +165,8 @@ fn simulate(model: &PlanningModel<'_>, start: &PlanStart, allow_loiter: bool, ou
     out.direct = !allow_loiter;
     out.planned_at_s = start.time_s;
 
-    let h0 = start.altitude_m.max(0.0);
+    let ground = model.ground_altitude_m;
+    let h0 = start.altitude_m.max(ground);
     let mut s = QuasiSteadyState {
         north_m: start.north_m,
         east_m: start.east_m,
@@ -223,8 +227,9 @@ fn simulate(model: &PlanningModel<'_>, start: &PlanStart, allow_loiter: bool, ou
         let air = model.air(h);
         let ground_course = |s: &QuasiSteadyState| s.ground_course_in(&air);
 
-        // Phase transitions (the same rules as the real-time loop).
-        if h <= cfg.flare_altitude_m && phase < Phase::Flare {
+        // Phase transitions (the same rules as the real-time loop; the flare on the height
+        // above the target's ground, the only ground the plan knows).
+        if h - ground <= cfg.flare_altitude_m && phase < Phase::Flare {
             phase = Phase::Flare;
             flare_course = ground_course(&s);
         }
@@ -322,8 +327,8 @@ fn simulate(model: &PlanningModel<'_>, start: &PlanStart, allow_loiter: bool, ou
             break;
         }
         let h_next = next.altitude_m;
-        if h_next <= 0.0 {
-            let f = h / (h - h_next);
+        if h_next <= ground {
+            let f = (h - ground) / (h - h_next);
             let (ln, le) = (n + f * (next.north_m - n), e + f * (next.east_m - e));
             landed_at = Some((
                 ln,
@@ -354,7 +359,7 @@ fn simulate(model: &PlanningModel<'_>, start: &PlanStart, allow_loiter: bool, ou
             out.waypoints.push(Waypoint {
                 north_m: ln,
                 east_m: le,
-                altitude_m: 0.0,
+                altitude_m: ground,
                 time_s: lt,
                 phase: ph,
                 bank_rad: bank,

@@ -88,8 +88,10 @@ pub struct GuidanceConfig {
     /// Below this ground wind the loiter is placed on the vehicle's side of the target rather
     /// than downwind, m/s (default 0.5).
     pub into_wind_min_m_s: f64,
-    /// Flare altitude, m (default 25: the brakes take ~1.5 s to come on and the sink ~4 s to
-    /// settle at the flared 3.9 m/s; at 10 m the vehicle touched down at 4.1 m/s, at 25 m at 3.8).
+    /// Flare height, m above the ground (default 25: the brakes take ~1.5 s to come on and the
+    /// sink ~4 s to settle at the flared 3.9 m/s; at 10 m the vehicle touched down at 4.1 m/s,
+    /// at 25 m at 3.8). The real-time loop measures it above the onboard map's terrain under
+    /// the navigation's position, the planner above the target's ground.
     pub flare_altitude_m: f64,
     /// Symmetric brake commanded in the flare, fraction of full deflection (default 1).
     pub flare_delta_s: f64,

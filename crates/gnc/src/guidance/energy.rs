@@ -17,10 +17,11 @@ const TURN_SIMULATION_MAX_STEPS: usize = 200;
 
 impl PlanningModel<'_> {
     /// Ground distance, m, covered when gliding straight along `course_rad` (rad) from altitude
-    /// `altitude_m` (m) to the ground in the planned wind: Simpson's rule on
-    /// `dG/dh = ground speed / sink rate` (ground speed along the course with the crab angle),
-    /// with intervals of about `glide_integration_spacing_m`, at most
-    /// `glide_integration_steps`.
+    /// `altitude_m` (m) to the ground at the target ([`PlanningModel::ground_altitude_m`]) in
+    /// the planned wind: Simpson's rule on `dG/dh = ground speed / sink rate` (ground speed
+    /// along the course with the crab angle) over the height above that ground, with intervals
+    /// of about `glide_integration_spacing_m`, at most `glide_integration_steps`; 0 at or
+    /// below the ground.
     pub fn glide_distance_m(&self, altitude_m: f64, course_rad: f64) -> f64 {
         let top = self.glide_speeds(altitude_m);
         self.glide_distance_from(altitude_m, course_rad, &top, self.wind.wind_ne(altitude_m))
@@ -36,13 +37,17 @@ impl PlanningModel<'_> {
         top: &GlideSpeeds,
         top_wind_ne: [f64; 2],
     ) -> f64 {
-        if altitude_m.is_nan() || altitude_m <= 0.0 {
+        // The nodes are at the ground plus multiples of the step: on a flat map (ground 0)
+        // the very altitudes, and so the bits, of an integral from the sphere.
+        let ground = self.ground_altitude_m;
+        let height = altitude_m - ground;
+        if height.is_nan() || height <= 0.0 {
             return 0.0;
         }
         let cfg = self.config;
-        let want = (altitude_m / cfg.glide_integration_spacing_m).ceil() as usize;
+        let want = (height / cfg.glide_integration_spacing_m).ceil() as usize;
         let n = (want + want % 2).clamp(2, cfg.glide_integration_steps);
-        let dh = altitude_m / n as f64;
+        let dh = height / n as f64;
         let (sc, cc) = titan_env::fastmath::sin_cos(course_rad);
         let integrand = |s: GlideSpeeds, w: [f64; 2]| {
             let w_cross = -w[0] * sc + w[1] * cc;
@@ -54,22 +59,23 @@ impl PlanningModel<'_> {
             vg.max(0.0) / s.sink_m_s
         };
         let f = |h: f64| integrand(self.glide_speeds(h), self.wind.wind_ne(h));
-        let mut sum = f(0.0) + integrand(*top, top_wind_ne);
+        let mut sum = f(ground) + integrand(*top, top_wind_ne);
         for i in 1..n {
             let w = if i % 2 == 1 { 4.0 } else { 2.0 };
-            sum += w * f(i as f64 * dh);
+            sum += w * f(ground + i as f64 * dh);
         }
         sum * dh / 3.0
     }
 
     /// Excess glide distance, m, of a vehicle at (`north_m`, `east_m`) (m, target NED) and
     /// altitude `altitude_m` (m) moving along the ground course `course_rad` (rad): the glide
-    /// distance toward the target less the distance, once the vehicle has turned onto the
-    /// bearing. A turn of more than [`TURN_SIMULATION_MIN_RAD`] is flown with the planner's
-    /// quasi-steady point mass (heading law, turn-rate limit, the sink of the turn and the wind
-    /// drift while turning: a half turn back toward the target at 1.2 km costs ~450 m of glide
-    /// distance, against the 280 m of the geometric `R (dpsi - sin dpsi)` at the bank-limited
-    /// radius); a smaller one is charged the geometric allowance at the turn-rate limit.
+    /// distance toward the target (down to its ground) less the distance, once the vehicle has
+    /// turned onto the bearing. A turn of more than [`TURN_SIMULATION_MIN_RAD`] is flown with
+    /// the planner's quasi-steady point mass (heading law, turn-rate limit, the sink of the
+    /// turn and the wind drift while turning: a half turn back toward the target at 1.2 km
+    /// costs ~450 m of glide distance, against the 280 m of the geometric
+    /// `R (dpsi - sin dpsi)` at the bank-limited radius); a smaller one is charged the
+    /// geometric allowance at the turn-rate limit.
     pub fn energy_excess_m(
         &self,
         north_m: f64,
@@ -80,7 +86,9 @@ impl PlanningModel<'_> {
         let d = norm2(north_m, east_m);
         let b = bearing_rad(north_m, east_m, 0.0, 0.0);
         let dpsi = wrap_pi(b - course_rad).abs();
-        if dpsi <= TURN_SIMULATION_MIN_RAD || d < 1.0 || altitude_m.is_nan() || altitude_m <= 0.0 {
+        let ground = self.ground_altitude_m;
+        if dpsi <= TURN_SIMULATION_MIN_RAD || d < 1.0 || altitude_m.is_nan() || altitude_m <= ground
+        {
             return self.glide_distance_m(altitude_m, b)
                 - d
                 - self.turn_radius_m(altitude_m) * (dpsi - fm::sin_cos(dpsi).0);
@@ -103,7 +111,7 @@ impl PlanningModel<'_> {
                 break;
             }
             let (next, _) = s.step(self, chi, dt);
-            if next.altitude_m.is_nan() || next.altitude_m <= 0.0 {
+            if next.altitude_m.is_nan() || next.altitude_m <= ground {
                 // Still turning at the ground: what is left is the distance.
                 return -norm2(next.north_m, next.east_m);
             }

@@ -21,12 +21,13 @@ pub struct Loiter {
 
 impl Loiter {
     /// The loiter for a vehicle at (`north_m`, `east_m`) (m) on ground course `course_rad`
-    /// (rad): centred `loiter_centre_distance_m` downwind of the target (wind at the ground from
-    /// the planning wind) or, in near calm, on the vehicle's side; turning toward the centre
-    /// (clockwise when the centre lies to the right of the course).
+    /// (rad): centred `loiter_centre_distance_m` downwind of the target (wind at the target's
+    /// ground, [`PlanningModel::ground_altitude_m`], from the planning wind) or, in near calm,
+    /// on the vehicle's side; turning toward the centre (clockwise when the centre lies to the
+    /// right of the course).
     pub fn choose(model: &PlanningModel<'_>, north_m: f64, east_m: f64, course_rad: f64) -> Self {
         let cfg = model.config;
-        let w = model.wind.wind_ne(0.0);
+        let w = model.wind.wind_ne(model.ground_altitude_m);
         let wn = norm2(w[0], w[1]);
         let (un, ue) = if wn >= cfg.into_wind_min_m_s {
             (w[0] / wn, w[1] / wn)

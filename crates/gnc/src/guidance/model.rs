@@ -1,5 +1,10 @@
 //! The planning model: the point mass's steady glide and turn performance in the onboard
-//! density model and the planned wind, on spherical Titan.
+//! density model and the planned wind, on spherical Titan, down to the ground at the target.
+//!
+//! Altitudes are spherical (m above the reference sphere), as the density model, the wind
+//! prior and gravity take them; the ground a plan lands on is the onboard map's elevation at
+//! the target ([`PlanningModel::ground_altitude_m`]), so a glide "to the ground" ends there
+//! rather than at the sphere.
 
 use parafoil_dyn::point_mass::{PointMassParams, SteadyGlide, spherical_gravity_m_s2};
 use titan_env::constants::MEAN_RADIUS_M;
@@ -22,6 +27,11 @@ pub struct PlanningModel<'a> {
     pub wind: PlanningWind,
     /// Guidance settings.
     pub config: &'a GuidanceConfig,
+    /// Spherical altitude of the ground the plan lands on, m above the reference sphere: the
+    /// onboard map's elevation at the target (the origin of the target NED frame), 0 on a
+    /// flat map. Glide distances are integrated down to it and the planned descent ends
+    /// where it reaches it.
+    pub ground_altitude_m: f64,
 }
 
 /// Speeds of a steady glide or turn: airspeed, its horizontal part and the sink rate, m/s.

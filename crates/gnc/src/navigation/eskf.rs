@@ -279,10 +279,17 @@ impl NavFilter {
     }
 
     /// The covariance propagation over the time since the last one, then the queued TRN fix,
-    /// the altimeter range `altimeter_m` (m; with the onboard map's terrain elevation
-    /// `terrain_m` m below the vehicle) and the pitot airspeed `airspeed_m_s` (m/s) of this
-    /// tick, each when given. Returns whether a TRN fix was rejected by the gate.
-    pub fn update(&mut self, altimeter: Option<(f64, f64)>, airspeed_m_s: Option<f64>) -> bool {
+    /// the altimeter range `altimeter_m` (m) and the pitot airspeed `airspeed_m_s` (m/s) of
+    /// this tick, each when given. `terrain_m` is the onboard map's elevation under the
+    /// estimate (m above the reference sphere): what the range is measured from, and what the
+    /// TRN camera's range, on which a fix's noise depends, is taken from with or without an
+    /// altimeter lock. Returns whether a TRN fix was rejected by the gate.
+    pub fn update(
+        &mut self,
+        altimeter_m: Option<f64>,
+        terrain_m: f64,
+        airspeed_m_s: Option<f64>,
+    ) -> bool {
         let interval = self.config.update_interval_s;
         self.next_update_s += interval;
         if self.next_update_s <= self.last_time_s {
@@ -290,10 +297,9 @@ impl NavFilter {
         }
         self.time_update();
         let mut rejected = false;
-        let terrain = altimeter.map_or(0.0, |(_, e)| e);
         for i in 0..self.pending_len {
             let (t_img, z) = self.pending_fixes[i];
-            if self.correct_fix(t_img, z, terrain) {
+            if self.correct_fix(t_img, z, terrain_m) {
                 self.fixes_used += 1;
             } else {
                 self.fixes_rejected += 1;
@@ -301,8 +307,8 @@ impl NavFilter {
             }
         }
         self.pending_len = 0;
-        if let Some((range, terrain)) = altimeter {
-            self.correct_altimeter(range, terrain);
+        if let Some(range) = altimeter_m {
+            self.correct_altimeter(range, terrain_m);
         }
         if let Some(va) = airspeed_m_s {
             self.correct_air(va);

@@ -36,6 +36,7 @@ impl Gnc {
             density: self.density.model(),
             wind: self.base_wind.rebased([w.x, w.y], h),
             config: g,
+            ground_altitude_m: self.target_ground_m,
         };
         // The loiter radius follows the altitude slowly: refreshed once a second.
         if t + 1e-9 >= self.next_loiter_radius_s {
@@ -57,7 +58,10 @@ impl Gnc {
             *excess <= margin
         };
         let mut next_phase = self.phase;
-        if h <= g.flare_altitude_m && self.phase < Phase::Flare {
+        // The flare is on the height above the onboard map's terrain under the vehicle: where
+        // it will touch down, which short of the target need not be the target's ground.
+        let height = h - self.surface.elevation_m(n, e);
+        if height <= g.flare_altitude_m && self.phase < Phase::Flare {
             // Flare near the ground whatever the phase (also short of an unreachable target).
             next_phase = Phase::Flare;
             self.flare_course_rad = course;

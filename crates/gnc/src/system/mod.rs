@@ -85,7 +85,13 @@ pub struct Gnc {
     last_fix_time_s: Option<f64>,
     fix_outage: bool,
     last_airspeed_m_s: f64,
+    /// The onboard map's elevation under the navigation's position at its latest update, m
+    /// above the reference sphere: what the altimeter's range is measured from.
     terrain_m: f64,
+    /// The onboard map's elevation at the target, m above the reference sphere: the ground
+    /// the planner and the energy management land on
+    /// ([`crate::guidance::PlanningModel::ground_altitude_m`]).
+    target_ground_m: f64,
     screen: screen::Screen,
     events: Vec<GncEvent>,
     telemetry: Telemetry,
@@ -99,7 +105,9 @@ impl Gnc {
     }
 
     /// A GNC system with a validated configuration and the onboard surface map `surface`
-    /// (the terrain the altimeter ranges to, where the camera can match images).
+    /// (the terrain the altimeter ranges to, where the camera can match images, and the
+    /// ground the guidance lands on: its elevation at the target, and under the vehicle for
+    /// the flare).
     pub fn with_surface(
         config: GncConfig,
         surface: Arc<dyn SurfaceView>,
@@ -138,6 +146,8 @@ impl Gnc {
             0.0,
             config.guidance.wind_correlation_length_m,
         );
+        // The target is the origin of the target NED frame.
+        let target_ground_m = surface.elevation_m(0.0, 0.0);
         let phase = match config.mode {
             GncMode::Guided => Phase::Homing,
             GncMode::Off { .. } => Phase::Unguided,
@@ -184,6 +194,7 @@ impl Gnc {
             fix_outage: false,
             last_airspeed_m_s: f64::NAN,
             terrain_m: 0.0,
+            target_ground_m,
             screen,
             events: Vec::with_capacity(16),
             telemetry: Telemetry::default(),
@@ -329,12 +340,14 @@ impl Gnc {
         let t = m.time_s;
         if !self.nav.is_initialized() {
             let h = m.handover.unwrap_or_else(|| {
-                // No hand-over: start at the fix (or the target) at the altimeter's height.
+                // No hand-over: start at the fix (or the target) at the altimeter's height
+                // above the map's terrain there (or on that terrain without a lock).
                 let fix = m.nav_fix_ne_m.unwrap_or_default();
+                let terrain = self.surface.elevation_m(fix.x, fix.y);
                 NavHandover {
                     north_m: fix.x,
                     east_m: fix.y,
-                    altitude_m: m.altimeter_m.unwrap_or(0.0),
+                    altitude_m: m.altimeter_m.unwrap_or(0.0) + terrain,
                     velocity_ned_m_s: Vector3::zeros(),
                     attitude: UnitQuaternion::identity(),
                 }
@@ -365,8 +378,8 @@ impl Gnc {
         if self.nav.update_due() {
             let p = self.nav.position_ned();
             self.terrain_m = self.surface.elevation_m(p.x, p.y);
-            let altimeter = m.altimeter_m.map(|r| (r, self.terrain_m));
-            if self.nav.update(altimeter, air_ok.then_some(m.airspeed_m_s)) {
+            let air = air_ok.then_some(m.airspeed_m_s);
+            if self.nav.update(m.altimeter_m, self.terrain_m, air) {
                 self.push(t, GncEventKind::NavFixRejected);
             }
         }

@@ -104,6 +104,7 @@ impl Gnc {
             density: self.density.model(),
             wind,
             config: g,
+            ground_altitude_m: self.target_ground_m,
         };
         let start = PlanStart {
             time_s: t,

@@ -22,6 +22,11 @@ fn start(n: f64, e: f64, h: f64, heading: f64) -> PlanStart {
 }
 
 fn plan_with(cfg: &GuidanceConfig, wind_est: [f64; 2], s: &PlanStart) -> Plan {
+    plan_over(cfg, wind_est, s, 0.0)
+}
+
+/// [`plan_with`] onto a target whose ground lies at the spherical altitude `ground_m` (m).
+fn plan_over(cfg: &GuidanceConfig, wind_est: [f64; 2], s: &PlanStart, ground_m: f64) -> Plan {
     let params = PointMassParams::default();
     let density = DensityModel::default();
     let model = PlanningModel {
@@ -34,6 +39,7 @@ fn plan_with(cfg: &GuidanceConfig, wind_est: [f64; 2], s: &PlanStart) -> Plan {
             cfg.wind_correlation_length_m,
         ),
         config: cfg,
+        ground_altitude_m: ground_m,
     };
     let mut out = Plan::default();
     Planner::new().plan(&model, s, &mut out);
@@ -198,6 +204,7 @@ fn excess_after_a_u_turn_matches_the_dynamic_point_mass() {
             cfg.wind_correlation_length_m,
         ),
         config: &cfg,
+        ground_altitude_m: 0.0,
     };
     let predicted = model.energy_excess_m(0.0, e0, h0, std::f64::consts::FRAC_PI_2);
 
@@ -301,4 +308,55 @@ fn modest_excess_far_out_homes_first_and_weaves_only_near_the_target() {
         "plan ends {} m from the target",
         plan.miss_m
     );
+}
+
+#[test]
+fn plans_glide_down_to_the_target_s_ground() {
+    // A target on ground 1 km above the sphere: the glide distance is the height above that
+    // ground times the glide ratio (calm air: the integrand is the constant L/D, whatever the
+    // density), the same as from 1 km lower over flat ground; the plan flares above it and
+    // ends on it.
+    let cfg = GuidanceConfig {
+        wind_prior: WindPrior::Constant,
+        ..GuidanceConfig::default()
+    };
+    let params = PointMassParams::default();
+    let density = DensityModel::default();
+    let model = |ground_m: f64| PlanningModel {
+        params: &params,
+        density: &density,
+        wind: PlanningWind::new(cfg.wind_prior, [0.0, 0.0], 0.0, 3000.0),
+        config: &cfg,
+        ground_altitude_m: ground_m,
+    };
+    let (flat, raised) = (model(0.0), model(1000.0));
+    let g_flat = flat.glide_distance_m(4000.0, 0.3);
+    let g_raised = raised.glide_distance_m(5000.0, 0.3);
+    let ratio = params.cl / params.cd;
+    assert!((g_flat / (4000.0 * ratio) - 1.0).abs() < 1e-12, "{g_flat}");
+    assert!(
+        (g_raised / g_flat - 1.0).abs() < 1e-12,
+        "{g_raised} vs {g_flat}"
+    );
+    assert_eq!(raised.glide_distance_m(1000.0, 0.3), 0.0, "on the ground");
+    assert_eq!(raised.glide_distance_m(900.0, 0.3), 0.0, "under it");
+
+    let s = start(-3000.0, -4000.0, 6000.0, 2.0);
+    let p = plan_over(&cfg, [0.0, 0.0], &s, 1000.0);
+    let last = p.waypoints.last().unwrap();
+    assert!(p.complete && p.reachable, "{p:?}");
+    assert_eq!(last.altitude_m, 1000.0);
+    assert_eq!(last.phase, Phase::Flare);
+    assert!(p.miss_m < 100.0, "miss {} m", p.miss_m);
+    // The waypoints above the flare height over that ground are not yet in the flare.
+    let flare = cfg.flare_altitude_m;
+    assert!(
+        p.waypoints
+            .iter()
+            .filter(|w| w.altitude_m > 1000.0 + flare + 5.0)
+            .all(|w| w.phase < Phase::Flare)
+    );
+    // The same start over flat ground plans 1 km more descent: it lands later.
+    let low = plan_over(&cfg, [0.0, 0.0], &s, 0.0);
+    assert!(low.waypoints.last().unwrap().time_s > last.time_s + 100.0);
 }
