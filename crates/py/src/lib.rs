@@ -466,7 +466,8 @@ fn _sweep<'py>(
     }
     let seeds: Vec<u64> = flown.iter().map(|p| p.point.seed).collect();
     out.set_item("seed", PyList::new(py, seeds)?)?;
-    let metrics: Vec<[f64; 16]> = flown.iter().map(|p| PointMetrics::of(p).values()).collect();
+    let metrics: Vec<[f64; PointMetrics::COUNT]> =
+        flown.iter().map(|p| PointMetrics::of(p).values()).collect();
     for (k, name) in PointMetrics::COLUMNS.iter().enumerate() {
         let v: Vec<f64> = metrics.iter().map(|m| m[k]).collect();
         out.set_item(*name, v.to_pyarray(py))?;

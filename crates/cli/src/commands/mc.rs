@@ -17,6 +17,7 @@ use titan_sim::campaign::{
 };
 
 use super::mc_stream::{Failure, LISTED_FAILURES, RowStream, stop_on_signals};
+use super::mc_table::print_table;
 use crate::cli::{McArgs, MergeArgs, RerunArgs};
 use crate::commands::run::{finish_recorders, open_recorders};
 use crate::input::{BadInput, Interrupted, load_scenario};
@@ -318,111 +319,6 @@ fn resume_plan(dir: &Path, args: &McArgs) -> Result<Plan> {
         out: dir.to_path_buf(),
         prefix,
     })
-}
-
-fn print_table(summary: &Summary, failures: &[Failure], out: &Path) -> std::io::Result<()> {
-    let mut o = std::io::stdout().lock();
-    let c = &summary.status_counts;
-    writeln!(
-        o,
-        "{}: {} runs (seed {}, runs {}..{})",
-        summary.scenario, summary.runs, summary.seed, summary.run_start, summary.run_end
-    )?;
-    writeln!(
-        o,
-        "  status          landed {}, unreachable {}, diverged {}, timeout {}, error {}",
-        c.landed, c.unreachable, c.diverged, c.timeout, c.error
-    )?;
-    if let Some(l) = &summary.landing {
-        writeln!(
-            o,
-            "  mean landing    {:.1} m N, {:.1} m E",
-            l.mean_north_m, l.mean_east_m
-        )?;
-        writeln!(
-            o,
-            "  CEP50           {:.1} m about the target, {:.1} m about the mean",
-            l.cep50_target_m, l.cep50_mean_m
-        )?;
-        writeln!(
-            o,
-            "  R90 / R95 / R99 {:.1} / {:.1} / {:.1} m",
-            l.r90_m, l.r95_m, l.r99_m
-        )?;
-        writeln!(
-            o,
-            "  p95 / p99 miss  {:.1} / {:.1} m; within 100 m {:.1}%, within 1 km {:.1}% of landings",
-            l.r95_m,
-            l.r99_m,
-            l.within_100m_fraction * 100.0,
-            l.within_1km_fraction * 100.0
-        )?;
-        for e in &l.ellipses {
-            writeln!(
-                o,
-                "  {:>3.0}% ellipse     {:.1} x {:.1} m (semi-axes), major axis at {:.1} deg from north, holds {:.1}% of runs",
-                e.probability * 100.0,
-                e.semi_major_m,
-                e.semi_minor_m,
-                e.azimuth_deg,
-                e.fraction_inside * 100.0
-            )?;
-        }
-    }
-    writeln!(
-        o,
-        "  unreachable     {:.1}% of all runs touched down with the GNC judging the target out of reach",
-        summary.unreachable_fraction * 100.0
-    )?;
-    if let Some(r) = &summary.landing_reachable {
-        writeln!(
-            o,
-            "  reachable       {} landings: CEP50 {:.1} m, R90 {:.1} m, p99 {:.1} m",
-            r.count, r.cep50_target_m, r.r90_m, r.r99_m
-        )?;
-    }
-    if let Some(b) = &summary.baseline {
-        writeln!(
-            o,
-            "  unguided        CEP50 {:.1} km about the target, p95 / p99 {:.1} / {:.1} km, 99% ellipse {:.1} x {:.1} km",
-            b.unguided.cep50_target_m / 1000.0,
-            b.p95_miss_m / 1000.0,
-            b.p99_miss_m / 1000.0,
-            b.unguided.ellipses[3].semi_major_m / 1000.0,
-            b.unguided.ellipses[3].semi_minor_m / 1000.0
-        )?;
-        writeln!(
-            o,
-            "  delivery error  reduced by {:.1} km (median miss, unguided minus guided)",
-            b.delivery_error_reduction_m / 1000.0
-        )?;
-    }
-    if let Some(t) = &summary.timing {
-        writeln!(
-            o,
-            "  timing          {:.1} s wall on {} thread{}, {:.1} ms CPU per run (p95 {:.1} ms), parallel efficiency {:.0}%{}",
-            t.wall_s,
-            t.threads,
-            if t.threads == 1 { "" } else { "s" },
-            t.cpu_per_run_mean_s * 1e3,
-            t.cpu_per_run_p95_s * 1e3,
-            t.parallel_efficiency * 100.0,
-            match t.steal_fraction {
-                // Below half a percent the host's share is noise, not worth a word.
-                Some(s) if s >= 0.005 => format!(", host stole {:.0}% of the CPU time", s * 100.0),
-                _ => String::new(),
-            }
-        )?;
-    }
-    for f in failures {
-        writeln!(o, "  run {} {}: {}", f.run, f.status, f.reason)?;
-    }
-    writeln!(
-        o,
-        "  outputs         {}/{{runs.csv, summary.json, dispersion.svg, scenario.yaml, campaign.json, progress.json}}",
-        out.display()
-    )?;
-    Ok(())
 }
 
 fn read_info(dir: &Path) -> Result<CampaignInfo> {

@@ -4,6 +4,7 @@ mod env;
 mod inspect;
 mod mc;
 mod mc_stream;
+mod mc_table;
 mod run;
 mod scenario;
 mod sweep;

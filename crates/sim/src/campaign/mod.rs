@@ -10,6 +10,7 @@
 
 pub mod clock;
 pub mod draws;
+pub mod intervals;
 pub mod output;
 pub mod stats;
 pub mod stream;

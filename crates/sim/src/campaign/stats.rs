@@ -3,6 +3,8 @@
 use nalgebra::{Matrix2, SymmetricEigen, Vector2};
 use serde::Serialize;
 
+use super::intervals::{Interval, quantile_interval, wilson_of_fraction};
+
 /// Probabilities of the reported ellipses.
 pub const ELLIPSE_PROBABILITIES: [f64; 4] = [0.50, 0.90, 0.95, 0.99];
 
@@ -23,7 +25,11 @@ pub struct Ellipse {
     pub fraction_inside: f64,
 }
 
-/// Summary statistics of a set of landing points (NED at the target, m).
+/// Summary statistics of a set of landing points (NED at the target, m). Every `*_ci95` is
+/// the 95% confidence interval `[lower, upper]` of the statistic before it, in its unit
+/// ([`super::intervals`]: order statistics for the quantiles, Wilson for the fractions; a
+/// NaN bound, `null` in JSON, is a side too few points could bound). The ellipses have no
+/// interval yet.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct LandingStats {
     /// Number of landing points.
@@ -38,20 +44,34 @@ pub struct LandingStats {
     pub ellipses: Vec<Ellipse>,
     /// Median distance from the target (accuracy), m.
     pub cep50_target_m: f64,
+    /// 95% interval of the median distance from the target, m.
+    pub cep50_target_m_ci95: Interval,
     /// Median distance from the mean landing point (precision), m.
     pub cep50_mean_m: f64,
+    /// 95% interval of the median distance from the mean (the mean's own error neglected), m.
+    pub cep50_mean_m_ci95: Interval,
     /// 90th percentile of the distance from the target, m.
     pub r90_m: f64,
+    /// 95% interval of the 90th percentile, m.
+    pub r90_m_ci95: Interval,
     /// 95th percentile of the distance from the target, m.
     pub r95_m: f64,
+    /// 95% interval of the 95th percentile, m.
+    pub r95_m_ci95: Interval,
     /// 99th percentile of the distance from the target, m.
     pub r99_m: f64,
+    /// 95% interval of the 99th percentile, m.
+    pub r99_m_ci95: Interval,
     /// Miss-distance percentiles (p, metres) for p = 0, 10, 25, 50, 75, 90, 95, 99, 100.
     pub miss_percentiles_m: Vec<(f64, f64)>,
     /// Fraction of the landing points within 100 m of the target.
     pub within_100m_fraction: f64,
+    /// 95% Wilson interval of the fraction within 100 m.
+    pub within_100m_fraction_ci95: Interval,
     /// Fraction of the landing points within 1 km of the target.
     pub within_1km_fraction: f64,
+    /// 95% Wilson interval of the fraction within 1 km.
+    pub within_1km_fraction_ci95: Interval,
 }
 
 /// Percentile `p` in [0, 100] of sorted data, linear between order statistics (numpy's default).
@@ -150,9 +170,12 @@ pub fn landing_stats(points: &[(f64, f64)]) -> Option<LandingStats> {
         .collect();
     dist.sort_by(f64::total_cmp);
     let cep50_mean_m = percentile(&dist, 50.0);
+    let cep50_mean_m_ci95 = quantile_interval(&dist, 0.50);
     dist.clear();
     dist.extend(points.iter().map(|&(x, y)| x.hypot(y)));
     let miss = sorted(dist);
+    let within_100m_fraction = fraction_within(&miss, 100.0);
+    let within_1km_fraction = fraction_within(&miss, 1000.0);
     Some(LandingStats {
         count: n,
         mean_north_m: mean.x,
@@ -160,16 +183,23 @@ pub fn landing_stats(points: &[(f64, f64)]) -> Option<LandingStats> {
         covariance_m2: [[c[(0, 0)], c[(0, 1)]], [c[(1, 0)], c[(1, 1)]]],
         ellipses,
         cep50_target_m: percentile(&miss, 50.0),
+        cep50_target_m_ci95: quantile_interval(&miss, 0.50),
         cep50_mean_m,
+        cep50_mean_m_ci95,
         r90_m: percentile(&miss, 90.0),
+        r90_m_ci95: quantile_interval(&miss, 0.90),
         r95_m: percentile(&miss, 95.0),
+        r95_m_ci95: quantile_interval(&miss, 0.95),
         r99_m: percentile(&miss, 99.0),
+        r99_m_ci95: quantile_interval(&miss, 0.99),
         miss_percentiles_m: [0.0, 10.0, 25.0, 50.0, 75.0, 90.0, 95.0, 99.0, 100.0]
             .iter()
             .map(|&p| (p, percentile(&miss, p)))
             .collect(),
-        within_100m_fraction: fraction_within(&miss, 100.0),
-        within_1km_fraction: fraction_within(&miss, 1000.0),
+        within_100m_fraction,
+        within_100m_fraction_ci95: wilson_of_fraction(within_100m_fraction, n),
+        within_1km_fraction,
+        within_1km_fraction_ci95: wilson_of_fraction(within_1km_fraction, n),
     })
 }
 

@@ -5,6 +5,7 @@ use serde::Serialize;
 
 use super::RunRow;
 use super::clock::CampaignClock;
+use super::intervals::{Interval, wilson};
 use super::stats::{Ellipse, LandingStats, landing_stats, percentile};
 use crate::RunStatus;
 
@@ -55,12 +56,20 @@ pub struct BaselineComparison {
     pub r99_reduction_m: f64,
     /// 95th percentile of the unguided miss distance from the target, m (`unguided.r95_m`).
     pub p95_miss_m: f64,
+    /// 95% interval of `p95_miss_m`, m (`unguided.r95_m_ci95`).
+    pub p95_miss_m_ci95: Interval,
     /// 99th percentile of the unguided miss distance from the target, m (`unguided.r99_m`).
     pub p99_miss_m: f64,
+    /// 95% interval of `p99_miss_m`, m (`unguided.r99_m_ci95`).
+    pub p99_miss_m_ci95: Interval,
     /// Fraction of the unguided landings within 100 m of the target.
     pub within_100m_fraction: f64,
+    /// 95% Wilson interval of `within_100m_fraction`.
+    pub within_100m_fraction_ci95: Interval,
     /// Fraction of the unguided landings within 1 km of the target.
     pub within_1km_fraction: f64,
+    /// 95% Wilson interval of `within_1km_fraction`.
+    pub within_1km_fraction_ci95: Interval,
 }
 
 /// `summary.json` of a campaign.
@@ -84,29 +93,45 @@ pub struct Summary {
     pub landing: Option<LandingStats>,
     /// Median distance from the target, m (the same as `landing.cep50_target_m`).
     pub cep50_target_m: Option<f64>,
+    /// 95% order-statistic interval of `cep50_target_m`, m ([`super::intervals`]).
+    pub cep50_target_m_ci95: Option<Interval>,
     /// The 99% ellipse (the same as `landing.ellipses[3]`).
     pub ellipse_99: Option<Ellipse>,
     /// 95th percentile of the miss distance of the runs that touched down, m (the same as
     /// `landing.r95_m`).
     pub p95_miss_m: Option<f64>,
+    /// 95% interval of `p95_miss_m`, m.
+    pub p95_miss_m_ci95: Option<Interval>,
     /// 99th percentile of the miss distance of the runs that touched down, m (the same as
     /// `landing.r99_m`).
     pub p99_miss_m: Option<f64>,
+    /// 95% interval of `p99_miss_m`, m.
+    pub p99_miss_m_ci95: Option<Interval>,
     /// Fraction of the runs that touched down within 100 m of the target.
     pub within_100m_fraction: Option<f64>,
+    /// 95% Wilson interval of `within_100m_fraction`.
+    pub within_100m_fraction_ci95: Option<Interval>,
     /// Fraction of the runs that touched down within 1 km of the target.
     pub within_1km_fraction: Option<f64>,
+    /// 95% Wilson interval of `within_1km_fraction`.
+    pub within_1km_fraction_ci95: Option<Interval>,
     /// Fraction of all runs (whatever their status) that touched down with the GNC judging
     /// the target out of reach (status `unreachable`); 0 for no runs.
     pub unreachable_fraction: f64,
+    /// 95% Wilson interval of `unreachable_fraction` (NaN, `null`, for no runs).
+    pub unreachable_fraction_ci95: Interval,
     /// Statistics of the landings the GNC judged reachable to the end (status `landed`): what
     /// guidance achieves where its own estimates say it can, the floor a scenario's accuracy
     /// is stated on.
     pub landing_reachable: Option<LandingStats>,
     /// Median miss of the reachable landings, m (`landing_reachable.cep50_target_m`).
     pub cep50_reachable_m: Option<f64>,
+    /// 95% interval of `cep50_reachable_m`, m.
+    pub cep50_reachable_m_ci95: Option<Interval>,
     /// 90th percentile of the miss of the reachable landings, m (`landing_reachable.r90_m`).
     pub r90_reachable_m: Option<f64>,
+    /// 95% interval of `r90_reachable_m`, m.
+    pub r90_reachable_m_ci95: Option<Interval>,
     /// With `--baseline`: the unguided comparison.
     pub baseline: Option<BaselineComparison>,
     /// Timing (absent from merged results' reproducibility checks).
@@ -176,9 +201,13 @@ pub fn summarize(
                 delivery_error_reduction_m: unguided.cep50_target_m - guided.cep50_target_m,
                 r99_reduction_m: unguided.r99_m - guided.r99_m,
                 p95_miss_m: unguided.r95_m,
+                p95_miss_m_ci95: unguided.r95_m_ci95,
                 p99_miss_m: unguided.r99_m,
+                p99_miss_m_ci95: unguided.r99_m_ci95,
                 within_100m_fraction: unguided.within_100m_fraction,
+                within_100m_fraction_ci95: unguided.within_100m_fraction_ci95,
                 within_1km_fraction: unguided.within_1km_fraction,
+                within_1km_fraction_ci95: unguided.within_1km_fraction_ci95,
                 unguided,
             })
         });
@@ -190,18 +219,26 @@ pub fn summarize(
         runs: rows.len(),
         ok: counts.landed,
         cep50_target_m: landing.as_ref().map(|l| l.cep50_target_m),
+        cep50_target_m_ci95: landing.as_ref().map(|l| l.cep50_target_m_ci95),
         ellipse_99: landing.as_ref().map(|l| l.ellipses[3]),
         p95_miss_m: landing.as_ref().map(|l| l.r95_m),
+        p95_miss_m_ci95: landing.as_ref().map(|l| l.r95_m_ci95),
         p99_miss_m: landing.as_ref().map(|l| l.r99_m),
+        p99_miss_m_ci95: landing.as_ref().map(|l| l.r99_m_ci95),
         within_100m_fraction: landing.as_ref().map(|l| l.within_100m_fraction),
+        within_100m_fraction_ci95: landing.as_ref().map(|l| l.within_100m_fraction_ci95),
         within_1km_fraction: landing.as_ref().map(|l| l.within_1km_fraction),
+        within_1km_fraction_ci95: landing.as_ref().map(|l| l.within_1km_fraction_ci95),
         unreachable_fraction: if rows.is_empty() {
             0.0
         } else {
             counts.unreachable as f64 / rows.len() as f64
         },
+        unreachable_fraction_ci95: wilson(counts.unreachable, rows.len()),
         cep50_reachable_m: landing_reachable.as_ref().map(|l| l.cep50_target_m),
+        cep50_reachable_m_ci95: landing_reachable.as_ref().map(|l| l.cep50_target_m_ci95),
         r90_reachable_m: landing_reachable.as_ref().map(|l| l.r90_m),
+        r90_reachable_m_ci95: landing_reachable.as_ref().map(|l| l.r90_m_ci95),
         landing_reachable,
         landing,
         status_counts: counts,

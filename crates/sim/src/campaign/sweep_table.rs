@@ -5,6 +5,7 @@ use std::path::{Path, PathBuf};
 
 use serde::{Deserialize, Serialize};
 
+use super::intervals::{Interval, NO_INTERVAL};
 use super::output::{OutputError, write_runs_csv};
 use super::stats::percentile;
 use super::sweep::{PointRun, Sweep, value_text};
@@ -73,7 +74,9 @@ impl SweepInfo {
 }
 
 /// The metrics of one grid point (a row of `sweep.csv`). Lengths in m, speeds in m/s, times
-/// in s; NaN where no run touched down (or no baseline was flown).
+/// in s; NaN where no run touched down (or no baseline was flown). The `*_ci95` intervals
+/// (summary.json's, [`super::intervals`]) are the `_lo` and `_hi` columns after their value;
+/// a NaN bound (an open side: too few runs) is an empty field.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct PointMetrics {
     /// Runs flown.
@@ -82,16 +85,26 @@ pub struct PointMetrics {
     pub landed: usize,
     /// Fraction of the runs that touched down with the GNC judging the target out of reach.
     pub unreachable_fraction: f64,
+    /// 95% Wilson interval of the unreachable fraction.
+    pub unreachable_fraction_ci95: Interval,
     /// Runs that diverged, timed out or could not start.
     pub failed: usize,
     /// Median miss of every touchdown, m.
     pub cep50_m: f64,
+    /// 95% order-statistic interval of the median miss, m.
+    pub cep50_m_ci95: Interval,
     /// 90th-percentile miss, m.
     pub r90_m: f64,
+    /// 95% interval of the 90th-percentile miss, m.
+    pub r90_m_ci95: Interval,
     /// 99th-percentile miss, m.
     pub r99_m: f64,
+    /// 95% interval of the 99th-percentile miss, m.
+    pub r99_m_ci95: Interval,
     /// Median miss of the reachable landings, m.
     pub cep50_reachable_m: f64,
+    /// 95% interval of the reachable landings' median miss, m.
+    pub cep50_reachable_m_ci95: Interval,
     /// Full major axis of the 99% landing ellipse, m.
     pub ellipse99_major_m: f64,
     /// Full minor axis of the 99% landing ellipse, m.
@@ -136,11 +149,16 @@ impl PointMetrics {
             runs: s.runs,
             landed: s.status_counts.landed,
             unreachable_fraction: s.unreachable_fraction,
+            unreachable_fraction_ci95: s.unreachable_fraction_ci95,
             failed: s.status_counts.diverged + s.status_counts.timeout + s.status_counts.error,
             cep50_m: s.cep50_target_m.unwrap_or(nan),
+            cep50_m_ci95: s.cep50_target_m_ci95.unwrap_or(NO_INTERVAL),
             r90_m: s.landing.as_ref().map_or(nan, |l| l.r90_m),
+            r90_m_ci95: s.landing.as_ref().map_or(NO_INTERVAL, |l| l.r90_m_ci95),
             r99_m: s.p99_miss_m.unwrap_or(nan),
+            r99_m_ci95: s.p99_miss_m_ci95.unwrap_or(NO_INTERVAL),
             cep50_reachable_m: s.cep50_reachable_m.unwrap_or(nan),
+            cep50_reachable_m_ci95: s.cep50_reachable_m_ci95.unwrap_or(NO_INTERVAL),
             ellipse99_major_m: e99.map_or(nan, |e| 2.0 * e.semi_major_m),
             ellipse99_minor_m: e99.map_or(nan, |e| 2.0 * e.semi_minor_m),
             p99_touchdown_vertical_m_s: p99(touched
@@ -163,17 +181,30 @@ impl PointMetrics {
         }
     }
 
+    /// Number of metric columns.
+    pub const COUNT: usize = 26;
+
     /// The metric columns of `sweep.csv` (after the point, its parameters and its seed),
     /// with their values as [`PointMetrics::values`] gives them.
-    pub const COLUMNS: [&'static str; 16] = [
+    pub const COLUMNS: [&'static str; Self::COUNT] = [
         "runs",
         "landed",
         "unreachable_fraction",
+        "unreachable_fraction_lo",
+        "unreachable_fraction_hi",
         "failed",
         "cep50_m",
+        "cep50_m_lo",
+        "cep50_m_hi",
         "r90_m",
+        "r90_m_lo",
+        "r90_m_hi",
         "r99_m",
+        "r99_m_lo",
+        "r99_m_hi",
         "cep50_reachable_m",
+        "cep50_reachable_m_lo",
+        "cep50_reachable_m_hi",
         "ellipse99_major_m",
         "ellipse99_minor_m",
         "p99_touchdown_vertical_m_s",
@@ -185,16 +216,31 @@ impl PointMetrics {
     ];
 
     /// The values in [`PointMetrics::COLUMNS`] order (NaN as an empty field).
-    pub fn values(&self) -> [f64; 16] {
+    pub fn values(&self) -> [f64; Self::COUNT] {
+        let [ur_lo, ur_hi] = self.unreachable_fraction_ci95;
+        let [c_lo, c_hi] = self.cep50_m_ci95;
+        let [r90_lo, r90_hi] = self.r90_m_ci95;
+        let [r99_lo, r99_hi] = self.r99_m_ci95;
+        let [cr_lo, cr_hi] = self.cep50_reachable_m_ci95;
         [
             self.runs as f64,
             self.landed as f64,
             self.unreachable_fraction,
+            ur_lo,
+            ur_hi,
             self.failed as f64,
             self.cep50_m,
+            c_lo,
+            c_hi,
             self.r90_m,
+            r90_lo,
+            r90_hi,
             self.r99_m,
+            r99_lo,
+            r99_hi,
             self.cep50_reachable_m,
+            cr_lo,
+            cr_hi,
             self.ellipse99_major_m,
             self.ellipse99_minor_m,
             self.p99_touchdown_vertical_m_s,
