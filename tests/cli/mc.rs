@@ -151,6 +151,36 @@ fn summary_has_the_documented_keys_and_rerun_reproduces_a_row() {
         assert_eq!(summary["cep50_reachable_m"], reachable["cep50_target_m"]);
         assert_eq!(summary["r90_reachable_m"], reachable["r90_m"]);
     }
+    // Every headline statistic has its 95% interval `[lo, hi]` beside it (a bound is null
+    // where four runs are too few to give it), holding the value.
+    let inside = |value: &Value, ci: &Value, k: &str| {
+        let ci = ci.as_array().unwrap_or_else(|| panic!("{k}: {ci}"));
+        assert_eq!(ci.len(), 2, "{k}");
+        let v = value.as_f64().unwrap();
+        assert!(
+            ci[0].is_null() || ci[0].as_f64().unwrap() <= v,
+            "{k} {ci:?}"
+        );
+        assert!(
+            ci[1].is_null() || v <= ci[1].as_f64().unwrap(),
+            "{k} {ci:?}"
+        );
+    };
+    for k in [
+        "cep50_target_m",
+        "p95_miss_m",
+        "p99_miss_m",
+        "within_100m_fraction",
+        "within_1km_fraction",
+        "unreachable_fraction",
+    ] {
+        inside(&summary[k], &summary[format!("{k}_ci95")], k);
+    }
+    for k in ["cep50_target_m", "cep50_mean_m", "r90_m", "r95_m", "r99_m"] {
+        inside(&landing[k], &landing[format!("{k}_ci95")], k);
+    }
+    // Wilson bounds of a share are never open.
+    assert!(summary["unreachable_fraction_ci95"][1].as_f64().is_some());
     // Per-run CPU time comes from the thread clock: positive, and no more than the wall time
     // of the whole campaign (per thread). The steal share is a fraction, or null off Linux.
     let t = &summary["timing"];

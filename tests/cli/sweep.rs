@@ -51,6 +51,14 @@ fn a_grid_writes_one_row_and_one_campaign_per_point_independent_of_the_grid() {
             "point,vehicle.payload.mass_kg,mission.initial.heading_deg,seed,runs,landed"
         )
     );
+    // The 95% interval of each headline metric follows it as `_lo` and `_hi`.
+    for c in [
+        "unreachable_fraction,unreachable_fraction_lo,unreachable_fraction_hi,",
+        "cep50_m,cep50_m_lo,cep50_m_hi,r90_m,r90_m_lo,r90_m_hi,r99_m,r99_m_lo,r99_m_hi,",
+        "cep50_reachable_m,cep50_reachable_m_lo,cep50_reachable_m_hi,",
+    ] {
+        assert!(lines[0].contains(c), "{c}: {}", lines[0]);
+    }
     // First parameter slowest; the range includes its end.
     assert!(lines[1].starts_with("0,180,0,"), "{}", lines[1]);
     assert!(lines[3].starts_with("2,180,90,"), "{}", lines[3]);

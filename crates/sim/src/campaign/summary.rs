@@ -310,6 +310,14 @@ mod tests {
         assert_eq!(s.landing_reachable.as_ref().unwrap().count, 6);
         assert!((s.cep50_reachable_m.unwrap() - 35.0).abs() < 1e-9);
         assert!((s.r90_reachable_m.unwrap() - 55.0).abs() < 1e-9);
+        // Intervals: Wilson of 2 in 10; the median of six between the extremes (the sample
+        // range holds 1 - 2/64 = 96.9%); eight misses bound no p99 from above.
+        assert_eq!(s.unreachable_fraction_ci95, wilson(2, 10));
+        assert_eq!(s.cep50_reachable_m_ci95, Some([10.0, 60.0]));
+        let [lo, hi] = s.p99_miss_m_ci95.unwrap();
+        assert!(lo <= 2000.0 && hi.is_nan(), "{lo} {hi}");
+        let [lo, hi] = s.within_100m_fraction_ci95.unwrap();
+        assert!(lo < 0.75 && 0.75 < hi);
         // Baseline: the eight runs that have one, 1000 x the guided miss.
         let b = s.baseline.unwrap();
         assert_eq!(b.unguided.count, 8);
@@ -324,5 +332,7 @@ mod tests {
         assert_eq!(s.unreachable_fraction, 0.0);
         assert!(s.p95_miss_m.is_none() && s.within_1km_fraction.is_none());
         assert!(s.landing_reachable.is_none());
+        assert!(s.unreachable_fraction_ci95.iter().all(|v| v.is_nan()));
+        assert!(s.cep50_target_m_ci95.is_none());
     }
 }
