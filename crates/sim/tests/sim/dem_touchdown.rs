@@ -156,7 +156,7 @@ fn descents_from_40_km_land_on_a_plateau_at_the_target() {
     let on_plateau = on_terrain(dir.path(), "", "", &dem(plateau));
     let flat = flat("");
     let (mut misses, mut flat_misses) = (Vec::new(), Vec::new());
-    for run in 0..4 {
+    for run in 0..16 {
         let (r, ground, td) = lands_on_the_terrain(&on_plateau, run, "plateau");
         let (f, flat_td) = fly_to_touchdown(&flat, run);
         eprintln!(
@@ -185,8 +185,8 @@ fn descents_from_40_km_land_on_a_plateau_at_the_target() {
         assert!((3.0..4.4).contains(&vz), "run {run}: {vz} m/s");
         // The landing acceptance of the flat descents (gnc_landing: every run within 150 m,
         // the median within 50 m): the plateau changes what the guidance lands on, not how
-        // it navigates or steers, so it is held to the same bounds (16 runs: median 25 m on
-        // the plateau, 27 m flat; the largest 80 and 84 m).
+        // it navigates or steers, so it is held to the same bounds (these 16 runs: median 23 m
+        // on the plateau, 21 m flat; the largest 91 and 78 m).
         assert!(r.miss_m < 150.0, "run {run}: miss {} m", r.miss_m);
         misses.push(r.miss_m);
         flat_misses.push(f.miss_m);
