@@ -23,6 +23,11 @@ def test_sweep_rows_follow_the_grid(short):
     assert (df["cep50_m"] < 500).all()
     # No baseline asked: its columns are NaN.
     assert df["unguided_cep50_m"].isna().all()
+    # 95% bounds beside the value (NaN on a side three runs cannot bound); Wilson never open.
+    lo, hi = df["cep50_m_lo"], df["cep50_m_hi"]
+    assert (lo.isna() | (lo <= df["cep50_m"])).all() and (hi.isna() | (hi >= df["cep50_m"])).all()
+    assert (df["unreachable_fraction_lo"] <= df["unreachable_fraction"]).all()
+    assert (df["unreachable_fraction"] <= df["unreachable_fraction_hi"]).all()
 
 
 def test_a_point_does_not_depend_on_the_grid_around_it(short):

@@ -121,8 +121,9 @@ def sweep(
     ``params`` maps dotted scenario paths to their values, a list (``[180, 200, 220]``) or a
     ``"START:STOP:STEP"`` string (STOP included); the grid is their product, the first path
     varying slowest. One row per point, the columns of ``titan-sim sweep``'s ``sweep.csv``
-    (``point``, the paths, ``seed``, ``landed``, ``cep50_m``, ``r90_m``,
-    ``ellipse99_major_m``, ...; metres, m/s and seconds). Point ``p`` flies with streams keyed
+    (``point``, the paths, ``seed``, ``landed``, ``cep50_m``, ``cep50_m_lo``, ``cep50_m_hi``,
+    ``r90_m``, ``ellipse99_major_m``, ...; metres, m/s and seconds; ``_lo``/``_hi`` are 95%
+    confidence bounds, NaN on a side too few runs bound). Point ``p`` flies with streams keyed
     by (seed, p, run): the same numbers as the CLI, whatever else the grid holds. The GIL is
     released while it runs.
     """
