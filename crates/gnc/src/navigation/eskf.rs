@@ -297,6 +297,34 @@ impl NavFilter {
         terrain_m: f64,
         airspeed_m_s: Option<f64>,
     ) -> bool {
+        #[cfg(target_arch = "x86_64")]
+        if std::is_x86_feature_detected!("avx2") {
+            // SAFETY: the CPU has AVX2, checked just above.
+            return unsafe { self.update_avx2(altimeter_m, terrain_m, airspeed_m_s) };
+        }
+        self.update_inline(altimeter_m, terrain_m, airspeed_m_s)
+    }
+
+    /// [`NavFilter::update`] compiled for AVX2: the covariance loops in 256-bit registers.
+    /// AVX2 without FMA, so every operation rounds as the baseline build's does (same bits).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn update_avx2(
+        &mut self,
+        altimeter_m: Option<f64>,
+        terrain_m: f64,
+        airspeed_m_s: Option<f64>,
+    ) -> bool {
+        self.update_inline(altimeter_m, terrain_m, airspeed_m_s)
+    }
+
+    #[inline(always)]
+    fn update_inline(
+        &mut self,
+        altimeter_m: Option<f64>,
+        terrain_m: f64,
+        airspeed_m_s: Option<f64>,
+    ) -> bool {
         let interval = self.config.update_interval_s;
         self.next_update_s += interval;
         if self.next_update_s <= self.last_time_s {
@@ -323,6 +351,7 @@ impl NavFilter {
         rejected
     }
 
+    #[inline(always)]
     fn time_update(&mut self) {
         let dt = self.acc_dt;
         if dt <= 0.0 {
@@ -423,7 +452,7 @@ impl NavFilter {
     }
 
     /// `P h^T` for the sparse row `h` ((index, value) pairs).
-    #[inline]
+    #[inline(always)]
     fn p_h(&self, h: &[(usize, f64)]) -> [f64; STATE_DIM] {
         let p = self.cov.as_slice();
         let mut ph = [0.0; STATE_DIM];
@@ -437,12 +466,14 @@ impl NavFilter {
 
     /// The scalar update: innovation `r` of a measurement with the sparse Jacobian row `h`
     /// and noise variance `rn` (no gate).
+    #[inline(always)]
     fn correct_scalar(&mut self, h: &[(usize, f64)], r: f64, rn: f64) {
         let ph = self.p_h(h);
         self.apply(h, &ph, r, rn);
     }
 
     /// The scalar update of [`NavFilter::correct_scalar`] with `P h^T` given.
+    #[inline(always)]
     fn apply(&mut self, h: &[(usize, f64)], ph: &[f64; STATE_DIM], r: f64, rn: f64) {
         let s = h.iter().map(|&(j, hj)| hj * ph[j]).sum::<f64>() + rn;
         // A NaN variance fails this too.
@@ -466,6 +497,7 @@ impl NavFilter {
 
     /// A gated scalar update: rejected (false) when the squared normalised innovation of `r`
     /// exceeds the gate.
+    #[inline(always)]
     fn correct(&mut self, h: &[(usize, f64)], r: f64, rn: f64) -> bool {
         let ph = self.p_h(h);
         let s = h.iter().map(|&(j, hj)| hj * ph[j]).sum::<f64>() + rn;
@@ -477,6 +509,7 @@ impl NavFilter {
         true
     }
 
+    #[inline(always)]
     fn inject(&mut self, dx: &SVector<f64, STATE_DIM>) {
         self.p += dx.fixed_rows::<3>(P);
         self.v += dx.fixed_rows::<3>(V);
@@ -490,6 +523,7 @@ impl NavFilter {
         self.ab += dx[AB];
     }
 
+    #[inline(always)]
     fn correct_fix(&mut self, t_img: f64, z: Vector2<f64>, terrain_m: f64) -> bool {
         // The estimate at the image time: now, less the filter's own motion since then.
         let back = self.disp.xy() - self.displacement_at(t_img);
@@ -517,6 +551,7 @@ impl NavFilter {
         true
     }
 
+    #[inline(always)]
     fn correct_altimeter(&mut self, range_m: f64, terrain_m: f64) {
         let (alt, down) = frame::altitude_and_down_ned(&self.p);
         let agl = alt - terrain_m;
@@ -534,6 +569,7 @@ impl NavFilter {
         self.correct(&h, range_m - predicted, sigma * sigma);
     }
 
+    #[inline(always)]
     fn correct_air(&mut self, airspeed_m_s: f64) {
         if !self.wind_initialized {
             // Start the wind where the pitot and the attitude put it: the air flows along
@@ -576,6 +612,7 @@ impl NavFilter {
     /// The air-flow pseudo-measurement along the body axis `dir_body` (unit vector): the
     /// air-relative velocity's component there is zero, or, with `offset`, the airspeed times
     /// the angle-of-attack offset state; within `sigma_rad` of the airspeed.
+    #[inline(always)]
     fn correct_air_flow(&mut self, dir_body: &Vector3<f64>, offset: bool, sigma_rad: f64) {
         let a = self.v - self.air_wind();
         let speed = a.norm();
