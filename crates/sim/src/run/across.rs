@@ -9,7 +9,8 @@ use parafoil_dyn::real::{F64x2, F64x4, Real, per_lane};
 use parafoil_dyn::{Controls, HalfStep, SixDofState, VehicleBatch};
 use titan_env::{EnvSample, LocalEnv, LocalExpansion};
 
-use super::flight::{Flight, command_of};
+use super::flight::Flight;
+use super::ticker::command_of;
 use super::{Observer, RunResult};
 
 /// How the dynamics of `N` runs in the lanes of a type are stepped: each lane type's step

@@ -11,7 +11,8 @@ use parafoil_dyn::real::{F64x2, F64x4, per_lane};
 use parafoil_dyn::{SixDof, VehicleBatch};
 
 use super::across::{Lanes, across_tick};
-use super::flight::{Flight, Started};
+use super::deployment::Started;
+use super::flight::Flight;
 use crate::scenario::file::VehicleModel;
 use crate::{RunResult, Scenario, ScenarioError};
 

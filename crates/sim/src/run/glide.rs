@@ -1,7 +1,7 @@
 //! One descent of the point-mass vehicle (`vehicle.model: point_mass`): the run loop of
 //! [`super::flight`] with the 3-DOF plant of [`parafoil_dyn::glider`] in place of the 6-DOF
 //! body. Deployment, drogue, sensors, GNC, turbulence clock, events and results are the 6-DOF
-//! run's ([`super::flight::deploy`], [`super::ticker`]); only the dynamics differ.
+//! run's ([`super::deployment::deploy`], [`super::ticker`]); only the dynamics differ.
 //!
 //! The point mass has no fast modes, so a step spans one GNC period (or the requested step,
 //! if shorter), and its RK4 stages see the environment of the step's start (docs/physics.md
@@ -13,7 +13,7 @@ use parafoil_dyn::point_mass::PointMassState;
 use parafoil_dyn::{AeroOutput, Controls};
 use titan_env::{EnvSample, EnvSampler};
 
-use super::flight::{Deployment, Started, StepPlan, deploy};
+use super::deployment::{Deployment, Started, StepPlan, deploy};
 use super::plant::{Plant, fly_plant};
 use super::ticker::GroundCrossing;
 use super::{Observer, RunResult};
@@ -99,7 +99,7 @@ impl Plant for PointMassPlant<'_> {
         h: f64,
     ) -> EnvSample {
         // The turbulence drawn to the step's end takes its AR(1) coefficient from the
-        // airspeed now, as in the 6-DOF run (`flight::extend_and_expand`); the point mass
+        // airspeed now, as in the 6-DOF run (`deployment::extend_and_expand`); the point mass
         // knows its airspeed, so one sample of the environment serves the sensors and the
         // step.
         let glide = &state.vehicle.glide;

@@ -1,13 +1,18 @@
-//! One run, from the scenario to its result: the multirate parafoil run loop ([`flight`]),
-//! the protocol of a step across a GNC tick that one run and a batch share (`across`),
-//! several runs in SIMD lanes ([`batch`]), the GNC tick and its bookkeeping (`ticker`), the
-//! parachute descent loop ([`descent`]) and the per-run random streams ([`rng`]).
+//! One run, from the scenario to its result: [`fly`] sets it up to its parafoil deployment
+//! (`deployment`, with the drogue stage) and hands it to its vehicle model's run loop: the
+//! multirate rigid-body loop ([`flight`]), the point mass's (`glide`) or the multibody
+//! model's (`multibody`). The loops share the protocol of a step across a GNC tick (`across`,
+//! also what several runs in SIMD lanes use: [`batch`]), the GNC tick and its bookkeeping
+//! (`ticker`), the parachute descent loop ([`descent`]) and the per-run random streams
+//! ([`rng`]). Every arrow points one way: this module dispatches to the loops, the loops use
+//! `deployment`, and nothing there calls back.
 //!
 //! A run reports to an [`Observer`] ([`Sample`]s at each GNC tick, [`RunEvent`]s) and ends in
 //! a [`RunResult`] with its [`RunStatus`].
 
 mod across;
 pub mod batch;
+mod deployment;
 pub mod descent;
 mod faults;
 pub mod flight;
@@ -23,9 +28,47 @@ use parafoil_dyn::{AeroOutput, Controls, SixDofState};
 use serde::Serialize;
 use titan_env::EnvSample;
 
+use crate::scenario::file::VehicleModel;
 use crate::{Scenario, ScenarioError};
 
-pub use flight::{StepPlan, fly};
+pub use deployment::StepPlan;
+
+/// Flies one descent of `scenario` with random streams of campaign `seed`, run `run`,
+/// reporting to `observer`.
+///
+/// # Errors
+/// Only for a scenario the models reject (e.g. a vehicle that cannot trim); a run that
+/// diverges or times out is an `Ok` result with that status.
+pub fn fly<O: Observer + ?Sized>(
+    scenario: &Scenario,
+    seed: u64,
+    run: u64,
+    observer: &mut O,
+) -> Result<RunResult, ScenarioError> {
+    match scenario.vehicle_model {
+        VehicleModel::PointMass => {
+            return glide::fly_point_mass(scenario, seed, run, observer);
+        }
+        VehicleModel::Multibody9Dof => {
+            let kind = parafoil_dyn::JointKind::NineDof;
+            return multibody::fly_multibody(scenario, kind, seed, run, observer);
+        }
+        VehicleModel::Multibody8Dof => {
+            let kind = parafoil_dyn::JointKind::EightDof;
+            return multibody::fly_multibody(scenario, kind, seed, run, observer);
+        }
+        VehicleModel::Rigid6Dof => {}
+    }
+    let mut flight = match flight::Flight::start(scenario, seed, run, observer)? {
+        deployment::Started::Flying(flight) => flight,
+        deployment::Started::Ended(result) => return Ok(result),
+    };
+    loop {
+        if let Some(result) = flight.advance() {
+            return Ok(result);
+        }
+    }
+}
 
 /// How a run ended. A physical failure is a status, never an error.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]

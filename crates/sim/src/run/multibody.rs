@@ -1,18 +1,18 @@
 //! One descent of the multibody vehicle (`vehicle.model: multibody_9dof | multibody_8dof`):
 //! the run loop of [`super::flight`] with [`parafoil_dyn::Multibody`] in place of the rigid
 //! body. Deployment, drogue, sensors, GNC, turbulence clock, events and results are the rigid
-//! run's ([`super::flight::deploy`], [`super::ticker`]); the sensors read the payload's motion.
+//! run's ([`super::deployment::deploy`], [`super::ticker`]); the sensors read the payload's motion.
 //!
 //! The canopy's own pitch and roll modes are fast, so a step never spans two GNC periods and
 //! is at most [`MAX_STEP_S`]: the requested step if shorter (rounded to divide the GNC period). The environment of the stages is the rigid run's first-order
-//! expansion about the step's start ([`super::flight::extend_and_expand`]).
+//! expansion about the step's start ([`super::deployment::extend_and_expand`]).
 
 use gnc::GncOutput;
 use nalgebra::Vector3;
 use parafoil_dyn::{Controls, JointKind, JointParams, Multibody, MultibodyState};
 use titan_env::{EnvSample, EnvSampler, LocalExpansion, frame};
 
-use super::flight::{Deployment, Started, StepPlan, deploy, extend_and_expand};
+use super::deployment::{Deployment, Started, StepPlan, deploy, extend_and_expand};
 use super::plant::{Plant, fly_plant};
 use super::ticker::GroundCrossing;
 use super::{CanopyPose, Observer, RunResult};

@@ -8,7 +8,7 @@ use gnc::GncOutput;
 use nalgebra::Vector3;
 use parafoil_dyn::Controls;
 
-use super::flight::Deployment;
+use super::deployment::Deployment;
 use super::ticker::command_of;
 use super::{Observer, RunResult};
 
