@@ -191,6 +191,10 @@ gnc:
   planner:
     step_s: 4.0
     terminal_step_s: 1.0
+  # The brake monitor (docs/physics.md section 28): finds a stuck or broken line from the turn
+  # response and steers with the other line alone.
+  fault_detection:
+    brakes: true
 
 # What `titan-sim mc` scatters from run to run (each quantity from its own random stream).
 # Distributions: {model: fixed, value}, {model: uniform, min, max},

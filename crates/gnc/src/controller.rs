@@ -128,7 +128,14 @@ pub struct HeadingController {
     rate: f64,
     previous_desired: Option<f64>,
     desired_rate: f64,
+    /// Turns allowed one way only: +1 right, -1 left, 0 both ([`HeadingController::turn_one_way`]).
+    one_way: f64,
 }
+
+/// A heading error on the side a one-way controller cannot turn to is kept, not turned the
+/// long way round, up to this, rad (a full circle for a few degrees would cost more than it
+/// corrects; guidance re-aims as the vehicle drifts).
+const ONE_WAY_TOLERANCE_RAD: f64 = 0.15;
 
 impl HeadingController {
     /// Controller with a validated configuration.
@@ -141,7 +148,14 @@ impl HeadingController {
             rate: 0.0,
             previous_desired: None,
             desired_rate: 0.0,
+            one_way: 0.0,
         })
+    }
+
+    /// From now on turn only right (`right: true`) or only left: a heading error the other way
+    /// beyond a tolerance is taken the long way round (a vehicle with one brake line lost).
+    pub fn turn_one_way(&mut self, right: bool) {
+        self.one_way = if right { 1.0 } else { -1.0 };
     }
 
     /// The configuration.
@@ -212,7 +226,12 @@ impl HeadingController {
         } else {
             c.max_delta_a
         };
-        let err = wrap_pi(desired_heading_rad - psi);
+        let mut err = wrap_pi(desired_heading_rad - psi);
+        if self.one_way > 0.0 && err < -ONE_WAY_TOLERANCE_RAD {
+            err += std::f64::consts::TAU;
+        } else if self.one_way < 0.0 && err > ONE_WAY_TOLERANCE_RAD {
+            err -= std::f64::consts::TAU;
+        }
         let pd = scale * (c.kp * err + c.kd * (self.desired_rate - self.rate));
         if c.ki > 0.0 && dt_s > 0.0 && (pd + self.integral).abs() < limit {
             self.integral = (self.integral + scale * c.ki * err * dt_s)

@@ -70,6 +70,7 @@
 #![warn(missing_docs)]
 
 pub mod angles;
+pub mod brake_monitor;
 pub mod calibration;
 pub mod controller;
 pub mod density_estimator;
@@ -83,6 +84,7 @@ pub mod sensors;
 pub mod system;
 pub mod wind_estimator;
 
+pub use brake_monitor::{BrakeLine, BrakeMonitor, BrakeMonitorConfig, BrakeVerdict};
 pub use calibration::{GlideCalibration, GlideCalibrationConfig};
 pub use controller::{ControllerConfig, HeadingController};
 pub use density_estimator::{DensityEstimator, DensityEstimatorConfig, DensityModel};

@@ -648,6 +648,12 @@ impl NavFilter {
         Vector3::new(self.w.x, self.w.y, self.wz)
     }
 
+    /// The estimated gyro bias, rad/s body.
+    #[inline]
+    pub fn gyro_bias(&self) -> Vector3<f64> {
+        self.bg
+    }
+
     /// The current estimate and its claimed uncertainty.
     pub fn solution(&self) -> NavSolution {
         let th = self.cov.fixed_view::<3, 3>(TH, TH);

@@ -3,6 +3,7 @@
 use parafoil_dyn::point_mass::{PointMassParams, spherical_gravity_m_s2};
 use titan_env::constants::MEAN_RADIUS_M;
 
+use crate::brake_monitor::BrakeMonitorConfig;
 use crate::calibration::GlideCalibrationConfig;
 use crate::controller::ControllerConfig;
 use crate::density_estimator::DensityEstimatorConfig;
@@ -56,6 +57,8 @@ pub struct GncConfig {
     pub control: ControllerConfig,
     /// In-flight calibration of the planning model's glide ratio and force coefficient.
     pub calibration: GlideCalibrationConfig,
+    /// Brake-line fault detection and recovery (`crate::brake_monitor`).
+    pub fault_detection: BrakeMonitorConfig,
 }
 
 impl Default for GncConfig {
@@ -71,6 +74,7 @@ impl Default for GncConfig {
             guidance: GuidanceConfig::default(),
             control: ControllerConfig::default(),
             calibration: GlideCalibrationConfig::default(),
+            fault_detection: BrakeMonitorConfig::default(),
         }
     }
 }
@@ -97,6 +101,7 @@ impl GncConfig {
         self.guidance.validate()?;
         self.control.validate()?;
         self.calibration.validate()?;
+        self.fault_detection.validate()?;
         // The planning model must glide at the densest air it can meet.
         let rho = self.density.model.density_kg_m3(-1000.0);
         self.vehicle

@@ -60,6 +60,14 @@ pub enum GncEventKind {
         /// Outage state after the event.
         active: bool,
     },
+    /// The brake monitor found a line failed (`crate::brake_monitor`): from now on the GNC
+    /// steers with the other line alone.
+    BrakeFault {
+        /// Which line.
+        line: crate::brake_monitor::BrakeLine,
+        /// The pull it holds, fraction of full deflection.
+        held_pull: f64,
+    },
     /// The navigation filter rejected a TRN fix whose innovation failed its gate (a false
     /// match).
     NavFixRejected,

@@ -164,9 +164,14 @@ impl Gnc {
                         bearing_rad(n, e, an, ae)
                     }
                     Phase::EnergyManagement => {
-                        let l = *self
-                            .loiter
-                            .get_or_insert_with(|| Loiter::choose(&model(), n, e, course));
+                        let l = match self.loiter {
+                            Some(l) => l,
+                            None => {
+                                let l = self.oriented(Loiter::choose(&model(), n, e, course));
+                                self.loiter = Some(l);
+                                l
+                            }
+                        };
                         l.course_rad(n, e, loiter_radius)
                     }
                     Phase::TerminalApproach => {

@@ -31,6 +31,7 @@ pub use events::{GncEvent, GncEventKind, ReplanReason};
 pub use screen::{FROZEN_REPEATS, SensorChannel, SensorFaultKind};
 pub use telemetry::{GncOutput, Telemetry};
 
+use crate::brake_monitor::{BrakeLine, BrakeMonitor, BrakeVerdict, recovery_command};
 use crate::calibration::GlideCalibration;
 use crate::controller::{ControllerConfig, HeadingController};
 use crate::density_estimator::{DensityEstimator, DensityEstimatorConfig};
@@ -41,6 +42,10 @@ use crate::planner::{EnergyPattern, Plan, Planner, Waypoint};
 use crate::rate;
 use crate::sensors::{FlatTextured, Measurements, NavHandover, SurfaceView};
 use crate::wind_estimator::{WindEstimator, WindEstimatorConfig};
+
+/// A failed line holding less than this pull (fraction of full deflection) leaves no turn to its
+/// side: the controller turns the other way only.
+const ONE_WAY_BELOW_PULL: f64 = 0.05;
 
 /// The GNC system of one run.
 #[derive(Debug, Clone)]
@@ -56,6 +61,8 @@ pub struct Gnc {
     calibration: GlideCalibration,
     planning_params: PointMassParams,
     last_delta_a: f64,
+    last_delta_s: f64,
+    brakes: BrakeMonitor,
     phase: Phase,
     loiter: Option<Loiter>,
     pattern: EnergyPattern,
@@ -139,6 +146,7 @@ impl Gnc {
             config.density.model.clone(),
         )?;
         let planning_params = calibration.params();
+        let brakes = BrakeMonitor::new(config.fault_detection)?;
         let screen = screen::Screen::new(&config.sensors);
         let base_wind = PlanningWind::new(
             config.guidance.wind_prior,
@@ -164,6 +172,8 @@ impl Gnc {
             calibration,
             planning_params,
             last_delta_a: 0.0,
+            last_delta_s: 0.0,
+            brakes,
             phase,
             loiter: None,
             pattern: EnergyPattern::None,
@@ -311,7 +321,12 @@ impl Gnc {
         }
         self.planning_params = self.calibration.params();
 
-        let (mut delta_a, delta_s, course_cmd, heading_cmd, excess) = match self.config.mode {
+        // The flare's deep symmetric pull is outside the turn model the monitor fits.
+        if accepted.imu && self.config.mode == GncMode::Guided && self.phase < Phase::Flare {
+            self.monitor_brakes(&m, airspeed);
+        }
+
+        let (mut delta_a, mut delta_s, course_cmd, heading_cmd, excess) = match self.config.mode {
             GncMode::Off { delta_a, delta_s } => (delta_a, delta_s, f64::NAN, f64::NAN, f64::NAN),
             GncMode::Guided => self.guide(&obs, air.sin_cos_gamma.1, dt),
         };
@@ -323,6 +338,11 @@ impl Gnc {
         }
 
         self.last_delta_a = delta_a;
+        self.last_delta_s = delta_s;
+        if let Some(v) = self.brakes.verdict() {
+            // The controller's delta_a is the turn it wants; the healthy line alone gives it.
+            (delta_a, delta_s) = recovery_command(v.line, v.held_pull, delta_a);
+        }
         self.fill_telemetry(&obs, delta_a, delta_s, course_cmd, heading_cmd, excess);
         GncOutput {
             delta_a,
@@ -330,6 +350,55 @@ impl Gnc {
             phase: self.phase,
             unreachable: self.unreachable,
         }
+    }
+
+    /// The brake monitor's tick on the IMU's rates about the local vertical (less the filter's
+    /// gyro bias) and the airspeed `airspeed` (m/s), against the pulls commanded last tick; on a
+    /// verdict, an event, and a one-way controller if the failed line holds (almost) nothing.
+    fn monitor_brakes(&mut self, m: &Measurements, airspeed: f64) {
+        let dt = m.imu.dt_s;
+        if dt <= 0.0 {
+            return;
+        }
+        let w_body = m.imu.delta_theta_body_rad / dt - self.nav.gyro_bias();
+        let heading_rate = (self.nav.attitude() * w_body).z;
+        let pulls = parafoil_dyn::Controls::new(self.last_delta_a, self.last_delta_s).left_right();
+        if let Some(v) = self.brakes.update(
+            m.time_s,
+            dt,
+            pulls,
+            heading_rate,
+            airspeed,
+            self.nav.altitude_m(),
+        ) {
+            if v.held_pull < ONE_WAY_BELOW_PULL {
+                // Only the healthy line's side is left to turn to.
+                self.controller.turn_one_way(v.line == BrakeLine::Left);
+            }
+            self.events.push(GncEvent {
+                time_s: m.time_s,
+                kind: GncEventKind::BrakeFault {
+                    line: v.line,
+                    held_pull: v.held_pull,
+                },
+            });
+        }
+    }
+
+    /// The loiter `l`, circling the way the vehicle can still turn once a brake line that
+    /// holds (almost) no pull has failed (clockwise is turning right).
+    fn oriented(&self, mut l: Loiter) -> Loiter {
+        if let Some(v) = self.brakes.verdict()
+            && v.held_pull < ONE_WAY_BELOW_PULL
+        {
+            l.clockwise = v.line == BrakeLine::Left;
+        }
+        l
+    }
+
+    /// The brake monitor's verdict, once it has found a line failed.
+    pub fn brake_verdict(&self) -> Option<BrakeVerdict> {
+        self.brakes.verdict()
     }
 
     /// The navigation filter's cycle on the screened measurements `m`: started from the

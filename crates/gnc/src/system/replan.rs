@@ -118,7 +118,7 @@ impl Gnc {
         };
         self.planner.plan(&model, &start, &mut self.plan);
         if self.phase <= Phase::Homing {
-            self.loiter = self.plan.loiter;
+            self.loiter = self.plan.loiter.map(|l| self.oriented(l));
             self.pattern = self.plan.pattern;
         }
         self.plan_wind = Some(wind);

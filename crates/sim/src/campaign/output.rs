@@ -90,6 +90,8 @@ pub fn run_columns(scenario: &Scenario, baseline: bool) -> Vec<String> {
             "final_nav_error_m",
             "nav_fixes_used",
             "nav_fixes_rejected",
+            "brake_fault_detected_s",
+            "brake_fault_line",
         ]
         .map(String::from),
     );
@@ -143,6 +145,8 @@ pub fn run_fields(row: &RunRow, baseline: bool) -> Vec<String> {
     f.push(r.final_nav_error_m.to_string());
     f.push(r.nav_fixes_used.to_string());
     f.push(r.nav_fixes_rejected.to_string());
+    f.push(r.brake_fault_detected_s.to_string());
+    f.push(r.brake_fault_line.unwrap_or_default().to_owned());
     if baseline {
         match row.baseline {
             Some(b) => {

@@ -22,6 +22,8 @@ use crate::{Scenario, ScenarioError};
 
 /// A run set up to its deployment ([`deploy`], `Flight::start`): flying under its parafoil, or already over (a drogue
 /// stage that never reached deployment).
+// Built once per run and matched at once: boxing the larger variant would save nothing.
+#[allow(clippy::large_enum_variant)]
 pub(super) enum Started<F> {
     Flying(F),
     Ended(RunResult),

@@ -250,6 +250,10 @@ pub struct RunResult {
     pub nav_fixes_used: u32,
     /// Camera TRN fixes its innovation gate rejected.
     pub nav_fixes_rejected: u32,
+    /// When the GNC's brake monitor found a line failed, s (NaN: never).
+    pub brake_fault_detected_s: f64,
+    /// Which line it found failed (`left` or `right`).
+    pub brake_fault_line: Option<&'static str>,
     /// Events in time order.
     pub events: Vec<RunEvent>,
 }
@@ -289,6 +293,8 @@ impl RunResult {
             final_nav_error_m: f64::NAN,
             nav_fixes_used: 0,
             nav_fixes_rejected: 0,
+            brake_fault_detected_s: f64::NAN,
+            brake_fault_line: None,
             events,
         }
     }

@@ -54,6 +54,13 @@ fn push_gnc_events(gnc: &Gnc, events: &mut Vec<RunEvent>, unreachable: &mut Opti
                 }
                 .to_owned(),
             ),
+            GncEventKind::BrakeFault { line, held_pull } => (
+                EventKind::SensorFault,
+                format!(
+                    "brakes: {} line failed, holding {held_pull:.2} of full pull, detected",
+                    line.as_str()
+                ),
+            ),
             GncEventKind::NavFixRejected => (
                 EventKind::NavFix,
                 "fix rejected by the navigation filter's gate".to_owned(),
@@ -246,6 +253,8 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
             final_nav_error_m: nav_err,
             nav_fixes_used: fixes_used,
             nav_fixes_rejected: fixes_rejected,
+            brake_fault_detected_s: self.gnc.brake_verdict().map_or(f64::NAN, |v| v.time_s),
+            brake_fault_line: self.gnc.brake_verdict().map(|v| v.line.as_str()),
             events,
         }
     }

@@ -34,6 +34,23 @@ pub struct GncFile {
     pub guidance: GuidanceLawFile,
     /// The motion planner's integration steps.
     pub planner: PlannerFile,
+    /// What the GNC watches for besides its sensors (docs/physics.md section 28).
+    pub fault_detection: FaultDetectionFile,
+}
+
+/// `gnc.fault_detection:` the flight computer's monitors of its actuators.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FaultDetectionFile {
+    /// Whether the brake monitor runs and the GNC steers with the healthy line on its verdict
+    /// (true).
+    pub brakes: bool,
+}
+
+impl Default for FaultDetectionFile {
+    fn default() -> Self {
+        Self { brakes: true }
+    }
 }
 
 /// `gnc.planner:` the steps of the planner's quasi-steady descent simulation (docs/physics.md
@@ -135,6 +152,7 @@ impl Default for GncFile {
             planning_vehicle: PlanningVehicleFile::NominalTrim,
             guidance: GuidanceLawFile::Planner,
             planner: PlannerFile::default(),
+            fault_detection: FaultDetectionFile::default(),
         }
     }
 }

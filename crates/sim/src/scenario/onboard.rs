@@ -66,6 +66,7 @@ impl Onboard {
             sensors: assumed_sensors(&hardware),
             ..gnc::GncConfig::default()
         };
+        config.fault_detection.enabled = file.fault_detection.brakes;
         if file.mode == GncModeFile::Off {
             config.mode = gnc::GncMode::Off {
                 delta_a: file.off_delta_a.get(),

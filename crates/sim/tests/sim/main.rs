@@ -4,6 +4,7 @@
 //! One binary instead of one per file: the shared dependencies are compiled and linked once,
 //! and the test harness runs every module's tests in parallel.
 
+mod brake_faults;
 mod dem_touchdown;
 mod faults;
 mod fuzz_inputs;
