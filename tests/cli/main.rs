@@ -7,6 +7,7 @@
 mod commands;
 mod common;
 mod input;
+mod lean;
 mod mc;
 mod mcap;
 mod resume;

@@ -8,6 +8,7 @@
 //! campaign gives bit-identical rows for any thread count and any split into run ranges.
 //! Rows are collected in run order and every sum over them is sequential.
 
+pub mod budget;
 pub mod clock;
 pub mod draws;
 pub mod intervals;
@@ -237,7 +238,7 @@ impl<'s> Campaign<'s> {
                 names.threads
             )));
         }
-        let range = run_range.unwrap_or(0..runs);
+        let range = run_range.clone().unwrap_or(0..runs);
         if range.is_empty() {
             return Err(CampaignError::Options(format!(
                 "{}: {}..{} is empty",
@@ -250,6 +251,17 @@ impl<'s> Campaign<'s> {
                 names.run_range, range.start, range.end, runs, names.runs
             )));
         }
+        let label = match &run_range {
+            Some(r) => format!("{} {}..{}", names.run_range, r.start, r.end),
+            None => format!("{} {runs}", names.runs),
+        };
+        budget::check_runs_fit(
+            range.end - range.start,
+            budget::SUMMARY_BYTES_PER_RUN,
+            &budget::memory_limit(),
+            &label,
+            "the summary's records",
+        )?;
         Ok(Self {
             scenario,
             options: CampaignOptions {

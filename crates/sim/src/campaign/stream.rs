@@ -58,13 +58,23 @@ impl Campaign<'_> {
         let (start, end) = (o.runs.start, o.runs.end);
         let chunks = (end - start).div_ceil(BATCH_CHUNK_RUNS);
         let next = AtomicU64::new(0);
+        // Sized once: a doubling vector would hold up to twice the campaign's outcomes. A
+        // count [`Campaign::new`] let through can still meet a machine short of memory: that
+        // is an error, not an abort.
+        let (mut outcomes, mut cpu_s) = (Vec::new(), Vec::new());
+        let n = usize::try_from(end - start).unwrap_or(usize::MAX);
+        outcomes
+            .try_reserve_exact(n)
+            .and_then(|()| cpu_s.try_reserve_exact(n))
+            .map_err(|e| {
+                CampaignError::Options(format!("cannot hold the records of {n} runs: {e}"))
+            })?;
         let order = Mutex::new(InOrder {
             next_chunk: 0,
             pending: BTreeMap::new(),
             sink,
-            // Sized once: a doubling vector would hold up to twice the campaign's outcomes.
-            outcomes: Vec::with_capacity((end - start) as usize),
-            cpu_s: Vec::with_capacity((end - start) as usize),
+            outcomes,
+            cpu_s,
             error: None,
         });
         let worker = || {
