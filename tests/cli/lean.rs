@@ -1,8 +1,9 @@
 //! Campaigns of any size either run in bounded memory or are refused up front.
 
 use predicates::prelude::*;
+use serde_json::Value;
 
-use crate::common::titan_sim;
+use crate::common::{num, scenario, titan_sim};
 
 #[test]
 fn a_campaign_too_large_to_summarise_is_refused_before_any_output() {
@@ -25,4 +26,51 @@ fn a_campaign_too_large_to_summarise_is_refused_before_any_output() {
             .stderr(predicate::str::contains("backtrace").not());
         assert!(!out.exists(), "no output folder for a refused campaign");
     }
+}
+
+/// A 29 kg payload (200 kg nominal) with a 0.222 s step is unstable: its state leaves the
+/// physical range within the first second (the 4.5 Hz GNC and step of the diverging campaign
+/// in tests/cli/mc.rs).
+const DIVERGING: &str = "mission:
+  initial: {north_m: -1500, east_m: -1000, altitude_m: 2500, airspeed_m_s: 9, heading_deg: 30}
+gnc: {rate_hz: 4.5}
+integration: {step_s: 0.2222222222}
+vehicle:
+  payload: {mass_kg: 29}
+";
+
+/// The time in a reason `... at t = 0.89 s`.
+fn reason_time(reason: &str) -> &str {
+    let (_, t) = reason.rsplit_once("at t = ").expect(reason);
+    t.strip_suffix(" s").expect(reason)
+}
+
+#[test]
+fn a_diverged_run_ends_when_its_reason_says() {
+    let d = tempfile::tempdir().unwrap();
+    let s = scenario(d.path(), DIVERGING);
+    let out = titan_sim().args(["run", &s]).assert().success();
+    let text = String::from_utf8(out.get_output().stdout.clone()).unwrap();
+    let line = text
+        .lines()
+        .find(|l| l.contains("state became"))
+        .expect(&text);
+    let t = reason_time(line);
+    assert!(
+        text.contains(&format!("the run ended diverged after {t} s of flight")),
+        "{text}"
+    );
+
+    let out = titan_sim().args(["run", &s, "--json"]).assert().success();
+    let json: Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    assert_eq!(json["status"], "diverged");
+    let reason = json["reason"].as_str().unwrap();
+    assert_eq!(format!("{:.2}", num(&json, "flight_time_s")), reason_time(reason));
+    let diverged = json["events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|e| e["kind"] == "diverged")
+        .unwrap();
+    assert_eq!(num(diverged, "time_s"), num(&json, "flight_time_s"));
 }

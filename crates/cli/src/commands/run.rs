@@ -120,7 +120,8 @@ fn write_summary(
     } else {
         writeln!(
             out,
-            "  no touchdown       the run ended {} after {:.1} s of flight",
+            // To the reason's precision, so that both give the same time.
+            "  no touchdown       the run ended {} after {:.2} s of flight",
             r.status.as_str(),
             r.flight_time_s
         )?;

@@ -263,7 +263,8 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
 
     /// Ends a run whose state left the physical range in the step from `t` to `t + h` (s):
     /// `unphysical` says how, None for a non-finite state. The row reports the last good
-    /// state, position `p` (m, NED) and ground velocity `v` (m/s, NED), at `t`.
+    /// state, position `p` (m, NED) and ground velocity `v` (m/s, NED), at `t`; the run ends,
+    /// in its flight time as in its reason and event, at `t + h`, where it left the range.
     pub(super) fn diverged(
         &mut self,
         t: f64,
@@ -276,7 +277,7 @@ impl<O: Observer + ?Sized> Ticker<'_, O> {
             unphysical.map_or_else(|| "non-finite".to_owned(), |u| format!("unphysical ({u})"));
         let reason = format!("state became {how} at t = {:.2} s", t + h);
         let reason = self.end(t + h, EventKind::Diverged, reason);
-        self.result(RunStatus::Diverged, Some(reason), t, p, v)
+        self.result(RunStatus::Diverged, Some(reason), t + h, p, v)
     }
 
     /// Ends a run still flying at `t` (s) = the scenario's `max_time` (s), at position `p`
