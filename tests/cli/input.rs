@@ -404,32 +404,43 @@ fn a_tiny_canopy_under_a_heavy_payload_lands_hard_at_the_speed_its_loading_gives
 #[test]
 fn a_wind_scale_beyond_any_titan_wind_is_refused_or_ends_the_run_it_hits() {
     let d = tempfile::tempdir().unwrap();
-    // 46.5 m/s x 21505 = 1e6 m/s: a bounded factor is refused before any run.
+    // 200 m/s x 5.5 = 1100 m/s: a bounded factor is refused before any run, at its line.
+    const WIND: &str = "environment:
+  wind:
+    profile: {model: logistic, w300_m_s: 200, z0_m: 45200, scale_length_m: 10700}
+";
     let s = scenario(
         d.path(),
-        &short("dispersions:\n  wind_speed_scale: {model: fixed, value: 21505}\n"),
+        &short(&format!(
+            "{WIND}dispersions:\n  wind_speed_scale: {{model: fixed, value: 5.5}}\n"
+        )),
     );
     refused_by_every_command(
         d.path(),
         &s,
         &[
-            "dispersions.wind_speed_scale",
-            "factor, 21505,",
+            "s.yaml:8:21: `dispersions.wind_speed_scale`",
+            "factor, 5.5,",
             "beyond 1000 m/s",
         ],
     );
     // An unbounded normal can draw such a factor: that run alone ends in `error` naming
-    // the field; the others fly.
+    // the field (a wind beyond 1000 m/s from 5 up, a factor beyond 10 from 10 up); the others fly.
     let s = scenario(
         d.path(),
-        &short("dispersions:\n  wind_speed_scale: {model: normal, mean: 1, sigma: 30, min: 0.5}\n"),
+        &short(&format!(
+            "{WIND}dispersions:\n  wind_speed_scale: {{model: normal, mean: 1, sigma: 5, min: 0.5}}\n"
+        )),
     );
     let (rows, _) = campaign_of_20(d.path(), &s);
     let errors: Vec<_> = rows.iter().filter(|r| r["status"] == "error").collect();
     assert!(!errors.is_empty() && errors.len() < 20, "{rows:?}");
     for row in &rows {
         let k: f64 = row["wind_speed_scale"].parse().unwrap();
-        assert_eq!(row["status"] == "error", k * 46.5 > 1000.0, "{row:?}");
+        assert_eq!(row["status"] == "error", k * 200.0 > 1000.0, "{row:?}");
+        if k > 10.0 {
+            assert!(row["reason"].contains("beyond 10"), "{row:?}");
+        }
     }
     for row in errors {
         assert!(

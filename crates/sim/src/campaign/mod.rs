@@ -30,7 +30,7 @@ use std::ops::Range;
 use rayon::prelude::*;
 
 use crate::run::descent::{ParachuteLanding, baseline_landing};
-use crate::scenario::limits::check_drawn_wind;
+use crate::scenario::limits::check_drawn;
 use crate::{Observer, RunResult, Scenario, fly};
 use clock::{CampaignClock, RunTimer};
 use draws::{DispersedInputs, apply, draw_inputs};
@@ -100,7 +100,7 @@ pub fn fly_run_observed<O: Observer + ?Sized>(
     let timer = RunTimer::start();
     let inputs = draw_inputs(&nominal.dispersions, seed, run);
     let scenario = apply(nominal, &inputs);
-    let result = check_drawn_wind(&scenario)
+    let result = check_drawn(&scenario, &inputs)
         .and_then(|()| fly(&scenario, seed, run, observer))
         .unwrap_or_else(|e| RunResult::error(&scenario, &e));
     let baseline = baseline
@@ -142,7 +142,7 @@ fn fly_chunk(
     // A run whose draws left the physical limits ends at once with its error; the rest fly.
     let mut flown = Vec::with_capacity(jobs.len());
     for (i, (_, scenario)) in jobs.iter().enumerate() {
-        match check_drawn_wind(scenario) {
+        match check_drawn(scenario, &inputs[i]) {
             Ok(()) => flown.push(i),
             Err(e) => {
                 results[i] = Some(RunResult::error(scenario, &e));

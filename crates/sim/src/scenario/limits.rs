@@ -4,13 +4,15 @@
 //! dispersion multiplies or offsets them afterwards, so a factor can carry a valid wind far
 //! beyond any wind the models were built for. Where a distribution's support is bounded the
 //! scenario is refused at parse time; an unbounded normal can still draw such a value, and
-//! that run alone ends with status `error` naming the field ([`check_drawn_wind`]).
+//! that run alone ends with status `error` naming the field ([`check_drawn`]). Every `_scale`
+//! factor is bounded by [`MAX_SCALE_FACTOR`], every wind by [`MAX_WIND_M_S`].
 
 use titan_env::{WindModel, WindProfile};
 
 use super::Scenario;
 use super::dispersion::{DispersionsFile, Distribution};
 use super::units::MAX_WIND_M_S;
+use crate::campaign::draws::DispersedInputs;
 use crate::error::ScenarioError;
 
 /// Largest |component| of the mean wind, m/s: (zonal, meridional) over the whole profile,
@@ -53,6 +55,39 @@ fn beyond(field: &str, what: String) -> ScenarioError {
     }
 }
 
+/// The largest factor a `_scale` dispersion may draw (`density_scale`, `payload_mass_scale`,
+/// `lift_scale`, the wind, turbulence, sensor-noise and drogue factors). A dispersion is the
+/// uncertainty of a value the file sets, and the file's checks bound that value; ten times it
+/// (an order of magnitude) is no longer an uncertainty of this vehicle, atmosphere or sensor
+/// but another one, to be set as the nominal value, where its own checks apply.
+pub const MAX_SCALE_FACTOR: f64 = 10.0;
+
+fn scale_beyond(field: &str, what: String) -> ScenarioError {
+    ScenarioError::Invalid {
+        field: field.to_owned(),
+        message: format!(
+            "{what}, beyond {MAX_SCALE_FACTOR} (a dispersion scatters the value the file sets; \
+             ten times it is another vehicle, atmosphere or sensor: set that as the nominal \
+             value instead)"
+        ),
+    }
+}
+
+/// Refuses `_scale` dispersions whose bounded support reaches beyond [`MAX_SCALE_FACTOR`].
+pub(super) fn check_dispersion_scales(d: &DispersionsFile) -> Result<(), ScenarioError> {
+    for (name, dist) in d.scalars() {
+        if let Some((_, k)) = dist.filter(|_| name.ends_with("_scale")).and_then(support)
+            && k > MAX_SCALE_FACTOR
+        {
+            return Err(scale_beyond(
+                &format!("dispersions.{name}"),
+                format!("its largest factor is {k}"),
+            ));
+        }
+    }
+    Ok(())
+}
+
 /// Refuses wind dispersions whose bounded support reaches a mean wind component beyond
 /// [`MAX_WIND_M_S`] from the nominal `wind`.
 pub(super) fn check_dispersion_winds(
@@ -85,6 +120,23 @@ pub(super) fn check_dispersion_winds(
         }
     }
     Ok(())
+}
+
+/// Checks a run's draws `inputs` and its dispersed scenario `s`: an error naming the
+/// dispersion when a draw (of an unbounded normal) took a factor beyond [`MAX_SCALE_FACTOR`]
+/// or a mean wind component beyond [`MAX_WIND_M_S`].
+pub fn check_drawn(s: &Scenario, inputs: &DispersedInputs) -> Result<(), ScenarioError> {
+    if let Some(&(name, k)) = inputs
+        .values
+        .iter()
+        .find(|&&(name, k)| name.ends_with("_scale") && k > MAX_SCALE_FACTOR)
+    {
+        return Err(scale_beyond(
+            &format!("dispersions.{name}"),
+            format!("this run's draw gives a factor of {k}"),
+        ));
+    }
+    check_drawn_wind(s)
 }
 
 /// Checks the mean wind of a run's dispersed scenario: an error naming the wind dispersions
@@ -121,6 +173,30 @@ mod tests {
             }),
             meridional_m_s: 3.0,
         }
+    }
+
+    #[test]
+    fn every_scale_factor_is_bounded_and_an_offset_is_not() {
+        for (name, _) in DispersionsFile::default().scalars() {
+            let mut yaml = format!("{name}: {{model: uniform, min: 0.5, max: 10}}");
+            let d: DispersionsFile = serde_saphyr::from_str(&yaml).unwrap();
+            assert!(check_dispersion_scales(&d).is_ok(), "{name}");
+            yaml = yaml.replace("max: 10", "max: 10.5");
+            let d: DispersionsFile = serde_saphyr::from_str(&yaml).unwrap();
+            let refused = check_dispersion_scales(&d).is_err();
+            assert_eq!(refused, name.ends_with("_scale"), "{name}");
+        }
+        let d = DispersionsFile {
+            density_scale: Some(Distribution::Normal {
+                mean: 1.0,
+                sigma: 100.0,
+                min: Some(0.5),
+                max: None,
+            }),
+            ..DispersionsFile::default()
+        };
+        // An unbounded normal is checked run by run.
+        assert!(check_dispersion_scales(&d).is_ok());
     }
 
     #[test]

@@ -12,6 +12,7 @@ pub mod file;
 pub mod files;
 mod gnc_file;
 pub mod limits;
+mod locate;
 mod models;
 pub mod onboard;
 pub mod path;
@@ -257,7 +258,7 @@ impl Scenario {
         base_dir: Option<&Path>,
     ) -> Result<Self, ScenarioError> {
         let file = parse_yaml(yaml, source_name)?;
-        resolve(file, base_dir)
+        resolve(file, base_dir).map_err(|e| locate::with_location(e, yaml, source_name))
     }
 
     /// The resolved scenario as YAML; parsing it back gives the same scenario (for a
@@ -442,6 +443,7 @@ fn resolve_in(mut file: ScenarioFile, base: Base<'_>) -> Result<Scenario, Scenar
     file.dispersions
         .validate()
         .map_err(|(field, message)| ScenarioError::Invalid { field, message })?;
+    limits::check_dispersion_scales(&file.dispersions)?;
     limits::check_dispersion_winds(&environment.wind, &file.dispersions)?;
     let dispersions = file.dispersions.clone();
     let faults = faults::resolve(&file.faults)?;
