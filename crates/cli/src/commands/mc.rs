@@ -105,18 +105,18 @@ pub fn run(args: &McArgs) -> Result<()> {
     let baseline = info.baseline;
     let columns = run_columns(&scenario, baseline);
     let csv_path = out.join("runs.csv");
-    let prior = outcomes_from_csv(&csv_path, &columns, &prefix.rows)
-        .map_err(|e| BadInput(e.to_string()))?;
-    let next = info.run_start + prefix.rows.len() as u64;
-    let mut failures: Vec<Failure> = prefix
-        .rows
-        .iter()
-        .filter(|r| !r[2].is_empty())
-        .take(LISTED_FAILURES)
-        .map(|r| Failure {
-            run: r[0].parse().unwrap_or(0),
-            status: r[1].clone(),
-            reason: r[2].clone(),
+    let RunsPrefix {
+        outcomes: prior,
+        failures: earlier_failures,
+        bytes: prefix_bytes,
+    } = prefix;
+    let next = info.run_start + prior.len() as u64;
+    let mut failures: Vec<Failure> = earlier_failures
+        .into_iter()
+        .map(|(run, status, reason)| Failure {
+            run,
+            status,
+            reason,
         })
         .collect();
     let mut stream = RowStream::open(
@@ -124,7 +124,7 @@ pub fn run(args: &McArgs) -> Result<()> {
         &columns,
         baseline,
         (info.run_start, info.run_end),
-        (prefix.bytes, next),
+        (prefix_bytes, next),
     )?;
     let (outcomes, summary) = if next == info.run_end {
         // Every run was already on disk (killed while writing the summary): summarise them.
@@ -144,7 +144,7 @@ pub fn run(args: &McArgs) -> Result<()> {
         let stop = stop_on_signals();
         let bar = progress_bar(info.run_end - next, args.quiet);
         let streamed =
-            campaign.run_streamed(&prior, &|| bar.inc(1), stop, &mut |row| stream.write(row));
+            campaign.run_streamed(prior, &|| bar.inc(1), stop, &mut |row| stream.write(row));
         bar.finish_and_clear();
         let streamed = streamed.map_err(|e| match e {
             StreamError::Campaign(e) => anyhow::Error::from(BadInput(e.to_string())),
@@ -163,9 +163,7 @@ pub fn run(args: &McArgs) -> Result<()> {
             );
             return Err(Interrupted.into());
         };
-        let mut all = prior;
-        all.extend(streamed.outcomes);
-        (all, summary)
+        (streamed.outcomes, summary)
     };
     failures.extend(stream.failures.iter().cloned());
     failures.truncate(LISTED_FAILURES);
@@ -237,7 +235,8 @@ fn new_plan(args: &McArgs) -> Result<Plan> {
         info,
         out,
         prefix: RunsPrefix {
-            rows: Vec::new(),
+            outcomes: Vec::new(),
+            failures: Vec::new(),
             bytes: 0,
         },
     })
@@ -311,6 +310,7 @@ fn resume_plan(dir: &Path, args: &McArgs) -> Result<Plan> {
         &columns,
         info.run_start,
         info.run_end,
+        LISTED_FAILURES,
     )
     .map_err(|e| BadInput(e.to_string()))?;
     Ok(Plan {

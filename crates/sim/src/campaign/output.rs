@@ -193,27 +193,60 @@ pub fn read_runs_csv(path: &Path) -> Result<(Vec<String>, Vec<Vec<String>>), Out
     Ok((header, rows))
 }
 
+/// Where the summary's inputs are among the columns of a runs.csv.
+struct OutcomeColumns {
+    run: usize,
+    status: usize,
+    north: usize,
+    east: usize,
+    baseline: Option<(usize, usize)>,
+}
+
+impl OutcomeColumns {
+    fn of(path: &Path, header: &[String]) -> Result<Self, OutputError> {
+        let col = |name: &str| header.iter().position(|h| h == name);
+        let need = |name: &str| {
+            col(name).ok_or_else(|| OutputError::Read {
+                path: path.to_path_buf(),
+                message: format!("missing column `{name}`"),
+            })
+        };
+        Ok(Self {
+            run: need("run")?,
+            status: need("status")?,
+            north: need("landing_north_m")?,
+            east: need("landing_east_m")?,
+            baseline: col("baseline_north_m").zip(col("baseline_east_m")),
+        })
+    }
+
+    /// The outcome of a row whose fields `f(i)` are whole (as many as the columns).
+    fn outcome<'a>(&self, f: impl Fn(usize) -> &'a str) -> Result<Outcome, String> {
+        let num = |s: &str| s.parse::<f64>().unwrap_or(f64::NAN);
+        let status = RunStatus::from_name(f(self.status))
+            .ok_or_else(|| format!("unknown status `{}`", f(self.status)))?;
+        let baseline = match self.baseline {
+            Some((a, b)) if !f(a).is_empty() => Some((num(f(a)), num(f(b)))),
+            _ => None,
+        };
+        Ok(Outcome {
+            run: f(self.run)
+                .parse()
+                .map_err(|_| format!("bad run index `{}`", f(self.run)))?,
+            status,
+            landing: (num(f(self.north)), num(f(self.east))),
+            baseline,
+        })
+    }
+}
+
 /// Rebuilds the summary inputs from runs.csv rows.
 pub fn outcomes_from_csv(
     path: &Path,
     header: &[String],
     rows: &[Vec<String>],
 ) -> Result<Vec<Outcome>, OutputError> {
-    let col = |name: &str| header.iter().position(|h| h == name);
-    let need = |name: &str| {
-        col(name).ok_or_else(|| OutputError::Read {
-            path: path.to_path_buf(),
-            message: format!("missing column `{name}`"),
-        })
-    };
-    let (i_run, i_status, i_n, i_e) = (
-        need("run")?,
-        need("status")?,
-        need("landing_north_m")?,
-        need("landing_east_m")?,
-    );
-    let (i_bn, i_be) = (col("baseline_north_m"), col("baseline_east_m"));
-    let num = |s: &str| s.parse::<f64>().unwrap_or(f64::NAN);
+    let cols = OutcomeColumns::of(path, header)?;
     rows.iter()
         .enumerate()
         .map(|(line, r)| {
@@ -228,20 +261,7 @@ pub fn outcomes_from_csv(
                     header.len()
                 )));
             }
-            let status = RunStatus::from_name(&r[i_status])
-                .ok_or_else(|| bad(format!("unknown status `{}`", r[i_status])))?;
-            let baseline = match (i_bn, i_be) {
-                (Some(a), Some(b)) if !r[a].is_empty() => Some((num(&r[a]), num(&r[b]))),
-                _ => None,
-            };
-            Ok(Outcome {
-                run: r[i_run]
-                    .parse()
-                    .map_err(|_| bad(format!("bad run index `{}`", r[i_run])))?,
-                status,
-                landing: (num(&r[i_n]), num(&r[i_e])),
-                baseline,
-            })
+            cols.outcome(|i| r[i].as_str()).map_err(bad)
         })
         .collect()
 }
@@ -252,13 +272,16 @@ pub fn write_summary(path: &Path, summary: &Summary) -> Result<(), RecordError> 
     write_text(path, &(text + "\n"))
 }
 
-/// The part of a runs.csv that a stopped or killed campaign left complete: the rows (in run
-/// order from the slice's first run) and the length in bytes of the file up to the end of
-/// the last of them. A row cut short by the kill, and anything after it, is not part of it.
+/// The part of a runs.csv that a stopped or killed campaign left complete: what the summary
+/// needs of its rows (in run order from the slice's first run), the first few failed rows,
+/// and the length in bytes of the file up to the end of the last of them. A row cut short by
+/// the kill, and anything after it, is not part of it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunsPrefix {
-    /// The complete rows, as strings, runs `run_start`, `run_start + 1`, ...
-    pub rows: Vec<Vec<String>>,
+    /// The summary inputs of the complete rows, runs `run_start`, `run_start + 1`, ...
+    pub outcomes: Vec<Outcome>,
+    /// The first rows with a reason, as (run, status, reason), at most as many as asked.
+    pub failures: Vec<(u64, String, String)>,
     /// Bytes of the header and those rows (0 when not even the header is whole).
     pub bytes: u64,
 }
@@ -271,8 +294,28 @@ pub fn runs_csv_header(columns: &[String]) -> Vec<u8> {
     w.into_inner().unwrap_or_default()
 }
 
+/// The offset just past the last newline of `file` at or after `from` (`from` if none).
+fn after_last_newline(file: &mut std::fs::File, from: u64, len: u64) -> std::io::Result<u64> {
+    use std::io::{Read, Seek, SeekFrom};
+    let mut end = len;
+    let mut buf = vec![0u8; 64 * 1024];
+    while end > from {
+        let start = end.saturating_sub(buf.len() as u64).max(from);
+        let chunk = &mut buf[..(end - start) as usize];
+        file.seek(SeekFrom::Start(start))?;
+        file.read_exact(chunk)?;
+        if let Some(i) = chunk.iter().rposition(|&b| b == b'\n') {
+            return Ok(start + i as u64 + 1);
+        }
+        end = start;
+    }
+    Ok(from)
+}
+
 /// Reads the complete prefix of the runs.csv at `path` that a campaign of the slice
-/// `run_start..run_end` with `columns` was writing (a missing file is an empty prefix).
+/// `run_start..run_end` with `columns` was writing (a missing file is an empty prefix),
+/// keeping the first `max_failures` failed rows. The file is read row by row: only the
+/// outcomes are held, one per row.
 ///
 /// # Errors
 /// The file cannot be read, or it holds the rows of another campaign (other columns).
@@ -281,59 +324,76 @@ pub fn read_runs_prefix(
     columns: &[String],
     run_start: u64,
     run_end: u64,
+    max_failures: usize,
 ) -> Result<RunsPrefix, OutputError> {
-    let data = match std::fs::read(path) {
-        Ok(d) => d,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Vec::new(),
-        Err(e) => {
-            return Err(OutputError::Read {
-                path: path.to_path_buf(),
-                message: e.to_string(),
-            });
-        }
+    use std::io::{BufReader, Read, Seek, SeekFrom};
+    let read_err = |e: std::io::Error| OutputError::Read {
+        path: path.to_path_buf(),
+        message: e.to_string(),
     };
+    let empty = RunsPrefix {
+        outcomes: Vec::new(),
+        failures: Vec::new(),
+        bytes: 0,
+    };
+    let mut file = match std::fs::File::open(path) {
+        Ok(f) => f,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(empty),
+        Err(e) => return Err(read_err(e)),
+    };
+    let len = file.metadata().map_err(read_err)?.len();
     let header = runs_csv_header(columns);
-    if !data.starts_with(&header) {
-        if header.starts_with(&data) {
-            return Ok(RunsPrefix {
-                rows: Vec::new(),
-                bytes: 0,
-            });
-        }
+    let mut head = vec![0u8; header.len().min(len as usize)];
+    file.read_exact(&mut head).map_err(read_err)?;
+    if head != header[..head.len()] {
         return Err(OutputError::Read {
             path: path.to_path_buf(),
             message: "its columns are not this campaign's (another scenario or version)".into(),
         });
     }
+    if head.len() < header.len() {
+        return Ok(empty);
+    }
+    let start = header.len() as u64;
     // Every row the writer finishes ends in a newline: what follows the last one is cut short.
-    let body = &data[header.len()..];
-    let cut = body.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+    let cut = after_last_newline(&mut file, start, len).map_err(read_err)?;
+    file.seek(SeekFrom::Start(start)).map_err(read_err)?;
     let mut reader = csv::ReaderBuilder::new()
         .has_headers(false)
         .flexible(true)
-        .from_reader(&body[..cut]);
-    let mut rows = Vec::new();
-    let mut end = 0u64;
+        .from_reader(BufReader::new(file).take(cut - start));
+    let cols = OutcomeColumns::of(path, columns)?;
+    let mut prefix = empty;
+    prefix.bytes = start;
+    // Room for the whole slice at once, so that a resume's runs join these without a copy.
+    let slice = usize::try_from(run_end.saturating_sub(run_start)).unwrap_or(usize::MAX);
+    prefix
+        .outcomes
+        .try_reserve_exact(slice)
+        .map_err(|e| OutputError::Read {
+            path: path.to_path_buf(),
+            message: format!("cannot hold the outcomes of {slice} runs: {e}"),
+        })?;
     let mut record = csv::StringRecord::new();
-    while (rows.len() as u64) < run_end.saturating_sub(run_start) {
+    while (prefix.outcomes.len() as u64) < run_end.saturating_sub(run_start) {
         match reader.read_record(&mut record) {
             Ok(true) => {}
             Ok(false) | Err(_) => break,
         }
-        let expected_run = run_start + rows.len() as u64;
+        let expected_run = run_start + prefix.outcomes.len() as u64;
         let whole = record.len() == columns.len()
-            && record.get(0) == Some(expected_run.to_string().as_str())
-            && record
-                .get(1)
-                .is_some_and(|s| RunStatus::from_name(s).is_some());
-        if !whole {
+            && record.get(0) == Some(expected_run.to_string().as_str());
+        let Some(outcome) = whole.then(|| cols.outcome(|i| &record[i]).ok()).flatten() else {
             break;
+        };
+        let reason = &record[2];
+        if !reason.is_empty() && prefix.failures.len() < max_failures {
+            prefix
+                .failures
+                .push((outcome.run, record[1].to_owned(), reason.to_owned()));
         }
-        rows.push(record.iter().map(String::from).collect());
-        end = reader.position().byte();
+        prefix.outcomes.push(outcome);
+        prefix.bytes = start + reader.position().byte();
     }
-    Ok(RunsPrefix {
-        rows,
-        bytes: header.len() as u64 + end,
-    })
+    Ok(prefix)
 }

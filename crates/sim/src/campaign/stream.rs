@@ -15,11 +15,12 @@ use super::{
     timing_of_cpu,
 };
 
-/// What a streamed campaign delivered: the outcomes of the rows the sink accepted (a prefix
-/// of the campaign's runs, in run order) and, when every run was delivered, the summary.
+/// What a streamed campaign delivered: the outcomes of the earlier runs it was given and of
+/// the rows the sink accepted (a prefix of the campaign's runs, in run order) and, when every
+/// run was delivered, the summary.
 #[derive(Debug, Clone)]
 pub struct StreamedRun {
-    /// Outcomes of the rows handed to the sink, in run order.
+    /// Outcomes of the earlier runs (`prior`) and of the rows handed to the sink, in run order.
     pub outcomes: Vec<Outcome>,
     /// The summary of `prior` outcomes and these (with the timing of the runs flown here),
     /// when the campaign was not stopped.
@@ -41,14 +42,14 @@ impl Campaign<'_> {
     /// rows before it are done; `progress` is called once per finished run (from worker
     /// threads). Once `stop` is set (a signal handler, or a failing sink) no new chunk of runs
     /// starts; the rows already handed on form a prefix of the runs. `prior` are the outcomes
-    /// of the runs before this slice that a resumed campaign read back from disk: the summary
-    /// covers them and these.
+    /// of the runs before this slice that a resumed campaign read back from disk: the outcomes
+    /// of this slice are appended to them (each held once) and the summary covers them all.
     ///
     /// # Errors
     /// The thread pool cannot be built, or the sink failed (its first error).
     pub fn run_streamed(
         &self,
-        prior: &[Outcome],
+        prior: Vec<Outcome>,
         progress: &(dyn Fn() + Sync),
         stop: &AtomicBool,
         sink: &mut (dyn FnMut(&RunRow) -> std::io::Result<()> + Send),
@@ -61,7 +62,8 @@ impl Campaign<'_> {
         // Sized once: a doubling vector would hold up to twice the campaign's outcomes. A
         // count [`Campaign::new`] let through can still meet a machine short of memory: that
         // is an error, not an abort.
-        let (mut outcomes, mut cpu_s) = (Vec::new(), Vec::new());
+        let (mut outcomes, mut cpu_s) = (prior, Vec::new());
+        let earlier = outcomes.len();
         let n = usize::try_from(end - start).unwrap_or(usize::MAX);
         outcomes
             .try_reserve_exact(n)
@@ -122,19 +124,13 @@ impl Campaign<'_> {
         if let Some(e) = q.error {
             return Err(StreamError::Sink(e));
         }
-        let complete = q.outcomes.len() as u64 == end - start;
+        let complete = (q.outcomes.len() - earlier) as u64 == end - start;
+        // Summarised in place: a copy of every landing would double the memory it needs.
         let summary = complete.then(|| {
-            // A fresh campaign summarises its own outcomes in place: a copy of every landing
-            // would double the memory the summary needs.
-            let all: std::borrow::Cow<'_, [Outcome]> = if prior.is_empty() {
-                (&q.outcomes[..]).into()
-            } else {
-                prior.iter().chain(&q.outcomes).cloned().collect()
-            };
             summarize(
                 &self.scenario.file.name,
                 o.seed,
-                &all,
+                &q.outcomes,
                 Some(timing_of_cpu(q.cpu_s, &clock, threads)),
             )
         });

@@ -318,15 +318,14 @@ proptest! {
             }
         }
         // mc --resume: the prefix of whole rows of this campaign, never more than the file.
-        match read_runs_prefix(&path, &columns, 3, 9) {
+        match read_runs_prefix(&path, &columns, 3, 9, 2) {
             Ok(prefix) => {
                 let len = std::fs::metadata(&path).unwrap().len();
                 prop_assert!(prefix.bytes <= len);
-                for (k, r) in prefix.rows.iter().enumerate() {
-                    prop_assert_eq!(r.len(), columns.len());
-                    prop_assert_eq!(&r[0], &(3 + k as u64).to_string());
+                for (k, o) in prefix.outcomes.iter().enumerate() {
+                    prop_assert_eq!(o.run, 3 + k as u64);
                 }
-                prop_assert!(outcomes_from_csv(&path, &columns, &prefix.rows).is_ok());
+                prop_assert!(prefix.failures.len() <= 2);
             }
             Err(e) => prop_assert!(e.to_string().contains(&path.display().to_string()), "{}", e),
         }
@@ -343,14 +342,14 @@ fn a_runs_csv_cut_anywhere_keeps_exactly_its_whole_rows() {
     let line_ends: Vec<usize> = text.match_indices('\n').map(|(i, _)| i + 1).collect();
     for cut in 0..=text.len() {
         std::fs::write(&path, &text.as_bytes()[..cut]).unwrap();
-        let prefix = read_runs_prefix(&path, &columns, 3, 9).unwrap();
+        let prefix = read_runs_prefix(&path, &columns, 3, 9, 0).unwrap();
         // Whole rows are those whose newline is inside the cut (the header is the first).
         let whole = line_ends
             .iter()
             .filter(|&&e| e <= cut)
             .count()
             .saturating_sub(1);
-        assert_eq!(prefix.rows.len(), whole, "cut at {cut}");
+        assert_eq!(prefix.outcomes.len(), whole, "cut at {cut}");
         let expected_bytes = if whole == 0 && cut < line_ends[0] {
             0
         } else {

@@ -17,6 +17,7 @@ mod nav_consistency;
 mod onboard_knowledge;
 mod point_mass;
 mod record_mcap;
+mod resume_memory;
 mod scenario;
 mod stages;
 mod surface;
