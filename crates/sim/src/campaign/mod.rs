@@ -8,6 +8,7 @@
 //! campaign gives bit-identical rows for any thread count and any split into run ranges.
 //! Rows are collected in run order and every sum over them is sequential.
 
+pub mod budget;
 pub mod clock;
 pub mod draws;
 pub mod intervals;
@@ -29,7 +30,7 @@ use std::ops::Range;
 use rayon::prelude::*;
 
 use crate::run::descent::{ParachuteLanding, baseline_landing};
-use crate::scenario::limits::check_drawn_wind;
+use crate::scenario::limits::check_drawn;
 use crate::{Observer, RunResult, Scenario, fly};
 use clock::{CampaignClock, RunTimer};
 use draws::{DispersedInputs, apply, draw_inputs};
@@ -99,7 +100,7 @@ pub fn fly_run_observed<O: Observer + ?Sized>(
     let timer = RunTimer::start();
     let inputs = draw_inputs(&nominal.dispersions, seed, run);
     let scenario = apply(nominal, &inputs);
-    let result = check_drawn_wind(&scenario)
+    let result = check_drawn(&scenario, &inputs)
         .and_then(|()| fly(&scenario, seed, run, observer))
         .unwrap_or_else(|e| RunResult::error(&scenario, &e));
     let baseline = baseline
@@ -141,7 +142,7 @@ fn fly_chunk(
     // A run whose draws left the physical limits ends at once with its error; the rest fly.
     let mut flown = Vec::with_capacity(jobs.len());
     for (i, (_, scenario)) in jobs.iter().enumerate() {
-        match check_drawn_wind(scenario) {
+        match check_drawn(scenario, &inputs[i]) {
             Ok(()) => flown.push(i),
             Err(e) => {
                 results[i] = Some(RunResult::error(scenario, &e));
@@ -237,7 +238,7 @@ impl<'s> Campaign<'s> {
                 names.threads
             )));
         }
-        let range = run_range.unwrap_or(0..runs);
+        let range = run_range.clone().unwrap_or(0..runs);
         if range.is_empty() {
             return Err(CampaignError::Options(format!(
                 "{}: {}..{} is empty",
@@ -250,6 +251,17 @@ impl<'s> Campaign<'s> {
                 names.run_range, range.start, range.end, runs, names.runs
             )));
         }
+        let label = match &run_range {
+            Some(r) => format!("{} {}..{}", names.run_range, r.start, r.end),
+            None => format!("{} {runs}", names.runs),
+        };
+        budget::check_runs_fit(
+            range.end - range.start,
+            budget::SUMMARY_BYTES_PER_RUN,
+            &budget::memory_limit(),
+            &label,
+            "the summary's records",
+        )?;
         Ok(Self {
             scenario,
             options: CampaignOptions {
