@@ -149,6 +149,8 @@ pub struct BrakeMonitor {
     /// Since when each line's test has failed (left, right), s.
     failing_since: [Option<f64>; 2],
     verdict: Option<BrakeVerdict>,
+    /// The last period (s) and its decay factor over the memory.
+    keep: (f64, f64),
 }
 
 impl BrakeMonitor {
@@ -162,6 +164,7 @@ impl BrakeMonitor {
             rhs: [0.0; 3],
             failing_since: [None; 2],
             verdict: None,
+            keep: (f64::NAN, 1.0),
         })
     }
 
@@ -212,15 +215,24 @@ impl BrakeMonitor {
         self.lagged[1] += f * (pulls.1 - self.lagged[1]);
         let y = heading_rate_rad_s * c.turn_length_m / airspeed_m_s;
         let phi = [self.lagged[1], -self.lagged[0], 1.0];
-        let keep = (-dt_s / c.memory_s).exp();
+        // The GNC's period is fixed: the decay's exponential is computed once per period.
+        if dt_s != self.keep.0 {
+            self.keep = (dt_s, (-dt_s / c.memory_s).exp());
+        }
+        let keep = self.keep.1;
         for i in 0..3 {
             for j in 0..3 {
                 self.normal[i][j] = keep * self.normal[i][j] + phi[i] * phi[j] * dt_s;
             }
             self.rhs[i] = keep * self.rhs[i] + phi[i] * y * dt_s;
         }
-        let [a, b, offset] = self.fit();
         let needed = REFERENCE_PULL * REFERENCE_PULL * c.min_excitation_s;
+        // Without the information to judge either line there is nothing to fit.
+        if self.normal[0][0] < needed && self.normal[1][1] < needed {
+            self.failing_since = [None; 2];
+            return None;
+        }
+        let [a, b, offset] = self.fit();
         // Left: effectiveness b with the information of the left regressor; right: a.
         let tests = [
             (BrakeLine::Left, b, self.normal[1][1]),
