@@ -36,6 +36,8 @@ pub enum Command {
     Mc(McArgs),
     /// Trade study: a Monte Carlo campaign at every point of a grid of scenario values.
     Sweep(SweepArgs),
+    /// Which dispersions drive the landing point: rank regression or Sobol indices.
+    Sensitivity(SensitivityArgs),
     /// Combine campaign slices (`mc --runs-range`) or sweep slices (`sweep --points-range`).
     Merge(MergeArgs),
     /// Replay one run of a campaign bit-identically.
@@ -252,6 +254,48 @@ pub struct SweepArgs {
     /// with the 6-DOF.
     #[arg(long)]
     pub screen: bool,
+    /// Worker threads (default: one per core).
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// No progress bar.
+    #[arg(long, short)]
+    pub quiet: bool,
+}
+
+/// Estimator of `titan-sim sensitivity`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum SensitivityMethod {
+    /// Standardised rank regression coefficients on the runs of a plain campaign (the runs
+    /// of `mc` with the same seed).
+    Srrc,
+    /// Sobol first-order and total indices by a pick-freeze design of (k + 2) x N runs for
+    /// k input groups (the random processes one of them), with the rank regression on its
+    /// 2N base runs.
+    Sobol,
+}
+
+/// `titan-sim sensitivity`
+#[derive(Debug, Args)]
+pub struct SensitivityArgs {
+    /// Scenario file (YAML); the embedded default when omitted.
+    pub file: Option<PathBuf>,
+    /// Estimator.
+    #[arg(long, value_enum, default_value = "srrc")]
+    pub method: SensitivityMethod,
+    /// `srrc`: runs of the campaign (default 400). `sobol`: base rows N of the design, which
+    /// flies (k + 2) x N runs (default 64).
+    #[arg(long)]
+    pub runs: Option<u64>,
+    /// Campaign seed.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Bootstrap resamples behind each 95% interval (at least 100).
+    #[arg(long, default_value_t = 1000)]
+    pub bootstrap: usize,
+    /// Output folder (default `titan-sensitivity-<seed>`): summary.json (with `sensitivity`),
+    /// tornado.svg and sensitivity.md.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
     /// Worker threads (default: one per core).
     #[arg(long)]
     pub threads: Option<usize>,

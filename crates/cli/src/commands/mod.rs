@@ -7,6 +7,8 @@ mod mc_stream;
 mod mc_table;
 mod run;
 mod scenario;
+mod sensitivity;
+mod sensitivity_table;
 mod sweep;
 mod trim;
 mod validate;
@@ -27,6 +29,7 @@ pub fn run(cli: Cli) -> Result<()> {
         Command::Run(args) => run::run(&args),
         Command::Mc(args) => mc::run(&args),
         Command::Sweep(args) => sweep::run(&args),
+        Command::Sensitivity(args) => sensitivity::run(&args),
         Command::Merge(args) if args.dirs[0].join("sweep.json").exists() => {
             sweep::merge(&args.dirs, &args.out)
         }

@@ -12,6 +12,8 @@ pub mod clock;
 pub mod draws;
 pub mod intervals;
 pub mod output;
+pub mod pick_freeze;
+pub mod sensitivity;
 pub mod stats;
 pub mod stream;
 pub mod summary;
