@@ -10,5 +10,6 @@ mod input;
 mod mc;
 mod mcap;
 mod resume;
+mod sensitivity;
 mod sweep;
 mod validate;

@@ -95,7 +95,7 @@ pub struct SobolRow {
 pub struct Sobol {
     /// Base rows N (each with its 2 + k runs).
     pub rows: usize,
-    /// Var(Y) over the 2N base runs, in the output's unit squared.
+    /// Var(Y) over the (k + 2) N runs of the design, in the output's unit squared.
     pub variance: f64,
     /// Sum of the first-order indices (1 for an additive model; less with interactions).
     pub sum_first_order: f64,
@@ -288,14 +288,18 @@ fn sobol_point(
     rows: &[usize],
 ) -> (Vec<(f64, f64)>, f64) {
     let m = rows.len() as f64;
-    // Centred on the mean of the base runs: the estimators are then free of the output's
-    // offset (Saltelli et al. 2010 subtract f0 likewise).
-    let f0 = rows.iter().map(|&j| f_a[j] + f_b[j]).sum::<f64>() / (2.0 * m);
-    let var = rows
-        .iter()
-        .map(|&j| (f_a[j] - f0).powi(2) + (f_b[j] - f0).powi(2))
-        .sum::<f64>()
-        / (2.0 * m - 1.0);
+    // Var(Y) over every run of the rows: each run of the design, AB ones included, is a draw
+    // of Y, so a heavy tail weighs as much in the variance as in the estimators' sums (from
+    // A and B alone, a far landing among the AB runs can push S_T far beyond 1). The pooled
+    // variance of the pairs is that of Janon et al. 2014; centring on the mean f0 frees the
+    // estimators of the output's offset (Saltelli et al. 2010 subtract f0 likewise).
+    let runs = (2 + f_ab.len()) as f64 * m;
+    let all = || {
+        rows.iter()
+            .flat_map(move |&j| [f_a[j], f_b[j]].into_iter().chain(f_ab.iter().map(move |c| c[j])))
+    };
+    let f0 = all().sum::<f64>() / runs;
+    let var = all().map(|v| (v - f0).powi(2)).sum::<f64>() / (runs - 1.0);
     let idx = f_ab
         .iter()
         .map(|ab| {
