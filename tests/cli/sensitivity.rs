@@ -14,6 +14,11 @@ mission:
 dispersions:
   deploy_position: {model: disk, radius_m: 300}
   wind_meridional_m_s: {model: normal, mean: 0, sigma: 0.5}
+  wind_speed_scale: null
+  density_scale: null
+  payload_mass_scale: null
+  lift_scale: null
+  drag_scale: null
 ";
 
 fn sensitivity(dir: &Path, scen: &str, out: &str, extra: &[&str]) -> String {
@@ -114,7 +119,9 @@ fn bad_arguments_exit_2_and_write_nothing() {
     std::fs::create_dir(&calm).unwrap();
     let none = scenario(
         &calm,
-        "name: calm\nmission:\n  initial: {north_m: -1500, east_m: -1000, altitude_m: 2500}\n",
+        &SHORT
+            .replace("{model: disk, radius_m: 300}", "{model: none}")
+            .replace("{model: normal, mean: 0, sigma: 0.5}", "null"),
     );
     for (scen, args, message) in [
         (&s, vec!["--runs", "4"], "--runs 4"),
