@@ -23,7 +23,15 @@ dispersions:
 
 fn sensitivity(dir: &Path, scen: &str, out: &str, extra: &[&str]) -> String {
     let o = titan_sim()
-        .args(["sensitivity", scen, "--quiet", "--seed", "7", "--bootstrap", "100"])
+        .args([
+            "sensitivity",
+            scen,
+            "--quiet",
+            "--seed",
+            "7",
+            "--bootstrap",
+            "100",
+        ])
         .arg("--out")
         .arg(dir.join(out))
         .args(extra)
@@ -45,23 +53,46 @@ fn sobol_design_writes_its_table_and_plot_identically_for_1_and_2_threads() {
     let d = tempfile::tempdir().unwrap();
     let s = scenario(d.path(), SHORT);
     let args = ["--method", "sobol", "--runs", "6"];
-    let one = sensitivity(d.path(), &s, "t1", &[&args[..], &["--threads", "1"]].concat());
-    let two = sensitivity(d.path(), &s, "t2", &[&args[..], &["--threads", "2"]].concat());
+    let one = sensitivity(
+        d.path(),
+        &s,
+        "t1",
+        &[&args[..], &["--threads", "1"]].concat(),
+    );
+    let two = sensitivity(
+        d.path(),
+        &s,
+        "t2",
+        &[&args[..], &["--threads", "2"]].concat(),
+    );
     let strip = |t: &str| t.replace(&d.path().display().to_string(), "");
-    assert_eq!(strip(&one).replace("/t1/", "/tN/"), strip(&two).replace("/t2/", "/tN/"));
+    assert_eq!(
+        strip(&one).replace("/t1/", "/tN/"),
+        strip(&two).replace("/t2/", "/tN/")
+    );
     for file in ["summary.json", "tornado.svg", "sensitivity.md"] {
-        assert_eq!(read(d.path(), "t1", file), read(d.path(), "t2", file), "{file}");
+        assert_eq!(
+            read(d.path(), "t1", file),
+            read(d.path(), "t2", file),
+            "{file}"
+        );
     }
     // Three groups (the offsets, the meridional wind, the processes): (3 + 2) x 6 runs.
     assert!(one.contains("(3 + 2) x 6 = 30 runs"), "{one}");
-    assert!(one.contains("S_T 95% CI") && one.contains("random_processes"), "{one}");
+    assert!(
+        one.contains("S_T 95% CI") && one.contains("random_processes"),
+        "{one}"
+    );
     let v = json(d.path(), "t1");
     let sens = &v["sensitivity"];
     assert_eq!(sens["method"], "sobol");
     assert_eq!(sens["runs_flown"], 30);
     assert_eq!(v["runs"], 12, "the summary is that of the 2N base runs");
     let outputs = sens["outputs"].as_array().unwrap();
-    let names: Vec<&str> = outputs.iter().map(|o| o["output"].as_str().unwrap()).collect();
+    let names: Vec<&str> = outputs
+        .iter()
+        .map(|o| o["output"].as_str().unwrap())
+        .collect();
     assert_eq!(names, ["north_m", "east_m", "miss_m"]);
     for o in outputs {
         let groups = o["sobol"]["inputs"].as_array().unwrap();
@@ -70,12 +101,18 @@ fn sobol_design_writes_its_table_and_plot_identically_for_1_and_2_threads() {
         assert_eq!(o["srrc"]["inputs"].as_array().unwrap().len(), 3, "{o}");
     }
     let svg = read(d.path(), "t1", "tornado.svg");
-    assert!(svg.starts_with("<svg") && svg.contains("deploy_position"), "{svg}");
+    assert!(
+        svg.starts_with("<svg") && svg.contains("deploy_position"),
+        "{svg}"
+    );
     let md = read(d.path(), "t1", "sensitivity.md");
     assert!(md.contains("| input group | S_1 |"), "{md}");
     // A and B are runs 0..12 of the campaign, flown in batches beside the AB runs: their
     // summary is that of `mc --runs 12`.
-    assert_eq!(without(v, &["sensitivity", "timing"]), mc_summary(d.path(), &s, 12));
+    assert_eq!(
+        without(v, &["sensitivity", "timing"]),
+        mc_summary(d.path(), &s, 12)
+    );
 }
 
 fn without(mut v: Value, keys: &[&str]) -> Value {
@@ -88,7 +125,16 @@ fn without(mut v: Value, keys: &[&str]) -> Value {
 fn mc_summary(dir: &Path, scen: &str, runs: u64) -> Value {
     let out = dir.join(format!("mc{runs}"));
     titan_sim()
-        .args(["mc", scen, "--quiet", "--seed", "7", "--runs", &runs.to_string(), "--out"])
+        .args([
+            "mc",
+            scen,
+            "--quiet",
+            "--seed",
+            "7",
+            "--runs",
+            &runs.to_string(),
+            "--out",
+        ])
         .arg(&out)
         .assert()
         .success();
@@ -102,7 +148,10 @@ fn srrc_runs_are_the_campaign_runs_of_mc() {
     let s = scenario(d.path(), SHORT);
     let out = sensitivity(d.path(), &s, "sens", &["--runs", "8", "--threads", "2"]);
     assert!(out.contains("rank regression (SRRC) on 8 runs"), "{out}");
-    assert!(out.contains("deploy_offset_north_m") && out.contains("R^2"), "{out}");
+    assert!(
+        out.contains("deploy_offset_north_m") && out.contains("R^2"),
+        "{out}"
+    );
     let with = json(d.path(), "sens");
     assert_eq!(with["sensitivity"]["method"], "srrc");
     assert_eq!(

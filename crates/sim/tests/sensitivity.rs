@@ -24,7 +24,11 @@ fn srrc_recovers_the_spearman_coefficients_of_a_monotone_model() {
     let (a, b, s) = (2.0_f64, -1.0, 1.0);
     let n = 4000;
     let mut rng = ChaCha8Rng::seed_from_u64(11);
-    let x = [normals(&mut rng, n), normals(&mut rng, n), normals(&mut rng, n)];
+    let x = [
+        normals(&mut rng, n),
+        normals(&mut rng, n),
+        normals(&mut rng, n),
+    ];
     let e = normals(&mut rng, n);
     let y: Vec<f64> = (0..n)
         .map(|i| (a * x[0][i] + b * x[1][i] + s * e[i]).exp())
@@ -52,7 +56,10 @@ fn srrc_recovers_the_spearman_coefficients_of_a_monotone_model() {
     // The same seed gives the same intervals, bit for bit; another seed other ones.
     assert_eq!(srrc("y", &["x1", "x2", "x3"], &x, &y, 5, 200).unwrap(), r);
     assert_ne!(
-        srrc("y", &["x1", "x2", "x3"], &x, &y, 6, 200).unwrap().inputs[0].srrc_ci95,
+        srrc("y", &["x1", "x2", "x3"], &x, &y, 6, 200)
+            .unwrap()
+            .inputs[0]
+            .srrc_ci95,
         r.inputs[0].srrc_ci95
     );
 }
@@ -174,6 +181,9 @@ fn sobol_of_an_additive_model_gives_equal_first_order_and_total_indices() {
         // Tolerance 0.02: about three bootstrap standard errors at this N.
         assert!((r.first_order - t).abs() < 0.02, "{r:?}");
         assert!((r.total - t).abs() < 0.02, "{r:?}");
-        assert!(r.first_order_ci95[0] < t && t < r.first_order_ci95[1], "{r:?}");
+        assert!(
+            r.first_order_ci95[0] < t && t < r.first_order_ci95[1],
+            "{r:?}"
+        );
     }
 }

@@ -131,7 +131,10 @@ pub fn run(args: &SensitivityArgs) -> Result<()> {
         sensitivity: &sensitivity,
     })?;
     write_text(&out.join("summary.json"), &(text + "\n"))?;
-    let title = format!("{}: which dispersion drives the landing point", scenario.file.name);
+    let title = format!(
+        "{}: which dispersion drives the landing point",
+        scenario.file.name
+    );
     write_tornado_svg(&out.join("tornado.svg"), &title, &sensitivity)?;
     write_text(
         &out.join("sensitivity.md"),

@@ -62,8 +62,17 @@ fn answer(o: &OutputSensitivity) -> String {
             .map(|r| {
                 let [a, b] = r.srrc_ci95;
                 let sq = [a * a, b * b];
-                let lo = if a <= 0.0 && b >= 0.0 { 0.0 } else { sq[0].min(sq[1]) };
-                (r.input.clone(), r.rank_variance_share, [lo, sq[0].max(sq[1])], "SRRC^2")
+                let lo = if a <= 0.0 && b >= 0.0 {
+                    0.0
+                } else {
+                    sq[0].min(sq[1])
+                };
+                (
+                    r.input.clone(),
+                    r.rank_variance_share,
+                    [lo, sq[0].max(sq[1])],
+                    "SRRC^2",
+                )
             })
             .collect(),
     };

@@ -196,7 +196,12 @@ pub fn runs_per_row(spec: &DispersionsFile) -> u64 {
 }
 
 /// The jobs (process run index, inputs) of design row j, in the order A, B, AB_1..AB_k.
-fn row_jobs(spec: &DispersionsFile, groups: &[InputGroup], seed: u64, j: u64) -> Vec<(u64, DispersedInputs)> {
+fn row_jobs(
+    spec: &DispersionsFile,
+    groups: &[InputGroup],
+    seed: u64,
+    j: u64,
+) -> Vec<(u64, DispersedInputs)> {
     let (ra, rb) = (2 * j, 2 * j + 1);
     let a = draw_inputs(spec, seed, ra);
     let b = draw_inputs(spec, seed, rb);

@@ -229,7 +229,10 @@ pub fn srrc(
     let needed = varying.len() + 3;
     if n < needed {
         return Err(SensitivityError::TooFewRuns {
-            what: format!("the rank regression of {output} on {} inputs", varying.len()),
+            what: format!(
+                "the rank regression of {output} on {} inputs",
+                varying.len()
+            ),
             needed,
             got: n,
         });
@@ -239,7 +242,10 @@ pub fn srrc(
             .iter()
             .map(|&i| ranks(&rows.iter().map(|&r| x[i][r]).collect::<Vec<_>>()))
             .collect();
-        standardised_regression(&cols, &ranks(&rows.iter().map(|&r| y[r]).collect::<Vec<_>>()))
+        standardised_regression(
+            &cols,
+            &ranks(&rows.iter().map(|&r| y[r]).collect::<Vec<_>>()),
+        )
     };
     let all: Vec<usize> = (0..n).collect();
     let (beta, r2) = fit(&all).ok_or_else(|| SensitivityError::NoVariance(output.to_owned()))?;
@@ -247,9 +253,12 @@ pub fn srrc(
     for b in 0..bootstrap {
         let fitted = fit(&resample(seed, b, n));
         for (i, rep) in reps.iter_mut().enumerate() {
-            rep.push(fitted.as_ref().map_or(f64::NAN, |(beta, r2)| {
-                if i < beta.len() { beta[i] } else { *r2 }
-            }));
+            rep.push(fitted.as_ref().map_or(
+                f64::NAN,
+                |(beta, r2)| {
+                    if i < beta.len() { beta[i] } else { *r2 }
+                },
+            ));
         }
     }
     let mut intervals: Vec<Interval> = reps.into_iter().map(percentile_interval).collect();
@@ -295,8 +304,11 @@ fn sobol_point(
     // estimators of the output's offset (Saltelli et al. 2010 subtract f0 likewise).
     let runs = (2 + f_ab.len()) as f64 * m;
     let all = || {
-        rows.iter()
-            .flat_map(move |&j| [f_a[j], f_b[j]].into_iter().chain(f_ab.iter().map(move |c| c[j])))
+        rows.iter().flat_map(move |&j| {
+            [f_a[j], f_b[j]]
+                .into_iter()
+                .chain(f_ab.iter().map(move |c| c[j]))
+        })
     };
     let f0 = all().sum::<f64>() / runs;
     let var = all().map(|v| (v - f0).powi(2)).sum::<f64>() / (runs - 1.0);

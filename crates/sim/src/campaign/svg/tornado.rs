@@ -66,7 +66,14 @@ pub fn tornado_svg(title: &str, s: &Sensitivity) -> String {
             .map(|(_, b)| b.len().max(1) as f64 * ROW_PX + PANEL_GAP)
             .sum::<f64>();
     let mut doc = Doc::new(w, h);
-    doc.text_at(w / 2.0, 24.0, title, TITLE, Align::Middle, r#"font-weight="bold""#);
+    doc.text_at(
+        w / 2.0,
+        24.0,
+        title,
+        TITLE,
+        Align::Middle,
+        r#"font-weight="bold""#,
+    );
     let sobol = panels.iter().any(|(o, _)| o.sobol.is_some());
     let legend = if sobol {
         "light: total index S_T, dark: first-order S_1; whiskers: 95% bootstrap intervals"
@@ -110,7 +117,10 @@ fn panel(doc: &mut Doc, area: Rect, o: &OutputSensitivity, bars: &[Bar]) {
             "share of the variance",
         ),
         None => (
-            format!("rank regression, {} runs, R^2 {:.2}", o.srrc.rows, o.srrc.r2),
+            format!(
+                "rank regression, {} runs, R^2 {:.2}",
+                o.srrc.rows, o.srrc.r2
+            ),
             "SRRC",
         ),
     };
@@ -121,7 +131,13 @@ fn panel(doc: &mut Doc, area: Rect, o: &OutputSensitivity, bars: &[Bar]) {
         .map(|(i, b)| (area.y0 + (i as f64 + 0.5) * ROW_PX, b.label.clone()))
         .collect();
     let x0 = scale.px(0.0);
-    doc.line(x0, area.y0, x0, area.y1, r##"stroke="#888" stroke-dasharray="3 3""##);
+    doc.line(
+        x0,
+        area.y0,
+        x0,
+        area.y1,
+        r##"stroke="#888" stroke-dasharray="3 3""##,
+    );
     for (i, b) in bars.iter().enumerate() {
         let yc = area.y0 + (i as f64 + 0.5) * ROW_PX;
         let bar = |doc: &mut Doc, v: f64, half: f64, colour: &str| {
@@ -149,7 +165,11 @@ fn panel(doc: &mut Doc, area: Rect, o: &OutputSensitivity, bars: &[Bar]) {
                 whisker(doc, first_ci, 0.0);
             }
             None => {
-                let colour = if b.outer.0 >= 0.0 { PALETTE[0] } else { PALETTE[3] };
+                let colour = if b.outer.0 >= 0.0 {
+                    PALETTE[0]
+                } else {
+                    PALETTE[3]
+                };
                 bar(doc, b.outer.0, 6.0, colour);
                 whisker(doc, b.outer.1, 0.0);
             }
@@ -160,10 +180,7 @@ fn panel(doc: &mut Doc, area: Rect, o: &OutputSensitivity, bars: &[Bar]) {
         area,
         &scale.ticks(8),
         &yticks,
-        &AxisTitles {
-            x: x_title,
-            y: "",
-        },
+        &AxisTitles { x: x_title, y: "" },
     );
 }
 
