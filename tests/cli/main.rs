@@ -11,5 +11,6 @@ mod lean;
 mod mc;
 mod mcap;
 mod resume;
+mod sensitivity;
 mod sweep;
 mod validate;
