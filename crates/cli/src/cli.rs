@@ -209,6 +209,11 @@ pub struct McArgs {
     /// Worker threads (default: one per core).
     #[arg(long)]
     pub threads: Option<usize>,
+    /// How the dispersions are sampled (default random): `lhs` a Latin hypercube over the
+    /// `--runs` of the campaign, `sobol` a scrambled Sobol sequence. Turbulence, wind
+    /// profile and sensor noise stay random.
+    #[arg(long, value_name = "random|lhs|sobol")]
+    pub sampling: Option<titan_sim::campaign::sampling::Sampling>,
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,

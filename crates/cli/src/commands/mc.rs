@@ -12,6 +12,7 @@ use titan_sim::campaign::output::{
     run_fields, write_runs_csv, write_summary, write_text,
 };
 use titan_sim::campaign::svg::write_dispersion_svg;
+use titan_sim::campaign::sampling::{Design, Sampling};
 use titan_sim::campaign::{
     ArgumentNames, Campaign, Outcome, StreamError, Summary, fly_run_observed, summarize,
 };
@@ -128,18 +129,20 @@ pub fn run(args: &McArgs) -> Result<()> {
     )?;
     let (outcomes, summary) = if next == info.run_end {
         // Every run was already on disk (killed while writing the summary): summarise them.
-        let summary = summarize(&scenario.file.name, info.seed, &prior, None);
+        let mut summary = summarize(&scenario.file.name, info.seed, &prior, None);
+        summary.sampling = info.sampling;
         (prior, summary)
     } else {
         let campaign = Campaign::new(
             &scenario,
-            info.run_end,
+            info.runs.unwrap_or(info.run_end),
             Some(next..info.run_end),
             info.seed,
             baseline,
             args.threads,
             ARGUMENT_NAMES,
         )
+        .and_then(|c| c.with_sampling(info.sampling, ARGUMENT_NAMES))
         .map_err(|e| BadInput(e.to_string()))?;
         let stop = stop_on_signals();
         let bar = progress_bar(info.run_end - next, args.quiet);
@@ -191,6 +194,7 @@ const ARGUMENT_NAMES: ArgumentNames = ArgumentNames {
 fn new_plan(args: &McArgs) -> Result<Plan> {
     let scenario = load_scenario(args.file.as_deref())?;
     let seed = args.seed.unwrap_or(1);
+    let sampling = args.sampling.unwrap_or_default();
     let runs = args
         .runs
         .unwrap_or_else(|| args.runs_range.as_ref().map_or(1000, |r| r.end));
@@ -203,6 +207,7 @@ fn new_plan(args: &McArgs) -> Result<Plan> {
         args.threads,
         ARGUMENT_NAMES,
     )
+    .and_then(|c| c.with_sampling(sampling, ARGUMENT_NAMES))
     .map_err(|e| BadInput(e.to_string()))?;
     let range = campaign.options().runs.clone();
     let out = args
@@ -216,6 +221,8 @@ fn new_plan(args: &McArgs) -> Result<Plan> {
         run_start: range.start,
         run_end: range.end,
         baseline: args.baseline,
+        sampling,
+        runs: (sampling != Sampling::Random).then_some(runs),
         version: env!("CARGO_PKG_VERSION").to_owned(),
     };
     // A finished campaign's summary must not sit beside the runs of a new one.
@@ -289,11 +296,23 @@ fn resume_plan(dir: &Path, args: &McArgs) -> Result<Plan> {
     }
     if let Some(runs) = args.runs
         && (runs < info.run_end
-            || (args.runs_range.is_none() && info.run_start == 0 && runs != info.run_end))
+            || (args.runs_range.is_none() && info.run_start == 0 && runs != info.run_end)
+            || info.runs.is_some_and(|total| total != runs))
     {
         return Err(bad(format!(
-            "the campaign flies runs {}..{}, not --runs {runs}",
-            info.run_start, info.run_end
+            "the campaign flies runs {}..{} of {}, not --runs {runs}",
+            info.run_start,
+            info.run_end,
+            info.runs.unwrap_or(info.run_end)
+        )));
+    }
+    if let Some(sampling) = args.sampling
+        && sampling != info.sampling
+    {
+        return Err(bad(format!(
+            "the campaign samples its dispersions by {}, not --sampling {}",
+            info.sampling.as_str(),
+            sampling.as_str()
         )));
     }
     if args.baseline && !info.baseline {
@@ -395,6 +414,19 @@ pub fn merge(args: &MergeArgs) -> Result<()> {
             first.seed, first.baseline, other.seed, other.baseline
         )));
     }
+    if let Some(other) = infos
+        .iter()
+        .find(|i| i.sampling != first.sampling || i.runs != first.runs)
+    {
+        let total = |i: &CampaignInfo| i.runs.map_or("-".to_owned(), |r| r.to_string());
+        bail!(BadInput(format!(
+            "slices differ: sampling {} of {} runs versus sampling {} of {} runs",
+            first.sampling.as_str(),
+            total(first),
+            other.sampling.as_str(),
+            total(other)
+        )));
+    }
     let header = header.context("no campaign folder given")?;
     let run_of = |r: &Vec<String>| r[0].parse::<u64>().unwrap_or(u64::MAX);
     all_rows.sort_by_key(run_of);
@@ -409,7 +441,8 @@ pub fn merge(args: &MergeArgs) -> Result<()> {
     let csv_path = args.dirs[0].join("runs.csv");
     let outcomes =
         outcomes_from_csv(&csv_path, &header, &all_rows).map_err(|e| BadInput(e.to_string()))?;
-    let summary = summarize(&scenario.file.name, first.seed, &outcomes, None);
+    let mut summary = summarize(&scenario.file.name, first.seed, &outcomes, None);
+    summary.sampling = first.sampling;
     let info = CampaignInfo {
         run_start: infos.iter().map(|i| i.run_start).min().unwrap_or(0),
         run_end: infos.iter().map(|i| i.run_end).max().unwrap_or(0),
@@ -450,15 +483,20 @@ pub fn rerun(args: &RerunArgs) -> Result<()> {
         ))
         .into());
     }
+    let design = Design {
+        sampling: info.sampling,
+        seed: info.seed,
+        runs: info.runs.unwrap_or(info.run_end),
+    };
     // The MCAP scene shows the vehicle of this run: the dispersed scenario it flies.
     let flown = titan_sim::campaign::draws::apply(
         &scenario,
-        &titan_sim::campaign::draws::draw_inputs(&scenario.dispersions, info.seed, args.run),
+        &titan_sim::campaign::draws::draw_design(&scenario.dispersions, &design, args.run),
     );
     let mut recorders = open_recorders(args.csv.as_deref(), &args.mcap, &flown)?;
     let row = fly_run_observed(
         &scenario,
-        info.seed,
+        &design,
         args.run,
         info.baseline,
         &mut recorders,

@@ -79,6 +79,8 @@ fn write_point(out: &Path, p: &PointRun, baseline: bool) -> Result<()> {
         run_start: 0,
         run_end: rows.len() as u64,
         baseline,
+        sampling: Default::default(),
+        runs: None,
         version: env!("CARGO_PKG_VERSION").to_owned(),
     };
     write_outputs(

@@ -5,6 +5,7 @@
 //! one quantity does not depend on the thread count, the shard split, or which other
 //! quantities are dispersed.
 
+use super::sampling::{Design, Sampling};
 use crate::run::rng::named_stream;
 use crate::scenario::dispersion::{DispersionsFile, Distribution, PositionDispersion};
 
@@ -52,6 +53,54 @@ pub fn draw_inputs(spec: &DispersionsFile, seed: u64, run: u64) -> DispersedInpu
         }
     }
     DispersedInputs { values }
+}
+
+/// Draws run `run`'s dispersed inputs under `design` ([`super::sampling`]): the random
+/// design is [`draw_inputs`]; the others take one design dimension per dispersed scalar, in
+/// the order of the columns (two for the deployment position, radius and azimuth or north
+/// and east), and map it through the quantity's inverse CDF.
+pub fn draw_design(spec: &DispersionsFile, design: &Design, run: u64) -> DispersedInputs {
+    if design.sampling == Sampling::Random {
+        return draw_inputs(spec, design.seed, run);
+    }
+    let mut dim = 0;
+    let mut u = |name: &str| {
+        dim += 1;
+        design
+            .uniform(run, dim - 1, name)
+            .expect("a designed sampling gives every dimension a uniform")
+    };
+    let mut values = Vec::new();
+    if spec.deploy_position != PositionDispersion::None {
+        let u1 = u("deploy_position_1");
+        let u2 = u("deploy_position_2");
+        let (dn, de) = spec.deploy_position.from_uniform(u1, u2);
+        values.push(("deploy_offset_north_m", dn));
+        values.push(("deploy_offset_east_m", de));
+    }
+    for (name, d) in spec.scalars() {
+        if let Some(d) = d {
+            values.push((name, d.from_uniform(u(name))));
+        }
+    }
+    if let Some(d) = &spec.nav_fix_bias_m {
+        for name in ["nav_fix_bias_north_m", "nav_fix_bias_east_m"] {
+            values.push((name, d.from_uniform(u(name))));
+        }
+    }
+    DispersedInputs { values }
+}
+
+/// The number of design dimensions `spec` needs ([`draw_design`]).
+pub fn design_dimensions(spec: &DispersionsFile) -> usize {
+    let position = if spec.deploy_position == PositionDispersion::None {
+        0
+    } else {
+        2
+    };
+    position
+        + spec.scalars().iter().filter(|(_, d)| d.is_some()).count()
+        + if spec.nav_fix_bias_m.is_some() { 2 } else { 0 }
 }
 
 /// Column names of the dispersed inputs of a spec (the same for every run).

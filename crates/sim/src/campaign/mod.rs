@@ -12,6 +12,7 @@ pub mod clock;
 pub mod draws;
 pub mod intervals;
 pub mod output;
+pub mod sampling;
 pub mod stats;
 pub mod stream;
 pub mod summary;
@@ -32,7 +33,8 @@ use crate::run::descent::{ParachuteLanding, baseline_landing};
 use crate::scenario::limits::check_drawn_wind;
 use crate::{Observer, RunResult, Scenario, fly};
 use clock::{CampaignClock, RunTimer};
-use draws::{DispersedInputs, apply, draw_inputs};
+use draws::{DispersedInputs, apply, draw_design};
+use sampling::{Design, Sampling};
 
 /// One run of a campaign: its dispersed inputs, its result and (with `--baseline`) the
 /// unguided parachute descent from the same deployment through the same wind.
@@ -65,6 +67,22 @@ pub struct CampaignOptions {
     pub baseline: bool,
     /// Worker threads (`None`: rayon's default, one per core).
     pub threads: Option<usize>,
+    /// How the dispersions are sampled.
+    pub sampling: Sampling,
+    /// The campaign's total run count (`--runs`), of which `runs` is a slice: the Latin
+    /// hypercube's strata.
+    pub total_runs: u64,
+}
+
+impl CampaignOptions {
+    /// The sampling design of the campaign.
+    pub fn design(&self) -> Design {
+        Design {
+            sampling: self.sampling,
+            seed: self.seed,
+            runs: self.total_runs,
+        }
+    }
 }
 
 /// Error of a campaign as a whole (bad options); a failing run is a row, not an error.
@@ -85,19 +103,21 @@ pub enum CampaignError {
 
 /// Flies run `run` of campaign `seed`: dispersions drawn, scenario built, descent flown.
 pub fn fly_run(nominal: &Scenario, seed: u64, run: u64, baseline: bool) -> RunRow {
-    fly_run_observed(nominal, seed, run, baseline, &mut ())
+    fly_run_observed(nominal, &Design::random(seed), run, baseline, &mut ())
 }
 
-/// [`fly_run`] reporting the guided descent to `observer` (for `rerun --csv`).
+/// [`fly_run`] of a campaign of any sampling `design`, reporting the guided descent to
+/// `observer` (for `rerun --csv`).
 pub fn fly_run_observed<O: Observer + ?Sized>(
     nominal: &Scenario,
-    seed: u64,
+    design: &Design,
     run: u64,
     baseline: bool,
     observer: &mut O,
 ) -> RunRow {
+    let seed = design.seed;
     let timer = RunTimer::start();
-    let inputs = draw_inputs(&nominal.dispersions, seed, run);
+    let inputs = draw_design(&nominal.dispersions, design, run);
     let scenario = apply(nominal, &inputs);
     let result = check_drawn_wind(&scenario)
         .and_then(|()| fly(&scenario, seed, run, observer))
@@ -123,15 +143,16 @@ const BATCH_CHUNK_RUNS: u64 = 8;
 /// CPU time in proportion to its flight time (its share of the integration steps).
 fn fly_chunk(
     nominal: &Scenario,
-    seed: u64,
+    design: &Design,
     runs: Range<u64>,
     baseline: bool,
     progress: &(dyn Fn() + Sync),
 ) -> Vec<RunRow> {
+    let seed = design.seed;
     let timer = RunTimer::start();
     let prepared: Vec<(DispersedInputs, (u64, Scenario))> = runs
         .map(|run| {
-            let inputs = draw_inputs(&nominal.dispersions, seed, run);
+            let inputs = draw_design(&nominal.dispersions, design, run);
             let scenario = apply(nominal, &inputs);
             (inputs, (run, scenario))
         })
@@ -257,8 +278,27 @@ impl<'s> Campaign<'s> {
                 runs: range,
                 baseline,
                 threads,
+                sampling: Sampling::Random,
+                total_runs: runs,
             },
         })
+    }
+
+    /// The campaign with its dispersions sampled by `sampling` (default `random`).
+    ///
+    /// # Errors
+    /// A designed sampling of more runs than [`sampling::MAX_DESIGN_RUNS`].
+    pub fn with_sampling(mut self, sampling: Sampling, names: ArgumentNames) -> Result<Self, CampaignError> {
+        if sampling != Sampling::Random && self.options.total_runs > sampling::MAX_DESIGN_RUNS {
+            return Err(CampaignError::Options(format!(
+                "{}: {} sampling indexes at most {} runs",
+                names.runs,
+                sampling.as_str(),
+                sampling::MAX_DESIGN_RUNS
+            )));
+        }
+        self.options.sampling = sampling;
+        Ok(self)
     }
 
     /// The campaign's options.
@@ -272,12 +312,13 @@ impl<'s> Campaign<'s> {
         let clock = CampaignClock::start();
         let (rows, threads) = run_campaign(self.scenario, &self.options, progress)?;
         let outcomes: Vec<Outcome> = rows.iter().map(Outcome::from).collect();
-        let summary = summarize(
+        let mut summary = summarize(
             &self.scenario.file.name,
             self.options.seed,
             &outcomes,
             Some(timing(&rows, &clock, threads)),
         );
+        summary.sampling = self.options.sampling;
         Ok(CampaignRun { rows, summary })
     }
 }
@@ -298,7 +339,7 @@ fn run_campaign(
             .map(|c| {
                 let first = start + c * BATCH_CHUNK_RUNS;
                 let runs = first..(first + BATCH_CHUNK_RUNS).min(end);
-                fly_chunk(scenario, options.seed, runs, options.baseline, progress)
+                fly_chunk(scenario, &options.design(), runs, options.baseline, progress)
             })
             .collect::<Vec<_>>()
             .into_iter()

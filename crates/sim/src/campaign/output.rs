@@ -27,6 +27,13 @@ pub struct CampaignInfo {
     pub run_end: u64,
     /// Whether the unguided baseline was flown.
     pub baseline: bool,
+    /// How the dispersions are sampled (absent: `random`).
+    #[serde(default, skip_serializing_if = "super::sampling::Sampling::is_random")]
+    pub sampling: super::sampling::Sampling,
+    /// The campaign's total run count (`--runs`) when the runs depend on it (an `lhs`
+    /// design's strata) or `--until` may end it early; absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub runs: Option<u64>,
     /// titan-sim version that wrote it.
     pub version: String,
 }

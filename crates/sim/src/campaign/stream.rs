@@ -75,7 +75,7 @@ impl Campaign<'_> {
                 }
                 let first = start + c * BATCH_CHUNK_RUNS;
                 let runs = first..(first + BATCH_CHUNK_RUNS).min(end);
-                let rows = fly_chunk(self.scenario, o.seed, runs, o.baseline, progress);
+                let rows = fly_chunk(self.scenario, &o.design(), runs, o.baseline, progress);
                 // A panic elsewhere must not hide the rows already delivered.
                 let mut q = order
                     .lock()
@@ -121,12 +121,14 @@ impl Campaign<'_> {
             } else {
                 prior.iter().chain(&q.outcomes).cloned().collect()
             };
-            summarize(
+            let mut summary = summarize(
                 &self.scenario.file.name,
                 o.seed,
                 &all,
                 Some(timing_of_cpu(q.cpu_s, &clock, threads)),
-            )
+            );
+            summary.sampling = o.sampling;
+            summary
         });
         Ok(StreamedRun {
             outcomes: q.outcomes,

@@ -79,6 +79,8 @@ pub struct Summary {
     pub scenario: String,
     /// Campaign seed.
     pub seed: u64,
+    /// How the dispersions were sampled ([`super::sampling`]).
+    pub sampling: super::sampling::Sampling,
     /// First run index.
     pub run_start: u64,
     /// One past the last run index.
@@ -214,6 +216,7 @@ pub fn summarize(
     Summary {
         scenario: scenario_name.to_owned(),
         seed,
+        sampling: super::sampling::Sampling::Random,
         run_start: rows.first().map_or(0, |r| r.run),
         run_end: rows.last().map_or(0, |r| r.run + 1),
         runs: rows.len(),

@@ -109,6 +109,91 @@ impl Distribution {
             }
         }
     }
+
+    /// The value at cumulative probability `u` in (0, 1): the inverse CDF, for designed
+    /// sampling ([`crate::campaign::sampling`]). A truncated normal maps u onto the CDF
+    /// between its bounds, Phi^-1(Phi(a) + u (Phi(b) - Phi(a))), the same law as
+    /// [`Self::sample`]'s redraws.
+    pub fn from_uniform(&self, u: f64) -> f64 {
+        match *self {
+            Self::Fixed { value } => value,
+            Self::Uniform { min, max } => min + (max - min) * u,
+            Self::Normal {
+                mean,
+                sigma,
+                min,
+                max,
+            } => {
+                if sigma == 0.0 {
+                    return mean;
+                }
+                let lo = min.unwrap_or(f64::NEG_INFINITY);
+                let hi = max.unwrap_or(f64::INFINITY);
+                let a = normal_cdf((lo - mean) / sigma);
+                let b = normal_cdf((hi - mean) / sigma);
+                let p = (a + u * (b - a)).clamp(f64::MIN_POSITIVE, 1.0 - f64::EPSILON / 2.0);
+                (mean + sigma * normal_quantile(p)).clamp(lo, hi)
+            }
+        }
+    }
+}
+
+/// The standard normal CDF Phi(x).
+pub fn normal_cdf(x: f64) -> f64 {
+    0.5 * libm::erfc(-x / std::f64::consts::SQRT_2)
+}
+
+/// The standard normal quantile Phi^-1(p), 0 < p < 1: Acklam's rational approximation
+/// (relative error 1.2e-9) refined by one Halley step on [`normal_cdf`], which brings it to
+/// about machine precision.
+pub fn normal_quantile(p: f64) -> f64 {
+    const A: [f64; 6] = [
+        -3.969_683_028_665_376e1,
+        2.209_460_984_245_205e2,
+        -2.759_285_104_469_687e2,
+        1.383_577_518_672_690e2,
+        -3.066_479_806_614_716e1,
+        2.506_628_277_459_239,
+    ];
+    const B: [f64; 5] = [
+        -5.447_609_879_822_406e1,
+        1.615_858_368_580_409e2,
+        -1.556_989_798_598_866e2,
+        6.680_131_188_771_972e1,
+        -1.328_068_155_288_572e1,
+    ];
+    const C: [f64; 6] = [
+        -7.784_894_002_430_293e-3,
+        -3.223_964_580_411_365e-1,
+        -2.400_758_277_161_838,
+        -2.549_732_539_343_734,
+        4.374_664_141_464_968,
+        2.938_163_982_698_783,
+    ];
+    const D: [f64; 4] = [
+        7.784_695_709_041_462e-3,
+        3.224_671_290_700_398e-1,
+        2.445_134_137_142_996,
+        3.754_408_661_907_416,
+    ];
+    const P_LOW: f64 = 0.02425;
+    let tail = |q: f64| {
+        (((((C[0] * q + C[1]) * q + C[2]) * q + C[3]) * q + C[4]) * q + C[5])
+            / ((((D[0] * q + D[1]) * q + D[2]) * q + D[3]) * q + 1.0)
+    };
+    let x = if p < P_LOW {
+        tail((-2.0 * p.ln()).sqrt())
+    } else if p <= 1.0 - P_LOW {
+        let q = p - 0.5;
+        let r = q * q;
+        (((((A[0] * r + A[1]) * r + A[2]) * r + A[3]) * r + A[4]) * r + A[5]) * q
+            / (((((B[0] * r + B[1]) * r + B[2]) * r + B[3]) * r + B[4]) * r + 1.0)
+    } else {
+        -tail((-2.0 * (1.0 - p).ln()).sqrt())
+    };
+    let e = normal_cdf(x) - p;
+    let u = e * (2.0 * std::f64::consts::PI).sqrt() * (0.5 * x * x).exp();
+    x - u / (1.0 + 0.5 * x * u)
 }
 
 /// How the deployment (or entry) point is scattered horizontally.
@@ -158,6 +243,20 @@ impl PositionDispersion {
                 let e: f64 = StandardNormal.sample(rng);
                 (sigma_m * n, sigma_m * e)
             }
+        }
+    }
+
+    /// Offset (north, east), m, at the design's uniforms (u1, u2) in (0, 1)^2: the inverse
+    /// of [`Self::sample`] (radius then azimuth for the disk, north then east for normals).
+    pub fn from_uniform(&self, u1: f64, u2: f64) -> (f64, f64) {
+        match *self {
+            Self::None => (0.0, 0.0),
+            Self::Disk { radius_m } => {
+                let r = radius_m * u1.sqrt();
+                let a = std::f64::consts::TAU * u2;
+                (r * a.cos(), r * a.sin())
+            }
+            Self::Normal { sigma_m } => (sigma_m * normal_quantile(u1), sigma_m * normal_quantile(u2)),
         }
     }
 }
@@ -376,6 +475,41 @@ mod tests {
                 .validate()
                 .is_err()
         );
+    }
+
+    #[test]
+    fn normal_quantile_inverts_the_cdf_to_machine_precision() {
+        // Phi^-1(0.975) = 1.959963984540054 (Abramowitz & Stegun 26.2 tables, 16 digits).
+        assert!((normal_quantile(0.975) - 1.959_963_984_540_054).abs() < 1e-14);
+        assert!(normal_quantile(0.5).abs() < 1e-15);
+        for &p in &[1e-300, 1e-12, 1e-4, 0.02, 0.1, 0.3, 0.7, 0.9, 0.99, 1.0 - 1e-9] {
+            let x = normal_quantile(p);
+            assert!((normal_cdf(x) / p - 1.0).abs() < 1e-12, "{p} -> {x}");
+        }
+    }
+
+    #[test]
+    fn inverse_cdf_draws_follow_the_law_of_the_redraws() {
+        // The truncated normal's median is the mean (symmetric bounds), its quartiles are
+        // mean +- sigma Phi^-1(0.5 +- 0.25 (Phi(2) - Phi(-2))) and the bounds are reached at
+        // u -> 0 and 1.
+        let d = Distribution::Normal {
+            mean: 1.0,
+            sigma: 0.1,
+            min: Some(0.8),
+            max: Some(1.2),
+        };
+        assert!((d.from_uniform(0.5) - 1.0).abs() < 1e-15);
+        let w = normal_cdf(2.0) - normal_cdf(-2.0);
+        let q3 = 1.0 + 0.1 * normal_quantile(0.5 + 0.25 * w);
+        assert!((d.from_uniform(0.75) - q3).abs() < 1e-12);
+        assert!((d.from_uniform(1e-12) - 0.8).abs() < 1e-9);
+        assert!((d.from_uniform(1.0 - 1e-12) - 1.2).abs() < 1e-9);
+        let u = Distribution::Uniform { min: 2.0, max: 4.0 };
+        assert_eq!(u.from_uniform(0.25), 2.5);
+        let disk = PositionDispersion::Disk { radius_m: 100.0 };
+        let (n, e) = disk.from_uniform(0.25, 0.25);
+        assert!(n.abs() < 1e-12 && (e - 50.0).abs() < 1e-12);
     }
 
     #[test]
