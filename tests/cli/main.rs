@@ -5,6 +5,7 @@
 //! and the test harness runs every module's tests in parallel.
 
 mod commands;
+mod designs;
 mod common;
 mod input;
 mod mc;

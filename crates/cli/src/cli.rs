@@ -214,6 +214,11 @@ pub struct McArgs {
     /// profile and sensor noise stay random.
     #[arg(long, value_name = "random|lhs|sobol")]
     pub sampling: Option<titan_sim::campaign::sampling::Sampling>,
+    /// Fly until the 95% interval of STAT (cep50, r90, r95, r99: of every landing, about the
+    /// target) has a half-width of at most TOL (`5%` of the statistic, or `2m`), deciding
+    /// every 128 runs in run order, or until `--runs` (default 1000).
+    #[arg(long, value_name = "STAT:TOL")]
+    pub until: Option<titan_sim::campaign::until::Until>,
     /// No progress bar.
     #[arg(long, short)]
     pub quiet: bool,

@@ -13,6 +13,7 @@ use titan_sim::campaign::output::{
 };
 use titan_sim::campaign::svg::write_dispersion_svg;
 use titan_sim::campaign::sampling::{Design, Sampling};
+use titan_sim::campaign::until::{Until, UntilReport};
 use titan_sim::campaign::{
     ArgumentNames, Campaign, Outcome, StreamError, Summary, fly_run_observed, summarize,
 };
@@ -104,6 +105,12 @@ pub fn run(args: &McArgs) -> Result<()> {
         prefix,
     } = plan;
     let baseline = info.baseline;
+    let until: Option<Until> = info
+        .until
+        .as_deref()
+        .map(str::parse)
+        .transpose()
+        .map_err(|e: String| BadInput(format!("campaign.json: until: {e}")))?;
     let columns = run_columns(&scenario, baseline);
     let csv_path = out.join("runs.csv");
     let prior = outcomes_from_csv(&csv_path, &columns, &prefix.rows)
@@ -127,6 +134,7 @@ pub fn run(args: &McArgs) -> Result<()> {
         (info.run_start, info.run_end),
         (prefix.bytes, next),
     )?;
+    let mut until_report: Option<UntilReport> = None;
     let (outcomes, summary) = if next == info.run_end {
         // Every run was already on disk (killed while writing the summary): summarise them.
         let mut summary = summarize(&scenario.file.name, info.seed, &prior, None);
@@ -146,8 +154,13 @@ pub fn run(args: &McArgs) -> Result<()> {
         .map_err(|e| BadInput(e.to_string()))?;
         let stop = stop_on_signals();
         let bar = progress_bar(info.run_end - next, args.quiet);
-        let streamed =
-            campaign.run_streamed(&prior, &|| bar.inc(1), stop, &mut |row| stream.write(row));
+        let streamed = campaign.run_streamed_until(
+            &prior,
+            &|| bar.inc(1),
+            stop,
+            &mut |row| stream.write(row),
+            until.as_ref(),
+        );
         bar.finish_and_clear();
         let streamed = streamed.map_err(|e| match e {
             StreamError::Campaign(e) => anyhow::Error::from(BadInput(e.to_string())),
@@ -166,9 +179,25 @@ pub fn run(args: &McArgs) -> Result<()> {
             );
             return Err(Interrupted.into());
         };
+        until_report = streamed.until;
         let mut all = prior;
         all.extend(streamed.outcomes);
         (all, summary)
+    };
+    // An --until that ended the campaign early: the folder holds runs 0..N of it.
+    let info = match until_report {
+        Some(r) if r.runs < info.run_end => {
+            let info = CampaignInfo {
+                run_end: r.runs,
+                ..info
+            };
+            write_text(
+                &out.join("campaign.json"),
+                &(serde_json::to_string_pretty(&info)? + "\n"),
+            )?;
+            info
+        }
+        _ => info,
     };
     failures.extend(stream.failures.iter().cloned());
     failures.truncate(LISTED_FAILURES);
@@ -180,6 +209,27 @@ pub fn run(args: &McArgs) -> Result<()> {
     write_dispersion_svg(&out.join("dispersion.svg"), &title, &outcomes, &summary)?;
     stream.write_progress(true)?;
     print_table(&summary, &failures, &out)?;
+    if let Some(r) = until_report {
+        let why = if r.met {
+            format!(
+                "met at {} runs: half-width {:.2} m <= {:.2} m",
+                r.runs, r.half_width_m, r.tolerance_m
+            )
+        } else {
+            format!(
+                "not met by --runs {}: half-width {:.2} m > {:.2} m",
+                info.runs.unwrap_or(info.run_end),
+                r.half_width_m,
+                r.tolerance_m
+            )
+        };
+        println!(
+            "  until           {}: {why} (checked every {} runs); {} runs flown",
+            r.until,
+            titan_sim::campaign::until::CHECKPOINT_RUNS,
+            info.run_end
+        );
+    }
     Ok(())
 }
 
@@ -195,6 +245,13 @@ fn new_plan(args: &McArgs) -> Result<Plan> {
     let scenario = load_scenario(args.file.as_deref())?;
     let seed = args.seed.unwrap_or(1);
     let sampling = args.sampling.unwrap_or_default();
+    if args.until.is_some() && args.runs_range.is_some() {
+        return Err(BadInput(
+            "--until: decides on the runs from run 0, so it cannot fly a --runs-range slice"
+                .to_owned(),
+        )
+        .into());
+    }
     let runs = args
         .runs
         .unwrap_or_else(|| args.runs_range.as_ref().map_or(1000, |r| r.end));
@@ -222,7 +279,8 @@ fn new_plan(args: &McArgs) -> Result<Plan> {
         run_end: range.end,
         baseline: args.baseline,
         sampling,
-        runs: (sampling != Sampling::Random).then_some(runs),
+        runs: (sampling != Sampling::Random || args.until.is_some()).then_some(runs),
+        until: args.until.map(|u| u.to_string()),
         version: env!("CARGO_PKG_VERSION").to_owned(),
     };
     // A finished campaign's summary must not sit beside the runs of a new one.
@@ -295,15 +353,29 @@ fn resume_plan(dir: &Path, args: &McArgs) -> Result<Plan> {
         )));
     }
     if let Some(runs) = args.runs
-        && (runs < info.run_end
-            || (args.runs_range.is_none() && info.run_start == 0 && runs != info.run_end)
-            || info.runs.is_some_and(|total| total != runs))
+        && match info.runs {
+            Some(total) => total != runs,
+            None => {
+                runs < info.run_end
+                    || (args.runs_range.is_none() && info.run_start == 0 && runs != info.run_end)
+            }
+        }
     {
         return Err(bad(format!(
             "the campaign flies runs {}..{} of {}, not --runs {runs}",
             info.run_start,
             info.run_end,
             info.runs.unwrap_or(info.run_end)
+        )));
+    }
+    if let Some(u) = &args.until
+        && info.until.as_deref() != Some(u.to_string().as_str())
+    {
+        return Err(bad(format!(
+            "the campaign was started with {}, not --until {u}",
+            info.until
+                .as_ref()
+                .map_or("no --until".to_owned(), |t| format!("--until {t}"))
         )));
     }
     if let Some(sampling) = args.sampling

@@ -97,14 +97,33 @@ pub(crate) fn print_table(
         for e in &l.ellipses {
             writeln!(
                 o,
-                "  {:>3.0}% ellipse     {:.1} x {:.1} m (semi-axes), major axis at {:.1} deg from north, holds {:.1}% of runs",
+                "  {:>3.0}% Gaussian  {:.1} x {:.1} m (semi-axes; {} x {}), major axis at {:.1} deg from north, holds {:.1}% of runs",
                 e.probability * 100.0,
                 e.semi_major_m,
                 e.semi_minor_m,
+                ci.m(e.semi_major_m_ci95),
+                ci.m(e.semi_minor_m_ci95),
                 e.azimuth_deg,
                 e.fraction_inside * 100.0
             )?;
         }
+        for e in &l.empirical_ellipses {
+            writeln!(
+                o,
+                "  {:>3.0}% holds     {:.1} x {:.1} m (semi-axes; {} x {}), major axis at {:.1} deg, {:.1}% of runs inside",
+                e.probability * 100.0,
+                e.semi_major_m,
+                e.semi_minor_m,
+                ci.m(e.semi_major_m_ci95),
+                ci.m(e.semi_minor_m_ci95),
+                e.azimuth_deg,
+                e.fraction_inside * 100.0
+            )?;
+        }
+        writeln!(
+            o,
+            "  ellipses        `Gaussian`: the fitted normal's p-ellipse about the mean; `holds`: its robust shape scaled to hold p of the landings (docs/physics.md section 24)"
+        )?;
     }
     writeln!(
         o,

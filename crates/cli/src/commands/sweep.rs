@@ -81,6 +81,7 @@ fn write_point(out: &Path, p: &PointRun, baseline: bool) -> Result<()> {
         baseline,
         sampling: Default::default(),
         runs: None,
+        until: None,
         version: env!("CARGO_PKG_VERSION").to_owned(),
     };
     write_outputs(

@@ -9,6 +9,7 @@
 //! Rows are collected in run order and every sum over them is sequential.
 
 pub mod clock;
+pub mod containment;
 pub mod draws;
 pub mod intervals;
 pub mod output;
@@ -19,6 +20,7 @@ pub mod summary;
 pub mod svg;
 pub mod sweep;
 pub mod sweep_table;
+pub mod until;
 
 pub use stream::{StreamError, StreamedRun};
 pub use summary::{

@@ -34,6 +34,10 @@ pub struct CampaignInfo {
     /// design's strata) or `--until` may end it early; absent otherwise.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub runs: Option<u64>,
+    /// The `--until STAT:TOL` rule ([`super::until`]), if any: `run_end` is where it ended
+    /// the campaign once it has, `runs` the most it may fly.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub until: Option<String>,
     /// titan-sim version that wrote it.
     pub version: String,
 }

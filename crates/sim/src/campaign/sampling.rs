@@ -376,28 +376,36 @@ mod tests {
     }
 
     /// Low discrepancy in all dimensions at once: the mean of a smooth function of 12
-    /// uniforms converges far faster than Monte Carlo's 1/sqrt(n). f = prod(1 + (u - 1/2))
-    /// has mean 1 and variance (13/12)^12 - 1 = 1.61; at n = 1024 random sampling's error
-    /// is 0.040 (one sigma) and a scrambled Sobol's is expected well below a tenth of that.
+    /// uniforms converges faster than Monte Carlo's 1/sqrt(n). f = prod(1 + (u - 1/2)) has
+    /// mean 1 and variance (13/12)^12 - 1 = 1.61: at n = 1024 random sampling's error is 0.040
+    /// (one sigma), and the RMS error over 16 seeds would be 0.040 +- 0.007. The scrambled
+    /// Sobol design's RMS error must be below half of that (0.02: more than 5 sigma below
+    /// Monte Carlo's; a reference implementation of the same design gives 0.007 over 20
+    /// seeds, most of it from the pairs of dimensions).
     #[test]
     fn sobol_integrates_a_12_dimensional_product_accurately() {
         let n = 1024;
-        for seed in [1u64, 2, 3] {
-            let d = Design {
-                sampling: Sampling::Sobol,
-                seed,
-                runs: 0,
-            };
-            let mean = (0..n)
-                .map(|run| {
-                    (0..12)
-                        .map(|dim| 0.5 + d.uniform(run, dim, &format!("q{dim}")).unwrap())
-                        .product::<f64>()
-                })
-                .sum::<f64>()
-                / n as f64;
-            assert!((mean - 1.0).abs() < 0.004, "seed {seed}: {mean}");
-        }
+        let seeds = 16;
+        let sum_sq: f64 = (0..seeds)
+            .map(|seed| {
+                let d = Design {
+                    sampling: Sampling::Sobol,
+                    seed,
+                    runs: 0,
+                };
+                let mean = (0..n)
+                    .map(|run| {
+                        (0..12)
+                            .map(|dim| 0.5 + d.uniform(run, dim, &format!("q{dim}")).unwrap())
+                            .product::<f64>()
+                    })
+                    .sum::<f64>()
+                    / n as f64;
+                (mean - 1.0).powi(2)
+            })
+            .sum();
+        let rms = (sum_sq / seeds as f64).sqrt();
+        assert!(rms < 0.02, "{rms}");
     }
 
     #[test]

@@ -3,6 +3,7 @@
 use nalgebra::{Matrix2, SymmetricEigen, Vector2};
 use serde::Serialize;
 
+use super::containment::{EmpiricalEllipse, axis_sigma_factors, empirical_ellipses};
 use super::intervals::{Interval, quantile_interval, wilson_of_fraction};
 
 /// Probabilities of the reported ellipses.
@@ -17,8 +18,12 @@ pub struct Ellipse {
     pub k: f64,
     /// Semi-major axis, m.
     pub semi_major_m: f64,
+    /// 95% interval of the semi-major axis, m ([`super::containment`]).
+    pub semi_major_m_ci95: Interval,
     /// Semi-minor axis, m.
     pub semi_minor_m: f64,
+    /// 95% interval of the semi-minor axis, m.
+    pub semi_minor_m_ci95: Interval,
     /// Azimuth of the major axis, degrees clockwise from north, in [0, 180).
     pub azimuth_deg: f64,
     /// Fraction of the landing points actually inside.
@@ -28,8 +33,8 @@ pub struct Ellipse {
 /// Summary statistics of a set of landing points (NED at the target, m). Every `*_ci95` is
 /// the 95% confidence interval `[lower, upper]` of the statistic before it, in its unit
 /// ([`super::intervals`]: order statistics for the quantiles, Wilson for the fractions; a
-/// NaN bound, `null` in JSON, is a side too few points could bound). The ellipses have no
-/// interval yet.
+/// NaN bound, `null` in JSON, is a side too few points could bound). The Gaussian ellipses'
+/// axes and the empirical ellipses have theirs by the methods of [`super::containment`].
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct LandingStats {
     /// Number of landing points.
@@ -40,8 +45,12 @@ pub struct LandingStats {
     pub mean_east_m: f64,
     /// Sample covariance [[nn, ne], [ne, ee]], m^2.
     pub covariance_m2: [[f64; 2]; 2],
-    /// 50/90/95/99% ellipses about the mean.
+    /// 50/90/95/99% ellipses of the Gaussian fitted to the points, about the mean: what they
+    /// hold is `fraction_inside`, not their probability, when the points are not Gaussian.
     pub ellipses: Vec<Ellipse>,
+    /// 50/90/95/99% empirical containment ellipses: the robust shape scaled to hold that
+    /// share of the points ([`super::containment`]).
+    pub empirical_ellipses: Vec<EmpiricalEllipse>,
     /// Median distance from the target (accuracy), m.
     pub cep50_target_m: f64,
     /// 95% interval of the median distance from the target, m.
@@ -128,6 +137,11 @@ pub fn landing_stats(points: &[(f64, f64)]) -> Option<LandingStats> {
     let var_major = eig.eigenvalues[i_major].max(0.0);
     let var_minor = eig.eigenvalues[i_minor].max(0.0);
     let axis = eig.eigenvectors.column(i_major);
+    let sigma_factors = axis_sigma_factors(
+        points,
+        &mean,
+        &[axis.into(), eig.eigenvectors.column(i_minor).into()],
+    );
     let mut azimuth = axis[1].atan2(axis[0]).to_degrees();
     azimuth = azimuth.rem_euclid(180.0);
     // Mahalanobis distance^2 of each point, counted inside each ellipse in one pass (no
@@ -157,7 +171,9 @@ pub fn landing_stats(points: &[(f64, f64)]) -> Option<LandingStats> {
                 probability: p,
                 k,
                 semi_major_m: k * var_major.sqrt(),
+                semi_major_m_ci95: sigma_factors[0].map(|f| f * k * var_major.sqrt()),
                 semi_minor_m: k * var_minor.sqrt(),
+                semi_minor_m_ci95: sigma_factors[1].map(|f| f * k * var_minor.sqrt()),
                 azimuth_deg: azimuth,
                 fraction_inside: inside as f64 / nf,
             }
@@ -182,6 +198,7 @@ pub fn landing_stats(points: &[(f64, f64)]) -> Option<LandingStats> {
         mean_east_m: mean.y,
         covariance_m2: [[c[(0, 0)], c[(0, 1)]], [c[(1, 0)], c[(1, 1)]]],
         ellipses,
+        empirical_ellipses: empirical_ellipses(points, &ELLIPSE_PROBABILITIES),
         cep50_target_m: percentile(&miss, 50.0),
         cep50_target_m_ci95: quantile_interval(&miss, 0.50),
         cep50_mean_m,

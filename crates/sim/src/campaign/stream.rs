@@ -10,6 +10,7 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use super::clock::CampaignClock;
+use super::until::{Until, UntilReport, next_checkpoint};
 use super::{
     BATCH_CHUNK_RUNS, Campaign, CampaignError, Outcome, RunRow, Summary, fly_chunk, summarize,
     timing_of_cpu,
@@ -24,6 +25,8 @@ pub struct StreamedRun {
     /// The summary of `prior` outcomes and these (with the timing of the runs flown here),
     /// when the campaign was not stopped.
     pub summary: Option<Summary>,
+    /// With an `--until` rule: where it ended the campaign and why (when not stopped).
+    pub until: Option<UntilReport>,
 }
 
 /// Rows waiting for the chunks before them, and the sink they go to.
@@ -53,11 +56,27 @@ impl Campaign<'_> {
         stop: &AtomicBool,
         sink: &mut (dyn FnMut(&RunRow) -> std::io::Result<()> + Send),
     ) -> Result<StreamedRun, StreamError> {
+        self.run_streamed_until(prior, progress, stop, sink, None)
+    }
+
+    /// [`Self::run_streamed`] that, with an `until` rule ([`super::until`]), flies the runs
+    /// in segments ending at the rule's checkpoints and ends the campaign at the first
+    /// checkpoint where the rule is met; `prior` must then be the runs from run 0. The
+    /// summary covers the runs up to there.
+    ///
+    /// # Errors
+    /// As [`Self::run_streamed`].
+    pub fn run_streamed_until(
+        &self,
+        prior: &[Outcome],
+        progress: &(dyn Fn() + Sync),
+        stop: &AtomicBool,
+        sink: &mut (dyn FnMut(&RunRow) -> std::io::Result<()> + Send),
+        until: Option<&Until>,
+    ) -> Result<StreamedRun, StreamError> {
         let clock = CampaignClock::start();
         let o = &self.options;
         let (start, end) = (o.runs.start, o.runs.end);
-        let chunks = (end - start).div_ceil(BATCH_CHUNK_RUNS);
-        let next = AtomicU64::new(0);
         let order = Mutex::new(InOrder {
             next_chunk: 0,
             pending: BTreeMap::new(),
@@ -67,14 +86,21 @@ impl Campaign<'_> {
             cpu_s: Vec::with_capacity((end - start) as usize),
             error: None,
         });
+        // The segment flying now, [first run, end), and its next chunk.
+        let segment = Mutex::new((start, end));
+        let next = AtomicU64::new(0);
         let worker = || {
+            let (seg_start, seg_end) = *segment
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner);
+            let chunks = (seg_end - seg_start).div_ceil(BATCH_CHUNK_RUNS);
             loop {
                 let c = next.fetch_add(1, Ordering::Relaxed);
                 if c >= chunks || stop.load(Ordering::Relaxed) {
                     return;
                 }
-                let first = start + c * BATCH_CHUNK_RUNS;
-                let runs = first..(first + BATCH_CHUNK_RUNS).min(end);
+                let first = seg_start + c * BATCH_CHUNK_RUNS;
+                let runs = first..(first + BATCH_CHUNK_RUNS).min(seg_end);
                 let rows = fly_chunk(self.scenario, &o.design(), runs, o.baseline, progress);
                 // A panic elsewhere must not hide the rows already delivered.
                 let mut q = order
@@ -93,26 +119,73 @@ impl Campaign<'_> {
             });
             threads
         };
-        let threads = match o.threads {
-            None => work(),
-            Some(threads) => rayon::ThreadPoolBuilder::new()
-                .num_threads(threads)
-                .build()
-                .map_err(|e| {
-                    StreamError::Campaign(CampaignError::Threads {
-                        threads,
-                        message: e.to_string(),
-                    })
-                })?
-                .install(work),
+        let pool = match o.threads {
+            None => None,
+            Some(threads) => Some(
+                rayon::ThreadPoolBuilder::new()
+                    .num_threads(threads)
+                    .build()
+                    .map_err(|e| {
+                        StreamError::Campaign(CampaignError::Threads {
+                            threads,
+                            message: e.to_string(),
+                        })
+                    })?,
+            ),
         };
+        let fly_segment = || match &pool {
+            None => work(),
+            Some(pool) => pool.install(work),
+        };
+        let decide = |outcomes: &[Outcome], runs: u64| {
+            until.map(|u| {
+                let all: Vec<Outcome> = prior.iter().chain(outcomes).copied().collect();
+                u.check(&summarize("", o.seed, &all, None), runs)
+            })
+        };
+        let mut threads = 1;
+        let mut report = None;
+        let mut seg_start = start;
+        // A resumed campaign that was killed right after a checkpoint decides there first.
+        if until.is_some() && start > 0 && next_checkpoint(start - 1, end) == start {
+            report = decide(&[], start).filter(|r| r.met);
+        }
+        while report.is_none() && seg_start < end && !stop.load(Ordering::Relaxed) {
+            let seg_end = if until.is_some() {
+                next_checkpoint(seg_start, end)
+            } else {
+                end
+            };
+            *segment
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner) = (seg_start, seg_end);
+            next.store(0, Ordering::Relaxed);
+            {
+                let mut q = order
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner);
+                q.next_chunk = 0;
+            }
+            threads = fly_segment();
+            let q = order
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner);
+            if q.error.is_some() || q.outcomes.len() as u64 != seg_end - start {
+                break;
+            }
+            let checked = decide(&q.outcomes, seg_end);
+            drop(q);
+            seg_start = seg_end;
+            report = checked.filter(|r| r.met || seg_end == end);
+        }
         let q = order
             .into_inner()
             .unwrap_or_else(std::sync::PoisonError::into_inner);
         if let Some(e) = q.error {
             return Err(StreamError::Sink(e));
         }
-        let complete = q.outcomes.len() as u64 == end - start;
+        let flown_to = start + q.outcomes.len() as u64;
+        let complete = flown_to == end || report.is_some_and(|r| r.met && r.runs == flown_to);
         let summary = complete.then(|| {
             // A fresh campaign summarises its own outcomes in place: a copy of every landing
             // would double the memory the summary needs.
@@ -133,6 +206,7 @@ impl Campaign<'_> {
         Ok(StreamedRun {
             outcomes: q.outcomes,
             summary,
+            until: if complete { report } else { None },
         })
     }
 }

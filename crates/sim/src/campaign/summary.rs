@@ -5,6 +5,7 @@ use serde::Serialize;
 
 use super::RunRow;
 use super::clock::CampaignClock;
+use super::containment::EmpiricalEllipse;
 use super::intervals::{Interval, wilson};
 use super::stats::{Ellipse, LandingStats, landing_stats, percentile};
 use crate::RunStatus;
@@ -97,8 +98,11 @@ pub struct Summary {
     pub cep50_target_m: Option<f64>,
     /// 95% order-statistic interval of `cep50_target_m`, m ([`super::intervals`]).
     pub cep50_target_m_ci95: Option<Interval>,
-    /// The 99% ellipse (the same as `landing.ellipses[3]`).
+    /// The 99% ellipse of the Gaussian fit (the same as `landing.ellipses[3]`).
     pub ellipse_99: Option<Ellipse>,
+    /// The empirical 99% containment ellipse, which holds 99% of the landings (the same as
+    /// `landing.empirical_ellipses[3]`).
+    pub empirical_ellipse_99: Option<EmpiricalEllipse>,
     /// 95th percentile of the miss distance of the runs that touched down, m (the same as
     /// `landing.r95_m`).
     pub p95_miss_m: Option<f64>,
@@ -224,6 +228,7 @@ pub fn summarize(
         cep50_target_m: landing.as_ref().map(|l| l.cep50_target_m),
         cep50_target_m_ci95: landing.as_ref().map(|l| l.cep50_target_m_ci95),
         ellipse_99: landing.as_ref().map(|l| l.ellipses[3]),
+        empirical_ellipse_99: landing.as_ref().map(|l| l.empirical_ellipses[3]),
         p95_miss_m: landing.as_ref().map(|l| l.r95_m),
         p95_miss_m_ci95: landing.as_ref().map(|l| l.r95_m_ci95),
         p99_miss_m: landing.as_ref().map(|l| l.r99_m),

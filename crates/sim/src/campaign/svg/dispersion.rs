@@ -12,12 +12,14 @@ use super::canvas::{Doc, FONT, PALETTE, TITLE};
 use super::layout::{Align, Rect};
 use crate::RunStatus;
 use crate::campaign::output::write_text;
-use crate::campaign::stats::{Ellipse, LandingStats};
+use crate::campaign::stats::LandingStats;
 use crate::campaign::{Outcome, Summary};
 use crate::record::RecordError;
 
 const GUIDED: &str = PALETTE[0];
 const UNGUIDED: &str = PALETTE[3];
+/// The guided landings' empirical containment ellipses.
+const EMPIRICAL: &str = PALETTE[2];
 const W: f64 = 960.0;
 const H: f64 = 650.0;
 /// The main panel.
@@ -112,25 +114,52 @@ impl View {
 
 /// The mean of `stats` and the corners of the boxes of the circles of radius semi-major of
 /// its drawn ellipses, (north, east) in m: they hold the ellipses whatever their azimuth.
-fn ellipse_extent(stats: &LandingStats) -> Vec<(f64, f64)> {
+fn ellipse_extent(stats: &LandingStats, empirical: bool) -> Vec<(f64, f64)> {
     let mut out = vec![(stats.mean_north_m, stats.mean_east_m)];
-    for el in drawn_ellipses(stats) {
-        let r = el.semi_major_m;
-        out.extend([
-            (stats.mean_north_m - r, stats.mean_east_m - r),
-            (stats.mean_north_m + r, stats.mean_east_m + r),
-        ]);
+    for el in drawn_ellipses(stats, empirical) {
+        let (r, (n, e)) = (el.semi_major_m, el.centre);
+        out.extend([(n - r, e - r), (n + r, e + r)]);
     }
     out
 }
 
-/// The ellipses drawn: 50% and 99% (the 90% and 95% ones would crowd the plot).
-fn drawn_ellipses(stats: &LandingStats) -> impl Iterator<Item = &Ellipse> {
-    stats
-        .ellipses
-        .iter()
-        .filter(|e| e.probability == 0.5 || e.probability == 0.99)
-        .filter(|e| e.semi_major_m.is_finite())
+/// An ellipse to draw: centre (north, east) and semi-axes in m, azimuth of the major axis in
+/// degrees from north, its probability and whether it is the empirical containment ellipse
+/// (else the Gaussian fit's).
+struct Drawn {
+    centre: (f64, f64),
+    semi_major_m: f64,
+    semi_minor_m: f64,
+    azimuth_deg: f64,
+    probability: f64,
+    empirical: bool,
+}
+
+/// The ellipses drawn: 50% and 99% of the Gaussian fit and, with `empirical`, the empirical
+/// containment ellipses of the same probabilities (the 90% and 95% ones would crowd the
+/// plot).
+fn drawn_ellipses(stats: &LandingStats, empirical: bool) -> Vec<Drawn> {
+    let shown = |p: f64| p == 0.5 || p == 0.99;
+    let fitted = stats.ellipses.iter().map(|e| Drawn {
+        centre: (stats.mean_north_m, stats.mean_east_m),
+        semi_major_m: e.semi_major_m,
+        semi_minor_m: e.semi_minor_m,
+        azimuth_deg: e.azimuth_deg,
+        probability: e.probability,
+        empirical: false,
+    });
+    let held = stats.empirical_ellipses.iter().map(|e| Drawn {
+        centre: (e.centre_north_m, e.centre_east_m),
+        semi_major_m: e.semi_major_m,
+        semi_minor_m: e.semi_minor_m,
+        azimuth_deg: e.azimuth_deg,
+        probability: e.probability,
+        empirical: true,
+    });
+    fitted
+        .chain(held.filter(|_| empirical))
+        .filter(|e| shown(e.probability) && e.semi_major_m.is_finite() && e.centre.0.is_finite())
+        .collect()
 }
 
 /// A set of landings to draw: points (north, east) in m, their statistics, colour and
@@ -140,6 +169,8 @@ struct Layer<'a> {
     stats: Option<&'a LandingStats>,
     colour: &'a str,
     r: f64,
+    /// Also draw the empirical containment ellipses.
+    empirical: bool,
 }
 
 /// Draws the layers (points and the ellipses of their statistics) and the target into
@@ -151,11 +182,13 @@ fn draw_data(doc: &mut Doc, view: &View, clip: &str, layers: &[Layer]) {
         stats,
         colour,
         r,
+        empirical,
     } in layers
     {
         if let Some(stats) = stats {
-            let (ex, ey) = view.px((stats.mean_north_m, stats.mean_east_m));
-            for el in drawn_ellipses(stats) {
+            for el in drawn_ellipses(stats, empirical) {
+                let (ex, ey) = view.px(el.centre);
+                let colour = if el.empirical { EMPIRICAL } else { colour };
                 let (rx, ry) = (
                     (el.semi_major_m * view.px_per_m()).max(0.5),
                     (el.semi_minor_m * view.px_per_m()).max(0.5),
@@ -276,8 +309,8 @@ fn dispersion_svg(title: &str, outcomes: &[Outcome], summary: &Summary) -> Strin
     doc.text_at(W / 2.0, 28.0, title, TITLE, Align::Middle, "");
     let mut all = vec![(0.0, 0.0)];
     all.extend(guided.corners.iter().chain(&unguided.corners));
-    all.extend(g_stats.map(ellipse_extent).unwrap_or_default());
-    all.extend(u_stats.map(ellipse_extent).unwrap_or_default());
+    all.extend(g_stats.map(|s| ellipse_extent(s, true)).unwrap_or_default());
+    all.extend(u_stats.map(|s| ellipse_extent(s, false)).unwrap_or_default());
     let main = View::fit(MAIN, &all, false);
     main.axes(&mut doc, "clip-main");
     let with_inset = !unguided.is_empty() && !guided.is_empty();
@@ -293,12 +326,14 @@ fn dispersion_svg(title: &str, outcomes: &[Outcome], summary: &Summary) -> Strin
                 stats: u_stats,
                 colour: UNGUIDED,
                 r: 2.0,
+                empirical: false,
             },
             Layer {
                 pts: &guided.drawn,
                 stats: g_stats,
                 colour: GUIDED,
                 r: 2.5,
+                empirical: true,
             },
         ],
     );
@@ -309,7 +344,7 @@ fn dispersion_svg(title: &str, outcomes: &[Outcome], summary: &Summary) -> Strin
     if with_inset {
         let mut pts = vec![(0.0, 0.0)];
         pts.extend(&guided.corners);
-        pts.extend(g_stats.map(ellipse_extent).unwrap_or_default());
+        pts.extend(g_stats.map(|s| ellipse_extent(s, true)).unwrap_or_default());
         let inset = View::fit(INSET, &pts, true);
         // The inset's area on the main plot, at least 24 px so that it shows around the
         // target's 16 px cross.
@@ -343,6 +378,7 @@ fn dispersion_svg(title: &str, outcomes: &[Outcome], summary: &Summary) -> Strin
                 stats: g_stats,
                 colour: GUIDED,
                 r: 2.0,
+                empirical: true,
             }],
         );
     } else if g_stats.is_some() {
@@ -426,17 +462,22 @@ fn legend(
     }
     for (name, stats, colour) in [("guided", g_stats, GUIDED), ("unguided", u_stats, UNGUIDED)] {
         let Some(stats) = stats else { continue };
-        for el in drawn_ellipses(stats) {
+        for el in drawn_ellipses(stats, name == "guided") {
             let dash = if el.probability > 0.9 {
                 r#"stroke-dasharray="6 4""#
             } else {
                 ""
             };
+            let (colour, kind) = if el.empirical {
+                (EMPIRICAL, "holds")
+            } else {
+                (colour, "Gaussian")
+            };
             entry(
                 doc,
                 &line(colour, dash),
                 &format!(
-                    "{name} {:.0}%: {}",
+                    "{name} {:.0}% {kind}: {}",
                     el.probability * 100.0,
                     fmt_axes(el.semi_major_m, el.semi_minor_m)
                 ),
