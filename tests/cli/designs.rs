@@ -57,9 +57,19 @@ fn designed_sampling_is_identical_for_1_and_2_threads_and_merged_slices() {
     mc(d.path(), &s, "random", &["--runs", "10"]);
     for sampling in ["lhs", "sobol"] {
         let t1 = format!("{sampling}-t1");
-        mc(d.path(), &s, &t1, &["--runs", "10", "--sampling", sampling, "--threads", "1"]);
+        mc(
+            d.path(),
+            &s,
+            &t1,
+            &["--runs", "10", "--sampling", sampling, "--threads", "1"],
+        );
         let t2 = format!("{sampling}-t2");
-        mc(d.path(), &s, &t2, &["--runs", "10", "--sampling", sampling, "--threads", "2"]);
+        mc(
+            d.path(),
+            &s,
+            &t2,
+            &["--runs", "10", "--sampling", sampling, "--threads", "2"],
+        );
         let one = read(d.path(), &t1, "runs.csv");
         assert_eq!(one, read(d.path(), &t2, "runs.csv"), "{sampling}");
         assert_ne!(one, read(d.path(), "random", "runs.csv"), "{sampling}");
@@ -106,7 +116,8 @@ fn erfc_approx(x: f64) -> f64 {
     let t = 1.0 / (1.0 + 0.327_591_1 * z);
     let poly = t
         * (0.254_829_592
-            + t * (-0.284_496_736 + t * (1.421_413_741 + t * (-1.453_152_027 + t * 1.061_405_429))));
+            + t * (-0.284_496_736
+                + t * (1.421_413_741 + t * (-1.453_152_027 + t * 1.061_405_429))));
     let e = poly * (-z * z).exp();
     if x >= 0.0 { e } else { 2.0 - e }
 }
@@ -115,7 +126,12 @@ fn erfc_approx(x: f64) -> f64 {
 fn designs_refuse_to_mix_on_resume_and_merge() {
     let d = tempfile::tempdir().unwrap();
     let s = scenario(d.path(), SHORT);
-    mc(d.path(), &s, "a", &["--runs", "6", "--sampling", "lhs", "--runs-range", "0..3"]);
+    mc(
+        d.path(),
+        &s,
+        "a",
+        &["--runs", "6", "--sampling", "lhs", "--runs-range", "0..3"],
+    );
     mc(d.path(), &s, "b", &["--runs", "6", "--runs-range", "3..6"]);
     titan_sim()
         .arg("merge")
@@ -156,8 +172,18 @@ fn until_stops_at_a_checkpoint_whatever_the_threads_and_matches_its_merged_slice
     let s = scenario(d.path(), SHORT);
     // A loose tolerance is met at the first checkpoint, 128 runs.
     let until = ["--runs", "400", "--until", "cep50:60%"];
-    let out1 = mc(d.path(), &s, "u1", &[&until[..], &["--threads", "1"]].concat());
-    mc(d.path(), &s, "u2", &[&until[..], &["--threads", "2", "--sampling", "random"]].concat());
+    let out1 = mc(
+        d.path(),
+        &s,
+        "u1",
+        &[&until[..], &["--threads", "1"]].concat(),
+    );
+    mc(
+        d.path(),
+        &s,
+        "u2",
+        &[&until[..], &["--threads", "2", "--sampling", "random"]].concat(),
+    );
     assert!(
         out1.contains("until           cep50:60%: met at 128 runs"),
         "{out1}"
@@ -166,10 +192,23 @@ fn until_stops_at_a_checkpoint_whatever_the_threads_and_matches_its_merged_slice
     assert_eq!(one.lines().count(), 129, "header + 128 rows");
     assert_eq!(one, read(d.path(), "u2", "runs.csv"));
     let info: Value = serde_json::from_str(&read(d.path(), "u1", "campaign.json")).unwrap();
-    assert_eq!((info["run_end"].as_u64(), info["runs"].as_u64()), (Some(128), Some(400)));
+    assert_eq!(
+        (info["run_end"].as_u64(), info["runs"].as_u64()),
+        (Some(128), Some(400))
+    );
     // The runs it chose are the campaign's runs 0..128: a split of them merges to the same.
-    mc(d.path(), &s, "a", &["--runs", "128", "--runs-range", "0..50"]);
-    mc(d.path(), &s, "b", &["--runs", "128", "--runs-range", "50..128"]);
+    mc(
+        d.path(),
+        &s,
+        "a",
+        &["--runs", "128", "--runs-range", "0..50"],
+    );
+    mc(
+        d.path(),
+        &s,
+        "b",
+        &["--runs", "128", "--runs-range", "50..128"],
+    );
     merge(d.path(), &["a", "b"], "m");
     assert_eq!(one, read(d.path(), "m", "runs.csv"));
     // Resuming the finished campaign flies nothing more; the rule given must be its own.
@@ -194,7 +233,14 @@ fn until_stops_at_a_checkpoint_whatever_the_threads_and_matches_its_merged_slice
         d.path(),
         &s,
         "u3",
-        &["--runs", "140", "--until", "cep50:0.001m", "--sampling", "sobol"],
+        &[
+            "--runs",
+            "140",
+            "--until",
+            "cep50:0.001m",
+            "--sampling",
+            "sobol",
+        ],
     );
     assert!(out.contains("not met by --runs 140"), "{out}");
     assert_eq!(read(d.path(), "u3", "runs.csv").lines().count(), 141);
@@ -211,7 +257,16 @@ fn bad_until_rules_exit_2_naming_the_flag() {
     }
     let d = tempfile::tempdir().unwrap();
     titan_sim()
-        .args(["mc", "--runs", "4", "--runs-range", "0..2", "--until", "cep50:5%", "--out"])
+        .args([
+            "mc",
+            "--runs",
+            "4",
+            "--runs-range",
+            "0..2",
+            "--until",
+            "cep50:5%",
+            "--out",
+        ])
         .arg(d.path().join("o"))
         .assert()
         .code(2)

@@ -5,8 +5,8 @@
 //! and the test harness runs every module's tests in parallel.
 
 mod commands;
-mod designs;
 mod common;
+mod designs;
 mod input;
 mod mc;
 mod mcap;

@@ -85,6 +85,17 @@ def test_threads_and_slices_do_not_change_results(short):
     assert np.array_equal(one["landing_east_m"][3:], part["landing_east_m"])
 
 
+def test_designed_sampling_is_deterministic_and_checked(short):
+    lhs = titan_sim.monte_carlo(short, runs=6, seed=9, threads=1, sampling="lhs")
+    part = titan_sim.monte_carlo(short, runs=6, seed=9, run_range=(3, 6), sampling="lhs")
+    rnd = titan_sim.monte_carlo(short, runs=6, seed=9, threads=1)
+    assert np.array_equal(lhs["landing_east_m"][3:], part["landing_east_m"])
+    assert not np.array_equal(lhs["deploy_offset_north_m"], rnd["deploy_offset_north_m"])
+    assert lhs.summary["sampling"] == "lhs" and rnd.summary["sampling"] == "random"
+    with pytest.raises(ValueError, match="sampling"):
+        titan_sim.monte_carlo(short, runs=2, sampling="halton")
+
+
 @pytest.mark.skipif(cli_binary() is None, reason="titan-sim binary not built")
 def test_python_and_cli_monte_carlo_agree_bit_for_bit(short, tmp_path):
     path = tmp_path / "s.yaml"

@@ -293,7 +293,8 @@ fn vehicle_profile<'py>(
 /// `runs.csv` (`run` int64, `status`/`reason` lists of str, the rest float64) and the
 /// `summary.json` dict. Same seed, same numbers as `titan-sim mc`.
 #[pyfunction]
-#[pyo3(signature = (scenario, runs, seed=0, threads=None, run_range=None, baseline=false))]
+#[pyo3(signature = (scenario, runs, seed=0, threads=None, run_range=None, baseline=false, sampling="random"))]
+#[allow(clippy::too_many_arguments)]
 fn _monte_carlo<'py>(
     py: Python<'py>,
     scenario: &Scenario,
@@ -302,8 +303,17 @@ fn _monte_carlo<'py>(
     threads: Option<usize>,
     run_range: Option<(u64, u64)>,
     baseline: bool,
+    sampling: &str,
 ) -> PyResult<(Bound<'py, PyDict>, Bound<'py, PyAny>)> {
     let inner = &scenario.inner;
+    let sampling: titan_sim::campaign::sampling::Sampling = sampling
+        .parse()
+        .map_err(|e| PyValueError::new_err(format!("sampling: {e}")))?;
+    let names = ArgumentNames {
+        runs: "runs",
+        run_range: "run_range",
+        threads: "threads",
+    };
     let campaign = Campaign::new(
         inner,
         runs,
@@ -311,12 +321,9 @@ fn _monte_carlo<'py>(
         seed,
         baseline,
         threads,
-        ArgumentNames {
-            runs: "runs",
-            run_range: "run_range",
-            threads: "threads",
-        },
+        names,
     )
+    .and_then(|c| c.with_sampling(sampling, names))
     .map_err(|e| PyValueError::new_err(e.to_string()))?;
     let CampaignRun { rows, summary } = py
         .detach(|| campaign.run(&|| {}))

@@ -11,8 +11,8 @@ use titan_sim::campaign::output::{
     CampaignInfo, RunsPrefix, outcomes_from_csv, read_runs_csv, read_runs_prefix, run_columns,
     run_fields, write_runs_csv, write_summary, write_text,
 };
-use titan_sim::campaign::svg::write_dispersion_svg;
 use titan_sim::campaign::sampling::{Design, Sampling};
+use titan_sim::campaign::svg::write_dispersion_svg;
 use titan_sim::campaign::until::{Until, UntilReport};
 use titan_sim::campaign::{
     ArgumentNames, Campaign, Outcome, StreamError, Summary, fly_run_observed, summarize,
@@ -566,13 +566,7 @@ pub fn rerun(args: &RerunArgs) -> Result<()> {
         &titan_sim::campaign::draws::draw_design(&scenario.dispersions, &design, args.run),
     );
     let mut recorders = open_recorders(args.csv.as_deref(), &args.mcap, &flown)?;
-    let row = fly_run_observed(
-        &scenario,
-        &design,
-        args.run,
-        info.baseline,
-        &mut recorders,
-    );
+    let row = fly_run_observed(&scenario, &design, args.run, info.baseline, &mut recorders);
     finish_recorders(recorders)?;
     let fields = run_fields(&row, info.baseline);
     let (header, rows) =

@@ -97,13 +97,18 @@ def monte_carlo(
     threads: int | None = None,
     run_range: tuple[int, int] | None = None,
     baseline: bool = False,
+    sampling: str = "random",
 ) -> MonteCarloResult:
     """Runs ``runs`` dispersed descents (or the slice ``run_range``) in parallel.
 
     The GIL is released while it runs. The same seed gives the same numbers as
     ``titan-sim mc``, bit for bit, whatever ``threads`` or the split into ranges.
+    ``sampling`` is ``"random"``, ``"lhs"`` or ``"sobol"``, as ``mc --sampling`` (a Latin
+    hypercube over ``runs``: a slice must give the campaign's ``runs``).
     """
-    columns, summary = _ext._monte_carlo(scenario, runs, seed, threads, run_range, baseline)
+    columns, summary = _ext._monte_carlo(
+        scenario, runs, seed, threads, run_range, baseline, sampling
+    )
     return MonteCarloResult(columns=columns, summary=summary)
 
 

@@ -45,6 +45,7 @@ def _monte_carlo(
     threads: int | None = None,
     run_range: tuple[int, int] | None = None,
     baseline: bool = False,
+    sampling: str = "random",
 ) -> tuple[dict[str, Any], dict[str, Any]]: ...
 def _summarize(
     scenario: Scenario,

@@ -57,9 +57,9 @@ pub struct EmpiricalEllipse {
 /// Mean and covariance (divided by n - 1; zero for one point) of the points at `idx`.
 fn moments(points: &[(f64, f64)], idx: &[usize]) -> (Vector2<f64>, Matrix2<f64>) {
     let nf = idx.len() as f64;
-    let (sn, se) = idx.iter().fold((0.0, 0.0), |(a, b), &i| {
-        (a + points[i].0, b + points[i].1)
-    });
+    let (sn, se) = idx
+        .iter()
+        .fold((0.0, 0.0), |(a, b), &i| (a + points[i].0, b + points[i].1));
     let mean = Vector2::new(sn / nf, se / nf);
     let mut c = Matrix2::zeros();
     for &i in idx {
@@ -153,7 +153,9 @@ pub fn empirical_ellipses(points: &[(f64, f64)], probabilities: &[f64]) -> Vec<E
             })
             .collect();
     };
-    let inv = shape.try_inverse().expect("robust_shape returns an invertible shape");
+    let inv = shape
+        .try_inverse()
+        .expect("robust_shape returns an invertible shape");
     let ((s_major, s_minor), azimuth, _) = principal_axes(&shape);
     let mut radii: Vec<f64> = points
         .iter()
@@ -268,7 +270,11 @@ mod tests {
         // The robust shape keeps the core's orientation, 30 deg, with the 5% outliers in.
         let pts = contaminated(&mut rng, 5000);
         let e = empirical_ellipses(&pts, &[0.5]);
-        assert!((e[0].azimuth_deg - 30.0).abs() < 2.0, "{}", e[0].azimuth_deg);
+        assert!(
+            (e[0].azimuth_deg - 30.0).abs() < 2.0,
+            "{}",
+            e[0].azimuth_deg
+        );
         // And its aspect: ratio of the axes 3000 / 800 within 5%.
         assert!((e[0].semi_major_m / e[0].semi_minor_m / 3.75 - 1.0).abs() < 0.05);
     }
@@ -307,7 +313,10 @@ mod tests {
         }
         let expected = quantile_ranks(n, p).unwrap().coverage;
         let observed = f64::from(covered) / f64::from(reps);
-        assert!((observed - expected).abs() < 0.025, "{observed} vs {expected}");
+        assert!(
+            (observed - expected).abs() < 0.025,
+            "{observed} vs {expected}"
+        );
     }
 
     /// Coverage of the Gaussian axes' interval: on 1000 Gaussian samples of 200 points the

@@ -74,18 +74,18 @@ pub fn draw_design(spec: &DispersionsFile, design: &Design, run: u64) -> Dispers
     if spec.deploy_position != PositionDispersion::None {
         let u1 = u("deploy_position_1");
         let u2 = u("deploy_position_2");
-        let (dn, de) = spec.deploy_position.from_uniform(u1, u2);
+        let (dn, de) = spec.deploy_position.inverse_cdf(u1, u2);
         values.push(("deploy_offset_north_m", dn));
         values.push(("deploy_offset_east_m", de));
     }
     for (name, d) in spec.scalars() {
         if let Some(d) = d {
-            values.push((name, d.from_uniform(u(name))));
+            values.push((name, d.inverse_cdf(u(name))));
         }
     }
     if let Some(d) = &spec.nav_fix_bias_m {
         for name in ["nav_fix_bias_north_m", "nav_fix_bias_east_m"] {
-            values.push((name, d.from_uniform(u(name))));
+            values.push((name, d.inverse_cdf(u(name))));
         }
     }
     DispersedInputs { values }

@@ -290,7 +290,11 @@ impl<'s> Campaign<'s> {
     ///
     /// # Errors
     /// A designed sampling of more runs than [`sampling::MAX_DESIGN_RUNS`].
-    pub fn with_sampling(mut self, sampling: Sampling, names: ArgumentNames) -> Result<Self, CampaignError> {
+    pub fn with_sampling(
+        mut self,
+        sampling: Sampling,
+        names: ArgumentNames,
+    ) -> Result<Self, CampaignError> {
         if sampling != Sampling::Random && self.options.total_runs > sampling::MAX_DESIGN_RUNS {
             return Err(CampaignError::Options(format!(
                 "{}: {} sampling indexes at most {} runs",
@@ -341,7 +345,13 @@ fn run_campaign(
             .map(|c| {
                 let first = start + c * BATCH_CHUNK_RUNS;
                 let runs = first..(first + BATCH_CHUNK_RUNS).min(end);
-                fly_chunk(scenario, &options.design(), runs, options.baseline, progress)
+                fly_chunk(
+                    scenario,
+                    &options.design(),
+                    runs,
+                    options.baseline,
+                    progress,
+                )
             })
             .collect::<Vec<_>>()
             .into_iter()

@@ -3,7 +3,7 @@
 //! `random` draws each dispersed quantity from its own stream ([`super::draws::draw`]).
 //! `lhs` and `sobol` give each dispersed quantity a dimension of a design instead: a uniform
 //! u in (0, 1) for each run, mapped through the quantity's inverse CDF
-//! ([`crate::scenario::dispersion::Distribution::from_uniform`]). Random processes that are
+//! ([`crate::scenario::dispersion::Distribution::inverse_cdf`]). Random processes that are
 //! not dispersions (turbulence, the wind offset profile, sensor noise) keep their own streams
 //! whatever the design.
 //!

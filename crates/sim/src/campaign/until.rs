@@ -75,7 +75,9 @@ impl std::str::FromStr for Until {
         } else if let Some(m) = tol.strip_suffix('m') {
             Tolerance::Metres(number(m)?)
         } else {
-            return Err(format!("`{tol}`: give the tolerance in % or m, e.g. 5% or 2m"));
+            return Err(format!(
+                "`{tol}`: give the tolerance in % or m, e.g. 5% or 2m"
+            ));
         };
         Ok(Self { stat, tolerance })
     }
@@ -166,7 +168,10 @@ mod tests {
         assert_eq!(u.tolerance, Tolerance::Relative(0.05));
         assert_eq!(u.to_string(), "cep50:5%");
         let u: Until = "R99:2m".parse().unwrap();
-        assert_eq!((u.stat, u.tolerance), (UntilStat::R99, Tolerance::Metres(2.0)));
+        assert_eq!(
+            (u.stat, u.tolerance),
+            (UntilStat::R99, Tolerance::Metres(2.0))
+        );
         assert!("cep50".parse::<Until>().unwrap_err().contains("STAT:TOL"));
         assert!("cep70:5%".parse::<Until>().unwrap_err().contains("cep70"));
         assert!("r99:5".parse::<Until>().unwrap_err().contains("% or m"));

@@ -114,7 +114,7 @@ impl Distribution {
     /// sampling ([`crate::campaign::sampling`]). A truncated normal maps u onto the CDF
     /// between its bounds, Phi^-1(Phi(a) + u (Phi(b) - Phi(a))), the same law as
     /// [`Self::sample`]'s redraws.
-    pub fn from_uniform(&self, u: f64) -> f64 {
+    pub fn inverse_cdf(&self, u: f64) -> f64 {
         match *self {
             Self::Fixed { value } => value,
             Self::Uniform { min, max } => min + (max - min) * u,
@@ -248,7 +248,7 @@ impl PositionDispersion {
 
     /// Offset (north, east), m, at the design's uniforms (u1, u2) in (0, 1)^2: the inverse
     /// of [`Self::sample`] (radius then azimuth for the disk, north then east for normals).
-    pub fn from_uniform(&self, u1: f64, u2: f64) -> (f64, f64) {
+    pub fn inverse_cdf(&self, u1: f64, u2: f64) -> (f64, f64) {
         match *self {
             Self::None => (0.0, 0.0),
             Self::Disk { radius_m } => {
@@ -256,7 +256,9 @@ impl PositionDispersion {
                 let a = std::f64::consts::TAU * u2;
                 (r * a.cos(), r * a.sin())
             }
-            Self::Normal { sigma_m } => (sigma_m * normal_quantile(u1), sigma_m * normal_quantile(u2)),
+            Self::Normal { sigma_m } => {
+                (sigma_m * normal_quantile(u1), sigma_m * normal_quantile(u2))
+            }
         }
     }
 }
@@ -482,7 +484,18 @@ mod tests {
         // Phi^-1(0.975) = 1.959963984540054 (Abramowitz & Stegun 26.2 tables, 16 digits).
         assert!((normal_quantile(0.975) - 1.959_963_984_540_054).abs() < 1e-14);
         assert!(normal_quantile(0.5).abs() < 1e-15);
-        for &p in &[1e-300, 1e-12, 1e-4, 0.02, 0.1, 0.3, 0.7, 0.9, 0.99, 1.0 - 1e-9] {
+        for &p in &[
+            1e-300,
+            1e-12,
+            1e-4,
+            0.02,
+            0.1,
+            0.3,
+            0.7,
+            0.9,
+            0.99,
+            1.0 - 1e-9,
+        ] {
             let x = normal_quantile(p);
             assert!((normal_cdf(x) / p - 1.0).abs() < 1e-12, "{p} -> {x}");
         }
@@ -499,16 +512,16 @@ mod tests {
             min: Some(0.8),
             max: Some(1.2),
         };
-        assert!((d.from_uniform(0.5) - 1.0).abs() < 1e-15);
+        assert!((d.inverse_cdf(0.5) - 1.0).abs() < 1e-15);
         let w = normal_cdf(2.0) - normal_cdf(-2.0);
         let q3 = 1.0 + 0.1 * normal_quantile(0.5 + 0.25 * w);
-        assert!((d.from_uniform(0.75) - q3).abs() < 1e-12);
-        assert!((d.from_uniform(1e-12) - 0.8).abs() < 1e-9);
-        assert!((d.from_uniform(1.0 - 1e-12) - 1.2).abs() < 1e-9);
+        assert!((d.inverse_cdf(0.75) - q3).abs() < 1e-12);
+        assert!((d.inverse_cdf(1e-12) - 0.8).abs() < 1e-9);
+        assert!((d.inverse_cdf(1.0 - 1e-12) - 1.2).abs() < 1e-9);
         let u = Distribution::Uniform { min: 2.0, max: 4.0 };
-        assert_eq!(u.from_uniform(0.25), 2.5);
+        assert_eq!(u.inverse_cdf(0.25), 2.5);
         let disk = PositionDispersion::Disk { radius_m: 100.0 };
-        let (n, e) = disk.from_uniform(0.25, 0.25);
+        let (n, e) = disk.inverse_cdf(0.25, 0.25);
         assert!(n.abs() < 1e-12 && (e - 50.0).abs() < 1e-12);
     }
 

@@ -310,7 +310,11 @@ fn dispersion_svg(title: &str, outcomes: &[Outcome], summary: &Summary) -> Strin
     let mut all = vec![(0.0, 0.0)];
     all.extend(guided.corners.iter().chain(&unguided.corners));
     all.extend(g_stats.map(|s| ellipse_extent(s, true)).unwrap_or_default());
-    all.extend(u_stats.map(|s| ellipse_extent(s, false)).unwrap_or_default());
+    all.extend(
+        u_stats
+            .map(|s| ellipse_extent(s, false))
+            .unwrap_or_default(),
+    );
     let main = View::fit(MAIN, &all, false);
     main.axes(&mut doc, "clip-main");
     let with_inset = !unguided.is_empty() && !guided.is_empty();
