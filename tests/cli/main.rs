@@ -6,6 +6,7 @@
 
 mod commands;
 mod common;
+mod designs;
 mod input;
 mod lean;
 mod mc;

@@ -11,7 +11,9 @@ use titan_sim::campaign::output::{
     CampaignInfo, RunsPrefix, outcomes_from_csv, read_runs_csv, read_runs_prefix, run_columns,
     run_fields, write_runs_csv, write_summary, write_text,
 };
+use titan_sim::campaign::sampling::{Design, Sampling};
 use titan_sim::campaign::svg::write_dispersion_svg;
+use titan_sim::campaign::until::{Until, UntilReport};
 use titan_sim::campaign::{
     ArgumentNames, Campaign, Outcome, StreamError, Summary, fly_run_observed, summarize,
 };
@@ -103,6 +105,12 @@ pub fn run(args: &McArgs) -> Result<()> {
         prefix,
     } = plan;
     let baseline = info.baseline;
+    let until: Option<Until> = info
+        .until
+        .as_deref()
+        .map(str::parse)
+        .transpose()
+        .map_err(|e: String| BadInput(format!("campaign.json: until: {e}")))?;
     let columns = run_columns(&scenario, baseline);
     let csv_path = out.join("runs.csv");
     let RunsPrefix {
@@ -126,25 +134,33 @@ pub fn run(args: &McArgs) -> Result<()> {
         (info.run_start, info.run_end),
         (prefix_bytes, next),
     )?;
+    let mut until_report: Option<UntilReport> = None;
     let (outcomes, summary) = if next == info.run_end {
         // Every run was already on disk (killed while writing the summary): summarise them.
-        let summary = summarize(&scenario.file.name, info.seed, &prior, None);
+        let mut summary = summarize(&scenario.file.name, info.seed, &prior, None);
+        summary.sampling = info.sampling;
         (prior, summary)
     } else {
         let campaign = Campaign::new(
             &scenario,
-            info.run_end,
+            info.runs.unwrap_or(info.run_end),
             Some(next..info.run_end),
             info.seed,
             baseline,
             args.threads,
             ARGUMENT_NAMES,
         )
+        .and_then(|c| c.with_sampling(info.sampling, ARGUMENT_NAMES))
         .map_err(|e| BadInput(e.to_string()))?;
         let stop = stop_on_signals();
         let bar = progress_bar(info.run_end - next, args.quiet);
-        let streamed =
-            campaign.run_streamed(prior, &|| bar.inc(1), stop, &mut |row| stream.write(row));
+        let streamed = campaign.run_streamed_until(
+            prior,
+            &|| bar.inc(1),
+            stop,
+            &mut |row| stream.write(row),
+            until.as_ref(),
+        );
         bar.finish_and_clear();
         let streamed = streamed.map_err(|e| match e {
             StreamError::Campaign(e) => anyhow::Error::from(BadInput(e.to_string())),
@@ -163,7 +179,23 @@ pub fn run(args: &McArgs) -> Result<()> {
             );
             return Err(Interrupted.into());
         };
+        until_report = streamed.until;
         (streamed.outcomes, summary)
+    };
+    // An --until that ended the campaign early: the folder holds runs 0..N of it.
+    let info = match until_report {
+        Some(r) if r.runs < info.run_end => {
+            let info = CampaignInfo {
+                run_end: r.runs,
+                ..info
+            };
+            write_text(
+                &out.join("campaign.json"),
+                &(serde_json::to_string_pretty(&info)? + "\n"),
+            )?;
+            info
+        }
+        _ => info,
     };
     failures.extend(stream.failures.iter().cloned());
     failures.truncate(LISTED_FAILURES);
@@ -175,6 +207,27 @@ pub fn run(args: &McArgs) -> Result<()> {
     write_dispersion_svg(&out.join("dispersion.svg"), &title, &outcomes, &summary)?;
     stream.write_progress(true)?;
     print_table(&summary, &failures, &out)?;
+    if let Some(r) = until_report {
+        let why = if r.met {
+            format!(
+                "met at {} runs: half-width {:.2} m <= {:.2} m",
+                r.runs, r.half_width_m, r.tolerance_m
+            )
+        } else {
+            format!(
+                "not met by --runs {}: half-width {:.2} m > {:.2} m",
+                info.runs.unwrap_or(info.run_end),
+                r.half_width_m,
+                r.tolerance_m
+            )
+        };
+        println!(
+            "  until           {}: {why} (checked every {} runs); {} runs flown",
+            r.until,
+            titan_sim::campaign::until::CHECKPOINT_RUNS,
+            info.run_end
+        );
+    }
     Ok(())
 }
 
@@ -189,6 +242,14 @@ const ARGUMENT_NAMES: ArgumentNames = ArgumentNames {
 fn new_plan(args: &McArgs) -> Result<Plan> {
     let scenario = load_scenario(args.file.as_deref())?;
     let seed = args.seed.unwrap_or(1);
+    let sampling = args.sampling.unwrap_or_default();
+    if args.until.is_some() && args.runs_range.is_some() {
+        return Err(BadInput(
+            "--until: decides on the runs from run 0, so it cannot fly a --runs-range slice"
+                .to_owned(),
+        )
+        .into());
+    }
     let runs = args
         .runs
         .unwrap_or_else(|| args.runs_range.as_ref().map_or(1000, |r| r.end));
@@ -201,6 +262,7 @@ fn new_plan(args: &McArgs) -> Result<Plan> {
         args.threads,
         ARGUMENT_NAMES,
     )
+    .and_then(|c| c.with_sampling(sampling, ARGUMENT_NAMES))
     .map_err(|e| BadInput(e.to_string()))?;
     let range = campaign.options().runs.clone();
     let out = args
@@ -214,6 +276,9 @@ fn new_plan(args: &McArgs) -> Result<Plan> {
         run_start: range.start,
         run_end: range.end,
         baseline: args.baseline,
+        sampling,
+        runs: (sampling != Sampling::Random || args.until.is_some()).then_some(runs),
+        until: args.until.map(|u| u.to_string()),
         version: env!("CARGO_PKG_VERSION").to_owned(),
     };
     // A finished campaign's summary must not sit beside the runs of a new one.
@@ -287,12 +352,38 @@ fn resume_plan(dir: &Path, args: &McArgs) -> Result<Plan> {
         )));
     }
     if let Some(runs) = args.runs
-        && (runs < info.run_end
-            || (args.runs_range.is_none() && info.run_start == 0 && runs != info.run_end))
+        && match info.runs {
+            Some(total) => total != runs,
+            None => {
+                runs < info.run_end
+                    || (args.runs_range.is_none() && info.run_start == 0 && runs != info.run_end)
+            }
+        }
     {
         return Err(bad(format!(
-            "the campaign flies runs {}..{}, not --runs {runs}",
-            info.run_start, info.run_end
+            "the campaign flies runs {}..{} of {}, not --runs {runs}",
+            info.run_start,
+            info.run_end,
+            info.runs.unwrap_or(info.run_end)
+        )));
+    }
+    if let Some(u) = &args.until
+        && info.until.as_deref() != Some(u.to_string().as_str())
+    {
+        return Err(bad(format!(
+            "the campaign was started with {}, not --until {u}",
+            info.until
+                .as_ref()
+                .map_or("no --until".to_owned(), |t| format!("--until {t}"))
+        )));
+    }
+    if let Some(sampling) = args.sampling
+        && sampling != info.sampling
+    {
+        return Err(bad(format!(
+            "the campaign samples its dispersions by {}, not --sampling {}",
+            info.sampling.as_str(),
+            sampling.as_str()
         )));
     }
     if args.baseline && !info.baseline {
@@ -395,6 +486,19 @@ pub fn merge(args: &MergeArgs) -> Result<()> {
             first.seed, first.baseline, other.seed, other.baseline
         )));
     }
+    if let Some(other) = infos
+        .iter()
+        .find(|i| i.sampling != first.sampling || i.runs != first.runs)
+    {
+        let total = |i: &CampaignInfo| i.runs.map_or("-".to_owned(), |r| r.to_string());
+        bail!(BadInput(format!(
+            "slices differ: sampling {} of {} runs versus sampling {} of {} runs",
+            first.sampling.as_str(),
+            total(first),
+            other.sampling.as_str(),
+            total(other)
+        )));
+    }
     let header = header.context("no campaign folder given")?;
     let run_of = |r: &Vec<String>| r[0].parse::<u64>().unwrap_or(u64::MAX);
     all_rows.sort_by_key(run_of);
@@ -409,7 +513,8 @@ pub fn merge(args: &MergeArgs) -> Result<()> {
     let csv_path = args.dirs[0].join("runs.csv");
     let outcomes =
         outcomes_from_csv(&csv_path, &header, &all_rows).map_err(|e| BadInput(e.to_string()))?;
-    let summary = summarize(&scenario.file.name, first.seed, &outcomes, None);
+    let mut summary = summarize(&scenario.file.name, first.seed, &outcomes, None);
+    summary.sampling = first.sampling;
     let info = CampaignInfo {
         run_start: infos.iter().map(|i| i.run_start).min().unwrap_or(0),
         run_end: infos.iter().map(|i| i.run_end).max().unwrap_or(0),
@@ -450,19 +555,18 @@ pub fn rerun(args: &RerunArgs) -> Result<()> {
         ))
         .into());
     }
+    let design = Design {
+        sampling: info.sampling,
+        seed: info.seed,
+        runs: info.runs.unwrap_or(info.run_end),
+    };
     // The MCAP scene shows the vehicle of this run: the dispersed scenario it flies.
     let flown = titan_sim::campaign::draws::apply(
         &scenario,
-        &titan_sim::campaign::draws::draw_inputs(&scenario.dispersions, info.seed, args.run),
+        &titan_sim::campaign::draws::draw_design(&scenario.dispersions, &design, args.run),
     );
     let mut recorders = open_recorders(args.csv.as_deref(), &args.mcap, &flown)?;
-    let row = fly_run_observed(
-        &scenario,
-        info.seed,
-        args.run,
-        info.baseline,
-        &mut recorders,
-    );
+    let row = fly_run_observed(&scenario, &design, args.run, info.baseline, &mut recorders);
     finish_recorders(recorders)?;
     let fields = run_fields(&row, info.baseline);
     let (header, rows) =
