@@ -18,6 +18,7 @@ use super::descent::{Air, Floor, descend, drifting_start};
 use super::rng::{Purpose, stream};
 use super::ticker::Ticker;
 use super::{EventKind, Observer, RunEvent, RunResult, RunStatus};
+use crate::scenario::file::VehicleModel;
 use crate::{Scenario, ScenarioError};
 
 /// A run set up to its deployment ([`deploy`], `Flight::start`): flying under its parafoil, or already over (a drogue
@@ -157,8 +158,14 @@ pub(super) fn deploy<'o, O: Observer + ?Sized>(
     // The map is onboard (the GNC plans and navigates on it) and is also the surface the
     // sensors see: one shared copy.
     let surface: std::sync::Arc<dyn gnc::SurfaceView> = scenario.surface().clone();
-    let gnc = Gnc::with_surface(scenario.gnc().clone(), surface.clone())
-        .map_err(|e| invalid("gnc", e.to_string()))?;
+    let mut config = scenario.gnc().clone();
+    if scenario.vehicle_model == VehicleModel::PointMass {
+        // The point mass turns through its own bank model, not the rigid body's spiral mode
+        // that the brake monitor's turn model describes: its fits read healthy lines as weak.
+        config.fault_detection.enabled = false;
+    }
+    let gnc =
+        Gnc::with_surface(config, surface.clone()).map_err(|e| invalid("gnc", e.to_string()))?;
     let sensors = Sensors::over(scenario.sensors.clone(), surface).map_err(|e| match &e {
         gnc::GncError::InvalidConfig { field, .. } => {
             invalid(&format!("gnc.{field}"), format!("dispersed hardware: {e}"))
